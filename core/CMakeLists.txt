@@ -1,0 +1,32 @@
+# convect_core: kernel types, predicates, convection, surface extraction, point/mesh file formats.
+
+# File formats (no CGAL: these compile fast).
+set(CONVECT_CORE_IO_SOURCES
+  src/io/input_file.cpp
+  src/io/text_scanner.cpp
+  src/io/ply_header.cpp
+  src/io/ply_body.cpp
+  src/io/ply_reader.cpp
+  src/io/xyz_reader.cpp
+  src/io/off_reader.cpp
+  src/io/obj_reader.cpp
+  src/io/point_reader.cpp
+  src/io/mesh_writer.cpp
+  src/io/mesh_reader.cpp
+)
+
+# The reconstruction engine (CGAL).
+set(CONVECT_CORE_ENGINE_SOURCES
+  src/engine/local_density.cpp
+  src/engine/convection.cpp
+  src/engine/pseudo_surface.cpp
+  src/engine/mesh_components.cpp
+  src/engine/reconstruct.cpp
+)
+
+add_library(convect_core STATIC ${CONVECT_CORE_IO_SOURCES} ${CONVECT_CORE_ENGINE_SOURCES})
+target_include_directories(convect_core PUBLIC include PRIVATE src)
+target_link_libraries(convect_core PUBLIC CGAL::CGAL)
+# CGAL's triangulation headers dominate build time: precompile them once; the tests and tools
+# that use the engine reuse this header (target_precompile_headers REUSE_FROM convect_core).
+target_precompile_headers(convect_core PRIVATE include/convect/core/delaunay.hpp)

@@ -1,0 +1,38 @@
+#pragma once
+// The 3D Delaunay triangulation the engine works in: CGAL's Delaunay_triangulation_3 over the
+// Exact_predicates_inexact_constructions_kernel (exact predicates, double constructions), with
+// per-vertex and per-cell data the convection needs.
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <cstdint>
+#include <limits>
+
+namespace convect::core {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+
+/// Per-vertex data: the input index of the point (first occurrence when duplicated) and the square
+/// of the local density rho(v) of paper 000 section 3.5, computed lazily (NaN until known).
+struct VertexInfo {
+  std::uint32_t id = std::numeric_limits<std::uint32_t>::max();
+  double squared_rho = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Per-cell convection state: bit 4 = swept; bit i (0..3) = facet i is open, i.e. it was crossed
+/// to sweep a cell or its two coupled half-facets collapsed (paper 000 section 3.2).
+using CellState = std::uint8_t;
+
+using Vertex_base = CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>;
+using Cell_base = CGAL::Triangulation_cell_base_with_info_3<CellState, Kernel,
+                                                            CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Tds = CGAL::Triangulation_data_structure_3<Vertex_base, Cell_base, CGAL::Sequential_tag>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+
+using Cell_handle = Delaunay::Cell_handle;
+using Vertex_handle = Delaunay::Vertex_handle;
+
+}  // namespace convect::core

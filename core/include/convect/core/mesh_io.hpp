@@ -1,0 +1,31 @@
+#pragma once
+// Mesh files: writing PLY (binary little endian, the default, or ascii), OFF and OBJ; reading
+// PLY, OFF and OBJ meshes (reference surfaces for tests and evaluation).
+#include <optional>
+#include <string>
+
+#include "convect/core/geometry_types.hpp"
+
+namespace convect::core {
+
+enum class MeshFormat { ply_binary, ply_ascii, off, obj };
+
+/// The format for `path` from its extension: .ply -> ply_binary, .off, .obj. Throws OutputError
+/// for any other extension.
+MeshFormat mesh_format_for_path(const std::string& path);
+
+/// Parses a format name as given on a command line: "ply", "ply-ascii", "off", "obj"; nullopt for
+/// anything else.
+std::optional<MeshFormat> parse_mesh_format(const std::string& name);
+
+/// Writes `mesh` to `path`. The data goes to a temporary file in the same folder, renamed to
+/// `path` only when complete: on any failure the temporary file is removed, nothing is left under
+/// `path`, and OutputError is thrown. PLY vertices are written as float when every coordinate is
+/// exactly a float, as double otherwise; normals are written when `mesh.normals` is not empty.
+void write_mesh(const std::string& path, const Mesh& mesh, MeshFormat format);
+
+/// Reads a mesh (vertices and faces; polygons are split into fans of triangles). Throws
+/// InputError as the point readers do, and for face indices out of range.
+Mesh read_mesh(const std::string& path);
+
+}  // namespace convect::core

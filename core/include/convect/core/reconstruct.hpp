@@ -1,0 +1,59 @@
+#pragma once
+// The in-core reconstruction: points in, triangle mesh out (the free-function level of the API;
+// the streaming engine drives the same Convection class slice by slice).
+#include <cstdint>
+#include <vector>
+
+#include "convect/core/geometry_types.hpp"
+#include "convect/core/progress.hpp"
+
+namespace convect::core {
+
+/// What `reconstruct` produces.
+enum class SurfaceMode {
+  /// Exactly the raw SHRINK result of paper 000 section 3.2 (see convection.hpp), thin facets
+  /// included.
+  raw,
+  /// The default: the raw result without its thin facets (the paper's "SHRINK with removal of
+  /// thin parts" for volumes, section 3.2). Not yet guaranteed closed or manifold.
+  surface,
+};
+
+struct ReconstructionOptions {
+  SurfaceMode mode = SurfaceMode::surface;
+  /// A of the density rule (section 3.5); 0 disables it.
+  double pocket_ratio = 0;
+  /// k of rho(v).
+  int pocket_k = 4;
+  ProgressCallback progress;
+};
+
+/// Figures of one run; times in seconds.
+struct ReconstructionStats {
+  std::uint64_t input_points = 0;
+  std::uint64_t duplicates_merged = 0;
+  std::uint64_t vertices = 0;        // distinct points in the triangulation
+  std::uint64_t finite_cells = 0;
+  std::uint64_t swept_cells = 0;
+  std::uint64_t collapses = 0;
+  std::uint64_t triangles = 0;
+  std::uint64_t thin_facets = 0;     // thin facets in the raw result (written only in raw mode)
+  std::uint64_t components = 0;      // of the output, vertices linked by triangles
+  double delaunay_seconds = 0;
+  double convection_seconds = 0;
+  double extraction_seconds = 0;
+};
+
+struct Reconstruction {
+  /// Output vertices are the input points used by some triangle, in input order.
+  Mesh mesh;
+  /// For each output vertex, the index of its point in the input.
+  std::vector<std::uint32_t> input_index;
+  ReconstructionStats stats;
+};
+
+/// Reconstructs a surface from `points` (non-finite coordinates and fewer than four affinely
+/// independent distinct points throw InvalidInput; duplicates are merged and counted).
+Reconstruction reconstruct(const std::vector<Vec3>& points, const ReconstructionOptions& options);
+
+}  // namespace convect::core

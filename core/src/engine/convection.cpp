@@ -1,0 +1,119 @@
+#include "convect/core/convection.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "convect/core/error.hpp"
+
+namespace convect::core {
+namespace {
+
+/// The vertices of facet i of c in the order whose normal points away from c->vertex(i):
+/// for a positively oriented cell, (i+1, i+2, i+3) is outward when i is even.
+std::array<Vertex_handle, 3> outward_facet(Cell_handle c, int i) {
+  Vertex_handle a = c->vertex((i + 1) & 3), b = c->vertex((i + 2) & 3), d = c->vertex((i + 3) & 3);
+  if (i % 2 == 0) return {a, b, d};
+  return {a, d, b};
+}
+
+}  // namespace
+
+Convection::Convection(Delaunay& dt, ConvectionParams params)
+    : dt_(dt),
+      params_(params),
+      squared_ratio_(params.pocket_ratio * params.pocket_ratio),
+      kth_neighbor_(params.pocket_k) {
+  if (dt.dimension() != 3) throw InvalidInput("convection needs a triangulation of dimension 3");
+  if (!(params.pocket_ratio >= 0) || !std::isfinite(params.pocket_ratio))
+    throw InvalidInput("pocket ratio must be a finite number >= 0");
+  if (params.pocket_k < 1) throw InvalidInput("pocket k must be at least 1");
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = 0;
+  // Section 3.2: the evolving surface starts on the convex hull, oriented inward.
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    if (!dt.is_infinite(c)) continue;
+    c->info() = kSwept;
+    front_.push_back({c, c->index(dt.infinite_vertex())});
+  }
+}
+
+double Convection::squared_rho(Vertex_handle v) {
+  double& cached = v->info().squared_rho;
+  if (std::isnan(cached)) cached = kth_neighbor_(dt_, v);
+  return cached;
+}
+
+bool Convection::openable(const HalfFacet& h) {
+  ++counts_.tests;
+  Cell_handle hidden = h.hidden();
+  const Point& a = h.cell->vertex((h.index + 1) & 3)->point();
+  const Point& b = h.cell->vertex((h.index + 2) & 3)->point();
+  const Point& c = h.cell->vertex((h.index + 3) & 3)->point();
+  if (!dt_.is_infinite(hidden)) {
+    const Point& d = hidden->vertex(hidden->index(h.cell))->point();
+    if (CGAL::side_of_bounded_sphere(a, b, c, d) == CGAL::ON_BOUNDED_SIDE) return true;
+  }
+  if (squared_ratio_ <= 0) return false;
+  const double rho2 = std::min({squared_rho(h.cell->vertex((h.index + 1) & 3)),
+                                squared_rho(h.cell->vertex((h.index + 2) & 3)),
+                                squared_rho(h.cell->vertex((h.index + 3) & 3))});
+  return CGAL::squared_radius(a, b, c) > squared_ratio_ * rho2;
+}
+
+void Convection::mark_open(const HalfFacet& h) {
+  Cell_handle n = h.hidden();
+  h.cell->info() |= CellState(1u << h.index);
+  n->info() |= CellState(1u << n->index(h.cell));
+}
+
+void Convection::sweep(Cell_handle c, int entered_through) {
+  c->info() |= kSwept;
+  ++counts_.swept_cells;
+  for (int i = 0; i < 4; ++i)
+    if (i != entered_through) front_.push_back({c, i});
+}
+
+void Convection::shrink(ConvectionObserver* observer) {
+  while (!front_.empty()) {
+    HalfFacet h = front_.back();
+    front_.pop_back();
+    if (open(h.cell, h.index) || !openable(h)) continue;
+    Cell_handle hidden = h.hidden();
+    if (swept(hidden)) {
+      if (observer) observer->before_collapse(h);
+      mark_open(h);
+      ++counts_.collapses;
+      if (observer) observer->after_collapse(h);
+    } else {
+      if (observer) observer->before_open(h);
+      mark_open(h);
+      sweep(hidden, hidden->index(h.cell));
+      if (observer) observer->after_open(h);
+    }
+  }
+}
+
+std::vector<RawTriangle> Convection::raw_surface() const {
+  std::vector<RawTriangle> out;
+  auto id = [&](Vertex_handle v) {
+    return dt_.is_infinite(v) ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(v->info().id);
+  };
+  for (auto c = dt_.all_cells_begin(); c != dt_.all_cells_end(); ++c) {
+    for (int i = 0; i < 4; ++i) {
+      if (dt_.is_infinite(c->vertex((i + 1) & 3)) || dt_.is_infinite(c->vertex((i + 2) & 3)) ||
+          dt_.is_infinite(c->vertex((i + 3) & 3)))
+        continue;
+      Cell_handle n = c->neighbor(i);
+      if (!swept(c)) {
+        if (swept(n)) out.push_back({outward_facet(c, i), false});
+        continue;
+      }
+      if (!swept(n) || open(c, i)) continue;
+      // Thin facet: write it once, from the side whose opposite vertex has the smaller id.
+      Vertex_handle mine = c->vertex(i), theirs = n->vertex(n->index(c));
+      if (id(mine) < id(theirs)) out.push_back({outward_facet(c, i), true});
+    }
+  }
+  return out;
+}
+
+}  // namespace convect::core

@@ -1,0 +1,123 @@
+// The --raw definition checked against an independent brute-force implementation
+// (brute_force_convection.hpp) on random, degenerate and real inputs.
+#include <gtest/gtest.h>
+
+#include "brute_force_convection.hpp"
+#include "convect/core/error.hpp"
+#include "convect/core/reconstruct.hpp"
+#include "test_points.hpp"
+
+namespace convect::test {
+namespace {
+
+/// The triangles of `mesh` by coordinates, rotation-canonical, as a sorted multiset.
+std::multiset<CoordTriangle> canonical_triangles(const core::Mesh& mesh) {
+  std::multiset<CoordTriangle> out;
+  for (const core::Triangle& t : mesh.triangles) {
+    CoordTriangle c;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& p = mesh.vertices[t[i]];
+      c[i] = {p.x, p.y, p.z};
+    }
+    out.insert(canonical(c));
+  }
+  return out;
+}
+
+void expect_matches_definition(const std::vector<Vec3>& points, double pocket_ratio, int k = 4) {
+  const RawResult expected = brute_force_raw(points, pocket_ratio, k);
+  core::ReconstructionOptions o;
+  o.mode = core::SurfaceMode::raw;
+  o.pocket_ratio = pocket_ratio;
+  o.pocket_k = k;
+  const core::Reconstruction r = core::reconstruct(points, o);
+  std::multiset<CoordTriangle> all = expected.surface;
+  all.insert(expected.thin.begin(), expected.thin.end());
+  const std::multiset<CoordTriangle> got = canonical_triangles(r.mesh);
+  EXPECT_EQ(r.stats.thin_facets, expected.thin.size());
+  EXPECT_EQ(got.size(), all.size());
+  EXPECT_TRUE(got == all) << "engine and definition differ (" << got.size() << " vs " << all.size() << " triangles)";
+  // The default mode is the raw result without its thin facets.
+  o.mode = core::SurfaceMode::surface;
+  const core::Reconstruction s = core::reconstruct(points, o);
+  EXPECT_EQ(s.mesh.triangles.size(), expected.surface.size());
+}
+
+TEST(RawConvection, MatchesDefinitionOnRandomCubePoints) {
+  for (unsigned seed = 1; seed <= 3; ++seed) expect_matches_definition(random_in_cube(400, seed), 0);
+}
+
+TEST(RawConvection, MatchesDefinitionOnRandomCubePointsWithDensityRule) {
+  for (unsigned seed = 1; seed <= 3; ++seed) expect_matches_definition(random_in_cube(400, seed), 2.5);
+}
+
+TEST(RawConvection, MatchesDefinitionOnNoisyTorus) {
+  expect_matches_definition(random_on_torus(1500, 7, 1.0, 0.35, 0.002), 0);
+  expect_matches_definition(random_on_torus(1500, 7, 1.0, 0.35, 0.002), 3.0);
+  expect_matches_definition(random_on_torus(1500, 8, 1.0, 0.35, 0.0), 1.5, 6);
+}
+
+TEST(RawConvection, MatchesDefinitionOnThinPatch) {
+  expect_matches_definition(random_patch(600, 3, 0.01), 0);
+  expect_matches_definition(random_patch(600, 3, 0.01), 2.0);
+}
+
+TEST(RawConvection, MatchesDefinitionOnRegularGrid) {
+  expect_matches_definition(grid(6), 0);
+  expect_matches_definition(grid(6), 2.1);
+  expect_matches_definition(cube_surface_grid(6), 0);
+  expect_matches_definition(cube_surface_grid(6), 2.1);
+}
+
+TEST(RawConvection, MatchesDefinitionOnCosphericalPoints) {
+  const auto points = integer_sphere(50);  // 90 integer points, all on one sphere
+  ASSERT_GT(points.size(), 50u);
+  expect_matches_definition(points, 0);
+  expect_matches_definition(points, 2.1);
+}
+
+class RawConvectionOnDataset : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RawConvectionOnDataset, MatchesDefinition) {
+  const auto points = dataset(GetParam());
+  expect_matches_definition(points, 0);
+  expect_matches_definition(points, 2.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, RawConvectionOnDataset,
+                         ::testing::Values("triceratops.off", "knot2.off", "mech-holes-shark.off", "kitten.xyz",
+                                           "blobby.xyz"));
+
+TEST(RawConvection, DuplicatesAreMergedAndCounted) {
+  auto points = random_on_sphere(300, 5);
+  const std::size_t n = points.size();
+  for (std::size_t i = 0; i < 40; ++i) points.push_back(points[i * 7]);
+  core::ReconstructionOptions o;
+  o.mode = core::SurfaceMode::raw;
+  const core::Reconstruction with = core::reconstruct(points, o);
+  points.resize(n);
+  const core::Reconstruction without = core::reconstruct(points, o);
+  EXPECT_EQ(with.stats.duplicates_merged, 40u);
+  EXPECT_EQ(with.stats.vertices, n);
+  EXPECT_EQ(with.input_index, without.input_index);  // first occurrences are kept
+  EXPECT_EQ(canonical_triangles(with.mesh), canonical_triangles(without.mesh));
+}
+
+TEST(RawConvection, OutputVerticesAreUsedInputPointsInInputOrder) {
+  const auto points = random_on_torus(800, 11);
+  const core::Reconstruction r = core::reconstruct(points, {});
+  ASSERT_EQ(r.mesh.vertices.size(), r.input_index.size());
+  for (std::size_t i = 0; i < r.input_index.size(); ++i) {
+    EXPECT_EQ(r.mesh.vertices[i], points[r.input_index[i]]);
+    if (i > 0) {
+      EXPECT_LT(r.input_index[i - 1], r.input_index[i]);
+    }
+  }
+  std::vector<bool> used(r.mesh.vertices.size(), false);
+  for (const auto& t : r.mesh.triangles)
+    for (auto v : t) used[v] = true;
+  EXPECT_EQ(std::count(used.begin(), used.end(), false), 0);
+}
+
+}  // namespace
+}  // namespace convect::test

@@ -1,0 +1,107 @@
+#include "cli_options.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+namespace convect::tools {
+namespace {
+
+double parse_number(const std::string& flag, const std::string& text) {
+  double value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value))
+    throw UsageError(flag + " expects a number, got '" + text + "'");
+  return value;
+}
+
+std::optional<core::PointFormat> parse_point_format(const std::string& name) {
+  if (name == "ply") return core::PointFormat::ply;
+  if (name == "xyz") return core::PointFormat::xyz;
+  if (name == "off") return core::PointFormat::off;
+  if (name == "obj") return core::PointFormat::obj;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string help_text() {
+  return R"(usage: convect INPUT OUTPUT [flags]
+
+Reconstructs a triangle mesh from the points of INPUT by geometric convection (Chaine 2003):
+an oriented surface starting on the convex hull shrinks inside the 3D Delaunay triangulation of
+the points until its facets satisfy the oriented Gabriel property.
+
+INPUT   points: .ply (ascii or binary), .xyz/.pts/.txt (3 or 6 columns), .off, .obj (v lines)
+OUTPUT  mesh: .ply (binary, default), .off, .obj; the file appears only when complete
+
+flags:
+  --raw                 write the raw convection result exactly as defined (surface facets and
+                        thin facets; see README "Raw mode"); default: the surface without its
+                        thin facets
+  --pocket-ratio A      density rule of paper section 3.5: a facet whose diametral radius exceeds
+                        A times the smallest rho of its vertices is opened too; 0 (default)
+                        disables it
+  --pocket-k K          rho(v) is the distance from v to its K-th nearest other point (default 4)
+  --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
+                        extension)
+  --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
+  --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
+  --quiet               no progress on stderr
+  --help                this text
+  --version             the version
+
+Progress goes to stderr for work longer than a second. Exit code 0 on success; 1 with
+"error: ..." on stderr when the input cannot be reconstructed; 2 for a malformed command line.
+)";
+}
+
+CliOptions parse_cli(int argc, char** argv) {
+  CliOptions o;
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      o.help = true;
+    } else if (arg == "--version") {
+      o.version = true;
+    } else if (arg == "--raw") {
+      o.mode = core::SurfaceMode::raw;
+    } else if (arg == "--quiet" || arg == "-q") {
+      o.quiet = true;
+    } else if (arg == "--pocket-ratio") {
+      o.pocket_ratio = parse_number(arg, value());
+      if (o.pocket_ratio < 0) throw UsageError("--pocket-ratio must be >= 0");
+    } else if (arg == "--pocket-k") {
+      const double k = parse_number(arg, value());
+      if (k < 1 || k > 64 || k != std::floor(k)) throw UsageError("--pocket-k must be an integer in [1, 64]");
+      o.pocket_k = static_cast<int>(k);
+    } else if (arg == "--format") {
+      const std::string f = value();
+      o.output_format = core::parse_mesh_format(f);
+      if (!o.output_format) throw UsageError("unknown output format '" + f + "' (ply, ply-ascii, off, obj)");
+    } else if (arg == "--input-format") {
+      const std::string f = value();
+      o.input_format = parse_point_format(f);
+      if (!o.input_format) throw UsageError("unknown input format '" + f + "' (ply, xyz, off, obj)");
+    } else if (arg == "--stats") {
+      o.stats_path = value();
+    } else if (arg.size() > 1 && arg[0] == '-') {
+      throw UsageError("unknown flag " + arg + " (see --help)");
+    } else {
+      positional.push_back(arg);
+    }
+  }
+  if (o.help || o.version) return o;
+  if (positional.size() != 2) throw UsageError("expected INPUT and OUTPUT (see --help)");
+  o.input = positional[0];
+  o.output = positional[1];
+  return o;
+}
+
+}  // namespace convect::tools

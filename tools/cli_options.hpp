@@ -1,0 +1,39 @@
+#pragma once
+// Command-line options of `convect`.
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "convect/core/mesh_io.hpp"
+#include "convect/core/point_reader.hpp"
+#include "convect/core/reconstruct.hpp"
+
+namespace convect::tools {
+
+struct CliOptions {
+  std::string input;
+  std::string output;
+  std::optional<core::PointFormat> input_format;
+  std::optional<core::MeshFormat> output_format;
+  core::SurfaceMode mode = core::SurfaceMode::surface;
+  double pocket_ratio = 0;
+  int pocket_k = 4;
+  std::string stats_path;
+  bool quiet = false;
+  bool help = false;
+  bool version = false;
+};
+
+/// Thrown for a malformed command line; the message says which argument is wrong.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses argv. Throws UsageError.
+CliOptions parse_cli(int argc, char** argv);
+
+/// The text of `convect --help`.
+std::string help_text();
+
+}  // namespace convect::tools

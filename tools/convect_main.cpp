@@ -1,0 +1,125 @@
+// `convect`: reconstructs a triangle mesh from a point file (see --help).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_options.hpp"
+#include "convect/core/error.hpp"
+#include "convect/core/mesh_io.hpp"
+#include "convect/core/point_reader.hpp"
+#include "convect/core/reconstruct.hpp"
+#include "process_memory.hpp"
+#include "progress_printer.hpp"
+
+namespace {
+
+using namespace convect;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Reads every point of the input in batches, reporting progress by bytes.
+core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress) {
+  auto reader = core::open_point_reader(o.input, o.input_format);
+  core::PointBatch all, batch;
+  while (reader->read(batch, 1u << 16) > 0) {
+    all.points.insert(all.points.end(), batch.points.begin(), batch.points.end());
+    progress.report({"read", reader->bytes_read(), reader->file_size()}, "bytes");
+  }
+  progress.report({"read", reader->file_size(), reader->file_size()}, "bytes");
+  if (all.points.empty()) throw core::InputError(o.input, "", "no points");
+  return all;
+}
+
+void write_stats(const tools::CliOptions& o, const core::ReconstructionStats& s, double read_s, double write_s,
+                 double total_s) {
+  std::ostringstream j;
+  j.precision(6);
+  j << "{\n"
+    << "  \"input\": \"" << o.input << "\",\n"
+    << "  \"output\": \"" << o.output << "\",\n"
+    << "  \"mode\": \"" << (o.mode == core::SurfaceMode::raw ? "raw" : "surface") << "\",\n"
+    << "  \"pocket_ratio\": " << o.pocket_ratio << ",\n"
+    << "  \"pocket_k\": " << o.pocket_k << ",\n"
+    << "  \"points_read\": " << s.input_points << ",\n"
+    << "  \"duplicates_merged\": " << s.duplicates_merged << ",\n"
+    << "  \"vertices\": " << s.vertices << ",\n"
+    << "  \"cells\": " << s.finite_cells << ",\n"
+    << "  \"swept_cells\": " << s.swept_cells << ",\n"
+    << "  \"collapses\": " << s.collapses << ",\n"
+    << "  \"triangles\": " << s.triangles << ",\n"
+    << "  \"thin_facets\": " << s.thin_facets << ",\n"
+    << "  \"components\": " << s.components << ",\n"
+    << "  \"seconds\": {\"read\": " << read_s << ", \"delaunay\": " << s.delaunay_seconds
+    << ", \"convection\": " << s.convection_seconds << ", \"extraction\": " << s.extraction_seconds
+    << ", \"write\": " << write_s << ", \"total\": " << total_s << "},\n"
+    << "  \"peak_rss_bytes\": " << tools::peak_rss_bytes() << "\n"
+    << "}\n";
+  std::ofstream out(o.stats_path, std::ios::trunc);
+  out << j.str();
+  out.close();
+  if (!out) throw core::OutputError(o.stats_path, "cannot write the statistics file");
+}
+
+int run(const tools::CliOptions& o) {
+  const auto start = Clock::now();
+  const core::MeshFormat format = o.output_format ? *o.output_format : core::mesh_format_for_path(o.output);
+  const auto out_dir = std::filesystem::absolute(o.output).parent_path();
+  if (!std::filesystem::is_directory(out_dir))
+    throw core::OutputError(o.output, "the output folder " + out_dir.string() + " does not exist");
+
+  tools::ProgressPrinter progress(!o.quiet);
+  auto t0 = Clock::now();
+  core::PointBatch input = read_points(o, progress);
+  const double read_s = seconds_since(t0);
+
+  core::ReconstructionOptions options;
+  options.mode = o.mode;
+  options.pocket_ratio = o.pocket_ratio;
+  options.pocket_k = o.pocket_k;
+  options.progress = [&](const core::Progress& p) { progress.report(p, "points"); };
+  core::Reconstruction result = core::reconstruct(input.points, options);
+  progress.note("convection done: " + std::to_string(result.stats.triangles) + " triangles");
+
+  t0 = Clock::now();
+  core::write_mesh(o.output, result.mesh, format);
+  const double write_s = seconds_since(t0);
+  if (!o.stats_path.empty()) write_stats(o, result.stats, read_s, write_s, seconds_since(start));
+  if (!o.quiet)
+    std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %llu components, %.2f s\n",
+                 o.output.c_str(), static_cast<unsigned long long>(result.stats.input_points),
+                 static_cast<unsigned long long>(result.stats.duplicates_merged),
+                 static_cast<unsigned long long>(result.stats.triangles),
+                 static_cast<unsigned long long>(result.stats.components), seconds_since(start));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tools::CliOptions options;
+  try {
+    options = tools::parse_cli(argc, argv);
+  } catch (const tools::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  if (options.help) {
+    std::fputs(tools::help_text().c_str(), stdout);
+    return 0;
+  }
+  if (options.version) {
+    std::puts("convect 0.1.0");
+    return 0;
+  }
+  try {
+    return run(options);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  return 1;
+}
