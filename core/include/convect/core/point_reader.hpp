@@ -2,10 +2,13 @@
 // Streaming point readers for PLY (ascii, binary little/big endian), XYZ, OFF and OBJ files.
 // A reader hands points out in batches and never holds the whole file, so that files larger than
 // memory can be streamed.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "convect/core/geometry_types.hpp"
 
@@ -21,7 +24,8 @@ struct PointBatch {
 
 /// Reads points of one file in batches. Every coordinate handed out is finite: a NaN or infinite
 /// coordinate, a non-numeric value, a truncated body or counts that do not match the header throw
-/// InputError naming the file and the line or byte offset.
+/// InputError naming the file and the line or byte offset. Indices in messages ("vertex 4") count
+/// from 0, lines and bytes as editors do (lines from 1, bytes from 0).
 class PointReader {
  public:
   virtual ~PointReader() = default;
@@ -29,7 +33,8 @@ class PointReader {
   PointReader& operator=(const PointReader&) = delete;
 
   /// Replaces the contents of `batch` with the next points of the file, at most `max_points`
-  /// (> 0). Returns the number of points read; 0 means the end of the file was reached.
+  /// (> 0, else std::invalid_argument). Returns the number of points read; 0 means the end of the
+  /// file was reached.
   virtual std::size_t read(PointBatch& batch, std::size_t max_points) = 0;
 
   /// The number of points the header declares (PLY, OFF), or nullopt for headerless formats.

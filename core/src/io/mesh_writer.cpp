@@ -1,0 +1,280 @@
+// write_mesh: PLY (binary little endian or ascii), OFF and OBJ through a temporary file.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "convect/core/error.hpp"
+#include "convect/core/mesh_io.hpp"
+#include "io/file_names.hpp"
+
+namespace convect::core {
+namespace {
+
+constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
+constexpr std::size_t kBufferSize = std::size_t{1} << 20;
+
+// A file written under a temporary name next to `path` and renamed to `path` by commit(); the
+// destructor removes it when commit() was not reached.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path) : path_(std::move(path)) {
+    static std::atomic<unsigned> counter{0};
+    temp_path_ = path_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    file_ = std::fopen(temp_path_.c_str(), "wb");
+    if (file_ == nullptr) fail("cannot create " + temp_path_);
+    buffer_.reserve(kBufferSize);
+  }
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  ~OutputFile() {
+    if (file_ != nullptr) std::fclose(file_);
+    if (!committed_) std::remove(temp_path_.c_str());
+  }
+
+  void text(std::string_view s) {
+    buffer_.insert(buffer_.end(), s.begin(), s.end());
+    if (buffer_.size() >= kBufferSize) flush();
+  }
+  void number(double value) {
+    char digits[32];
+    text(std::string_view(digits, std::to_chars(digits, digits + sizeof digits, value).ptr - digits));
+  }
+  void number(float value) {
+    char digits[32];
+    text(std::string_view(digits, std::to_chars(digits, digits + sizeof digits, value).ptr - digits));
+  }
+  void number(std::uint64_t value) {
+    char digits[32];
+    text(std::string_view(digits, std::to_chars(digits, digits + sizeof digits, value).ptr - digits));
+  }
+  /// Appends `value` in little-endian byte order.
+  template <class T>
+  void little_endian(T value) {
+    char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    if (kHostBigEndian) std::reverse(bytes, bytes + sizeof(T));
+    text(std::string_view(bytes, sizeof(T)));
+  }
+
+  void commit() {
+    flush();
+    const int closed = std::fclose(file_);
+    file_ = nullptr;
+    if (closed != 0) fail("cannot write " + temp_path_);
+    std::error_code ec;
+    std::filesystem::rename(temp_path_, path_, ec);
+    if (ec) throw OutputError(path_, "cannot rename " + temp_path_ + ": " + ec.message());
+    committed_ = true;
+  }
+
+ private:
+  void flush() {
+    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) fail("cannot write " + temp_path_);
+    buffer_.clear();
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw OutputError(path_, what + ": " + std::strerror(errno));
+  }
+
+  std::string path_;
+  std::string temp_path_;
+  std::FILE* file_ = nullptr;
+  std::vector<char> buffer_;
+  bool committed_ = false;
+};
+
+bool is_float(double value) {
+  return std::fabs(value) <= FLT_MAX && static_cast<double>(static_cast<float>(value)) == value;
+}
+
+bool all_float(const std::vector<Vec3>& points) {
+  return std::all_of(points.begin(), points.end(),
+                     [](const Vec3& p) { return is_float(p.x) && is_float(p.y) && is_float(p.z); });
+}
+
+// Rejects meshes that no reader could read back: the caller's mistake, not the file's.
+void check_mesh(const Mesh& mesh) {
+  if (!mesh.normals.empty() && mesh.normals.size() != mesh.vertices.size())
+    throw std::invalid_argument("write_mesh: " + std::to_string(mesh.normals.size()) + " normals for " +
+                                std::to_string(mesh.vertices.size()) + " vertices");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3& p = mesh.vertices[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw std::invalid_argument("write_mesh: vertex " + std::to_string(i) + " is not finite");
+  }
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+    for (const std::uint32_t v : mesh.triangles[i])
+      if (v >= mesh.vertices.size())
+        throw std::invalid_argument("write_mesh: triangle " + std::to_string(i) + " has vertex index " +
+                                    std::to_string(v) + ", but there are " + std::to_string(mesh.vertices.size()) +
+                                    " vertices");
+}
+
+// "x y z[ nx ny nz]": coordinates exactly, normals as floats.
+void write_text_vertex(OutputFile& out, const Mesh& mesh, std::size_t i) {
+  const Vec3& p = mesh.vertices[i];
+  out.number(p.x);
+  out.text(" ");
+  out.number(p.y);
+  out.text(" ");
+  out.number(p.z);
+  if (!mesh.normals.empty()) {
+    const Vec3& n = mesh.normals[i];
+    for (const double c : {n.x, n.y, n.z}) {
+      out.text(" ");
+      out.number(static_cast<float>(c));
+    }
+  }
+  out.text("\n");
+}
+
+// "3 a b c", the face lines of ascii PLY and OFF.
+void write_text_triangle(OutputFile& out, const Triangle& t) {
+  out.text("3");
+  for (const std::uint32_t v : t) {
+    out.text(" ");
+    out.number(std::uint64_t{v});
+  }
+  out.text("\n");
+}
+
+void write_binary_vertex(OutputFile& out, const Mesh& mesh, std::size_t i, bool as_float) {
+  const Vec3& p = mesh.vertices[i];
+  for (const double c : {p.x, p.y, p.z}) {
+    if (as_float)
+      out.little_endian(static_cast<float>(c));
+    else
+      out.little_endian(c);
+  }
+  if (!mesh.normals.empty()) {
+    const Vec3& n = mesh.normals[i];
+    for (const double c : {n.x, n.y, n.z}) out.little_endian(static_cast<float>(c));
+  }
+}
+
+void write_binary_triangle(OutputFile& out, const Triangle& t) {
+  out.little_endian(std::uint8_t{3});
+  for (const std::uint32_t v : t) out.little_endian(static_cast<std::int32_t>(v));
+}
+
+void write_ply(OutputFile& out, const Mesh& mesh, bool binary) {
+  if (mesh.vertices.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw std::invalid_argument("write_mesh: too many vertices for PLY int indices");
+  const bool as_float = all_float(mesh.vertices);
+  out.text(binary ? "ply\nformat binary_little_endian 1.0\n" : "ply\nformat ascii 1.0\n");
+  out.text("comment written by Convect\nelement vertex ");
+  out.number(std::uint64_t{mesh.vertices.size()});
+  out.text(as_float ? "\nproperty float x\nproperty float y\nproperty float z\n"
+                    : "\nproperty double x\nproperty double y\nproperty double z\n");
+  if (!mesh.normals.empty()) out.text("property float nx\nproperty float ny\nproperty float nz\n");
+  out.text("element face ");
+  out.number(std::uint64_t{mesh.triangles.size()});
+  out.text("\nproperty list uchar int vertex_indices\nend_header\n");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (binary)
+      write_binary_vertex(out, mesh, i, as_float);
+    else
+      write_text_vertex(out, mesh, i);
+  }
+  for (const Triangle& t : mesh.triangles) {
+    if (binary)
+      write_binary_triangle(out, t);
+    else
+      write_text_triangle(out, t);
+  }
+}
+
+void write_off(OutputFile& out, const Mesh& mesh) {
+  out.text(mesh.normals.empty() ? "OFF\n" : "NOFF\n");
+  out.number(std::uint64_t{mesh.vertices.size()});
+  out.text(" ");
+  out.number(std::uint64_t{mesh.triangles.size()});
+  out.text(" 0\n");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) write_text_vertex(out, mesh, i);
+  for (const Triangle& t : mesh.triangles) write_text_triangle(out, t);
+}
+
+// Normals become "vn" lines, and faces "f a//a b//b c//c".
+void write_obj(OutputFile& out, const Mesh& mesh) {
+  const bool normals = !mesh.normals.empty();
+  out.text("# written by Convect\n");
+  for (const Vec3& p : mesh.vertices) {
+    out.text("v");
+    for (const double c : {p.x, p.y, p.z}) {
+      out.text(" ");
+      out.number(c);
+    }
+    out.text("\n");
+  }
+  for (const Vec3& n : mesh.normals) {
+    out.text("vn");
+    for (const double c : {n.x, n.y, n.z}) {
+      out.text(" ");
+      out.number(static_cast<float>(c));
+    }
+    out.text("\n");
+  }
+  for (const Triangle& t : mesh.triangles) {
+    out.text("f");
+    for (const std::uint32_t v : t) {
+      out.text(" ");
+      out.number(std::uint64_t{v} + 1);
+      if (normals) {
+        out.text("//");
+        out.number(std::uint64_t{v} + 1);
+      }
+    }
+    out.text("\n");
+  }
+}
+
+}  // namespace
+
+MeshFormat mesh_format_for_path(const std::string& path) {
+  const std::string extension = io::lowercase_extension(path);
+  if (extension == ".ply") return MeshFormat::ply_binary;
+  if (extension == ".off") return MeshFormat::off;
+  if (extension == ".obj") return MeshFormat::obj;
+  throw OutputError(path, "unknown mesh format (expected a .ply, .off or .obj file name)");
+}
+
+std::optional<MeshFormat> parse_mesh_format(const std::string& name) {
+  if (name == "ply") return MeshFormat::ply_binary;
+  if (name == "ply-ascii") return MeshFormat::ply_ascii;
+  if (name == "off") return MeshFormat::off;
+  if (name == "obj") return MeshFormat::obj;
+  return std::nullopt;
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh, MeshFormat format) {
+  check_mesh(mesh);
+  OutputFile out(path);
+  switch (format) {
+    case MeshFormat::ply_binary:
+    case MeshFormat::ply_ascii:
+      write_ply(out, mesh, format == MeshFormat::ply_binary);
+      break;
+    case MeshFormat::off:
+      write_off(out, mesh);
+      break;
+    case MeshFormat::obj:
+      write_obj(out, mesh);
+      break;
+  }
+  out.commit();
+}
+
+}  // namespace convect::core
