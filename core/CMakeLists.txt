@@ -15,16 +15,22 @@ set(CONVECT_CORE_IO_SOURCES
   src/io/mesh_reader.cpp
 )
 
+# Mesh figures (no CGAL).
+set(CONVECT_CORE_MESH_SOURCES
+  src/mesh/mesh_topology.cpp
+)
+
 # The reconstruction engine (CGAL).
 set(CONVECT_CORE_ENGINE_SOURCES
+  src/engine/predicates.cpp
   src/engine/local_density.cpp
   src/engine/convection.cpp
   src/engine/pseudo_surface.cpp
-  src/engine/mesh_components.cpp
   src/engine/reconstruct.cpp
 )
 
-add_library(convect_core STATIC ${CONVECT_CORE_IO_SOURCES} ${CONVECT_CORE_ENGINE_SOURCES})
+add_library(convect_core STATIC ${CONVECT_CORE_IO_SOURCES} ${CONVECT_CORE_MESH_SOURCES}
+  ${CONVECT_CORE_ENGINE_SOURCES})
 target_include_directories(convect_core PUBLIC include PRIVATE src)
 target_link_libraries(convect_core PUBLIC CGAL::CGAL)
 # CGAL's triangulation headers dominate build time: precompile them once; the tests and tools

@@ -1,3 +1,13 @@
+# Shared by the tools: the scan simulator's sampling code.
+add_library(convect_tools_support STATIC surface_sampler.cpp)
+target_link_libraries(convect_tools_support PUBLIC convect_core)
+
 add_executable(convect convect_main.cpp cli_options.cpp)
-target_precompile_headers(convect REUSE_FROM convect_core)
 target_link_libraries(convect PRIVATE convect_core)
+
+add_executable(convect-sample convect_sample_main.cpp)
+target_link_libraries(convect-sample PRIVATE convect_tools_support)
+
+add_executable(convect-bench convect_bench_main.cpp)
+target_link_libraries(convect-bench PRIVATE convect_tools_support)
+target_precompile_headers(convect-bench REUSE_FROM convect_core)

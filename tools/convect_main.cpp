@@ -8,6 +8,7 @@
 #include "cli_options.hpp"
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
+#include "convect/core/mesh_topology.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "process_memory.hpp"
@@ -33,8 +34,11 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
   return all;
 }
 
-void write_stats(const tools::CliOptions& o, const core::ReconstructionStats& s, double read_s, double write_s,
+void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, double read_s, double write_s,
                  double total_s) {
+  const core::ReconstructionStats& s = r.stats;
+  const core::Mesh& mesh = r.mesh;
+  const core::EdgeCounts edges = core::count_edges(mesh);
   std::ostringstream j;
   j.precision(6);
   j << "{\n"
@@ -51,7 +55,9 @@ void write_stats(const tools::CliOptions& o, const core::ReconstructionStats& s,
     << "  \"collapses\": " << s.collapses << ",\n"
     << "  \"triangles\": " << s.triangles << ",\n"
     << "  \"thin_facets\": " << s.thin_facets << ",\n"
-    << "  \"components\": " << s.components << ",\n"
+    << "  \"components\": " << core::count_components(mesh) << ",\n"
+    << "  \"boundary_edges\": " << edges.boundary << ",\n"
+    << "  \"non_manifold_edges\": " << edges.non_manifold << ",\n"
     << "  \"seconds\": {\"read\": " << read_s << ", \"delaunay\": " << s.delaunay_seconds
     << ", \"convection\": " << s.convection_seconds << ", \"extraction\": " << s.extraction_seconds
     << ", \"write\": " << write_s << ", \"total\": " << total_s << "},\n"
@@ -86,13 +92,12 @@ int run(const tools::CliOptions& o) {
   t0 = Clock::now();
   core::write_mesh(o.output, result.mesh, format);
   const double write_s = seconds_since(t0);
-  if (!o.stats_path.empty()) write_stats(o, result.stats, read_s, write_s, seconds_since(start));
+  if (!o.stats_path.empty()) write_stats(o, result, read_s, write_s, seconds_since(start));
   if (!o.quiet)
-    std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %llu components, %.2f s\n",
+    std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %.2f s\n",
                  o.output.c_str(), static_cast<unsigned long long>(result.stats.input_points),
                  static_cast<unsigned long long>(result.stats.duplicates_merged),
-                 static_cast<unsigned long long>(result.stats.triangles),
-                 static_cast<unsigned long long>(result.stats.components), seconds_since(start));
+                 static_cast<unsigned long long>(result.stats.triangles), seconds_since(start));
   return 0;
 }
 

@@ -19,8 +19,14 @@ add_executable(core_engine_tests
   engine/degenerate_input_test.cpp
   engine/local_density_test.cpp
   engine/pseudo_surface_test.cpp
+  engine/predicates_test.cpp
 )
 target_link_libraries(core_engine_tests PRIVATE convect_core GTest::gtest_main)
 target_precompile_headers(core_engine_tests REUSE_FROM convect_core)
 target_include_directories(core_engine_tests PRIVATE ${CMAKE_BINARY_DIR}/generated)
 gtest_discover_tests(core_engine_tests DISCOVERY_MODE PRE_TEST)
+
+# Mesh figures.
+add_executable(core_mesh_tests mesh/mesh_topology_test.cpp)
+target_link_libraries(core_mesh_tests PRIVATE convect_core GTest::gtest_main)
+gtest_discover_tests(core_mesh_tests DISCOVERY_MODE PRE_TEST)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "convect/core/error.hpp"
+#include "convect/core/predicates.hpp"
 
 namespace convect::core {
 namespace {
@@ -28,6 +29,8 @@ Convection::Convection(Delaunay& dt, ConvectionParams params)
     throw InvalidInput("pocket ratio must be a finite number >= 0");
   if (params.pocket_k < 1) throw InvalidInput("pocket k must be at least 1");
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = 0;
+  // The result has about two facets per vertex, each rejected once.
+  rejected_.reserve(3 * dt.number_of_vertices());
   // Section 3.2: the evolving surface starts on the convex hull, oriented inward.
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     if (!dt.is_infinite(c)) continue;
@@ -50,7 +53,7 @@ bool Convection::openable(const HalfFacet& h) {
   const Point& c = h.cell->vertex((h.index + 3) & 3)->point();
   if (!dt_.is_infinite(hidden)) {
     const Point& d = hidden->vertex(hidden->index(h.cell))->point();
-    if (CGAL::side_of_bounded_sphere(a, b, c, d) == CGAL::ON_BOUNDED_SIDE) return true;
+    if (in_diametral_sphere(a, b, c, d)) return true;
   }
   if (squared_ratio_ <= 0) return false;
   const double rho2 = std::min({squared_rho(h.cell->vertex((h.index + 1) & 3)),
@@ -76,7 +79,11 @@ void Convection::shrink(ConvectionObserver* observer) {
   while (!front_.empty()) {
     HalfFacet h = front_.back();
     front_.pop_back();
-    if (open(h.cell, h.index) || !openable(h)) continue;
+    if (open(h.cell, h.index)) continue;
+    if (!openable(h)) {
+      rejected_.push_back(h);  // on the result unless its hidden cell is swept and opened later
+      continue;
+    }
     Cell_handle hidden = h.hidden();
     if (swept(hidden)) {
       if (observer) observer->before_collapse(h);
@@ -93,24 +100,22 @@ void Convection::shrink(ConvectionObserver* observer) {
 }
 
 std::vector<RawTriangle> Convection::raw_surface() const {
+  // Every facet of the result was tested from a swept side and rejected: scanning the rejected
+  // half-facets finds them all without visiting the whole triangulation.
   std::vector<RawTriangle> out;
   auto id = [&](Vertex_handle v) {
     return dt_.is_infinite(v) ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(v->info().id);
   };
-  for (auto c = dt_.all_cells_begin(); c != dt_.all_cells_end(); ++c) {
-    for (int i = 0; i < 4; ++i) {
-      if (dt_.is_infinite(c->vertex((i + 1) & 3)) || dt_.is_infinite(c->vertex((i + 2) & 3)) ||
-          dt_.is_infinite(c->vertex((i + 3) & 3)))
-        continue;
-      Cell_handle n = c->neighbor(i);
-      if (!swept(c)) {
-        if (swept(n)) out.push_back({outward_facet(c, i), false});
-        continue;
-      }
-      if (!swept(n) || open(c, i)) continue;
-      // Thin facet: write it once, from the side whose opposite vertex has the smaller id.
-      Vertex_handle mine = c->vertex(i), theirs = n->vertex(n->index(c));
-      if (id(mine) < id(theirs)) out.push_back({outward_facet(c, i), true});
+  for (const HalfFacet& h : rejected_) {
+    Cell_handle hidden = h.hidden();
+    const int back = hidden->index(h.cell);
+    if (!swept(hidden)) {
+      // Oriented away from the unswept side: as facet `back` of the unswept cell, outward.
+      out.push_back({outward_facet(hidden, back), false});
+    } else if (!open(h.cell, h.index) && id(h.cell->vertex(h.index)) < id(hidden->vertex(back))) {
+      // Thin facet, rejected from both sides: written once, from the side whose opposite vertex
+      // has the smaller id (away from that vertex).
+      out.push_back({outward_facet(h.cell, h.index), true});
     }
   }
   return out;

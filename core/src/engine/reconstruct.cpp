@@ -9,7 +9,6 @@
 
 #include "convect/core/convection.hpp"
 #include "convect/core/error.hpp"
-#include "convect/core/mesh_components.hpp"
 
 namespace convect::core {
 namespace {
@@ -120,7 +119,6 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
         {slot[t.vertices[0]->info().id], slot[t.vertices[1]->info().id], slot[t.vertices[2]->info().id]});
   }
   stats.triangles = result.mesh.triangles.size();
-  stats.components = count_components(result.mesh);
   stats.extraction_seconds = seconds_since(t0);
   return result;
 }

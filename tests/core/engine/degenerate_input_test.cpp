@@ -64,7 +64,6 @@ TEST(DegenerateInput, FatTetrahedronGivesItsFourOutwardFacets) {
   const core::Reconstruction r = core::reconstruct(p, o);
   ASSERT_EQ(r.mesh.triangles.size(), 4u);
   EXPECT_EQ(r.stats.thin_facets, 0u);
-  EXPECT_EQ(r.stats.components, 1u);
   // Every facet's normal points away from the fourth vertex.
   for (const auto& t : r.mesh.triangles) {
     const Vec3 &a = r.mesh.vertices[t[0]], &b = r.mesh.vertices[t[1]], &c = r.mesh.vertices[t[2]];

@@ -97,6 +97,7 @@ class Convection {
   double squared_ratio_;
   KthNeighborSquaredDistance kth_neighbor_;
   std::vector<HalfFacet> front_;
+  std::vector<HalfFacet> rejected_;  // half-facets tested and found not openable
   ConvectionCounts counts_;
 };
 

@@ -38,7 +38,6 @@ struct ReconstructionStats {
   std::uint64_t collapses = 0;
   std::uint64_t triangles = 0;
   std::uint64_t thin_facets = 0;     // thin facets in the raw result (written only in raw mode)
-  std::uint64_t components = 0;      // of the output, vertices linked by triangles
   double delaunay_seconds = 0;
   double convection_seconds = 0;
   double extraction_seconds = 0;

@@ -1,0 +1,118 @@
+// `convect-sample`: the scan simulator. Writes an area-weighted random sample of an analytic
+// shape or of a mesh file, with noise and rotation, as a point file (.xyz, or .ply/.off/.obj).
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "convect/core/error.hpp"
+#include "convect/core/mesh_io.hpp"
+#include "surface_sampler.hpp"
+
+namespace {
+
+using namespace convect;
+
+const char* kHelp = R"(usage: convect-sample SOURCE OUTPUT [flags]
+
+Writes a seeded random sample of a surface, as a scanner would see it.
+
+SOURCE  an analytic shape: sphere, torus, two-spheres, cube; or a mesh file (.ply, .off, .obj)
+        sampled area-weighted over its triangles
+OUTPUT  .xyz (text), .ply (binary), .off or .obj; written to a temporary file, then renamed
+
+flags:
+  --points N     number of points (default 100000)
+  --noise F      Gaussian noise, standard deviation F times the bounding-box diagonal (default 0)
+  --rotate       apply a random rotation (seeded)
+  --seed S       random seed (default 1)
+  --help         this text
+)";
+
+double number(const std::string& flag, const char* text) {
+  double v = 0;
+  const std::string s = text;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || !(v >= 0)) throw std::invalid_argument(flag + " expects a number >= 0, got '" + s + "'");
+  return v;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void write_xyz(const std::string& path, const std::vector<core::Vec3>& points) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    char line[128];
+    for (const core::Vec3& p : points) {
+      char* end = line;
+      for (double c : {p.x, p.y, p.z}) {
+        end = std::to_chars(end, line + sizeof line, c).ptr;
+        *end++ = ' ';
+      }
+      end[-1] = '\n';
+      out.write(line, end - line);
+    }
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw core::OutputError(path, "cannot write");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw core::OutputError(path, "cannot rename the temporary file into place");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    tools::SampleOptions o;
+    std::string source, output;
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> const char* {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help") {
+        std::fputs(kHelp, stdout);
+        return 0;
+      } else if (a == "--points") {
+        o.points = static_cast<std::uint64_t>(number(a, value()));
+      } else if (a == "--noise") {
+        o.noise = number(a, value());
+      } else if (a == "--seed") {
+        o.seed = static_cast<std::uint64_t>(number(a, value()));
+      } else if (a == "--rotate") {
+        o.random_rotation = true;
+      } else if (a.size() > 1 && a[0] == '-') {
+        throw std::invalid_argument("unknown flag " + a + " (see --help)");
+      } else if (source.empty()) {
+        source = a;
+      } else if (output.empty()) {
+        output = a;
+      } else {
+        throw std::invalid_argument("unexpected argument " + a);
+      }
+    }
+    if (output.empty()) throw std::invalid_argument("expected SOURCE and OUTPUT (see --help)");
+    bool analytic = false;
+    for (const std::string& s : tools::analytic_shapes()) analytic = analytic || s == source;
+    core::Mesh cloud;
+    cloud.vertices = analytic ? tools::sample_shape(source, o) : tools::sample_mesh(core::read_mesh(source), o);
+    if (ends_with(output, ".xyz"))
+      write_xyz(output, cloud.vertices);
+    else
+      core::write_mesh(output, cloud, core::mesh_format_for_path(output));
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,31 @@
+#pragma once
+// The project's scan simulator: area-weighted random samples of analytic surfaces or of a
+// triangle mesh, with Gaussian noise and an optional random rotation. Seeded, so runs repeat.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "convect/core/geometry_types.hpp"
+
+namespace convect::tools {
+
+struct SampleOptions {
+  std::uint64_t points = 100000;
+  /// Standard deviation of the Gaussian noise, as a fraction of the bounding-box diagonal.
+  double noise = 0;
+  bool random_rotation = false;
+  std::uint64_t seed = 1;
+};
+
+/// The analytic shapes: "sphere" (radius 1), "torus" (radii 1 and 0.35, genus 1),
+/// "two-spheres" (concentric, radii 1 and 0.5), "cube" (side 2, sharp edges).
+const std::vector<std::string>& analytic_shapes();
+
+/// Samples an analytic shape by name. Throws std::invalid_argument for an unknown name.
+std::vector<core::Vec3> sample_shape(const std::string& shape, const SampleOptions& options);
+
+/// Samples the triangles of `mesh`, each picked with probability proportional to its area.
+/// Throws std::invalid_argument when the mesh has no triangle of positive area.
+std::vector<core::Vec3> sample_mesh(const core::Mesh& mesh, const SampleOptions& options);
+
+}  // namespace convect::tools
