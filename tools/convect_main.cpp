@@ -85,7 +85,9 @@ int run(const tools::CliOptions& o) {
   options.mode = o.mode;
   options.pocket_ratio = o.pocket_ratio;
   options.pocket_k = o.pocket_k;
-  options.progress = [&](const core::Progress& p) { progress.report(p, "points"); };
+  options.progress = [&](const core::Progress& p) {
+    progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
+  };
   core::Reconstruction result = core::reconstruct(input.points, options);
   progress.note("convection done: " + std::to_string(result.stats.triangles) + " triangles");
 

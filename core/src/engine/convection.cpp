@@ -75,8 +75,10 @@ void Convection::sweep(Cell_handle c, int entered_through) {
     if (i != entered_through) front_.push_back({c, i});
 }
 
-void Convection::shrink(ConvectionObserver* observer) {
-  while (!front_.empty()) {
+void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& progress) {
+  const std::uint64_t cells = dt_.number_of_finite_cells();
+  for (std::uint64_t pops = 1; !front_.empty(); ++pops) {
+    if (progress && pops % (1u << 18) == 0) progress({"convection", counts_.swept_cells, cells});
     HalfFacet h = front_.back();
     front_.pop_back();
     if (open(h.cell, h.index)) continue;
@@ -97,6 +99,7 @@ void Convection::shrink(ConvectionObserver* observer) {
       if (observer) observer->after_open(h);
     }
   }
+  if (progress) progress({"convection", cells, cells});
 }
 
 std::vector<RawTriangle> Convection::raw_surface() const {

@@ -93,7 +93,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
 
   t0 = Clock::now();
   Convection convection(dt, {options.pocket_ratio, options.pocket_k});
-  convection.shrink();
+  convection.shrink(nullptr, options.progress);
   stats.swept_cells = convection.counts().swept_cells;
   stats.collapses = convection.counts().collapses;
   stats.convection_seconds = seconds_since(t0);

@@ -17,6 +17,7 @@
 
 #include "convect/core/delaunay.hpp"
 #include "convect/core/local_density.hpp"
+#include "convect/core/progress.hpp"
 
 namespace convect::core {
 
@@ -70,8 +71,9 @@ class Convection {
  public:
   Convection(Delaunay& dt, ConvectionParams params);
 
-  /// Runs SHRINK from the current front to its fixpoint.
-  void shrink(ConvectionObserver* observer = nullptr);
+  /// Runs SHRINK from the current front to its fixpoint. `progress` hears of swept cells out of
+  /// all finite cells (an upper bound: most runs end below 100% of it).
+  void shrink(ConvectionObserver* observer = nullptr, const ProgressCallback& progress = {});
 
   /// The raw result: every facet between a swept and an unswept cell, plus every facet between
   /// two swept cells openable from neither side (a thin part), each written once.
