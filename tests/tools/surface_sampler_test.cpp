@@ -1,0 +1,74 @@
+// The scan simulator: samples lie on their surface, are area-weighted, and repeat with the seed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "surface_sampler.hpp"
+
+namespace convect::test {
+namespace {
+
+TEST(SurfaceSampler, TorusSamplesSatisfyTheTorusEquation) {
+  tools::SampleOptions o;
+  o.points = 2000;
+  for (const core::Vec3& p : tools::sample_shape("torus", o)) {
+    const double q = std::sqrt(p.x * p.x + p.y * p.y) - 1.0;
+    EXPECT_NEAR(q * q + p.z * p.z, 0.35 * 0.35, 1e-12);
+  }
+}
+
+TEST(SurfaceSampler, TorusSamplingIsAreaWeighted) {
+  // Area element r (R + r cos v) du dv: the outer part (cos v > 0, distance to the axis > R)
+  // holds (pi R + 2 r) / (2 pi R) = 0.611 of the area for R = 1, r = 0.35.
+  tools::SampleOptions o;
+  o.points = 200000;
+  std::size_t outer = 0;
+  for (const core::Vec3& p : tools::sample_shape("torus", o)) outer += std::hypot(p.x, p.y) > 1.0;
+  EXPECT_NEAR(double(outer) / double(o.points), (M_PI + 2 * 0.35) / (2 * M_PI), 0.005);
+}
+
+TEST(SurfaceSampler, SameSeedSameSampleOtherSeedOtherSample) {
+  tools::SampleOptions o;
+  o.points = 100;
+  o.noise = 0.01;
+  o.random_rotation = true;
+  const auto a = tools::sample_shape("sphere", o), b = tools::sample_shape("sphere", o);
+  o.seed = 2;
+  const auto c = tools::sample_shape("sphere", o);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(SurfaceSampler, RotationKeepsDistancesToTheCenter) {
+  tools::SampleOptions o;
+  o.points = 500;
+  o.random_rotation = true;
+  for (const core::Vec3& p : tools::sample_shape("two-spheres", o)) {
+    const double r = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+    EXPECT_TRUE(std::fabs(r - 1.0) < 1e-12 || std::fabs(r - 0.5) < 1e-12) << r;
+  }
+}
+
+TEST(SurfaceSampler, MeshSamplesFollowTriangleAreas) {
+  // Two triangles in the plane z = 0 with areas 0.5 and 1.5.
+  core::Mesh m{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {5, 0, 0}, {2, 1, 0}}, {}, {{0, 1, 2}, {3, 4, 5}}};
+  tools::SampleOptions o;
+  o.points = 40000;
+  std::size_t first = 0;
+  for (const core::Vec3& p : tools::sample_mesh(m, o)) {
+    EXPECT_EQ(p.z, 0);
+    const bool in_first = p.x >= 0 && p.y >= 0 && p.x + p.y <= 1 + 1e-12;
+    const bool in_second = p.y >= 0 && p.x >= 2 && (p.x - 2) / 3 + p.y <= 1 + 1e-12;
+    EXPECT_TRUE(in_first || in_second) << p.x << " " << p.y;
+    first += in_first;
+  }
+  EXPECT_NEAR(double(first) / double(o.points), 0.25, 0.01);
+}
+
+TEST(SurfaceSampler, UnknownShapeAndEmptyMeshAreErrors) {
+  EXPECT_THROW(tools::sample_shape("klein-bottle", {}), std::invalid_argument);
+  EXPECT_THROW(tools::sample_mesh(core::Mesh{}, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace convect::test
