@@ -22,12 +22,18 @@ std::array<Vertex_handle, 3> outward_facet(Cell_handle c, int i) {
 Convection::Convection(Delaunay& dt, ConvectionParams params)
     : dt_(dt),
       params_(params),
-      squared_ratio_(params.pocket_ratio * params.pocket_ratio),
-      kth_neighbor_(params.pocket_k) {
+      squared_ratio_(params.pocket_ratio * params.pocket_ratio) {
   if (dt.dimension() != 3) throw InvalidInput("convection needs a triangulation of dimension 3");
   if (!(params.pocket_ratio >= 0) || !std::isfinite(params.pocket_ratio))
     throw InvalidInput("pocket ratio must be a finite number >= 0");
-  if (params.pocket_k < 1) throw InvalidInput("pocket k must be at least 1");
+  if (params.pocket_k < 1 || params.pocket_k > 64) throw InvalidInput("pocket k must be in [1, 64]");
+  if (params.pocket_ratio > 0) {
+    std::vector<KNearest::Coords> points;
+    points.reserve(dt.number_of_vertices());
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+      points.push_back({v->point().x(), v->point().y(), v->point().z()});
+    nearest_ = std::make_unique<KNearest>(std::move(points));
+  }
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = 0;
   // The result has about two facets per vertex, each rejected once.
   rejected_.reserve(3 * dt.number_of_vertices());
@@ -41,7 +47,7 @@ Convection::Convection(Delaunay& dt, ConvectionParams params)
 
 double Convection::squared_rho(Vertex_handle v) {
   double& cached = v->info().squared_rho;
-  if (std::isnan(cached)) cached = kth_neighbor_(dt_, v);
+  if (std::isnan(cached)) cached = nearest_->kth_other_squared_distance({v->point().x(), v->point().y(), v->point().z()}, params_.pocket_k);
   return cached;
 }
 

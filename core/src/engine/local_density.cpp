@@ -1,36 +1,80 @@
 #include "convect/core/local_density.hpp"
 
 #include <algorithm>
-#include <iterator>
 
 namespace convect::core {
+namespace {
 
-double KthNeighborSquaredDistance::operator()(const Delaunay& dt, Vertex_handle v) {
-  const Point& p = v->point();
-  heap_.clear();
-  seen_.clear();
-  seen_.push_back(v);
-  auto greater = [](const Candidate& a, const Candidate& b) { return a.squared_distance > b.squared_distance; };
-  auto push_neighbors = [&](Vertex_handle of) {
-    adjacent_.clear();
-    dt.finite_adjacent_vertices(of, std::back_inserter(adjacent_));
-    for (Vertex_handle w : adjacent_) {
-      if (std::find(seen_.begin(), seen_.end(), w) != seen_.end()) continue;
-      seen_.push_back(w);
-      heap_.push_back({CGAL::squared_distance(p, w->point()), w});
-      std::push_heap(heap_.begin(), heap_.end(), greater);
+constexpr std::size_t kLeafSize = 8;
+
+double squared_distance(const KNearest::Coords& a, const KNearest::Coords& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+}  // namespace
+
+/// The m smallest squared distances seen so far, sorted ascending.
+struct KNearest::Best {
+  explicit Best(int m) : capacity(m) {}
+  int capacity;
+  int size = 0;
+  double d[65];
+  bool full() const { return size == capacity; }
+  double worst() const { return d[size - 1]; }
+  void offer(double x) {
+    if (full() && x >= worst()) return;
+    int i = full() ? size - 1 : size++;
+    while (i > 0 && d[i - 1] > x) {
+      d[i] = d[i - 1];
+      --i;
     }
-  };
-  push_neighbors(v);
-  double last = 0;
-  for (int popped = 0; popped < k_ && !heap_.empty(); ++popped) {
-    std::pop_heap(heap_.begin(), heap_.end(), greater);
-    Candidate nearest = heap_.back();
-    heap_.pop_back();
-    last = nearest.squared_distance;
-    if (popped + 1 < k_) push_neighbors(nearest.vertex);
+    d[i] = x;
   }
-  return last;
+};
+
+KNearest::KNearest(std::vector<Coords> points) : points_(std::move(points)), axis_(points_.size(), 0) {
+  build(0, points_.size());
+}
+
+void KNearest::build(std::size_t lo, std::size_t hi) {
+  if (hi - lo <= kLeafSize) return;
+  Coords min = points_[lo], max = points_[lo];
+  for (std::size_t i = lo; i < hi; ++i)
+    for (int a = 0; a < 3; ++a) {
+      min[a] = std::min(min[a], points_[i][a]);
+      max[a] = std::max(max[a], points_[i][a]);
+    }
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (max[a] - min[a] > max[axis] - min[axis]) axis = a;
+  const std::size_t mid = lo + (hi - lo) / 2;
+  std::nth_element(points_.begin() + lo, points_.begin() + mid, points_.begin() + hi,
+                   [axis](const Coords& p, const Coords& q) { return p[axis] < q[axis]; });
+  axis_[mid] = static_cast<std::uint8_t>(axis);
+  build(lo, mid);
+  build(mid + 1, hi);
+}
+
+void KNearest::search(const Coords& q, std::size_t lo, std::size_t hi, Best& best) const {
+  if (hi - lo <= kLeafSize) {
+    for (std::size_t i = lo; i < hi; ++i) best.offer(squared_distance(q, points_[i]));
+    return;
+  }
+  const std::size_t mid = lo + (hi - lo) / 2;
+  best.offer(squared_distance(q, points_[mid]));
+  const int axis = axis_[mid];
+  const double diff = q[axis] - points_[mid][axis];
+  const bool left_first = diff < 0;
+  search(q, left_first ? lo : mid + 1, left_first ? mid : hi, best);
+  if (!best.full() || diff * diff < best.worst()) search(q, left_first ? mid + 1 : lo, left_first ? hi : mid, best);
+}
+
+double KNearest::kth_other_squared_distance(const Coords& q, int k) const {
+  // q itself is in the tree at distance 0: look for k + 1 points.
+  Best best(std::min<int>(k + 1, static_cast<int>(points_.size())));
+  search(q, 0, points_.size(), best);
+  return best.worst();
 }
 
 }  // namespace convect::core

@@ -1,4 +1,4 @@
-// rho(v) by the Delaunay-graph walk against an all-pairs scan.
+// rho(v)^2 from the kd-tree against an all-pairs scan.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,22 +10,20 @@ namespace convect::test {
 namespace {
 
 void expect_exact_kth_neighbor(const std::vector<Vec3>& input, int k) {
-  core::Delaunay dt;
-  for (const Vec3& p : input) dt.insert(core::Point(p.x, p.y, p.z));
-  core::KthNeighborSquaredDistance kth(k);
-  std::vector<core::Vertex_handle> vs;
-  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) vs.push_back(v);
-  for (core::Vertex_handle v : vs) {
+  std::vector<core::KNearest::Coords> pts;
+  for (const Vec3& p : input) pts.push_back({p.x, p.y, p.z});
+  const core::KNearest tree(pts);
+  for (const auto& q : pts) {
     std::vector<double> d;
-    for (core::Vertex_handle w : vs)
-      if (w != v) d.push_back(CGAL::squared_distance(v->point(), w->point()));
+    for (const auto& w : pts)
+      if (w != q) d.push_back((q[0] - w[0]) * (q[0] - w[0]) + (q[1] - w[1]) * (q[1] - w[1]) + (q[2] - w[2]) * (q[2] - w[2]));
     std::sort(d.begin(), d.end());
-    ASSERT_EQ(kth(dt, v), d[std::min<std::size_t>(k, d.size()) - 1]);
+    ASSERT_EQ(tree.kth_other_squared_distance(q, k), d[std::min<std::size_t>(k, d.size()) - 1]);
   }
 }
 
 TEST(LocalDensity, KthNeighborIsExactOnRandomPoints) {
-  for (int k : {1, 4, 9}) expect_exact_kth_neighbor(random_in_cube(500, 3), k);
+  for (int k : {1, 4, 9, 64}) expect_exact_kth_neighbor(random_in_cube(700, 3), k);
 }
 
 TEST(LocalDensity, KthNeighborIsExactOnSurfaceSamples) {
@@ -33,7 +31,7 @@ TEST(LocalDensity, KthNeighborIsExactOnSurfaceSamples) {
   expect_exact_kth_neighbor(random_patch(500, 2, 0.0), 6);
 }
 
-TEST(LocalDensity, KthNeighborIsExactOnGridWithTies) { expect_exact_kth_neighbor(grid(5), 4); }
+TEST(LocalDensity, KthNeighborIsExactOnGridWithTies) { expect_exact_kth_neighbor(grid(6), 4); }
 
 TEST(LocalDensity, FewerPointsThanKGivesTheFarthest) {
   expect_exact_kth_neighbor({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}}, 10);

@@ -13,6 +13,7 @@
 // The swept set is the closure of the infinite cells under openable half-facets, so it does not
 // depend on the order in which the front is processed.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "convect/core/delaunay.hpp"
@@ -97,7 +98,7 @@ class Convection {
   Delaunay& dt_;
   ConvectionParams params_;
   double squared_ratio_;
-  KthNeighborSquaredDistance kth_neighbor_;
+  std::unique_ptr<KNearest> nearest_;  // built when the density rule is on
   std::vector<HalfFacet> front_;
   std::vector<HalfFacet> rejected_;  // half-facets tested and found not openable
   ConvectionCounts counts_;

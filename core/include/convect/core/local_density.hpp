@@ -1,30 +1,32 @@
 #pragma once
-// Local sampling density (paper 000 section 3.5): rho(v), the distance from a vertex to its k-th
+// Local sampling density (paper 000 section 3.5): rho(v), the distance from a point to its k-th
 // nearest other distinct input point.
+#include <array>
+#include <cstdint>
 #include <vector>
-
-#include "convect/core/delaunay.hpp"
 
 namespace convect::core {
 
-/// Computes rho(v)^2 by a best-first walk of the Delaunay graph: the i-th nearest neighbour of v is
-/// a Delaunay neighbour of v or of one of its i-1 nearest neighbours, so popping the closest
-/// candidate k times gives the k-th nearest squared distance. When fewer than k other vertices
-/// exist, returns the squared distance to the farthest one. Reuses the caller's scratch buffers.
-class KthNeighborSquaredDistance {
+/// A static kd-tree over distinct points answering "squared distance to the k-th nearest other
+/// point" exactly (distances compared in double, as computed from the coordinates).
+class KNearest {
  public:
-  explicit KthNeighborSquaredDistance(int k) : k_(k) {}
-  double operator()(const Delaunay& dt, Vertex_handle v);
+  using Coords = std::array<double, 3>;
+
+  /// Builds the tree; `points` must be pairwise distinct (the triangulation's vertices).
+  explicit KNearest(std::vector<Coords> points);
+
+  /// The squared distance from `q`, one of the points, to its k-th nearest other point; when
+  /// fewer than k other points exist, to the farthest one. k is in [1, 64].
+  double kth_other_squared_distance(const Coords& q, int k) const;
 
  private:
-  struct Candidate {
-    double squared_distance;
-    Vertex_handle vertex;
-  };
-  int k_;
-  std::vector<Candidate> heap_;
-  std::vector<Vertex_handle> seen_;
-  std::vector<Vertex_handle> adjacent_;
+  void build(std::size_t lo, std::size_t hi);
+  struct Best;
+  void search(const Coords& q, std::size_t lo, std::size_t hi, Best& best) const;
+
+  std::vector<Coords> points_;      // in tree order: the median of each range is its node
+  std::vector<std::uint8_t> axis_;  // split axis of the node at each median index
 };
 
 }  // namespace convect::core
