@@ -34,11 +34,12 @@ Convection::Convection(Delaunay& dt, ConvectionParams params)
       points.push_back({v->point().x(), v->point().y(), v->point().z()});
     nearest_ = std::make_unique<KNearest>(std::move(points));
   }
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = 0;
   // The result has about two facets per vertex, each rejected once.
   rejected_.reserve(3 * dt.number_of_vertices());
+  front_.reserve(dt.number_of_vertices());
   // Section 3.2: the evolving surface starts on the convex hull, oriented inward.
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    c->info() = 0;
     if (!dt.is_infinite(c)) continue;
     c->info() = kSwept;
     front_.push_back({c, c->index(dt.infinite_vertex())});
@@ -112,6 +113,7 @@ std::vector<RawTriangle> Convection::raw_surface() const {
   // Every facet of the result was tested from a swept side and rejected: scanning the rejected
   // half-facets finds them all without visiting the whole triangulation.
   std::vector<RawTriangle> out;
+  out.reserve(rejected_.size());
   auto id = [&](Vertex_handle v) {
     return dt_.is_infinite(v) ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(v->info().id);
   };
