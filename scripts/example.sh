@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup-deps.sh
 bash scripts/build.sh
 mkdir -p build/example
-build/bin/convect-sample torus build/example/torus.xyz --points 100000 --noise 0.0005 --seed 7
+build/bin/convect-sample torus build/example/torus.xyz --points 100000 --seed 7
 build/bin/convect build/example/torus.xyz build/example/torus.ply --stats build/example/torus.json
 echo "mesh: build/example/torus.ply"
 cat build/example/torus.json
