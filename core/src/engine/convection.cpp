@@ -9,64 +9,92 @@
 namespace convect::core {
 namespace {
 
-/// The vertices of facet i of c in the order whose normal points away from c->vertex(i):
-/// for a positively oriented cell, (i+1, i+2, i+3) is outward when i is even.
+/// rho over all vertices of a complete triangulation, from an exact kd-tree.
+class KdTreeDensity : public DensitySource {
+ public:
+  KdTreeDensity(const Delaunay& dt, int k) : k_(k), tree_(vertex_coords(dt)) {}
+  std::optional<double> squared_rho(Vertex_handle v) override {
+    double& cached = v->info().squared_rho;
+    if (std::isnan(cached)) cached = tree_.kth_other_squared_distance({v->point().x(), v->point().y(), v->point().z()}, k_);
+    return cached;
+  }
+
+ private:
+  static std::vector<KNearest::Coords> vertex_coords(const Delaunay& dt) {
+    std::vector<KNearest::Coords> points;
+    points.reserve(dt.number_of_vertices());
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+      points.push_back({v->point().x(), v->point().y(), v->point().z()});
+    return points;
+  }
+  int k_;
+  KNearest tree_;
+};
+
+}  // namespace
+
 std::array<Vertex_handle, 3> outward_facet(Cell_handle c, int i) {
+  // For a positively oriented cell, (i+1, i+2, i+3) is outward when i is even.
   Vertex_handle a = c->vertex((i + 1) & 3), b = c->vertex((i + 2) & 3), d = c->vertex((i + 3) & 3);
   if (i % 2 == 0) return {a, b, d};
   return {a, d, b};
 }
 
-}  // namespace
-
-Convection::Convection(Delaunay& dt, ConvectionParams params)
-    : dt_(dt),
-      params_(params),
-      squared_ratio_(params.pocket_ratio * params.pocket_ratio) {
+Convection::Convection(Delaunay& dt, ConvectionParams params, Regime regime, DensitySource* density)
+    : dt_(dt), params_(params), regime_(regime), squared_ratio_(params.pocket_ratio * params.pocket_ratio),
+      density_(density) {
   if (dt.dimension() != 3) throw InvalidInput("convection needs a triangulation of dimension 3");
   if (!(params.pocket_ratio >= 0) || !std::isfinite(params.pocket_ratio))
     throw InvalidInput("pocket ratio must be a finite number >= 0");
   if (params.pocket_k < 1 || params.pocket_k > 64) throw InvalidInput("pocket k must be in [1, 64]");
-  if (params.pocket_ratio > 0) {
-    std::vector<KNearest::Coords> points;
-    points.reserve(dt.number_of_vertices());
-    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
-      points.push_back({v->point().x(), v->point().y(), v->point().z()});
-    nearest_ = std::make_unique<KNearest>(std::move(points));
+  if (params.pocket_ratio > 0 && density_ == nullptr) {
+    own_density_ = std::make_unique<KdTreeDensity>(dt, params.pocket_k);
+    density_ = own_density_.get();
+  }
+  if (regime == Regime::streaming) {
+    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = 0;
+    return;
   }
   // The result has about two facets per vertex, each rejected once.
   rejected_.reserve(3 * dt.number_of_vertices());
   front_.reserve(dt.number_of_vertices());
   // Section 3.2: the evolving surface starts on the convex hull, oriented inward.
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    c->info() = 0;
-    if (!dt.is_infinite(c)) continue;
-    c->info() = kSwept;
-    front_.push_back({c, c->index(dt.infinite_vertex())});
+    c->info() = kFinal;
+    if (dt.is_infinite(c)) finalize(c);
   }
 }
 
-double Convection::squared_rho(Vertex_handle v) {
-  double& cached = v->info().squared_rho;
-  if (std::isnan(cached)) cached = nearest_->kth_other_squared_distance({v->point().x(), v->point().y(), v->point().z()}, params_.pocket_k);
-  return cached;
+void Convection::finalize(Cell_handle c) {
+  c->info() |= kFinal;
+  if (!dt_.is_infinite(c)) return;
+  c->info() |= kSwept;
+  front_.push_back({c, c->index(dt_.infinite_vertex())});
 }
 
-bool Convection::openable(const HalfFacet& h) {
+void Convection::retry_pending() {
+  front_.insert(front_.end(), pending_.begin(), pending_.end());
+  pending_.clear();
+}
+
+Convection::Openness Convection::openable(const HalfFacet& h) {
   ++counts_.tests;
   Cell_handle hidden = h.hidden();
-  const Point& a = h.cell->vertex((h.index + 1) & 3)->point();
-  const Point& b = h.cell->vertex((h.index + 2) & 3)->point();
-  const Point& c = h.cell->vertex((h.index + 3) & 3)->point();
+  const Point& a = h.vertex(0)->point();
+  const Point& b = h.vertex(1)->point();
+  const Point& c = h.vertex(2)->point();
   if (!dt_.is_infinite(hidden)) {
     const Point& d = hidden->vertex(hidden->index(h.cell))->point();
-    if (in_diametral_sphere(a, b, c, d)) return true;
+    if (in_diametral_sphere(a, b, c, d)) return Openness::yes;
   }
-  if (squared_ratio_ <= 0) return false;
-  const double rho2 = std::min({squared_rho(h.cell->vertex((h.index + 1) & 3)),
-                                squared_rho(h.cell->vertex((h.index + 2) & 3)),
-                                squared_rho(h.cell->vertex((h.index + 3) & 3))});
-  return CGAL::squared_radius(a, b, c) > squared_ratio_ * rho2;
+  if (squared_ratio_ <= 0) return Openness::no;
+  double rho2 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const std::optional<double> r = density_->squared_rho(h.vertex(k));
+    if (!r) return Openness::unknown;
+    rho2 = std::min(rho2, *r);
+  }
+  return CGAL::squared_radius(a, b, c) > squared_ratio_ * rho2 ? Openness::yes : Openness::no;
 }
 
 void Convection::mark_open(const HalfFacet& h) {
@@ -89,11 +117,22 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
     HalfFacet h = front_.back();
     front_.pop_back();
     if (open(h.cell, h.index)) continue;
-    if (!openable(h)) {
-      rejected_.push_back(h);  // on the result unless its hidden cell is swept and opened later
+    Cell_handle hidden = h.hidden();
+    if (!final(hidden)) {
+      pending_.push_back(h);
       continue;
     }
-    Cell_handle hidden = h.hidden();
+    const Openness openness = openable(h);
+    if (openness == Openness::unknown) {
+      pending_.push_back(h);
+      continue;
+    }
+    if (openness == Openness::no) {
+      h.cell->info() |= CellState(1u << (4 + h.index));
+      if (regime_ == Regime::in_core) rejected_.push_back(h);  // on the result unless hidden is swept later
+      if (observer) observer->after_reject(h);
+      continue;
+    }
     if (swept(hidden)) {
       if (observer) observer->before_collapse(h);
       mark_open(h);

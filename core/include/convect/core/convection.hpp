@@ -12,8 +12,15 @@
 //   join the front); if the hidden cell is already swept, the two coupled half-facets collapse.
 // The swept set is the closure of the infinite cells under openable half-facets, so it does not
 // depend on the order in which the front is processed.
+//
+// In the streaming regime (paper 001 section 3.2) the triangulation grows between calls to
+// shrink(): only cells marked final (they can never be destroyed) are swept, an infinite cell
+// joins the swept set when it becomes final, and a half-facet whose hidden cell is not final yet,
+// or whose density test is not certain yet, waits in a pending list.
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "convect/core/delaunay.hpp"
@@ -36,11 +43,14 @@ struct HalfFacet {
   Cell_handle cell;
   int index;
   Cell_handle hidden() const { return cell->neighbor(index); }
+  Vertex_handle vertex(int k) const { return cell->vertex((index + 1 + k) & 3); }  // k in 0..2
   friend bool operator==(const HalfFacet& a, const HalfFacet& b) { return a.cell == b.cell && a.index == b.index; }
 };
 
-/// Receives the operations of paper 000 section 3.4 as SHRINK performs them (for tests and
-/// diagnostics; the engine runs without one).
+/// The vertices of facet i of c in the order whose normal points away from c->vertex(i).
+std::array<Vertex_handle, 3> outward_facet(Cell_handle c, int i);
+
+/// Receives the operations of paper 000 section 3.4 as SHRINK performs them, and its rejections.
 class ConvectionObserver {
  public:
   virtual ~ConvectionObserver() = default;
@@ -50,6 +60,16 @@ class ConvectionObserver {
   /// Half-facet `h` and its coupled half-facet are about to collapse.
   virtual void before_collapse(const HalfFacet& /*h*/) {}
   virtual void after_collapse(const HalfFacet& /*h*/) {}
+  /// Half-facet `h` was tested, certainly not openable; its hidden cell is final.
+  virtual void after_reject(const HalfFacet& /*h*/) {}
+};
+
+/// Where rho(v)^2 comes from.
+class DensitySource {
+ public:
+  virtual ~DensitySource() = default;
+  /// rho(v)^2, or nullopt while a later point may still change it.
+  virtual std::optional<double> squared_rho(Vertex_handle v) = 0;
 };
 
 /// One oriented output triangle: its normal (right-hand rule) points away from the unswept side,
@@ -66,41 +86,65 @@ struct ConvectionCounts {
   std::uint64_t tests = 0;         // half-facets tested
 };
 
-/// Runs SHRINK on a triangulation whose cell states it owns. The triangulation must have
-/// dimension 3 and must not change while this object is in use.
+/// Runs SHRINK on a triangulation whose cell states it owns.
 class Convection {
  public:
-  Convection(Delaunay& dt, ConvectionParams params);
+  enum class Regime {
+    /// The triangulation is complete: every cell is final, every infinite cell swept.
+    in_core,
+    /// The triangulation grows; the caller marks cells final (finalize()) as they become so.
+    streaming,
+  };
+
+  /// `density` provides rho when pocket_ratio > 0; when null, an exact kd-tree over the current
+  /// vertices is built (in-core use). The triangulation must have dimension 3.
+  Convection(Delaunay& dt, ConvectionParams params, Regime regime = Regime::in_core,
+             DensitySource* density = nullptr);
+
+  /// Marks `c` final (streaming): an infinite cell is swept and its hull facet joins the front.
+  void finalize(Cell_handle c);
+  /// Gives the pending half-facets another chance at the next shrink() (streaming).
+  void retry_pending();
+  std::size_t pending() const { return pending_.size(); }
 
   /// Runs SHRINK from the current front to its fixpoint. `progress` hears of swept cells out of
   /// all finite cells (an upper bound: most runs end below 100% of it).
   void shrink(ConvectionObserver* observer = nullptr, const ProgressCallback& progress = {});
 
-  /// The raw result: every facet between a swept and an unswept cell, plus every facet between
-  /// two swept cells openable from neither side (a thin part), each written once.
+  /// The raw result (in-core regime): every facet between a swept and an unswept cell, plus every
+  /// facet between two swept cells openable from neither side (a thin part), each written once.
   std::vector<RawTriangle> raw_surface() const;
 
   bool swept(Cell_handle c) const { return (c->info() & kSwept) != 0; }
+  bool final(Cell_handle c) const { return (c->info() & kFinal) != 0; }
   bool open(Cell_handle c, int i) const { return (c->info() & (1u << i)) != 0; }
-  /// The opening condition for half-facet `h` (see the file comment).
-  bool openable(const HalfFacet& h);
-  /// rho(v)^2 of section 3.5, cached on the vertex.
-  double squared_rho(Vertex_handle v);
+  bool rejected(Cell_handle c, int i) const { return (c->info() & (1u << (4 + i))) != 0; }
+
+  enum class Openness { no, yes, unknown };
+  /// The opening condition for half-facet `h` (see the file comment); unknown only when the
+  /// density rule needs a rho that is not final yet.
+  Openness openable(const HalfFacet& h);
 
   const ConvectionCounts& counts() const { return counts_; }
   const Delaunay& triangulation() const { return dt_; }
+  const ConvectionParams& params() const { return params_; }
+
+  static constexpr CellState kSwept = 1u << 8;
+  static constexpr CellState kFinal = 1u << 9;
 
  private:
-  static constexpr CellState kSwept = 1u << 4;
   void mark_open(const HalfFacet& h);
   void sweep(Cell_handle c, int entered_through);
 
   Delaunay& dt_;
   ConvectionParams params_;
+  Regime regime_;
   double squared_ratio_;
-  std::unique_ptr<KNearest> nearest_;  // built when the density rule is on
+  std::unique_ptr<DensitySource> own_density_;  // the kd-tree source, when none was given
+  DensitySource* density_;
   std::vector<HalfFacet> front_;
-  std::vector<HalfFacet> rejected_;  // half-facets tested and found not openable
+  std::vector<HalfFacet> pending_;   // waiting for a final hidden cell or a final rho
+  std::vector<HalfFacet> rejected_;  // in-core: half-facets tested and found not openable
   ConvectionCounts counts_;
 };
 

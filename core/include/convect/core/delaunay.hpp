@@ -22,9 +22,12 @@ struct VertexInfo {
   double squared_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Per-cell convection state: bit 4 = swept; bit i (0..3) = facet i is open, i.e. it was crossed
-/// to sweep a cell or its two coupled half-facets collapsed (paper 000 section 3.2).
-using CellState = std::uint8_t;
+/// Per-cell convection state (paper 000 section 3.2), see Convection:
+/// bits 0-3: facet i is open (crossed to sweep a cell, or its coupled half-facets collapsed);
+/// bits 4-7: the half-facet of facet i seen from this (swept) cell was tested and rejected;
+/// bit 8: swept; bit 9: final (no later point can conflict with the cell);
+/// bits 10-11: left to the streaming engine (sealed, scratch mark).
+using CellState = std::uint16_t;
 
 using Vertex_base = CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>;
 using Cell_base = CGAL::Triangulation_cell_base_with_info_3<CellState, Kernel,
