@@ -22,6 +22,7 @@ set(CONVECT_CORE_MESH_SOURCES
 
 # The reconstruction engine (CGAL).
 set(CONVECT_CORE_ENGINE_SOURCES
+  src/engine/delaunay_insertion.cpp
   src/engine/predicates.cpp
   src/engine/local_density.cpp
   src/engine/convection.cpp

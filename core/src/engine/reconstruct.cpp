@@ -1,13 +1,12 @@
 #include "convect/core/reconstruct.hpp"
 
-#include <CGAL/spatial_sort.h>
-
 #include <chrono>
 #include <cmath>
 #include <numeric>
 #include <string>
 
 #include "convect/core/convection.hpp"
+#include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/error.hpp"
 
 namespace convect::core {
@@ -29,50 +28,6 @@ void check_points(const std::vector<Vec3>& points) {
   }
 }
 
-/// Spatial-sort traits over indices into the input, so that sorting moves 4-byte indices.
-struct IndexSortTraits {
-  const std::vector<Vec3>* pts;
-  using Point_3 = std::uint32_t;
-  template <int Axis>
-  struct Less {
-    const std::vector<Vec3>* p;
-    double at(std::uint32_t i) const { return Axis == 0 ? (*p)[i].x : Axis == 1 ? (*p)[i].y : (*p)[i].z; }
-    bool operator()(std::uint32_t a, std::uint32_t b) const { return at(a) < at(b); }
-  };
-  using Less_x_3 = Less<0>;
-  using Less_y_3 = Less<1>;
-  using Less_z_3 = Less<2>;
-  Less_x_3 less_x_3_object() const { return {pts}; }
-  Less_y_3 less_y_3_object() const { return {pts}; }
-  Less_z_3 less_z_3_object() const { return {pts}; }
-};
-
-/// Inserts the points in spatial (Hilbert) order, reporting progress; returns duplicates merged.
-std::uint64_t build_delaunay(Delaunay& dt, const std::vector<Vec3>& points, const ProgressCallback& progress) {
-  std::vector<std::uint32_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0u);
-  CGAL::spatial_sort(order.begin(), order.end(), IndexSortTraits{&points});
-  std::uint64_t duplicates = 0;
-  Cell_handle hint;
-  constexpr std::size_t kReportEvery = 1u << 16;
-  for (std::size_t n = 0; n < order.size(); ++n) {
-    const Vec3& p = points[order[n]];
-    const std::size_t before = dt.number_of_vertices();
-    Vertex_handle v = dt.insert(Point(p.x, p.y, p.z), hint);
-    if (dt.number_of_vertices() == before) {
-      ++duplicates;
-      // Keep the first occurrence in input order as the vertex's id.
-      if (order[n] < v->info().id) v->info().id = order[n];
-    } else {
-      v->info().id = order[n];
-    }
-    hint = v->cell();
-    if (progress && (n + 1) % kReportEvery == 0) progress({"delaunay", n + 1, order.size()});
-  }
-  if (progress) progress({"delaunay", order.size(), order.size()});
-  return duplicates;
-}
-
 }  // namespace
 
 Reconstruction reconstruct(const std::vector<Vec3>& points, const ReconstructionOptions& options) {
@@ -83,11 +38,9 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
 
   auto t0 = Clock::now();
   Delaunay dt;
-  stats.duplicates_merged = build_delaunay(dt, points, options.progress);
+  stats.duplicates_merged = insert_points(dt, points, 0, nullptr, options.progress);
   stats.vertices = dt.number_of_vertices();
-  if (dt.dimension() < 3)
-    throw InvalidInput("fewer than 4 affinely independent points: the " + std::to_string(stats.vertices) +
-                       " distinct input points span only dimension " + std::to_string(std::max(dt.dimension(), 0)));
+  require_dimension_3(dt);
   stats.finite_cells = dt.number_of_finite_cells();
   stats.delaunay_seconds = seconds_since(t0);
 
