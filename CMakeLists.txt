@@ -22,6 +22,7 @@ set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(streaming)
 add_subdirectory(tools)
 
 enable_testing()

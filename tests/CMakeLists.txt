@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(core)
+add_subdirectory(streaming)
 add_subdirectory(tools)

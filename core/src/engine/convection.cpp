@@ -52,7 +52,7 @@ Convection::Convection(Delaunay& dt, ConvectionParams params, Regime regime, Den
     density_ = own_density_.get();
   }
   if (regime == Regime::streaming) {
-    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = 0;
+    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info().bits = 0;
     return;
   }
   // The result has about two facets per vertex, each rejected once.
@@ -60,15 +60,15 @@ Convection::Convection(Delaunay& dt, ConvectionParams params, Regime regime, Den
   front_.reserve(dt.number_of_vertices());
   // Section 3.2: the evolving surface starts on the convex hull, oriented inward.
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    c->info() = kFinal;
+    c->info().bits = kFinal;
     if (dt.is_infinite(c)) finalize(c);
   }
 }
 
 void Convection::finalize(Cell_handle c) {
-  c->info() |= kFinal;
+  c->info().bits |= kFinal;
   if (!dt_.is_infinite(c)) return;
-  c->info() |= kSwept;
+  c->info().bits |= kSwept;
   front_.push_back({c, c->index(dt_.infinite_vertex())});
 }
 
@@ -87,24 +87,29 @@ Convection::Openness Convection::openable(const HalfFacet& h) {
     const Point& d = hidden->vertex(hidden->index(h.cell))->point();
     if (in_diametral_sphere(a, b, c, d)) return Openness::yes;
   }
+  return density_openness(h.vertex(0), h.vertex(1), h.vertex(2));
+}
+
+Convection::Openness Convection::density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c) {
   if (squared_ratio_ <= 0) return Openness::no;
   double rho2 = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 3; ++k) {
-    const std::optional<double> r = density_->squared_rho(h.vertex(k));
+  for (Vertex_handle v : {a, b, c}) {
+    const std::optional<double> r = density_->squared_rho(v);
     if (!r) return Openness::unknown;
     rho2 = std::min(rho2, *r);
   }
-  return CGAL::squared_radius(a, b, c) > squared_ratio_ * rho2 ? Openness::yes : Openness::no;
+  return CGAL::squared_radius(a->point(), b->point(), c->point()) > squared_ratio_ * rho2 ? Openness::yes
+                                                                                          : Openness::no;
 }
 
 void Convection::mark_open(const HalfFacet& h) {
   Cell_handle n = h.hidden();
-  h.cell->info() |= CellState(1u << h.index);
-  n->info() |= CellState(1u << n->index(h.cell));
+  h.cell->info().bits |= std::uint16_t(1u << h.index);
+  n->info().bits |= std::uint16_t(1u << n->index(h.cell));
 }
 
 void Convection::sweep(Cell_handle c, int entered_through) {
-  c->info() |= kSwept;
+  c->info().bits |= kSwept;
   ++counts_.swept_cells;
   for (int i = 0; i < 4; ++i)
     if (i != entered_through) front_.push_back({c, i});
@@ -128,7 +133,7 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
       continue;
     }
     if (openness == Openness::no) {
-      h.cell->info() |= CellState(1u << (4 + h.index));
+      h.cell->info().bits |= std::uint16_t(1u << (4 + h.index));
       if (regime_ == Regime::in_core) rejected_.push_back(h);  // on the result unless hidden is swept later
       if (observer) observer->after_reject(h);
       continue;

@@ -7,11 +7,6 @@ namespace {
 
 constexpr std::size_t kLeafSize = 8;
 
-double squared_distance(const KNearest::Coords& a, const KNearest::Coords& b) {
-  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-  return dx * dx + dy * dy + dz * dz;
-}
-
 }  // namespace
 
 /// The m smallest squared distances seen so far, sorted ascending.

@@ -115,10 +115,10 @@ class Convection {
   /// facet between two swept cells openable from neither side (a thin part), each written once.
   std::vector<RawTriangle> raw_surface() const;
 
-  bool swept(Cell_handle c) const { return (c->info() & kSwept) != 0; }
-  bool final(Cell_handle c) const { return (c->info() & kFinal) != 0; }
-  bool open(Cell_handle c, int i) const { return (c->info() & (1u << i)) != 0; }
-  bool rejected(Cell_handle c, int i) const { return (c->info() & (1u << (4 + i))) != 0; }
+  bool swept(Cell_handle c) const { return (c->info().bits & kSwept) != 0; }
+  bool final(Cell_handle c) const { return (c->info().bits & kFinal) != 0; }
+  bool open(Cell_handle c, int i) const { return (c->info().bits & (1u << i)) != 0; }
+  bool rejected(Cell_handle c, int i) const { return (c->info().bits & (1u << (4 + i))) != 0; }
 
   enum class Openness { no, yes, unknown };
   /// The opening condition for half-facet `h` (see the file comment); unknown only when the
@@ -129,10 +129,12 @@ class Convection {
   const Delaunay& triangulation() const { return dt_; }
   const ConvectionParams& params() const { return params_; }
 
-  static constexpr CellState kSwept = 1u << 8;
-  static constexpr CellState kFinal = 1u << 9;
+  static constexpr std::uint16_t kSwept = 1u << 8;
+  static constexpr std::uint16_t kFinal = 1u << 9;
 
  private:
+  /// The density rule alone for the facet (a, b, c): no when it is off.
+  Openness density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c);
   void mark_open(const HalfFacet& h);
   void sweep(Cell_handle c, int entered_through);
 

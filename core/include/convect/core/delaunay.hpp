@@ -19,6 +19,8 @@ using Point = Kernel::Point_3;
 /// of the local density rho(v) of paper 000 section 3.5, computed lazily (NaN until known).
 struct VertexInfo {
   std::uint32_t id = std::numeric_limits<std::uint32_t>::max();
+  /// Left to the streaming engine (listed as active, announced in a patch, retired).
+  std::uint8_t flags = 0;
   double squared_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -27,7 +29,10 @@ struct VertexInfo {
 /// bits 4-7: the half-facet of facet i seen from this (swept) cell was tested and rejected;
 /// bit 8: swept; bit 9: final (no later point can conflict with the cell);
 /// bits 10-11: left to the streaming engine (sealed, scratch mark).
-using CellState = std::uint16_t;
+/// Zero on construction: CGAL recycles the memory of destroyed cells for new ones.
+struct CellState {
+  std::uint16_t bits = 0;
+};
 
 using Vertex_base = CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>;
 using Cell_base = CGAL::Triangulation_cell_base_with_info_3<CellState, Kernel,

@@ -9,6 +9,12 @@ namespace convect::core {
 
 /// A static kd-tree over distinct points answering "squared distance to the k-th nearest other
 /// point" exactly (distances compared in double, as computed from the coordinates).
+/// The squared distance used for rho everywhere (one formula, so that every caller rounds alike).
+inline double squared_distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
 class KNearest {
  public:
   using Coords = std::array<double, 3>;

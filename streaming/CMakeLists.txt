@@ -1,0 +1,9 @@
+# convect_streaming: the streaming engine (paper 001 section 3.2) over core's convection.
+add_library(convect_streaming STATIC
+  src/future_region.cpp
+  src/streaming_density.cpp
+  src/stream_engine.cpp
+)
+target_include_directories(convect_streaming PUBLIC include PRIVATE src)
+target_link_libraries(convect_streaming PUBLIC convect_core)
+target_precompile_headers(convect_streaming REUSE_FROM convect_core)

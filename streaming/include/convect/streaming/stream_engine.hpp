@@ -1,0 +1,39 @@
+#pragma once
+// The streaming engine, exact regime: slices in, certain surface patches out (paper 001
+// section 3.2 over the convection of paper 000). The union of the patches equals the in-core
+// reconstruction (convect::core::reconstruct) triangle for triangle, for every slicing.
+#include <memory>
+#include <vector>
+
+#include "convect/streaming/stream_types.hpp"
+
+namespace convect::streaming {
+
+class StreamEngine {
+ public:
+  /// Opens a stream. Throws core::InvalidInput for an empty or non-finite box or bad parameters.
+  explicit StreamEngine(const StreamOptions& options);
+  ~StreamEngine();
+  StreamEngine(const StreamEngine&) = delete;
+  StreamEngine& operator=(const StreamEngine&) = delete;
+
+  /// Adds a slice: `points` in any order, and the promise that no later point has a sweep
+  /// coordinate below `next_lower_bound`. Throws SliceError, naming the point, for a point that is
+  /// not finite, lies outside the box or below the previous promise, and for a bound that is not
+  /// finite or lower than the previous one; the stream is then unchanged. Empty slices are legal.
+  /// Returns the triangles that became certain.
+  Patch add_slice(const std::vector<core::Vec3>& points, double next_lower_bound);
+
+  /// Ends the stream: every remaining triangle is emitted and every announced vertex retired.
+  /// Throws core::InvalidInput when the points never spanned three dimensions. No slice may
+  /// follow.
+  Patch finish();
+
+  StreamStats stats() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace convect::streaming

@@ -1,0 +1,72 @@
+#pragma once
+// What goes into and comes out of a stream (paper 001 section 3.2): slices of points with a
+// promise on the sweep coordinate, and patches of certain triangles.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "convect/core/error.hpp"
+#include "convect/core/geometry_types.hpp"
+#include "convect/core/reconstruct.hpp"
+
+namespace convect::streaming {
+
+enum class Axis { x = 0, y = 1, z = 2 };
+
+/// A closed axis-aligned box.
+struct Box {
+  core::Vec3 min, max;
+};
+
+/// Everything a stream is opened with.
+struct StreamOptions {
+  /// No point of the stream lies outside this box.
+  Box bounds;
+  /// The coordinate along which points arrive in non-decreasing order, slice by slice.
+  Axis axis = Axis::z;
+  core::SurfaceMode mode = core::SurfaceMode::surface;
+  double pocket_ratio = 0;
+  int pocket_k = 4;
+};
+
+/// A vertex announced by a patch: its id is the index of its point in the stream (the first
+/// occurrence when the point was repeated).
+struct PatchVertex {
+  std::uint64_t id;
+  core::Vec3 position;
+};
+
+/// Triangles that are certain: no later point can change them. Nothing emitted is retracted.
+struct Patch {
+  /// The number of slices received when this patch was completed (finish() counts as one).
+  std::uint64_t slices = 0;
+  /// Vertices used by this patch's triangles and by no earlier patch.
+  std::vector<PatchVertex> new_vertices;
+  /// Oriented triangles (normal by the right-hand rule, pointing out of the object) as vertex ids.
+  std::vector<std::array<std::uint64_t, 3>> triangles;
+  /// Ids of announced vertices that no later triangle will use.
+  std::vector<std::uint64_t> retired;
+};
+
+/// A slice the stream refuses; the stream stays usable, as if the slice had not been sent.
+class SliceError : public core::Error {
+ public:
+  using core::Error::Error;
+};
+
+/// Figures of a stream so far.
+struct StreamStats {
+  std::uint64_t slices = 0;
+  std::uint64_t points = 0;              // accepted points, duplicates included
+  std::uint64_t duplicates_merged = 0;
+  std::uint64_t vertices = 0;            // in the triangulation
+  std::uint64_t final_cells = 0;         // cells marked final so far
+  std::uint64_t pending_half_facets = 0; // waiting for a final cell or rho
+  std::uint64_t unsealed_cells = 0;      // final, unswept, not yet known never to be swept
+  std::uint64_t triangles = 0;           // emitted
+  std::uint64_t thin_facets = 0;         // emitted thin facets (raw mode)
+  std::uint64_t retired_vertices = 0;
+};
+
+}  // namespace convect::streaming

@@ -1,0 +1,320 @@
+#include "convect/streaming/stream_engine.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "convect/core/convection.hpp"
+#include "convect/core/delaunay_insertion.hpp"
+#include "future_region.hpp"
+#include "streaming_density.hpp"
+
+namespace convect::streaming {
+namespace {
+
+using core::Cell_handle;
+using core::Convection;
+using core::Vertex_handle;
+
+// Cell bits left to the streaming engine (see core/delaunay.hpp).
+constexpr std::uint16_t kSealed = 1u << 10;  // final, unswept, and never to be swept
+constexpr std::uint16_t kMark = 1u << 11;    // scratch: reachable in the sealing search
+
+// Vertex flags.
+constexpr std::uint8_t kActive = 1;     // listed in `active`: has a cell that is not final
+constexpr std::uint8_t kAnnounced = 2;  // sent in some patch's new_vertices
+constexpr std::uint8_t kRetired = 4;    // no later triangle uses it
+
+double coord(const core::Vec3& v, Axis a) { return a == Axis::x ? v.x : a == Axis::y ? v.y : v.z; }
+
+std::string describe(const core::Vec3& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+  return s.str();
+}
+
+bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+}  // namespace
+
+/// The state of one stream. Invariants between calls: every swept cell is final; `active` holds
+/// the vertices with a non-final incident cell; `unsealed` holds the final, finite, unswept cells
+/// not yet known never to be swept; `settled` the non-active vertices not yet retired.
+struct StreamEngine::State final : core::ConvectionObserver {
+  explicit State(const StreamOptions& o)
+      : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future) {}
+
+  void validate(const std::vector<core::Vec3>& points, double next_lower_bound) const;
+  void advance();
+  void update_finality();
+  void seal();
+  bool certainly_closed(Cell_handle from, Cell_handle into);
+  void retire();
+  bool retirable(Vertex_handle v);
+  void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
+  void after_reject(const core::HalfFacet& h) override;
+  Patch take_patch();
+
+  bool candidate(Cell_handle c) const {
+    return !dt.is_infinite(c) && convection->final(c) && !convection->swept(c) && !(c->info().bits & kSealed);
+  }
+
+  StreamOptions options;
+  FutureRegion future;
+  core::Delaunay dt;
+  StreamingDensity density;
+  std::unique_ptr<Convection> convection;  // once the points span three dimensions
+  double bound = -std::numeric_limits<double>::infinity();
+  bool finished = false;
+  StreamStats stats;
+  Patch patch;
+  std::vector<Vertex_handle> active, settled;
+  std::vector<Cell_handle> unsealed;
+  std::vector<Cell_handle> scratch;
+};
+
+void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double next_lower_bound) const {
+  const std::string slice = "slice " + std::to_string(stats.slices);
+  if (finished) throw SliceError(slice + ": the stream is finished");
+  if (!std::isfinite(next_lower_bound))
+    throw SliceError(slice + ": next_lower_bound is not finite");
+  if (next_lower_bound < bound)
+    throw SliceError(slice + ": next_lower_bound " + std::to_string(next_lower_bound) +
+                     " is below the previous promise " + std::to_string(bound));
+  if (stats.points + points.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw SliceError(slice + ": a stream holds at most 4294967294 points");
+  const Box& b = options.bounds;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const core::Vec3& p = points[i];
+    const std::string where = slice + ": point " + std::to_string(i) + " (id " + std::to_string(stats.points + i) + ") ";
+    if (!finite(p)) throw SliceError(where + "has a non-finite coordinate");
+    if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y || p.z > b.max.z)
+      throw SliceError(where + describe(p) + " lies outside the bounding box " + describe(b.min) + " - " +
+                       describe(b.max));
+    if (coord(p, options.axis) < bound)
+      throw SliceError(where + describe(p) + " lies below the bound " + std::to_string(bound) +
+                       " promised by the previous slice");
+  }
+}
+
+void StreamEngine::State::advance() {
+  if (dt.dimension() < 3) return;
+  if (!convection) {
+    convection = std::make_unique<Convection>(dt, core::ConvectionParams{options.pocket_ratio, options.pocket_k},
+                                              Convection::Regime::streaming, &density);
+  }
+  update_finality();
+  convection->retry_pending();
+  convection->shrink(this);
+  seal();
+  retire();
+}
+
+void StreamEngine::State::update_finality() {
+  std::size_t kept = 0;
+  for (Vertex_handle v : active) {
+    scratch.clear();
+    dt.incident_cells(v, std::back_inserter(scratch));
+    bool waiting = false;
+    for (Cell_handle c : scratch) {
+      if (convection->final(c)) continue;
+      if (!future.cell_is_final(dt, c)) {
+        waiting = true;
+        continue;
+      }
+      convection->finalize(c);
+      ++stats.final_cells;
+      if (!dt.is_infinite(c)) unsealed.push_back(c);
+    }
+    if (waiting) {
+      active[kept++] = v;
+    } else {
+      v->info().flags &= ~kActive;
+      settled.push_back(v);
+    }
+  }
+  active.resize(kept);
+}
+
+bool StreamEngine::State::certainly_closed(Cell_handle from, Cell_handle into) {
+  // `into` is final, so the half-facet toward it has a fixed hidden apex: its openness is certain
+  // unless the density rule still waits for a rho.
+  return convection->openable({from, from->index(into)}) == Convection::Openness::no;
+}
+
+void StreamEngine::State::seal() {
+  // A final unswept cell is sealed (never to be swept) unless a chain of half-facets that are not
+  // certainly closed links it to a cell that may still open it: a cell not final yet, or a swept
+  // cell whose half-facet waits. Search that reachable set; the rest is sealed.
+  std::size_t kept = 0;
+  for (Cell_handle t : unsealed)
+    if (candidate(t)) unsealed[kept++] = t;
+  unsealed.resize(kept);
+  scratch.clear();
+  for (Cell_handle t : unsealed) {
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle n = t->neighbor(i);
+      if (candidate(n) || (n->info().bits & kSealed)) continue;
+      if (!certainly_closed(n, t)) {
+        t->info().bits |= kMark;
+        scratch.push_back(t);
+        break;
+      }
+    }
+  }
+  for (std::size_t q = 0; q < scratch.size(); ++q) {
+    Cell_handle t = scratch[q];
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle u = t->neighbor(i);
+      if (!candidate(u) || (u->info().bits & kMark)) continue;
+      if (!certainly_closed(t, u)) {
+        u->info().bits |= kMark;
+        scratch.push_back(u);
+      }
+    }
+  }
+  kept = 0;
+  for (Cell_handle t : unsealed) {
+    if (t->info().bits & kMark) {
+      t->info().bits &= ~kMark;
+      unsealed[kept++] = t;
+      continue;
+    }
+    t->info().bits |= kSealed;
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle s = t->neighbor(i);
+      if (convection->swept(s) && convection->rejected(s, s->index(t))) emit(core::outward_facet(t, i), false);
+    }
+  }
+  unsealed.resize(kept);
+}
+
+void StreamEngine::State::after_reject(const core::HalfFacet& h) {
+  Cell_handle hidden = h.hidden();
+  const int back = hidden->index(h.cell);
+  if (!convection->swept(hidden)) {
+    if (hidden->info().bits & kSealed) emit(core::outward_facet(hidden, back), false);
+    return;
+  }
+  if (!convection->rejected(hidden, back)) return;  // the other side decides later
+  // Thin facet, now rejected from both sides: written from the side whose opposite vertex has the
+  // smaller id (as in core::Convection::raw_surface).
+  auto id = [&](Vertex_handle v) {
+    return dt.is_infinite(v) ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(v->info().id);
+  };
+  const bool from_here = id(h.cell->vertex(h.index)) < id(hidden->vertex(back));
+  emit(from_here ? core::outward_facet(h.cell, h.index) : core::outward_facet(hidden, back), true);
+}
+
+void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, bool thin) {
+  if (thin) ++stats.thin_facets;
+  if (thin && options.mode != core::SurfaceMode::raw) return;
+  std::array<std::uint64_t, 3> ids;
+  for (int k = 0; k < 3; ++k) {
+    Vertex_handle v = triangle[k];
+    ids[k] = v->info().id;
+    if (v->info().flags & kAnnounced) continue;
+    v->info().flags |= kAnnounced;
+    patch.new_vertices.push_back({ids[k], {v->point().x(), v->point().y(), v->point().z()}});
+  }
+  patch.triangles.push_back(ids);
+  ++stats.triangles;
+}
+
+bool StreamEngine::State::retirable(Vertex_handle v) {
+  // No later triangle uses v when every cell around it is swept or sealed and every facet through
+  // it between a swept cell and another cell has had its fate decided.
+  scratch.clear();
+  dt.incident_cells(v, std::back_inserter(scratch));
+  for (Cell_handle c : scratch) {
+    if (c->info().bits & kSealed) continue;
+    if (!convection->swept(c)) return false;
+    for (int i = 0; i < 4; ++i) {
+      if (c->vertex(i) == v) continue;
+      bool infinite_facet = false;
+      for (int k = 1; k < 4; ++k) infinite_facet = infinite_facet || dt.is_infinite(c->vertex((i + k) & 3));
+      if (infinite_facet || convection->open(c, i)) continue;
+      if (!convection->rejected(c, i)) return false;
+      Cell_handle n = c->neighbor(i);
+      if (convection->swept(n) ? !convection->rejected(n, n->index(c)) : !(n->info().bits & kSealed)) return false;
+    }
+  }
+  return true;
+}
+
+void StreamEngine::State::retire() {
+  std::size_t kept = 0;
+  for (Vertex_handle v : settled) {
+    if (!retirable(v)) {
+      settled[kept++] = v;
+      continue;
+    }
+    v->info().flags |= kRetired;
+    ++stats.retired_vertices;
+    if (v->info().flags & kAnnounced) patch.retired.push_back(v->info().id);
+  }
+  settled.resize(kept);
+}
+
+Patch StreamEngine::State::take_patch() {
+  patch.slices = stats.slices;
+  Patch out = std::move(patch);
+  patch = Patch{};
+  return out;
+}
+
+StreamEngine::StreamEngine(const StreamOptions& options) : state_(std::make_unique<State>(options)) {
+  const Box& b = options.bounds;
+  if (!finite(b.min) || !finite(b.max) || b.min.x > b.max.x || b.min.y > b.max.y || b.min.z > b.max.z)
+    throw core::InvalidInput("the bounding box " + describe(b.min) + " - " + describe(b.max) + " is not a finite box");
+  if (!(options.pocket_ratio >= 0) || !std::isfinite(options.pocket_ratio))
+    throw core::InvalidInput("pocket ratio must be a finite number >= 0");
+  if (options.pocket_k < 1 || options.pocket_k > 64) throw core::InvalidInput("pocket k must be in [1, 64]");
+}
+
+StreamEngine::~StreamEngine() = default;
+
+Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next_lower_bound) {
+  State& s = *state_;
+  s.validate(points, next_lower_bound);
+  std::vector<Vertex_handle> created;
+  s.stats.duplicates_merged +=
+      core::insert_points(s.dt, points, static_cast<std::uint32_t>(s.stats.points), &created, {});
+  s.stats.points += points.size();
+  ++s.stats.slices;
+  for (Vertex_handle v : created) {
+    v->info().flags |= kActive;
+    s.active.push_back(v);
+  }
+  s.bound = next_lower_bound;
+  s.future.raise(next_lower_bound);
+  s.advance();
+  return s.take_patch();
+}
+
+Patch StreamEngine::finish() {
+  State& s = *state_;
+  if (s.finished) throw SliceError("the stream is already finished");
+  core::require_dimension_3(s.dt);
+  s.finished = true;
+  ++s.stats.slices;
+  s.future.close();
+  s.advance();
+  if (!s.active.empty() || !s.settled.empty() || !s.unsealed.empty() || s.convection->pending() != 0)
+    throw std::logic_error("stream finished with undecided cells or vertices: active " + std::to_string(s.active.size()) +
+                           ", settled " + std::to_string(s.settled.size()) + ", unsealed " +
+                           std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()));
+  return s.take_patch();
+}
+
+StreamStats StreamEngine::stats() const {
+  StreamStats out = state_->stats;
+  out.vertices = state_->dt.number_of_vertices();
+  out.pending_half_facets = state_->convection ? state_->convection->pending() : 0;
+  out.unsealed_cells = state_->unsealed.size();
+  return out;
+}
+
+}  // namespace convect::streaming
