@@ -8,7 +8,8 @@
 namespace convect::streaming {
 namespace {
 
-using Interval = CGAL::Interval_nt<>;
+// Unprotected intervals: every function using them sets the rounding mode once.
+using Interval = CGAL::Interval_nt<false>;
 using IntervalKernel = CGAL::Simple_cartesian<Interval>;
 using IPoint = IntervalKernel::Point_3;
 
@@ -58,6 +59,18 @@ bool FutureRegion::cell_is_final(const core::Delaunay& dt, core::Cell_handle c) 
     }
     return true;
   }
+  // A double evaluation first: most cells tested are plainly not final yet.
+  {
+    const core::Point& p0 = c->vertex(0)->point();
+    const core::Point center = CGAL::circumcenter(p0, c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+    double gap2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double g = std::max({0.0, coord(f.min, k) - center[k], center[k] - coord(f.max, k)});
+      gap2 += g * g;
+    }
+    if (!(gap2 > CGAL::squared_distance(center, p0) * (1 + 1e-9))) return false;
+  }
+  CGAL::Protect_FPU_rounding<true> protect;
   const IPoint p0 = to_interval(c->vertex(0)->point());
   const IPoint center = CGAL::circumcenter(p0, to_interval(c->vertex(1)->point()), to_interval(c->vertex(2)->point()),
                                            to_interval(c->vertex(3)->point()));
@@ -67,6 +80,7 @@ bool FutureRegion::cell_is_final(const core::Delaunay& dt, core::Cell_handle c) 
 
 bool FutureRegion::farther_than(const core::Point& center, double r2) const {
   if (empty()) return true;
+  CGAL::Protect_FPU_rounding<true> protect;
   // A double squared distance can be below the true one by a few ulps: keep a margin.
   return squared_distance_lower_bound(to_interval(center), box()) * (1 - 1e-12) > r2;
 }

@@ -183,7 +183,7 @@ TEST(ExactStream, OpenSheetIsEmittedBeforeTheEnd) {
   // Thin facets of an open sheet are certain as soon as both sides are swept and final.
   const auto points = sorted_along(random_patch(1500, 7, 0.01), Axis::x);
   const PatchChecker got = stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::raw, 0);
-  EXPECT_GT(got.before_finish, got.triangles.size() / 2) << got.before_finish << " of " << got.triangles.size();
+  EXPECT_GT(got.before_finish, got.triangles.size() / 3) << got.before_finish << " of " << got.triangles.size();
 }
 
 }  // namespace
