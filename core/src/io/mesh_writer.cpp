@@ -19,6 +19,7 @@
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
 #include "io/file_names.hpp"
+#include "io/mesh_data.hpp"
 
 namespace convect::core {
 namespace {
@@ -96,15 +97,6 @@ class OutputFile {
   bool committed_ = false;
 };
 
-bool is_float(double value) {
-  return std::fabs(value) <= FLT_MAX && static_cast<double>(static_cast<float>(value)) == value;
-}
-
-bool all_float(const std::vector<Vec3>& points) {
-  return std::all_of(points.begin(), points.end(),
-                     [](const Vec3& p) { return is_float(p.x) && is_float(p.y) && is_float(p.z); });
-}
-
 // Rejects meshes that no reader could read back: the caller's mistake, not the file's.
 void check_mesh(const Mesh& mesh) {
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.vertices.size())
@@ -124,16 +116,14 @@ void check_mesh(const Mesh& mesh) {
 }
 
 // "x y z[ nx ny nz]": coordinates exactly, normals as floats.
-void write_text_vertex(OutputFile& out, const Mesh& mesh, std::size_t i) {
-  const Vec3& p = mesh.vertices[i];
+void write_text_vertex(OutputFile& out, const Vec3& p, const Vec3* normal) {
   out.number(p.x);
   out.text(" ");
   out.number(p.y);
   out.text(" ");
   out.number(p.z);
-  if (!mesh.normals.empty()) {
-    const Vec3& n = mesh.normals[i];
-    for (const double c : {n.x, n.y, n.z}) {
+  if (normal != nullptr) {
+    for (const double c : {normal->x, normal->y, normal->z}) {
       out.text(" ");
       out.number(static_cast<float>(c));
     }
@@ -151,18 +141,15 @@ void write_text_triangle(OutputFile& out, const Triangle& t) {
   out.text("\n");
 }
 
-void write_binary_vertex(OutputFile& out, const Mesh& mesh, std::size_t i, bool as_float) {
-  const Vec3& p = mesh.vertices[i];
+void write_binary_vertex(OutputFile& out, const Vec3& p, const Vec3* normal, bool as_float) {
   for (const double c : {p.x, p.y, p.z}) {
     if (as_float)
       out.little_endian(static_cast<float>(c));
     else
       out.little_endian(c);
   }
-  if (!mesh.normals.empty()) {
-    const Vec3& n = mesh.normals[i];
-    for (const double c : {n.x, n.y, n.z}) out.little_endian(static_cast<float>(c));
-  }
+  if (normal != nullptr)
+    for (const double c : {normal->x, normal->y, normal->z}) out.little_endian(static_cast<float>(c));
 }
 
 void write_binary_triangle(OutputFile& out, const Triangle& t) {
@@ -170,64 +157,63 @@ void write_binary_triangle(OutputFile& out, const Triangle& t) {
   for (const std::uint32_t v : t) out.little_endian(static_cast<std::int32_t>(v));
 }
 
-void write_ply(OutputFile& out, const Mesh& mesh, bool binary) {
-  if (mesh.vertices.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+void write_ply(OutputFile& out, const io::MeshData& mesh, bool binary) {
+  if (mesh.vertex_count() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     throw std::invalid_argument("write_mesh: too many vertices for PLY int indices");
-  const bool as_float = all_float(mesh.vertices);
+  const bool as_float = mesh.all_float();
   out.text(binary ? "ply\nformat binary_little_endian 1.0\n" : "ply\nformat ascii 1.0\n");
   out.text("comment written by Convect\nelement vertex ");
-  out.number(std::uint64_t{mesh.vertices.size()});
+  out.number(std::uint64_t{mesh.vertex_count()});
   out.text(as_float ? "\nproperty float x\nproperty float y\nproperty float z\n"
                     : "\nproperty double x\nproperty double y\nproperty double z\n");
-  if (!mesh.normals.empty()) out.text("property float nx\nproperty float ny\nproperty float nz\n");
+  if (mesh.has_normals()) out.text("property float nx\nproperty float ny\nproperty float nz\n");
   out.text("element face ");
-  out.number(std::uint64_t{mesh.triangles.size()});
+  out.number(std::uint64_t{mesh.triangle_count()});
   out.text("\nproperty list uchar int vertex_indices\nend_header\n");
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+  mesh.vertices([&](const Vec3& p, const Vec3* n) {
     if (binary)
-      write_binary_vertex(out, mesh, i, as_float);
+      write_binary_vertex(out, p, n, as_float);
     else
-      write_text_vertex(out, mesh, i);
-  }
-  for (const Triangle& t : mesh.triangles) {
+      write_text_vertex(out, p, n);
+  });
+  mesh.triangles([&](const Triangle& t) {
     if (binary)
       write_binary_triangle(out, t);
     else
       write_text_triangle(out, t);
-  }
+  });
 }
 
-void write_off(OutputFile& out, const Mesh& mesh) {
-  out.text(mesh.normals.empty() ? "OFF\n" : "NOFF\n");
-  out.number(std::uint64_t{mesh.vertices.size()});
+void write_off(OutputFile& out, const io::MeshData& mesh) {
+  out.text(mesh.has_normals() ? "NOFF\n" : "OFF\n");
+  out.number(std::uint64_t{mesh.vertex_count()});
   out.text(" ");
-  out.number(std::uint64_t{mesh.triangles.size()});
+  out.number(std::uint64_t{mesh.triangle_count()});
   out.text(" 0\n");
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) write_text_vertex(out, mesh, i);
-  for (const Triangle& t : mesh.triangles) write_text_triangle(out, t);
+  mesh.vertices([&](const Vec3& p, const Vec3* n) { write_text_vertex(out, p, n); });
+  mesh.triangles([&](const Triangle& t) { write_text_triangle(out, t); });
 }
 
 // Normals become "vn" lines, and faces "f a//a b//b c//c".
-void write_obj(OutputFile& out, const Mesh& mesh) {
-  const bool normals = !mesh.normals.empty();
+void write_obj(OutputFile& out, const io::MeshData& mesh) {
+  const bool normals = mesh.has_normals();
   out.text("# written by Convect\n");
-  for (const Vec3& p : mesh.vertices) {
+  mesh.vertices([&](const Vec3& p, const Vec3* n) {
     out.text("v");
     for (const double c : {p.x, p.y, p.z}) {
       out.text(" ");
       out.number(c);
     }
     out.text("\n");
-  }
-  for (const Vec3& n : mesh.normals) {
+    if (n == nullptr) return;
     out.text("vn");
-    for (const double c : {n.x, n.y, n.z}) {
+    for (const double c : {n->x, n->y, n->z}) {
       out.text(" ");
       out.number(static_cast<float>(c));
     }
     out.text("\n");
-  }
-  for (const Triangle& t : mesh.triangles) {
+  });
+  mesh.triangles([&](const Triangle& t) {
     out.text("f");
     for (const std::uint32_t v : t) {
       out.text(" ");
@@ -238,8 +224,30 @@ void write_obj(OutputFile& out, const Mesh& mesh) {
       }
     }
     out.text("\n");
-  }
+  });
 }
+
+/// A Mesh in memory as MeshData.
+class InMemoryMesh : public io::MeshData {
+ public:
+  explicit InMemoryMesh(const Mesh& mesh) : mesh_(mesh) {}
+  std::size_t vertex_count() const override { return mesh_.vertices.size(); }
+  std::size_t triangle_count() const override { return mesh_.triangles.size(); }
+  bool has_normals() const override { return !mesh_.normals.empty(); }
+  bool all_float() const override {
+    return std::all_of(mesh_.vertices.begin(), mesh_.vertices.end(), [](const Vec3& p) { return io::is_float(p); });
+  }
+  void vertices(const VertexVisitor& visit) const override {
+    for (std::size_t i = 0; i < mesh_.vertices.size(); ++i)
+      visit(mesh_.vertices[i], mesh_.normals.empty() ? nullptr : &mesh_.normals[i]);
+  }
+  void triangles(const TriangleVisitor& visit) const override {
+    for (const Triangle& t : mesh_.triangles) visit(t);
+  }
+
+ private:
+  const Mesh& mesh_;
+};
 
 }  // namespace
 
@@ -259,8 +267,14 @@ std::optional<MeshFormat> parse_mesh_format(const std::string& name) {
   return std::nullopt;
 }
 
-void write_mesh(const std::string& path, const Mesh& mesh, MeshFormat format) {
-  check_mesh(mesh);
+namespace io {
+
+bool is_float(const Vec3& p) {
+  auto exact = [](double v) { return std::fabs(v) <= FLT_MAX && static_cast<double>(static_cast<float>(v)) == v; };
+  return exact(p.x) && exact(p.y) && exact(p.z);
+}
+
+void write_mesh_data(const std::string& path, const MeshData& mesh, MeshFormat format) {
   OutputFile out(path);
   switch (format) {
     case MeshFormat::ply_binary:
@@ -275,6 +289,13 @@ void write_mesh(const std::string& path, const Mesh& mesh, MeshFormat format) {
       break;
   }
   out.commit();
+}
+
+}  // namespace io
+
+void write_mesh(const std::string& path, const Mesh& mesh, MeshFormat format) {
+  check_mesh(mesh);
+  io::write_mesh_data(path, InMemoryMesh(mesh), format);
 }
 
 }  // namespace convect::core

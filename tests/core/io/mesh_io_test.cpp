@@ -1,5 +1,6 @@
 // write_mesh and read_mesh: formats, exact round trips, the temporary file, and mesh read errors.
 #include "convect/core/mesh_io.hpp"
+#include "convect/core/mesh_stream_writer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -441,3 +442,48 @@ TEST(MeshDatasets, MeshesRoundTripThroughEveryFormat) {
 
 }  // namespace
 }  // namespace convect::core
+
+namespace convect::core::test {
+namespace {
+
+TEST(MeshStreamWriter, WritesTheSameFileAsWriteMesh) {
+  TempDir dir;
+  const Mesh mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0.1}, {0, 0, 1}}, {}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+  for (const char* name : {"a.ply", "a.off", "a.obj"}) {
+    const std::string streamed = dir.file(std::string("s") + name), direct = dir.file(std::string("d") + name);
+    {
+      MeshStreamWriter w(streamed, mesh_format_for_path(streamed));
+      w.add_vertex(mesh.vertices[0]);
+      w.add_vertex(mesh.vertices[1]);
+      w.add_vertex(mesh.vertices[2]);
+      w.add_triangle(mesh.triangles[0]);
+      w.add_vertex(mesh.vertices[3]);
+      for (std::size_t i = 1; i < mesh.triangles.size(); ++i) w.add_triangle(mesh.triangles[i]);
+      EXPECT_FALSE(std::filesystem::exists(streamed));
+      w.finish();
+    }
+    write_mesh(direct, mesh, mesh_format_for_path(direct));
+    std::ifstream a(streamed, std::ios::binary), b(direct, std::ios::binary);
+    const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(sa, sb) << name;
+  }
+  // Only the six finished files remain: the temporaries are gone.
+  EXPECT_EQ(dir.entries().size(), 6u);
+}
+
+TEST(MeshStreamWriter, AbandonedWriterLeavesNothing) {
+  TempDir dir;
+  {
+    MeshStreamWriter w(dir.file("x.ply"), MeshFormat::ply_binary);
+    w.add_vertex({1, 2, 3});
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MeshStreamWriter, MissingFolderIsAnOutputError) {
+  TempDir dir;
+  EXPECT_THROW(MeshStreamWriter w(dir.file("no/x.ply"), MeshFormat::ply_binary), OutputError);
+}
+
+}  // namespace
+}  // namespace convect::core::test

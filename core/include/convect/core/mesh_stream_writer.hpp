@@ -1,0 +1,44 @@
+#pragma once
+// Writing a mesh whose vertices and triangles arrive piece by piece, without holding them: they
+// go to two temporary files beside the output and are joined into the final file by finish().
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "convect/core/geometry_types.hpp"
+#include "convect/core/mesh_io.hpp"
+
+namespace convect::core {
+
+class MeshStreamWriter {
+ public:
+  /// Creates the temporary files next to `path`. Throws OutputError when that fails.
+  MeshStreamWriter(std::string path, MeshFormat format);
+  /// Removes the temporary files; `path` is untouched unless finish() succeeded.
+  ~MeshStreamWriter();
+  MeshStreamWriter(const MeshStreamWriter&) = delete;
+  MeshStreamWriter& operator=(const MeshStreamWriter&) = delete;
+
+  /// Appends a vertex; returns its index in the output.
+  std::uint32_t add_vertex(const Vec3& position);
+  /// Appends a triangle of indices returned by add_vertex.
+  void add_triangle(const Triangle& triangle);
+  /// Writes the final file (same formats and guarantees as write_mesh).
+  void finish();
+
+  std::uint64_t vertices() const { return vertices_; }
+  std::uint64_t triangles() const { return triangles_; }
+
+ private:
+  void write(std::FILE* file, const void* data, std::size_t size);
+
+  std::string path_;
+  MeshFormat format_;
+  std::string vertex_path_, triangle_path_;
+  std::FILE* vertex_file_ = nullptr;
+  std::FILE* triangle_file_ = nullptr;
+  std::uint64_t vertices_ = 0, triangles_ = 0;
+  bool all_float_ = true;
+};
+
+}  // namespace convect::core

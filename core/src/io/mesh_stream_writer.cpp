@@ -1,0 +1,110 @@
+#include "convect/core/mesh_stream_writer.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include "convect/core/error.hpp"
+#include "io/mesh_data.hpp"
+
+namespace convect::core {
+namespace {
+
+std::FILE* create(const std::string& path, const std::string& for_output) {
+  std::FILE* f = std::fopen(path.c_str(), "w+b");
+  if (f == nullptr) throw OutputError(for_output, "cannot create " + path + ": " + std::strerror(errno));
+  return f;
+}
+
+/// The two temporary files as MeshData, read back in order.
+class SpooledMesh : public io::MeshData {
+ public:
+  SpooledMesh(std::FILE* vertices, std::FILE* triangles, std::uint64_t nv, std::uint64_t nt, bool all_float,
+              const std::string& path)
+      : vertices_(vertices), triangles_(triangles), nv_(nv), nt_(nt), all_float_(all_float), path_(path) {}
+  std::size_t vertex_count() const override { return nv_; }
+  std::size_t triangle_count() const override { return nt_; }
+  bool has_normals() const override { return false; }
+  bool all_float() const override { return all_float_; }
+  void vertices(const VertexVisitor& visit) const override {
+    std::rewind(vertices_);
+    Vec3 p;
+    for (std::uint64_t i = 0; i < nv_; ++i) {
+      read(vertices_, &p, sizeof p);
+      visit(p, nullptr);
+    }
+  }
+  void triangles(const TriangleVisitor& visit) const override {
+    std::rewind(triangles_);
+    Triangle t;
+    for (std::uint64_t i = 0; i < nt_; ++i) {
+      read(triangles_, t.data(), sizeof t);
+      visit(t);
+    }
+  }
+
+ private:
+  void read(std::FILE* f, void* data, std::size_t size) const {
+    if (std::fread(data, size, 1, f) != 1) throw OutputError(path_, "cannot read back a temporary file");
+  }
+  std::FILE* vertices_;
+  std::FILE* triangles_;
+  std::uint64_t nv_, nt_;
+  bool all_float_;
+  const std::string& path_;
+};
+
+}  // namespace
+
+MeshStreamWriter::MeshStreamWriter(std::string path, MeshFormat format) : path_(std::move(path)), format_(format) {
+  static std::atomic<unsigned> counter{0};
+  const std::string suffix = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  vertex_path_ = path_ + ".vertices" + suffix;
+  triangle_path_ = path_ + ".triangles" + suffix;
+  vertex_file_ = create(vertex_path_, path_);
+  try {
+    triangle_file_ = create(triangle_path_, path_);
+  } catch (...) {
+    std::fclose(vertex_file_);
+    std::remove(vertex_path_.c_str());
+    throw;
+  }
+}
+
+MeshStreamWriter::~MeshStreamWriter() {
+  std::fclose(vertex_file_);
+  std::fclose(triangle_file_);
+  std::remove(vertex_path_.c_str());
+  std::remove(triangle_path_.c_str());
+}
+
+void MeshStreamWriter::write(std::FILE* file, const void* data, std::size_t size) {
+  if (std::fwrite(data, size, 1, file) != 1)
+    throw OutputError(path_, std::string("cannot write a temporary file: ") + std::strerror(errno));
+}
+
+std::uint32_t MeshStreamWriter::add_vertex(const Vec3& position) {
+  if (vertices_ >= std::numeric_limits<std::int32_t>::max()) throw OutputError(path_, "too many vertices");
+  all_float_ = all_float_ && io::is_float(position);
+  write(vertex_file_, &position, sizeof position);
+  return static_cast<std::uint32_t>(vertices_++);
+}
+
+void MeshStreamWriter::add_triangle(const Triangle& triangle) {
+  for (std::uint32_t v : triangle)
+    if (v >= vertices_) throw std::invalid_argument("MeshStreamWriter: triangle uses a vertex not added yet");
+  write(triangle_file_, triangle.data(), sizeof triangle);
+  ++triangles_;
+}
+
+void MeshStreamWriter::finish() {
+  if (std::fflush(vertex_file_) != 0 || std::fflush(triangle_file_) != 0)
+    throw OutputError(path_, std::string("cannot write a temporary file: ") + std::strerror(errno));
+  io::write_mesh_data(path_, SpooledMesh(vertex_file_, triangle_file_, vertices_, triangles_, all_float_, path_), format_);
+}
+
+}  // namespace convect::core
