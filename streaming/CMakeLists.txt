@@ -3,6 +3,7 @@ add_library(convect_streaming STATIC
   src/future_region.cpp
   src/streaming_density.cpp
   src/stream_engine.cpp
+  src/file_stream.cpp
 )
 target_include_directories(convect_streaming PUBLIC include PRIVATE src)
 target_link_libraries(convect_streaming PUBLIC convect_core)

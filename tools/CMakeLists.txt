@@ -3,7 +3,7 @@ add_library(convect_tools_support STATIC surface_sampler.cpp)
 target_link_libraries(convect_tools_support PUBLIC convect_core)
 
 add_executable(convect convect_main.cpp cli_options.cpp)
-target_link_libraries(convect PRIVATE convect_core)
+target_link_libraries(convect PRIVATE convect_streaming)
 
 add_executable(convect-sample convect_sample_main.cpp)
 target_link_libraries(convect-sample PRIVATE convect_tools_support)

@@ -24,6 +24,20 @@ std::optional<core::PointFormat> parse_point_format(const std::string& name) {
   return std::nullopt;
 }
 
+/// "xmin,ymin,zmin,xmax,ymax,zmax".
+streaming::Box parse_box(const std::string& text) {
+  double v[6];
+  std::size_t at = 0;
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t comma = i < 5 ? text.find(',', at) : text.size();
+    if (comma == std::string::npos) throw UsageError("--bbox expects xmin,ymin,zmin,xmax,ymax,zmax");
+    v[i] = parse_number("--bbox", text.substr(at, comma - at));
+    at = comma + 1;
+  }
+  if (v[0] > v[3] || v[1] > v[4] || v[2] > v[5]) throw UsageError("--bbox: a minimum exceeds its maximum");
+  return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
+}
+
 }  // namespace
 
 std::string help_text() {
@@ -48,6 +62,16 @@ flags:
                         extension)
   --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
   --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
+
+streaming (paper 001; exact regime: the output equals the in-core one triangle for triangle):
+  --stream              reconstruct slice by slice along the sweep axis, writing patches as
+                        they become certain; INPUT must be sorted along the axis
+  --slice-points N      points per slice (default 50000)
+  --slice-thickness T   slices are bands of thickness T along the axis instead
+  --axis x|y|z          the sweep axis (default z)
+  --bbox X0,Y0,Z0,X1,Y1,Z1
+                        the bounding box of the points; without it a first pass over INPUT
+                        computes it and checks the order
   --quiet               no progress on stderr
   --help                this text
   --version             the version
@@ -91,6 +115,21 @@ CliOptions parse_cli(int argc, char** argv) {
       if (!o.input_format) throw UsageError("unknown input format '" + f + "' (ply, xyz, off, obj)");
     } else if (arg == "--stats") {
       o.stats_path = value();
+    } else if (arg == "--stream") {
+      o.stream = true;
+    } else if (arg == "--slice-points") {
+      const double n = parse_number(arg, value());
+      if (n < 1 || n != std::floor(n)) throw UsageError("--slice-points must be a positive integer");
+      o.slice_points = static_cast<std::uint64_t>(n);
+    } else if (arg == "--slice-thickness") {
+      o.slice_thickness = parse_number(arg, value());
+      if (o.slice_thickness <= 0) throw UsageError("--slice-thickness must be > 0");
+    } else if (arg == "--axis") {
+      const std::string a = value();
+      if (a != "x" && a != "y" && a != "z") throw UsageError("--axis must be x, y or z");
+      o.axis = a == "x" ? streaming::Axis::x : a == "y" ? streaming::Axis::y : streaming::Axis::z;
+    } else if (arg == "--bbox") {
+      o.bounds = parse_box(value());
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown flag " + arg + " (see --help)");
     } else {

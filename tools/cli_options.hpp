@@ -7,6 +7,7 @@
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
+#include "convect/streaming/stream_types.hpp"
 
 namespace convect::tools {
 
@@ -19,6 +20,11 @@ struct CliOptions {
   double pocket_ratio = 0;
   int pocket_k = 4;
   std::string stats_path;
+  bool stream = false;
+  std::uint64_t slice_points = 50000;
+  double slice_thickness = 0;
+  streaming::Axis axis = streaming::Axis::z;
+  std::optional<streaming::Box> bounds;
   bool quiet = false;
   bool help = false;
   bool version = false;

@@ -11,6 +11,7 @@
 #include "convect/core/mesh_topology.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
+#include "convect/streaming/file_stream.hpp"
 #include "process_memory.hpp"
 #include "progress_printer.hpp"
 
@@ -32,6 +33,13 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
   progress.report({"read", reader->file_size(), reader->file_size()}, "bytes");
   if (all.points.empty()) throw core::InputError(o.input, "", "no points");
   return all;
+}
+
+void save_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw core::OutputError(path, "cannot write the statistics file");
 }
 
 void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, double read_s, double write_s,
@@ -63,10 +71,61 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << ", \"write\": " << write_s << ", \"total\": " << total_s << "},\n"
     << "  \"peak_rss_bytes\": " << tools::peak_rss_bytes() << "\n"
     << "}\n";
-  std::ofstream out(o.stats_path, std::ios::trunc);
-  out << j.str();
-  out.close();
-  if (!out) throw core::OutputError(o.stats_path, "cannot write the statistics file");
+  save_text(o.stats_path, j.str());
+}
+
+void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamStats& s, double total_s) {
+  std::ostringstream j;
+  j.precision(6);
+  j << "{\n"
+    << "  \"input\": \"" << o.input << "\",\n"
+    << "  \"output\": \"" << o.output << "\",\n"
+    << "  \"mode\": \"" << (o.mode == core::SurfaceMode::raw ? "raw" : "surface") << "\",\n"
+    << "  \"regime\": \"exact\",\n"
+    << "  \"pocket_ratio\": " << o.pocket_ratio << ",\n"
+    << "  \"pocket_k\": " << o.pocket_k << ",\n"
+    << "  \"points_read\": " << s.engine.points << ",\n"
+    << "  \"duplicates_merged\": " << s.engine.duplicates_merged << ",\n"
+    << "  \"slices\": " << s.engine.slices << ",\n"
+    << "  \"patches\": " << s.patches << ",\n"
+    << "  \"vertices\": " << s.engine.vertices << ",\n"
+    << "  \"final_cells\": " << s.engine.final_cells << ",\n"
+    << "  \"triangles\": " << s.engine.triangles << ",\n"
+    << "  \"thin_facets\": " << s.engine.thin_facets << ",\n"
+    << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
+    << "  \"max_open_output_vertices\": " << s.max_open_vertices << ",\n"
+    << "  \"seconds\": {\"first_pass\": " << s.first_pass_seconds << ", \"stream\": " << s.stream_seconds
+    << ", \"write\": " << s.write_seconds << ", \"total\": " << total_s << "},\n"
+    << "  \"peak_rss_bytes\": " << tools::peak_rss_bytes() << "\n"
+    << "}\n";
+  save_text(o.stats_path, j.str());
+}
+
+int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
+  const auto start = Clock::now();
+  tools::ProgressPrinter progress(!o.quiet);
+  streaming::FileStreamOptions so;
+  so.input = o.input;
+  so.input_format = o.input_format;
+  so.output = o.output;
+  so.output_format = format;
+  so.axis = o.axis;
+  so.slice_points = o.slice_points;
+  so.slice_thickness = o.slice_thickness;
+  so.bounds = o.bounds;
+  so.mode = o.mode;
+  so.pocket_ratio = o.pocket_ratio;
+  so.pocket_k = o.pocket_k;
+  const streaming::FileStreamStats s = streaming::stream_file(so, [&](const core::Progress& p) {
+    progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");
+  });
+  if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
+  if (!o.quiet)
+    std::fprintf(stderr, "%s: %llu points in %llu slices -> %llu triangles in %llu patches, %.2f s\n", o.output.c_str(),
+                 static_cast<unsigned long long>(s.engine.points), static_cast<unsigned long long>(s.engine.slices),
+                 static_cast<unsigned long long>(s.engine.triangles), static_cast<unsigned long long>(s.patches),
+                 seconds_since(start));
+  return 0;
 }
 
 int run(const tools::CliOptions& o) {
@@ -75,6 +134,7 @@ int run(const tools::CliOptions& o) {
   const auto out_dir = std::filesystem::absolute(o.output).parent_path();
   if (!std::filesystem::is_directory(out_dir))
     throw core::OutputError(o.output, "the output folder " + out_dir.string() + " does not exist");
+  if (o.stream) return run_stream(o, format);
 
   tools::ProgressPrinter progress(!o.quiet);
   auto t0 = Clock::now();

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "convect/core/mesh_io.hpp"
@@ -58,7 +60,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   const RunResult r = run_convect("--help", dir);
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
-                           "--help", "--version"})
+                           "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -159,6 +161,79 @@ TEST(ConvectCli, UnknownOutputExtensionIsAnError) {
   const RunResult r = run_convect(torus_xyz(dir) + " " + dir.file("out.stl"), dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("out.stl"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace convect::test
+
+namespace convect::test {
+namespace {
+
+/// The triangles of a mesh file by coordinates, each rotated to start at its smallest vertex.
+std::multiset<std::array<std::array<double, 3>, 3>> triangles_of(const std::string& path) {
+  const core::Mesh m = core::read_mesh(path);
+  std::multiset<std::array<std::array<double, 3>, 3>> out;
+  for (const auto& t : m.triangles) {
+    std::array<std::array<double, 3>, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = {m.vertices[t[k]].x, m.vertices[t[k]].y, m.vertices[t[k]].z};
+    std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+    out.insert(c);
+  }
+  return out;
+}
+
+/// The torus sample sorted along z, as a scanner sweeping z would deliver it.
+std::string sorted_torus_xyz(const TempDir& dir) {
+  std::vector<core::Vec3> points;
+  torus_xyz(dir, &points);
+  std::sort(points.begin(), points.end(), [](const core::Vec3& a, const core::Vec3& b) { return a.z < b.z; });
+  std::ostringstream text;
+  text.precision(17);
+  for (const auto& p : points) text << p.x << ' ' << p.y << ' ' << p.z << '\n';
+  return dir.write("sorted.xyz", text.str());
+}
+
+TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
+  TempDir dir;
+  const std::string in = sorted_torus_xyz(dir);
+  // Reconstruction flags, then slicing flags.
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"", "--slice-points 37"}, {"--raw", "--slice-thickness 0.05"}, {"--pocket-ratio 2", "--slice-points 100"}};
+  for (const auto& [flags, slicing] : runs) {
+    ASSERT_EQ(run_convect(in + " " + dir.file("core.ply") + " --quiet " + flags, dir).exit_code, 0);
+    const RunResult r = run_convect(in + " " + dir.file("stream.ply") + " --quiet --stream " + flags + " " + slicing +
+                                        " --stats " + dir.file("s.json"), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file("core.ply"))) << flags << " " << slicing;
+  }
+  std::ifstream f(dir.file("s.json"));
+  std::stringstream s;
+  s << f.rdbuf();
+  EXPECT_NE(s.str().find("\"slices\": 11"), std::string::npos) << s.str();  // 1000 points by 100, and finish
+}
+
+TEST(ConvectCliStream, UnsortedInputIsRefusedWithThePoint) {
+  TempDir dir;
+  const std::string in = dir.write("u.xyz", "0 0 0\n1 0 1\n0 1 0.5\n0 0 2\n");
+  const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --stream", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("u.xyz: point 2: not sorted along z"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o.ply")));
+}
+
+TEST(ConvectCliStream, PointOutsideTheGivenBoxIsNamed) {
+  TempDir dir;
+  const RunResult r = run_convect(sorted_torus_xyz(dir) + " " + dir.file("o.ply") + " --stream --bbox -2,-2,-2,2,2,0.3", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("lies outside the bounding box"), std::string::npos) << r.err;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"sorted.xyz", "stderr.txt", "stdout.txt", "torus.xyz"}));
+}
+
+TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
+  TempDir dir;
+  for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
+                           "a b --bbox 1,1,1,0,0,0"})
+    EXPECT_EQ(run_convect(args, dir).exit_code, 2) << args;
 }
 
 }  // namespace
