@@ -1,20 +1,10 @@
 #include "cli_options.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <vector>
 
 namespace convect::tools {
 namespace {
-
-double parse_number(const std::string& flag, const std::string& text) {
-  double value = 0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value))
-    throw UsageError(flag + " expects a number, got '" + text + "'");
-  return value;
-}
 
 std::optional<core::PointFormat> parse_point_format(const std::string& name) {
   if (name == "ply") return core::PointFormat::ply;
@@ -84,12 +74,10 @@ Progress goes to stderr for work longer than a second. Exit code 0 on success; 1
 CliOptions parse_cli(int argc, char** argv) {
   CliOptions o;
   std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-      return argv[++i];
-    };
+  Arguments args(argc, argv);
+  while (args.next()) {
+    const std::string arg = args.current();
+    auto value = [&] { return args.value(); };
     if (arg == "--help" || arg == "-h") {
       o.help = true;
     } else if (arg == "--version") {

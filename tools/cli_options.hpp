@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "arguments.hpp"
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
@@ -28,12 +29,6 @@ struct CliOptions {
   bool quiet = false;
   bool help = false;
   bool version = false;
-};
-
-/// Thrown for a malformed command line; the message says which argument is wrong.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 /// Parses argv. Throws UsageError.

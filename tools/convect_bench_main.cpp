@@ -8,7 +8,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -17,6 +16,7 @@
 #include "convect/core/mesh_topology.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
+#include "arguments.hpp"
 #include "process_memory.hpp"
 #include "surface_sampler.hpp"
 
@@ -82,14 +82,6 @@ void convect_run(const char* label, const std::vector<core::Vec3>& points, core:
               static_cast<unsigned long long>(edges.boundary), static_cast<unsigned long long>(edges.non_manifold));
 }
 
-double parse(const std::string& flag, const char* text) {
-  double v = 0;
-  const std::string s = text;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size() || !(v >= 0)) throw std::invalid_argument(flag + ": bad number '" + s + "'");
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,27 +90,24 @@ int main(int argc, char** argv) {
     sample.points = 1000000;
     std::string shape = "torus", input;
     double ratio = 2.0;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> const char* {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+    tools::Arguments args(argc, argv);
+    while (args.next()) {
+      const std::string a = args.current();
       if (a == "--help") {
         std::fputs(kHelp, stdout);
         return 0;
       } else if (a == "--shape") {
-        shape = value();
+        shape = args.value();
       } else if (a == "--points") {
-        sample.points = static_cast<std::uint64_t>(parse(a, value()));
+        sample.points = static_cast<std::uint64_t>(args.number(5));
       } else if (a == "--noise") {
-        sample.noise = parse(a, value());
+        sample.noise = args.number(0);
       } else if (a == "--input") {
-        input = value();
+        input = args.value();
       } else if (a == "--pocket-ratio") {
-        ratio = parse(a, value());
+        ratio = args.number(0);
       } else {
-        throw std::invalid_argument("unknown argument " + a + " (see --help)");
+        throw tools::UsageError("unknown argument " + a + " (see --help)");
       }
     }
     const std::vector<core::Vec3> points =

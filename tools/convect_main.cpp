@@ -42,20 +42,25 @@ void save_text(const std::string& path, const std::string& text) {
   if (!out) throw core::OutputError(path, "cannot write the statistics file");
 }
 
-void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, double read_s, double write_s,
-                 double total_s) {
-  const core::ReconstructionStats& s = r.stats;
-  const core::Mesh& mesh = r.mesh;
-  const core::EdgeCounts edges = core::count_edges(mesh);
-  std::ostringstream j;
+/// The opening of a statistics file: what ran on what.
+void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
   j.precision(6);
   j << "{\n"
     << "  \"input\": \"" << o.input << "\",\n"
     << "  \"output\": \"" << o.output << "\",\n"
     << "  \"mode\": \"" << (o.mode == core::SurfaceMode::raw ? "raw" : "surface") << "\",\n"
     << "  \"pocket_ratio\": " << o.pocket_ratio << ",\n"
-    << "  \"pocket_k\": " << o.pocket_k << ",\n"
-    << "  \"points_read\": " << s.input_points << ",\n"
+    << "  \"pocket_k\": " << o.pocket_k << ",\n";
+}
+
+void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, double read_s, double write_s,
+                 double total_s) {
+  const core::ReconstructionStats& s = r.stats;
+  const core::Mesh& mesh = r.mesh;
+  const core::EdgeCounts edges = core::count_edges(mesh);
+  std::ostringstream j;
+  start_stats(j, o);
+  j << "  \"points_read\": " << s.input_points << ",\n"
     << "  \"duplicates_merged\": " << s.duplicates_merged << ",\n"
     << "  \"vertices\": " << s.vertices << ",\n"
     << "  \"cells\": " << s.finite_cells << ",\n"
@@ -76,14 +81,8 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
 
 void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamStats& s, double total_s) {
   std::ostringstream j;
-  j.precision(6);
-  j << "{\n"
-    << "  \"input\": \"" << o.input << "\",\n"
-    << "  \"output\": \"" << o.output << "\",\n"
-    << "  \"mode\": \"" << (o.mode == core::SurfaceMode::raw ? "raw" : "surface") << "\",\n"
-    << "  \"regime\": \"exact\",\n"
-    << "  \"pocket_ratio\": " << o.pocket_ratio << ",\n"
-    << "  \"pocket_k\": " << o.pocket_k << ",\n"
+  start_stats(j, o);
+  j << "  \"regime\": \"exact\",\n"
     << "  \"points_read\": " << s.engine.points << ",\n"
     << "  \"duplicates_merged\": " << s.engine.duplicates_merged << ",\n"
     << "  \"slices\": " << s.engine.slices << ",\n"

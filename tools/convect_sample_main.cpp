@@ -8,6 +8,7 @@
 
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
+#include "arguments.hpp"
 #include "surface_sampler.hpp"
 
 namespace {
@@ -29,14 +30,6 @@ flags:
   --seed S       random seed (default 1)
   --help         this text
 )";
-
-double number(const std::string& flag, const char* text) {
-  double v = 0;
-  const std::string s = text;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size() || !(v >= 0)) throw std::invalid_argument(flag + " expects a number >= 0, got '" + s + "'");
-  return v;
-}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -74,34 +67,31 @@ int main(int argc, char** argv) {
   try {
     tools::SampleOptions o;
     std::string source, output;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> const char* {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+    tools::Arguments args(argc, argv);
+    while (args.next()) {
+      const std::string a = args.current();
       if (a == "--help") {
         std::fputs(kHelp, stdout);
         return 0;
       } else if (a == "--points") {
-        o.points = static_cast<std::uint64_t>(number(a, value()));
+        o.points = static_cast<std::uint64_t>(args.number(1));
       } else if (a == "--noise") {
-        o.noise = number(a, value());
+        o.noise = args.number(0);
       } else if (a == "--seed") {
-        o.seed = static_cast<std::uint64_t>(number(a, value()));
+        o.seed = static_cast<std::uint64_t>(args.number(0));
       } else if (a == "--rotate") {
         o.random_rotation = true;
       } else if (a.size() > 1 && a[0] == '-') {
-        throw std::invalid_argument("unknown flag " + a + " (see --help)");
+        throw tools::UsageError("unknown flag " + a + " (see --help)");
       } else if (source.empty()) {
         source = a;
       } else if (output.empty()) {
         output = a;
       } else {
-        throw std::invalid_argument("unexpected argument " + a);
+        throw tools::UsageError("unexpected argument " + a);
       }
     }
-    if (output.empty()) throw std::invalid_argument("expected SOURCE and OUTPUT (see --help)");
+    if (output.empty()) throw tools::UsageError("expected SOURCE and OUTPUT (see --help)");
     bool analytic = false;
     for (const std::string& s : tools::analytic_shapes()) analytic = analytic || s == source;
     core::Mesh cloud;

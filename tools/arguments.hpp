@@ -1,0 +1,55 @@
+#pragma once
+// Command-line parsing shared by the tools: a cursor over argv and number parsing that names the
+// flag at fault.
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace convect::tools {
+
+/// Thrown for a malformed command line; the message says which argument is wrong.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// `text` as a finite number, or UsageError naming `flag`.
+inline double parse_number(const std::string& flag, const std::string& text) {
+  double value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value))
+    throw UsageError(flag + " expects a number, got '" + text + "'");
+  return value;
+}
+
+/// Walks argv: `next()` moves to the next argument, `value()` takes the one after it.
+class Arguments {
+ public:
+  Arguments(int argc, char** argv) : argc_(argc), argv_(argv) {}
+  bool next() { return ++i_ < argc_; }
+  const std::string& current() {
+    current_ = argv_[i_];
+    return current_;
+  }
+  std::string value() {
+    if (i_ + 1 >= argc_) throw UsageError(std::string(argv_[i_]) + " needs a value");
+    return argv_[++i_];
+  }
+  /// The next value as a number >= min.
+  double number(double min) {
+    const std::string flag = argv_[i_];
+    const double v = parse_number(flag, value());
+    if (v < min) throw UsageError(flag + " must be at least " + std::to_string(min));
+    return v;
+  }
+
+ private:
+  int argc_;
+  char** argv_;
+  int i_ = 0;
+  std::string current_;
+};
+
+}  // namespace convect::tools
