@@ -4,6 +4,8 @@
 #include <CGAL/Simple_cartesian.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace convect::streaming {
 namespace {
@@ -76,6 +78,38 @@ bool FutureRegion::cell_is_final(const core::Delaunay& dt, core::Cell_handle c) 
                                            to_interval(c->vertex(3)->point()));
   const double r2_upper = CGAL::squared_distance(center, p0).sup();
   return squared_distance_lower_bound(center, f) > r2_upper;
+}
+
+double FutureRegion::final_threshold(const core::Delaunay& dt, core::Cell_handle c) const {
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  const int a = axis_;
+  if (dt.is_infinite(c)) {
+    // F lies inside the hull facet's plane when max over F of n.x < n.p, n the outward normal.
+    const int inf = c->index(dt.infinite_vertex());
+    const core::Point& p = c->vertex((inf + 1) & 3)->point();
+    const core::Vector n0 = CGAL::cross_product(c->vertex((inf + 2) & 3)->point() - p, c->vertex((inf + 3) & 3)->point() - p);
+    core::Cell_handle inside = c->neighbor(inf);
+    const bool flip = n0 * (inside->vertex(inside->index(c))->point() - p) > 0;
+    const core::Vector n = flip ? -n0 : n0;
+    double rest = 0;  // max of n.x over the axes other than a
+    for (int k = 0; k < 3; ++k)
+      if (k != a) rest += n[k] * (n[k] > 0 ? coord(bounds_.max, k) : coord(bounds_.min, k));
+    const double np = n * (p - CGAL::ORIGIN);
+    if (n[a] >= 0) return rest + n[a] * coord(bounds_.max, a) < np ? -kNever : kNever;
+    return (np - rest) / n[a] - 1e-9 * (std::fabs((np - rest) / n[a]) + 1);
+  }
+  const core::Point& p0 = c->vertex(0)->point();
+  const core::Point center = CGAL::circumcenter(p0, c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+  const double r2 = CGAL::squared_distance(center, p0);
+  double d2 = 0;  // squared distance from the center to the box, across the other axes
+  for (int k = 0; k < 3; ++k) {
+    if (k == a) continue;
+    const double g = std::max({0.0, coord(bounds_.min, k) - center[k], center[k] - coord(bounds_.max, k)});
+    d2 += g * g;
+  }
+  if (d2 >= r2) return -kNever;
+  const double top = center[a] + std::sqrt(r2 - d2);
+  return std::min(top, coord(bounds_.max, a)) - 1e-9 * (std::fabs(top) + std::sqrt(r2) + 1);
 }
 
 bool FutureRegion::farther_than(const core::Point& center, double r2) const {

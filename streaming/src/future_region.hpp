@@ -22,6 +22,11 @@ class FutureRegion {
   /// infinite cell, on or beyond the plane of its hull facet: no later point can destroy `c`.
   bool cell_is_final(const core::Delaunay& dt, core::Cell_handle c) const;
 
+  /// An estimate (double arithmetic, a little low) of the bound above which `c` becomes final;
+  /// -infinity when it is final whatever the bound, +infinity when only close() makes it final.
+  /// Only schedules cell_is_final, which certifies.
+  double final_threshold(const core::Delaunay& dt, core::Cell_handle c) const;
+
   /// True when every point of F is at squared distance > r2 from `center` with room for the
   /// rounding of a double squared distance, so that no later point can come within r2.
   bool farther_than(const core::Point& center, double r2) const;

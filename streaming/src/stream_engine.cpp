@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,9 +23,18 @@ constexpr std::uint16_t kSealed = 1u << 10;  // final, unswept, and never to be 
 constexpr std::uint16_t kMark = 1u << 11;    // scratch: reachable in the sealing search
 
 // Vertex flags.
-constexpr std::uint8_t kActive = 1;     // listed in `active`: has a cell that is not final
-constexpr std::uint8_t kAnnounced = 2;  // sent in some patch's new_vertices
-constexpr std::uint8_t kRetired = 4;    // no later triangle uses it
+constexpr std::uint8_t kAnnounced = 1;  // sent in some patch's new_vertices
+constexpr std::uint8_t kRetired = 2;    // no later triangle uses it
+constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
+
+/// A cell that is not final yet, with the bound expected to make it final. The cell may be
+/// destroyed meanwhile and its memory reused by another cell: that one has an entry of its own,
+/// and since finality is certified on the cell found, a stale entry costs a test, not a mistake.
+struct Waiting {
+  double threshold;
+  Cell_handle cell;
+  friend bool operator>(const Waiting& a, const Waiting& b) { return a.threshold > b.threshold; }
+};
 
 double coord(const core::Vec3& v, Axis a) { return a == Axis::x ? v.x : a == Axis::y ? v.y : v.z; }
 
@@ -39,22 +49,32 @@ bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.
 
 }  // namespace
 
-/// The state of one stream. Invariants between calls: every swept cell is final; `active` holds
-/// the vertices with a non-final incident cell; `unsealed` holds the final, finite, unswept cells
-/// not yet known never to be swept; `settled` the non-active vertices not yet retired.
+/// The state of one stream. Invariants between calls: every swept cell is final; every cell that
+/// is not final is in `waiting` (with stale entries of destroyed cells); `unsealed` holds the
+/// final, finite, unswept cells
+/// not yet known never to be swept. A vertex is checked for retirement when it settles (all its
+/// cells final) and again whenever a decision around it changes (`recheck`).
 struct StreamEngine::State final : core::ConvectionObserver {
   explicit State(const StreamOptions& o)
       : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future) {}
 
   void validate(const std::vector<core::Vec3>& points, double next_lower_bound) const;
   void advance();
+  void wait_for(Cell_handle c);
+  void compact_waiting();
   void update_finality();
   void seal();
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
   bool retirable(Vertex_handle v);
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
+  void touch(Vertex_handle v);
+  void touch_facet(const core::HalfFacet& h);
   void after_reject(const core::HalfFacet& h) override;
+  void after_collapse(const core::HalfFacet& h) override { touch_facet(h); }
+  void after_open(const core::HalfFacet& h) override {
+    for (int i = 0; i < 4; ++i) touch(h.hidden()->vertex(i));
+  }
   Patch take_patch();
 
   bool candidate(Cell_handle c) const {
@@ -70,7 +90,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   bool finished = false;
   StreamStats stats;
   Patch patch;
-  std::vector<Vertex_handle> active, settled;
+  std::priority_queue<Waiting, std::vector<Waiting>, std::greater<Waiting>> waiting;
+  std::vector<Vertex_handle> created, recheck;
   std::vector<Cell_handle> unsealed;
   std::vector<Cell_handle> scratch;
 };
@@ -99,12 +120,45 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
   }
 }
 
+void StreamEngine::State::wait_for(Cell_handle c) { waiting.push({future.final_threshold(dt, c), c}); }
+
+void StreamEngine::State::compact_waiting() {
+  // Entries of destroyed or final cells pile up as slices retriangulate the front: drop them
+  // when they outnumber the live waiting cells.
+  const std::size_t live = dt.number_of_cells() - stats.final_cells;
+  if (waiting.size() < 2 * live + 4096) return;
+  std::vector<Waiting> kept;
+  kept.reserve(live);
+  while (!waiting.empty()) {
+    const Waiting w = waiting.top();
+    waiting.pop();
+    if (dt.tds().cells().is_used(w.cell) && !convection->final(w.cell)) kept.push_back(w);
+  }
+  waiting = decltype(waiting)(std::greater<Waiting>(), std::move(kept));
+}
+
 void StreamEngine::State::advance() {
   if (dt.dimension() < 3) return;
   if (!convection) {
     convection = std::make_unique<Convection>(dt, core::ConvectionParams{options.pocket_ratio, options.pocket_k},
                                               Convection::Regime::streaming, &density);
+    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) wait_for(c);
+  } else {
+    // Every cell this slice created is incident to a vertex it created.
+    std::vector<Cell_handle> fresh;
+    for (Vertex_handle v : created) {
+      scratch.clear();
+      dt.incident_cells(v, std::back_inserter(scratch));
+      for (Cell_handle c : scratch) {
+        if (c->info().bits & kMark) continue;
+        c->info().bits |= kMark;
+        fresh.push_back(c);
+        wait_for(c);
+      }
+    }
+    for (Cell_handle c : fresh) c->info().bits &= ~kMark;
   }
+  created.clear();
   update_finality();
   convection->retry_pending();
   convection->shrink(this);
@@ -113,29 +167,27 @@ void StreamEngine::State::advance() {
 }
 
 void StreamEngine::State::update_finality() {
-  std::size_t kept = 0;
-  for (Vertex_handle v : active) {
-    scratch.clear();
-    dt.incident_cells(v, std::back_inserter(scratch));
-    bool waiting = false;
-    for (Cell_handle c : scratch) {
-      if (convection->final(c)) continue;
-      if (!future.cell_is_final(dt, c)) {
-        waiting = true;
-        continue;
-      }
-      convection->finalize(c);
-      ++stats.final_cells;
-      if (!dt.is_infinite(c)) unsealed.push_back(c);
+  std::vector<Cell_handle> retry;
+  while (!waiting.empty() && (future.empty() || waiting.top().threshold < bound)) {
+    const Waiting w = waiting.top();
+    waiting.pop();
+    if (!dt.tds().cells().is_used(w.cell) || convection->final(w.cell)) continue;
+    if (!future.cell_is_final(dt, w.cell)) {
+      retry.push_back(w.cell);  // the estimate was low: look again after the next slice
+      continue;
     }
-    if (waiting) {
-      active[kept++] = v;
+    convection->finalize(w.cell);
+    ++stats.final_cells;
+    // A final cell blocks retirement until it is swept or sealed, and those events touch its
+    // vertices; an infinite cell is swept right away.
+    if (dt.is_infinite(w.cell)) {
+      for (int i = 0; i < 4; ++i) touch(w.cell->vertex(i));
     } else {
-      v->info().flags &= ~kActive;
-      settled.push_back(v);
+      unsealed.push_back(w.cell);
     }
   }
-  active.resize(kept);
+  for (Cell_handle c : retry) waiting.push({bound, c});
+  compact_waiting();
 }
 
 bool StreamEngine::State::certainly_closed(Cell_handle from, Cell_handle into) {
@@ -183,6 +235,7 @@ void StreamEngine::State::seal() {
       continue;
     }
     t->info().bits |= kSealed;
+    for (int i = 0; i < 4; ++i) touch(t->vertex(i));
     for (int i = 0; i < 4; ++i) {
       Cell_handle s = t->neighbor(i);
       if (convection->swept(s) && convection->rejected(s, s->index(t))) emit(core::outward_facet(t, i), false);
@@ -191,7 +244,19 @@ void StreamEngine::State::seal() {
   unsealed.resize(kept);
 }
 
+void StreamEngine::State::touch(Vertex_handle v) {
+  std::uint8_t& f = v->info().flags;
+  if (dt.is_infinite(v) || (f & (kQueued | kRetired))) return;
+  f |= kQueued;
+  recheck.push_back(v);
+}
+
+void StreamEngine::State::touch_facet(const core::HalfFacet& h) {
+  for (int k = 0; k < 3; ++k) touch(h.vertex(k));
+}
+
 void StreamEngine::State::after_reject(const core::HalfFacet& h) {
+  touch_facet(h);
   Cell_handle hidden = h.hidden();
   const int back = hidden->index(h.cell);
   if (!convection->swept(hidden)) {
@@ -224,11 +289,12 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
 }
 
 bool StreamEngine::State::retirable(Vertex_handle v) {
-  // No later triangle uses v when every cell around it is swept or sealed and every facet through
-  // it between a swept cell and another cell has had its fate decided.
+  // No later triangle uses v when every cell around it is final and swept or sealed, and every
+  // facet through it between a swept cell and another cell has had its fate decided.
   scratch.clear();
   dt.incident_cells(v, std::back_inserter(scratch));
   for (Cell_handle c : scratch) {
+    if (!convection->final(c)) return false;
     if (c->info().bits & kSealed) continue;
     if (!convection->swept(c)) return false;
     for (int i = 0; i < 4; ++i) {
@@ -245,17 +311,14 @@ bool StreamEngine::State::retirable(Vertex_handle v) {
 }
 
 void StreamEngine::State::retire() {
-  std::size_t kept = 0;
-  for (Vertex_handle v : settled) {
-    if (!retirable(v)) {
-      settled[kept++] = v;
-      continue;
-    }
+  for (Vertex_handle v : recheck) {
+    v->info().flags &= ~kQueued;
+    if (!retirable(v)) continue;
     v->info().flags |= kRetired;
     ++stats.retired_vertices;
     if (v->info().flags & kAnnounced) patch.retired.push_back(v->info().id);
   }
-  settled.resize(kept);
+  recheck.clear();
 }
 
 Patch StreamEngine::State::take_patch() {
@@ -279,15 +342,10 @@ StreamEngine::~StreamEngine() = default;
 Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next_lower_bound) {
   State& s = *state_;
   s.validate(points, next_lower_bound);
-  std::vector<Vertex_handle> created;
   s.stats.duplicates_merged +=
-      core::insert_points(s.dt, points, static_cast<std::uint32_t>(s.stats.points), &created, {});
+      core::insert_points(s.dt, points, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
   s.stats.points += points.size();
   ++s.stats.slices;
-  for (Vertex_handle v : created) {
-    v->info().flags |= kActive;
-    s.active.push_back(v);
-  }
   s.bound = next_lower_bound;
   s.future.raise(next_lower_bound);
   s.advance();
@@ -302,9 +360,10 @@ Patch StreamEngine::finish() {
   ++s.stats.slices;
   s.future.close();
   s.advance();
-  if (!s.active.empty() || !s.settled.empty() || !s.unsealed.empty() || s.convection->pending() != 0)
-    throw std::logic_error("stream finished with undecided cells or vertices: active " + std::to_string(s.active.size()) +
-                           ", settled " + std::to_string(s.settled.size()) + ", unsealed " +
+  const std::uint64_t unretired = s.dt.number_of_vertices() - s.stats.retired_vertices;
+  if (!s.waiting.empty() || unretired != 0 || !s.unsealed.empty() || s.convection->pending() != 0)
+    throw std::logic_error("stream finished with undecided cells or vertices: waiting " + std::to_string(s.waiting.size()) +
+                           ", unretired " + std::to_string(unretired) + ", unsealed " +
                            std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()));
   return s.take_patch();
 }

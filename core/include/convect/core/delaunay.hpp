@@ -14,6 +14,7 @@ namespace convect::core {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
+using Vector = Kernel::Vector_3;
 
 /// Per-vertex data: the input index of the point (first occurrence when duplicated) and the square
 /// of the local density rho(v) of paper 000 section 3.5, computed lazily (NaN until known).
