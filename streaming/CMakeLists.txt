@@ -4,7 +4,9 @@ add_library(convect_streaming STATIC
   src/streaming_density.cpp
   src/stream_engine.cpp
   src/file_stream.cpp
+  src/external_sort.cpp
 )
 target_include_directories(convect_streaming PUBLIC include PRIVATE src)
-target_link_libraries(convect_streaming PUBLIC convect_core)
+find_package(zstd REQUIRED)
+target_link_libraries(convect_streaming PUBLIC convect_core PRIVATE zstd::libzstd_shared)
 target_precompile_headers(convect_streaming REUSE_FROM convect_core)

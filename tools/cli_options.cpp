@@ -55,13 +55,17 @@ flags:
 
 streaming (paper 001; exact regime: the output equals the in-core one triangle for triangle):
   --stream              reconstruct slice by slice along the sweep axis, writing patches as
-                        they become certain; INPUT must be sorted along the axis
+                        they become certain; an INPUT not sorted along the axis is first
+                        sorted out of core (zstd-compressed runs in --tmp-dir)
   --slice-points N      points per slice (default 50000)
   --slice-thickness T   slices are bands of thickness T along the axis instead
   --axis x|y|z          the sweep axis (default z)
   --bbox X0,Y0,Z0,X1,Y1,Z1
                         the bounding box of the points; without it a first pass over INPUT
-                        computes it and checks the order
+                        computes it and checks the order (with it, INPUT must be sorted)
+  --tmp-dir DIR         where to sort an unsorted INPUT (default: the system's temporary
+                        folder); the files are removed on success and on error
+  --memory-limit MB     memory for one sorted run (default 1024)
   --quiet               no progress on stderr
   --help                this text
   --version             the version
@@ -116,6 +120,12 @@ CliOptions parse_cli(int argc, char** argv) {
       const std::string a = value();
       if (a != "x" && a != "y" && a != "z") throw UsageError("--axis must be x, y or z");
       o.axis = a == "x" ? streaming::Axis::x : a == "y" ? streaming::Axis::y : streaming::Axis::z;
+    } else if (arg == "--tmp-dir") {
+      o.tmp_dir = value();
+    } else if (arg == "--memory-limit") {
+      const double mb = parse_number(arg, value());
+      if (mb < 1 || mb != std::floor(mb)) throw UsageError("--memory-limit must be a whole number of MB >= 1");
+      o.memory_limit_mb = static_cast<std::uint64_t>(mb);
     } else if (arg == "--bbox") {
       o.bounds = parse_box(value());
     } else if (arg.size() > 1 && arg[0] == '-') {

@@ -26,6 +26,8 @@ struct CliOptions {
   double slice_thickness = 0;
   streaming::Axis axis = streaming::Axis::z;
   std::optional<streaming::Box> bounds;
+  std::string tmp_dir;
+  std::uint64_t memory_limit_mb = 1024;
   bool quiet = false;
   bool help = false;
   bool version = false;

@@ -92,8 +92,10 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"triangles\": " << s.engine.triangles << ",\n"
     << "  \"thin_facets\": " << s.engine.thin_facets << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
+    << "  \"sorted_runs\": " << s.sorted_runs << ",\n"
     << "  \"max_open_output_vertices\": " << s.max_open_vertices << ",\n"
-    << "  \"seconds\": {\"first_pass\": " << s.first_pass_seconds << ", \"stream\": " << s.stream_seconds
+    << "  \"seconds\": {\"first_pass\": " << s.first_pass_seconds << ", \"sort\": " << s.sort_seconds
+    << ", \"stream\": " << s.stream_seconds
     << ", \"write\": " << s.write_seconds << ", \"total\": " << total_s << "},\n"
     << "  \"peak_rss_bytes\": " << tools::peak_rss_bytes() << "\n"
     << "}\n";
@@ -112,11 +114,13 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.slice_points = o.slice_points;
   so.slice_thickness = o.slice_thickness;
   so.bounds = o.bounds;
+  so.tmp_dir = o.tmp_dir;
+  so.memory_limit_bytes = o.memory_limit_mb << 20;
   so.mode = o.mode;
   so.pocket_ratio = o.pocket_ratio;
   so.pocket_k = o.pocket_k;
   const streaming::FileStreamStats s = streaming::stream_file(so, [&](const core::Progress& p) {
-    progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");
+    progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");  // first pass, sort: bytes
   });
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
   if (!o.quiet)

@@ -58,7 +58,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   explicit State(const StreamOptions& o)
       : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future) {}
 
-  void validate(const std::vector<core::Vec3>& points, double next_lower_bound) const;
+  void validate(const std::vector<core::Vec3>& points, double next_lower_bound,
+                const std::vector<std::uint32_t>* ids) const;
   void advance();
   void wait_for(Cell_handle c);
   void compact_waiting();
@@ -96,7 +97,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::vector<Cell_handle> scratch;
 };
 
-void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double next_lower_bound) const {
+void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double next_lower_bound,
+                                   const std::vector<std::uint32_t>* ids) const {
   const std::string slice = "slice " + std::to_string(stats.slices);
   if (finished) throw SliceError(slice + ": the stream is finished");
   if (!std::isfinite(next_lower_bound))
@@ -106,10 +108,13 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
                      " is below the previous promise " + std::to_string(bound));
   if (stats.points + points.size() >= std::numeric_limits<std::uint32_t>::max())
     throw SliceError(slice + ": a stream holds at most 4294967294 points");
+  if (ids && ids->size() != points.size())
+    throw SliceError(slice + ": " + std::to_string(ids->size()) + " ids for " + std::to_string(points.size()) + " points");
   const Box& b = options.bounds;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const core::Vec3& p = points[i];
-    const std::string where = slice + ": point " + std::to_string(i) + " (id " + std::to_string(stats.points + i) + ") ";
+    const std::uint64_t id = ids ? (*ids)[i] : stats.points + i;
+    const std::string where = slice + ": point " + std::to_string(i) + " (id " + std::to_string(id) + ") ";
     if (!finite(p)) throw SliceError(where + "has a non-finite coordinate");
     if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y || p.z > b.max.z)
       throw SliceError(where + describe(p) + " lies outside the bounding box " + describe(b.min) + " - " +
@@ -339,11 +344,12 @@ StreamEngine::StreamEngine(const StreamOptions& options) : state_(std::make_uniq
 
 StreamEngine::~StreamEngine() = default;
 
-Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next_lower_bound) {
+Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next_lower_bound,
+                              const std::vector<std::uint32_t>* ids) {
   State& s = *state_;
-  s.validate(points, next_lower_bound);
+  s.validate(points, next_lower_bound, ids);
   s.stats.duplicates_merged +=
-      core::insert_points(s.dt, points, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
+      core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
   s.stats.points += points.size();
   ++s.stats.slices;
   s.bound = next_lower_bound;

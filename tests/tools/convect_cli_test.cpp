@@ -60,7 +60,8 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   const RunResult r = run_convect("--help", dir);
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
-                           "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox"})
+                           "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
+                           "--tmp-dir", "--memory-limit"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -212,12 +213,25 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   EXPECT_NE(s.str().find("\"slices\": 11"), std::string::npos) << s.str();  // 1000 points by 100, and finish
 }
 
-TEST(ConvectCliStream, UnsortedInputIsRefusedWithThePoint) {
+TEST(ConvectCliStream, UnsortedInputIsSortedOutOfCoreAndEqualsInCore) {
+  TempDir dir;
+  const std::string in = torus_xyz(dir);  // not sorted along z
+  ASSERT_EQ(run_convect(in + " " + dir.file("core.ply") + " --quiet --raw", dir).exit_code, 0);
+  std::filesystem::create_directories(dir.file("tmp"));
+  const RunResult r = run_convect(in + " " + dir.file("stream.ply") + " --quiet --raw --stream --slice-points 50" +
+                                      " --memory-limit 1 --tmp-dir " + dir.file("tmp") + " --stats " + dir.file("s.json"),
+                                  dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file("core.ply")));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.file("tmp")));
+}
+
+TEST(ConvectCliStream, UnsortedInputWithABoxIsRefusedWithThePoint) {
   TempDir dir;
   const std::string in = dir.write("u.xyz", "0 0 0\n1 0 1\n0 1 0.5\n0 0 2\n");
-  const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --stream", dir);
+  const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --stream --slice-points 1 --bbox 0,0,0,1,1,2", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("u.xyz: point 2: not sorted along z"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("u.xyz: point 2: not sorted along z: 0.5 follows 1"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("o.ply")));
 }
 
@@ -227,6 +241,17 @@ TEST(ConvectCliStream, PointOutsideTheGivenBoxIsNamed) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("lies outside the bounding box"), std::string::npos) << r.err;
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"sorted.xyz", "stderr.txt", "stdout.txt", "torus.xyz"}));
+}
+
+TEST(ConvectCliStream, StatsTellTheSort) {
+  TempDir dir;
+  const RunResult r = run_convect(torus_xyz(dir) + " " + dir.file("o.ply") + " --quiet --stream --stats " +
+                                      dir.file("s.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream f(dir.file("s.json"));
+  std::stringstream s;
+  s << f.rdbuf();
+  EXPECT_NE(s.str().find("\"sorted_runs\": 1"), std::string::npos) << s.str();  // in memory: one run
 }
 
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {

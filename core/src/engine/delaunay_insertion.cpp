@@ -31,8 +31,9 @@ struct IndexSortTraits {
 
 }  // namespace
 
-std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, std::uint32_t first_id,
-                            std::vector<Vertex_handle>* created, const ProgressCallback& progress) {
+std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, const std::vector<std::uint32_t>* ids,
+                            std::uint32_t first_id, std::vector<Vertex_handle>* created,
+                            const ProgressCallback& progress) {
   std::vector<std::uint32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0u);
   CGAL::spatial_sort(order.begin(), order.end(), IndexSortTraits{&points});
@@ -41,7 +42,7 @@ std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, std::
   constexpr std::size_t kReportEvery = 1u << 16;
   for (std::size_t n = 0; n < order.size(); ++n) {
     const Vec3& p = points[order[n]];
-    const std::uint32_t id = first_id + order[n];
+    const std::uint32_t id = ids ? (*ids)[order[n]] : first_id + order[n];
     const std::size_t before = dt.number_of_vertices();
     Vertex_handle v = dt.insert(Point(p.x, p.y, p.z), hint);
     if (dt.number_of_vertices() == before) {

@@ -38,7 +38,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
 
   auto t0 = Clock::now();
   Delaunay dt;
-  stats.duplicates_merged = insert_points(dt, points, 0, nullptr, options.progress);
+  stats.duplicates_merged = insert_points(dt, points, nullptr, 0, nullptr, options.progress);
   stats.vertices = dt.number_of_vertices();
   require_dimension_3(dt);
   stats.finite_cells = dt.number_of_finite_cells();

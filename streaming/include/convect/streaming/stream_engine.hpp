@@ -21,8 +21,11 @@ class StreamEngine {
   /// coordinate below `next_lower_bound`. Throws SliceError, naming the point, for a point that is
   /// not finite, lies outside the box or below the previous promise, and for a bound that is not
   /// finite or lower than the previous one; the stream is then unchanged. Empty slices are legal.
-  /// Returns the triangles that became certain.
-  Patch add_slice(const std::vector<core::Vec3>& points, double next_lower_bound);
+  /// Returns the triangles that became certain. A point's id is its index in the stream, or
+  /// ids[i] when `ids` is given (distinct ids below 2^32 - 1, e.g. positions in a file that was
+  /// sorted before streaming, so that the result equals the in-core one on that file).
+  Patch add_slice(const std::vector<core::Vec3>& points, double next_lower_bound,
+                  const std::vector<std::uint32_t>* ids = nullptr);
 
   /// Ends the stream: every remaining triangle is emitted and every announced vertex retired.
   /// Throws core::InvalidInput when the points never spanned three dimensions. No slice may

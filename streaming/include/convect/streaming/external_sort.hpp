@@ -1,0 +1,43 @@
+#pragma once
+// Out-of-core sorting of a point file along the sweep axis, so that files of any size can be
+// streamed: sorted runs that fit the memory limit are written zstd-compressed to a temporary
+// folder, then merged on the fly. Ties keep file order: the result is the file's stable sort.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "convect/core/point_reader.hpp"
+#include "convect/core/progress.hpp"
+#include "convect/streaming/stream_types.hpp"
+
+namespace convect::streaming {
+
+class ExternalSort {
+ public:
+  /// Reads `input` once into sorted runs of at most `memory_limit_bytes` each (written under a
+  /// folder of its own in `tmp_dir` when more than one is needed). Throws core::InputError for
+  /// the input, core::OutputError when the temporary files cannot be written.
+  ExternalSort(const std::string& input, std::optional<core::PointFormat> format, Axis axis,
+               const std::string& tmp_dir, std::uint64_t memory_limit_bytes, const core::ProgressCallback& progress);
+  /// Removes the temporary folder and its files, on success and on error alike.
+  ~ExternalSort();
+  ExternalSort(const ExternalSort&) = delete;
+  ExternalSort& operator=(const ExternalSort&) = delete;
+
+  /// Replaces `out` with the next points in sorted order, at most `max`, and `positions` with
+  /// their indices in the file; returns how many (0 at the end).
+  std::size_t read(std::vector<core::Vec3>& out, std::vector<std::uint32_t>& positions, std::size_t max);
+
+  std::size_t runs() const;
+  std::uint64_t points() const;
+  /// The folder holding the runs (empty when one run fitted in memory).
+  const std::string& folder() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace convect::streaming

@@ -1,0 +1,211 @@
+#include "convect/streaming/external_sort.hpp"
+
+#include <unistd.h>
+#include <zstd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <queue>
+
+#include "convect/core/error.hpp"
+
+namespace convect::streaming {
+namespace {
+
+/// A point and its position in the file: sorting by (coordinate, position) is a stable sort.
+struct Record {
+  core::Vec3 point;
+  std::uint64_t position;
+};
+
+double key(const Record& r, Axis a) { return a == Axis::x ? r.point.x : a == Axis::y ? r.point.y : r.point.z; }
+
+/// Writes records to a zstd-compressed file.
+void write_run(const std::string& path, const std::vector<Record>& records) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) throw core::OutputError(path, "cannot create a temporary sort file");
+  ZSTD_CCtx* cctx = ZSTD_createCCtx();
+  ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, 1);
+  std::vector<char> out(ZSTD_CStreamOutSize());
+  ZSTD_inBuffer in{records.data(), records.size() * sizeof(Record), 0};
+  bool ok = true;
+  for (bool done = false; !done && ok;) {
+    ZSTD_outBuffer o{out.data(), out.size(), 0};
+    const std::size_t left = ZSTD_compressStream2(cctx, &o, &in, ZSTD_e_end);
+    ok = !ZSTD_isError(left) && std::fwrite(out.data(), 1, o.pos, f) == o.pos;
+    done = left == 0;
+  }
+  ZSTD_freeCCtx(cctx);
+  ok = std::fclose(f) == 0 && ok;
+  if (!ok) throw core::OutputError(path, "cannot write a temporary sort file (disk full?)");
+}
+
+/// Reads a run back, record by record.
+class RunReader {
+ public:
+  explicit RunReader(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "rb")) {
+    if (file_ == nullptr) throw core::OutputError(path, "cannot reopen a temporary sort file");
+    dctx_ = ZSTD_createDCtx();
+    in_.resize(ZSTD_DStreamInSize());
+    records_.resize(4096);
+  }
+  ~RunReader() {
+    ZSTD_freeDCtx(dctx_);
+    std::fclose(file_);
+  }
+  RunReader(const RunReader&) = delete;
+  RunReader& operator=(const RunReader&) = delete;
+
+  /// The next record, or false at the end of the run.
+  bool next(Record& r) {
+    if (at_ == count_ && !refill()) return false;
+    r = records_[at_++];
+    return true;
+  }
+
+ private:
+  /// Fills the record buffer: decompresses until it is full or the run is exhausted.
+  bool refill() {
+    ZSTD_outBuffer out{records_.data(), records_.size() * sizeof(Record), 0};
+    while (out.pos < out.size) {
+      if (in_buf_.pos == in_buf_.size && !eof_) {
+        const std::size_t n = std::fread(in_.data(), 1, in_.size(), file_);
+        eof_ = n == 0;
+        in_buf_ = {in_.data(), n, 0};
+      }
+      const std::size_t before = out.pos;
+      if (ZSTD_isError(ZSTD_decompressStream(dctx_, &out, &in_buf_)))
+        throw core::OutputError(path_, "temporary sort file is corrupt");
+      if (eof_ && out.pos == before) break;  // nothing left in the file nor in zstd's buffers
+    }
+    if (out.pos % sizeof(Record) != 0) throw core::OutputError(path_, "temporary sort file is truncated");
+    count_ = out.pos / sizeof(Record);
+    at_ = 0;
+    return count_ > 0;
+  }
+
+  std::string path_;
+  std::FILE* file_;
+  ZSTD_DCtx* dctx_;
+  std::vector<char> in_;
+  ZSTD_inBuffer in_buf_{nullptr, 0, 0};
+  std::vector<Record> records_;
+  std::size_t at_ = 0, count_ = 0;
+  bool eof_ = false;
+};
+
+}  // namespace
+
+struct ExternalSort::State {
+  Axis axis;
+  std::string folder;
+  std::vector<std::string> run_paths;
+  std::vector<Record> memory_run;  // the whole input, when it fits in one run
+  std::size_t memory_at = 0;
+  std::vector<std::unique_ptr<RunReader>> readers;
+  struct Head {
+    Record record;
+    std::size_t run;
+  };
+  struct Later {
+    Axis axis;
+    bool operator()(const Head& a, const Head& b) const {
+      const double ka = key(a.record, axis), kb = key(b.record, axis);
+      return ka != kb ? ka > kb : a.record.position > b.record.position;
+    }
+  };
+  std::priority_queue<Head, std::vector<Head>, Later> heads{Later{Axis::z}};
+  std::uint64_t points = 0;
+
+  ~State() {
+    readers.clear();
+    if (!folder.empty()) {
+      std::error_code ec;
+      std::filesystem::remove_all(folder, ec);
+    }
+  }
+};
+
+ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFormat> format, Axis axis,
+                           const std::string& tmp_dir, std::uint64_t memory_limit_bytes,
+                           const core::ProgressCallback& progress)
+    : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.axis = axis;
+  s.heads = decltype(s.heads)(State::Later{axis});
+  const std::size_t capacity = std::max<std::uint64_t>(1024, memory_limit_bytes / (2 * sizeof(Record)));
+  auto reader = core::open_point_reader(input, format);
+  auto by_key = [axis](const Record& a, const Record& b) {
+    const double ka = key(a, axis), kb = key(b, axis);
+    return ka != kb ? ka < kb : a.position < b.position;
+  };
+  std::vector<Record> run;
+  run.reserve(std::min<std::size_t>(capacity, 1u << 20));
+  auto flush = [&] {
+    std::sort(run.begin(), run.end(), by_key);
+    if (s.folder.empty()) {
+      static std::atomic<unsigned> counter{0};
+      s.folder = (std::filesystem::path(tmp_dir) /
+                  ("convect-sort-" + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
+                     .string();
+      std::error_code ec;
+      if (!std::filesystem::create_directories(s.folder, ec))
+        throw core::OutputError(tmp_dir, "cannot create a temporary folder for sorting: " + ec.message());
+    }
+    s.run_paths.push_back(s.folder + "/run-" + std::to_string(s.run_paths.size()) + ".zst");
+    write_run(s.run_paths.back(), run);
+    run.clear();
+  };
+  core::PointBatch batch;
+  while (reader->read(batch, 1u << 16) > 0) {
+    for (const core::Vec3& p : batch.points) {
+      if (run.size() == capacity) flush();
+      run.push_back({p, s.points++});
+    }
+    if (progress) progress({"sort", reader->bytes_read(), reader->file_size()});
+  }
+  if (s.points == 0) throw core::InputError(input, "", "no points");
+  if (s.run_paths.empty()) {
+    std::sort(run.begin(), run.end(), by_key);
+    s.memory_run = std::move(run);
+    return;
+  }
+  if (!run.empty()) flush();
+  for (std::size_t i = 0; i < s.run_paths.size(); ++i) {
+    s.readers.push_back(std::make_unique<RunReader>(s.run_paths[i]));
+    Record r;
+    if (s.readers.back()->next(r)) s.heads.push({r, i});
+  }
+}
+
+ExternalSort::~ExternalSort() = default;
+
+std::size_t ExternalSort::read(std::vector<core::Vec3>& out, std::vector<std::uint32_t>& positions, std::size_t max) {
+  State& s = *state_;
+  out.clear();
+  positions.clear();
+  if (s.readers.empty()) {
+    for (; out.size() < max && s.memory_at < s.memory_run.size(); ++s.memory_at) {
+      out.push_back(s.memory_run[s.memory_at].point);
+      positions.push_back(static_cast<std::uint32_t>(s.memory_run[s.memory_at].position));
+    }
+    return out.size();
+  }
+  while (out.size() < max && !s.heads.empty()) {
+    const State::Head h = s.heads.top();
+    s.heads.pop();
+    out.push_back(h.record.point);
+    positions.push_back(static_cast<std::uint32_t>(h.record.position));
+    Record r;
+    if (s.readers[h.run]->next(r)) s.heads.push({r, h.run});
+  }
+  return out.size();
+}
+
+std::size_t ExternalSort::runs() const { return state_->readers.empty() ? 1 : state_->run_paths.size(); }
+std::uint64_t ExternalSort::points() const { return state_->points; }
+const std::string& ExternalSort::folder() const { return state_->folder; }
+
+}  // namespace convect::streaming

@@ -1,0 +1,103 @@
+// The out-of-core sort against std::stable_sort, across several compressed runs; its temporary
+// folder disappears on success and on error.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "../core/engine/test_points.hpp"
+#include "convect/core/error.hpp"
+#include "convect/streaming/external_sort.hpp"
+
+namespace convect::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A folder of its own under the system temporary folder, removed at the end.
+struct Scratch {
+  fs::path path = fs::temp_directory_path() / ("convect_sort_test_" + std::to_string(::getpid()));
+  Scratch() { fs::create_directories(path); }
+  ~Scratch() { fs::remove_all(path); }
+  std::string write(const std::string& name, const std::vector<Vec3>& points) const {
+    std::ofstream out(path / name);
+    out.precision(17);
+    for (const Vec3& p : points) out << p.x << ' ' << p.y << ' ' << p.z << '\n';
+    return (path / name).string();
+  }
+  std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
+};
+
+TEST(ExternalSort, MergedRunsEqualTheStableSort) {
+  Scratch dir;
+  auto points = random_in_cube(6000, 4);
+  for (int i = 0; i < 500; ++i) points[i * 11].y = 0.25;  // ties keep file order
+  const std::string file = dir.write("in.xyz", points);
+  std::vector<std::uint32_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return points[a].y < points[b].y; });
+
+  // 1024 records (32 bytes each, two buffers) per run: six runs.
+  streaming::ExternalSort sort(file, std::nullopt, streaming::Axis::y, dir.path.string(), 64 * 1024, {});
+  EXPECT_EQ(sort.runs(), 6u);
+  EXPECT_TRUE(fs::is_directory(sort.folder()));
+  std::vector<Vec3> batch;
+  std::vector<std::uint32_t> positions;
+  std::size_t at = 0;
+  while (sort.read(batch, positions, 777) > 0) {
+    for (std::size_t i = 0; i < batch.size(); ++i, ++at) {
+      ASSERT_EQ(positions[i], order[at]);
+      ASSERT_EQ(batch[i], points[order[at]]);
+    }
+  }
+  EXPECT_EQ(at, points.size());
+}
+
+TEST(ExternalSort, TemporaryFolderIsRemovedWhenDone) {
+  Scratch dir;
+  const std::string file = dir.write("in.xyz", random_in_cube(3000, 5));
+  std::string folder;
+  {
+    streaming::ExternalSort sort(file, std::nullopt, streaming::Axis::z, dir.path.string(), 32 * 1024, {});
+    folder = sort.folder();
+    EXPECT_EQ(dir.entries(), 2u);  // the input and the sort's folder
+  }
+  EXPECT_FALSE(fs::exists(folder));
+  EXPECT_EQ(dir.entries(), 1u);
+}
+
+TEST(ExternalSort, BadInputLeavesNoTemporaryFiles) {
+  Scratch dir;
+  auto points = random_in_cube(5000, 6);
+  const std::string file = dir.write("in.xyz", points);
+  std::ofstream(file, std::ios::app) << "1 2 nan\n";
+  EXPECT_THROW(streaming::ExternalSort(file, std::nullopt, streaming::Axis::z, dir.path.string(), 32 * 1024, {}),
+               core::InputError);
+  EXPECT_EQ(dir.entries(), 1u);
+}
+
+TEST(ExternalSort, UncreatableTemporaryFolderIsAnOutputError) {
+  Scratch dir;
+  const std::string file = dir.write("in.xyz", random_in_cube(3000, 8));
+  EXPECT_THROW(streaming::ExternalSort(file, std::nullopt, streaming::Axis::z, file + "/below-a-file", 32 * 1024, {}),
+               core::OutputError);
+  EXPECT_EQ(dir.entries(), 1u);
+}
+
+TEST(ExternalSort, SmallInputIsSortedInMemory) {
+  Scratch dir;
+  const auto points = random_in_cube(100, 7);
+  streaming::ExternalSort sort(dir.write("in.xyz", points), std::nullopt, streaming::Axis::x, dir.path.string(),
+                               std::uint64_t{1} << 30, {});
+  EXPECT_EQ(sort.runs(), 1u);
+  EXPECT_TRUE(sort.folder().empty());
+  std::vector<Vec3> batch;
+  std::vector<std::uint32_t> positions;
+  EXPECT_EQ(sort.read(batch, positions, 1000), 100u);
+  EXPECT_TRUE(std::is_sorted(batch.begin(), batch.end(), [](const Vec3& a, const Vec3& b) { return a.x < b.x; }));
+}
+
+}  // namespace
+}  // namespace convect::test
