@@ -1,5 +1,6 @@
 // `convect-sample`: the scan simulator. Writes an area-weighted random sample of an analytic
 // shape or of a mesh file, with noise and rotation, as a point file (.xyz, or .ply/.off/.obj).
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -19,7 +20,8 @@ const char* kHelp = R"(usage: convect-sample SOURCE OUTPUT [flags]
 
 Writes a seeded random sample of a surface, as a scanner would see it.
 
-SOURCE  an analytic shape: sphere, torus, two-spheres, cube; or a mesh file (.ply, .off, .obj)
+SOURCE  an analytic shape: sphere, torus, two-spheres, cube, terrain (open); or a mesh file
+        (.ply, .off, .obj)
         sampled area-weighted over its triangles
 OUTPUT  .xyz (text), .ply (binary), .off or .obj; written to a temporary file, then renamed
 
@@ -28,6 +30,7 @@ flags:
   --noise F      Gaussian noise, standard deviation F times the bounding-box diagonal (default 0)
   --rotate       apply a random rotation (seeded)
   --seed S       random seed (default 1)
+  --sort AXIS    write the points in the order a scanner sweeping x, y or z delivers them
   --help         this text
 )";
 
@@ -67,6 +70,7 @@ int main(int argc, char** argv) {
   try {
     tools::SampleOptions o;
     std::string source, output;
+    int sort_axis = -1;
     tools::Arguments args(argc, argv);
     while (args.next()) {
       const std::string a = args.current();
@@ -79,6 +83,10 @@ int main(int argc, char** argv) {
         o.noise = args.number(0);
       } else if (a == "--seed") {
         o.seed = static_cast<std::uint64_t>(args.number(0));
+      } else if (a == "--sort") {
+        const std::string axis = args.value();
+        if (axis != "x" && axis != "y" && axis != "z") throw tools::UsageError("--sort must be x, y or z");
+        sort_axis = axis[0] - 'x';
       } else if (a == "--rotate") {
         o.random_rotation = true;
       } else if (a.size() > 1 && a[0] == '-') {
@@ -96,6 +104,10 @@ int main(int argc, char** argv) {
     for (const std::string& s : tools::analytic_shapes()) analytic = analytic || s == source;
     core::Mesh cloud;
     cloud.vertices = analytic ? tools::sample_shape(source, o) : tools::sample_mesh(core::read_mesh(source), o);
+    if (sort_axis >= 0)
+      std::stable_sort(cloud.vertices.begin(), cloud.vertices.end(), [sort_axis](const core::Vec3& p, const core::Vec3& q) {
+        return (sort_axis == 0 ? p.x : sort_axis == 1 ? p.y : p.z) < (sort_axis == 0 ? q.x : sort_axis == 1 ? q.y : q.z);
+      });
     if (ends_with(output, ".xyz"))
       write_xyz(output, cloud.vertices);
     else

@@ -36,6 +36,19 @@ Vec3 torus_point(Rng& rng, double R, double r) {
   }
 }
 
+/// Area-weighted point of the height field z = h(x, y): uniform (x, y), accepted with
+/// probability sqrt(1 + |grad h|^2) / its maximum.
+Vec3 terrain_point(Rng& rng) {
+  std::uniform_real_distribution<double> u(-1, 1), accept(0, 1);
+  const double max_stretch = std::sqrt(1 + 0.45 * 0.45 + 0.3 * 0.3);
+  for (;;) {
+    const double x = u(rng), y = u(rng);
+    const double hx = 0.45 * std::cos(3 * x) * std::cos(2 * y), hy = -0.3 * std::sin(3 * x) * std::sin(2 * y);
+    if (accept(rng) * max_stretch > std::sqrt(1 + hx * hx + hy * hy)) continue;
+    return {x, y, 0.15 * std::sin(3 * x) * std::cos(2 * y)};
+  }
+}
+
 Vec3 cube_point(Rng& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   std::uniform_int_distribution<int> face(0, 5);
@@ -76,7 +89,7 @@ void perturb(std::vector<Vec3>& points, const SampleOptions& o, Rng& rng) {
 }  // namespace
 
 const std::vector<std::string>& analytic_shapes() {
-  static const std::vector<std::string> shapes{"sphere", "torus", "two-spheres", "cube"};
+  static const std::vector<std::string> shapes{"sphere", "torus", "two-spheres", "cube", "terrain"};
   return shapes;
 }
 
@@ -94,6 +107,8 @@ std::vector<Vec3> sample_shape(const std::string& shape, const SampleOptions& o)
       p = scale(unit_sphere_point(rng), u(rng) < 0.8 ? 1.0 : 0.5);
     } else if (shape == "cube") {
       p = cube_point(rng);
+    } else if (shape == "terrain") {
+      p = terrain_point(rng);
     } else {
       throw std::invalid_argument("unknown shape '" + shape + "'");
     }

@@ -18,7 +18,8 @@ struct SampleOptions {
 };
 
 /// The analytic shapes: "sphere" (radius 1), "torus" (radii 1 and 0.35, genus 1),
-/// "two-spheres" (concentric, radii 1 and 0.5), "cube" (side 2, sharp edges).
+/// "two-spheres" (concentric, radii 1 and 0.5), "cube" (side 2, sharp edges), "terrain" (the
+/// open height field z = 0.15 sin(3x) cos(2y) over [-1, 1]^2, with a square boundary).
 const std::vector<std::string>& analytic_shapes();
 
 /// Samples an analytic shape by name. Throws std::invalid_argument for an unknown name.

@@ -65,6 +65,16 @@ TEST(SurfaceSampler, MeshSamplesFollowTriangleAreas) {
   EXPECT_NEAR(double(first) / double(o.points), 0.25, 0.01);
 }
 
+TEST(SurfaceSampler, TerrainSamplesLieOnTheHeightField) {
+  tools::SampleOptions o;
+  o.points = 1000;
+  for (const core::Vec3& p : tools::sample_shape("terrain", o)) {
+    EXPECT_LE(std::fabs(p.x), 1.0);
+    EXPECT_LE(std::fabs(p.y), 1.0);
+    EXPECT_NEAR(p.z, 0.15 * std::sin(3 * p.x) * std::cos(2 * p.y), 1e-15);
+  }
+}
+
 TEST(SurfaceSampler, UnknownShapeAndEmptyMeshAreErrors) {
   EXPECT_THROW(tools::sample_shape("klein-bottle", {}), std::invalid_argument);
   EXPECT_THROW(tools::sample_mesh(core::Mesh{}, {}), std::invalid_argument);
