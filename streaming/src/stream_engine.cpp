@@ -2,7 +2,7 @@
 
 #include <cmath>
 #include <limits>
-#include <queue>
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -91,7 +91,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   bool finished = false;
   StreamStats stats;
   Patch patch;
-  std::priority_queue<Waiting, std::vector<Waiting>, std::greater<Waiting>> waiting;
+  std::vector<Waiting> waiting;  // a min-heap on threshold (std::push_heap with greater)
   std::vector<Vertex_handle> created, recheck;
   std::vector<Cell_handle> unsealed;
   std::vector<Cell_handle> scratch;
@@ -125,21 +125,22 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
   }
 }
 
-void StreamEngine::State::wait_for(Cell_handle c) { waiting.push({future.final_threshold(dt, c), c}); }
+void StreamEngine::State::wait_for(Cell_handle c) {
+  waiting.push_back({future.final_threshold(dt, c), c});
+  std::push_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
+}
 
 void StreamEngine::State::compact_waiting() {
   // Entries of destroyed or final cells pile up as slices retriangulate the front: drop them
   // when they outnumber the live waiting cells.
   const std::size_t live = dt.number_of_cells() - stats.final_cells;
   if (waiting.size() < 2 * live + 4096) return;
-  std::vector<Waiting> kept;
-  kept.reserve(live);
-  while (!waiting.empty()) {
-    const Waiting w = waiting.top();
-    waiting.pop();
-    if (dt.tds().cells().is_used(w.cell) && !convection->final(w.cell)) kept.push_back(w);
-  }
-  waiting = decltype(waiting)(std::greater<Waiting>(), std::move(kept));
+  waiting.erase(std::remove_if(waiting.begin(), waiting.end(),
+                               [&](const Waiting& w) {
+                                 return !dt.tds().cells().is_used(w.cell) || convection->final(w.cell);
+                               }),
+                waiting.end());
+  std::make_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
 }
 
 void StreamEngine::State::advance() {
@@ -173,9 +174,10 @@ void StreamEngine::State::advance() {
 
 void StreamEngine::State::update_finality() {
   std::vector<Cell_handle> retry;
-  while (!waiting.empty() && (future.empty() || waiting.top().threshold < bound)) {
-    const Waiting w = waiting.top();
-    waiting.pop();
+  while (!waiting.empty() && (future.empty() || waiting.front().threshold < bound)) {
+    std::pop_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
+    const Waiting w = waiting.back();
+    waiting.pop_back();
     if (!dt.tds().cells().is_used(w.cell) || convection->final(w.cell)) continue;
     if (!future.cell_is_final(dt, w.cell)) {
       retry.push_back(w.cell);  // the estimate was low: look again after the next slice
@@ -191,7 +193,10 @@ void StreamEngine::State::update_finality() {
       unsealed.push_back(w.cell);
     }
   }
-  for (Cell_handle c : retry) waiting.push({bound, c});
+  for (Cell_handle c : retry) {
+    waiting.push_back({bound, c});
+    std::push_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
+  }
   compact_waiting();
 }
 
