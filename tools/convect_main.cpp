@@ -92,6 +92,9 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"triangles\": " << s.engine.triangles << ",\n"
     << "  \"thin_facets\": " << s.engine.thin_facets << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
+    << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
+    << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"
+    << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"
     << "  \"sorted_runs\": " << s.sorted_runs << ",\n"
     << "  \"max_open_output_vertices\": " << s.max_open_vertices << ",\n"
     << "  \"seconds\": {\"first_pass\": " << s.first_pass_seconds << ", \"sort\": " << s.sort_seconds

@@ -26,6 +26,7 @@ constexpr std::uint16_t kMark = 1u << 11;    // scratch: reachable in the sealin
 constexpr std::uint8_t kAnnounced = 1;  // sent in some patch's new_vertices
 constexpr std::uint8_t kRetired = 2;    // no later triangle uses it
 constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
+constexpr std::uint8_t kAnchor = 8;     // never evicted: keeps the triangulation three-dimensional
 
 /// A cell that is not final yet, with the bound expected to make it final. The cell may be
 /// destroyed meanwhile and its memory reused by another cell: that one has an entry of its own,
@@ -68,15 +69,22 @@ struct StreamEngine::State final : core::ConvectionObserver {
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
   bool retirable(Vertex_handle v);
+  bool decided(Cell_handle c, int i) const;
+  bool dead(Cell_handle c) const;
+  bool evictable(Vertex_handle v);
+  void evict(Vertex_handle v);
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
   void touch(Vertex_handle v);
+  void touch_cell(Cell_handle c);
   void touch_facet(const core::HalfFacet& h);
   void after_reject(const core::HalfFacet& h) override;
   void after_collapse(const core::HalfFacet& h) override { touch_facet(h); }
-  void after_open(const core::HalfFacet& h) override {
-    for (int i = 0; i < 4; ++i) touch(h.hidden()->vertex(i));
-  }
+  void after_open(const core::HalfFacet& h) override { touch_facet(h); }
   Patch take_patch();
+
+  /// Eviction needs every rho that a freed vertex could change to be final already; the density
+  /// rule does not track that, so with it on, nothing is evicted.
+  bool evicting() const { return options.pocket_ratio == 0; }
 
   bool candidate(Cell_handle c) const {
     return !dt.is_infinite(c) && convection->final(c) && !convection->swept(c) && !(c->info().bits & kSealed);
@@ -95,6 +103,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::vector<Vertex_handle> created, recheck;
   std::vector<Cell_handle> unsealed;
   std::vector<Cell_handle> scratch;
+  /// Final cells in the triangulation, those left by evictions included.
+  std::size_t final_alive = 0;
 };
 
 void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double next_lower_bound,
@@ -133,7 +143,7 @@ void StreamEngine::State::wait_for(Cell_handle c) {
 void StreamEngine::State::compact_waiting() {
   // Entries of destroyed or final cells pile up as slices retriangulate the front: drop them
   // when they outnumber the live waiting cells.
-  const std::size_t live = dt.number_of_cells() - stats.final_cells;
+  const std::size_t live = dt.number_of_cells() - final_alive;
   if (waiting.size() < 2 * live + 4096) return;
   waiting.erase(std::remove_if(waiting.begin(), waiting.end(),
                                [&](const Waiting& w) {
@@ -149,6 +159,7 @@ void StreamEngine::State::advance() {
     convection = std::make_unique<Convection>(dt, core::ConvectionParams{options.pocket_ratio, options.pocket_k},
                                               Convection::Regime::streaming, &density);
     for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) wait_for(c);
+    for (int i = 0; i < 4; ++i) dt.finite_cells_begin()->vertex(i)->info().flags |= kAnchor;
   } else {
     // Every cell this slice created is incident to a vertex it created.
     std::vector<Cell_handle> fresh;
@@ -185,6 +196,7 @@ void StreamEngine::State::update_finality() {
     }
     convection->finalize(w.cell);
     ++stats.final_cells;
+    ++final_alive;
     // A final cell blocks retirement until it is swept or sealed, and those events touch its
     // vertices; an infinite cell is swept right away.
     if (dt.is_infinite(w.cell)) {
@@ -245,9 +257,10 @@ void StreamEngine::State::seal() {
       continue;
     }
     t->info().bits |= kSealed;
-    for (int i = 0; i < 4; ++i) touch(t->vertex(i));
+    touch_cell(t);
     for (int i = 0; i < 4; ++i) {
       Cell_handle s = t->neighbor(i);
+      touch_cell(s);  // its facet toward t is decided now
       if (convection->swept(s) && convection->rejected(s, s->index(t))) emit(core::outward_facet(t, i), false);
     }
   }
@@ -256,13 +269,19 @@ void StreamEngine::State::seal() {
 
 void StreamEngine::State::touch(Vertex_handle v) {
   std::uint8_t& f = v->info().flags;
-  if (dt.is_infinite(v) || (f & (kQueued | kRetired))) return;
+  if (dt.is_infinite(v) || (f & kQueued) || ((f & kRetired) && !evicting())) return;
   f |= kQueued;
   recheck.push_back(v);
 }
 
+void StreamEngine::State::touch_cell(Cell_handle c) {
+  for (int i = 0; i < 4; ++i) touch(c->vertex(i));
+}
+
 void StreamEngine::State::touch_facet(const core::HalfFacet& h) {
-  for (int k = 0; k < 3; ++k) touch(h.vertex(k));
+  // A decision on a facet may retire its vertices and free the two cells, hence all five.
+  touch_cell(h.cell);
+  touch(h.hidden()->vertex(h.hidden()->index(h.cell)));
 }
 
 void StreamEngine::State::after_reject(const core::HalfFacet& h) {
@@ -298,37 +317,88 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
   ++stats.triangles;
 }
 
+bool StreamEngine::State::decided(Cell_handle c, int i) const {
+  // Facet i of a swept cell c is decided when no later step of the convection crosses, tests or
+  // writes it: it is open, or lies between two infinite cells, or was rejected from c and its
+  // other side is sealed or has rejected it too.
+  if (convection->open(c, i)) return true;
+  bool infinite_facet = false;
+  for (int k = 1; k < 4; ++k) infinite_facet = infinite_facet || dt.is_infinite(c->vertex((i + k) & 3));
+  if (infinite_facet) return true;
+  if (!convection->rejected(c, i)) return false;
+  Cell_handle n = c->neighbor(i);
+  return convection->swept(n) ? convection->rejected(n, n->index(c)) : (n->info().bits & kSealed) != 0;
+}
+
 bool StreamEngine::State::retirable(Vertex_handle v) {
   // No later triangle uses v when every cell around it is final and swept or sealed, and every
-  // facet through it between a swept cell and another cell has had its fate decided.
+  // facet through it between a swept cell and another cell is decided.
   scratch.clear();
   dt.incident_cells(v, std::back_inserter(scratch));
   for (Cell_handle c : scratch) {
     if (!convection->final(c)) return false;
     if (c->info().bits & kSealed) continue;
     if (!convection->swept(c)) return false;
-    for (int i = 0; i < 4; ++i) {
-      if (c->vertex(i) == v) continue;
-      bool infinite_facet = false;
-      for (int k = 1; k < 4; ++k) infinite_facet = infinite_facet || dt.is_infinite(c->vertex((i + k) & 3));
-      if (infinite_facet || convection->open(c, i)) continue;
-      if (!convection->rejected(c, i)) return false;
-      Cell_handle n = c->neighbor(i);
-      if (convection->swept(n) ? !convection->rejected(n, n->index(c)) : !(n->info().bits & kSealed)) return false;
-    }
+    for (int i = 0; i < 4; ++i)
+      if (c->vertex(i) != v && !decided(c, i)) return false;
   }
   return true;
 }
 
+bool StreamEngine::State::dead(Cell_handle c) const {
+  // A final cell no later step reads: swept with its four facets decided, or sealed with every
+  // swept neighbour's half-facet toward it rejected (and no neighbour that may still be swept).
+  if (!convection->final(c)) return false;
+  if (convection->swept(c)) {
+    for (int i = 0; i < 4; ++i)
+      if (!decided(c, i)) return false;
+    return true;
+  }
+  if (!(c->info().bits & kSealed)) return false;
+  for (int i = 0; i < 4; ++i) {
+    Cell_handle n = c->neighbor(i);
+    if (n->info().bits & kSealed) continue;
+    if (!convection->swept(n) || !convection->rejected(n, n->index(c))) return false;
+  }
+  return true;
+}
+
+bool StreamEngine::State::evictable(Vertex_handle v) {
+  if (v->info().flags & kAnchor) return false;
+  scratch.clear();
+  dt.incident_cells(v, std::back_inserter(scratch));
+  return std::all_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return dead(c); });
+}
+
+void StreamEngine::State::evict(Vertex_handle v) {
+  // Every cell around v is final, so no later point conflicts with them and v never gains a
+  // cell: the triangulation without v holds every cell of the full one that avoids v, and
+  // fills the region of v's cells with cells no later point conflicts with either (they lie
+  // below the bound). Those fillers are marked final and sealed: inert, like the cells they
+  // stand for, whose facets are all decided.
+  const std::size_t removed = scratch.size();  // evictable(v) listed v's cells
+  scratch.clear();
+  dt.remove_and_give_new_cells(v, std::back_inserter(scratch));
+  for (Cell_handle c : scratch) c->info().bits = core::Convection::kFinal | kSealed;
+  final_alive = final_alive - removed + scratch.size();
+  ++stats.evicted_vertices;
+}
+
 void StreamEngine::State::retire() {
   for (Vertex_handle v : recheck) {
-    v->info().flags &= ~kQueued;
-    if (!retirable(v)) continue;
-    v->info().flags |= kRetired;
-    ++stats.retired_vertices;
-    if (v->info().flags & kAnnounced) patch.retired.push_back(v->info().id);
+    std::uint8_t& f = v->info().flags;
+    f &= ~kQueued;
+    if (!(f & kRetired)) {
+      if (!retirable(v)) continue;
+      f |= kRetired;
+      ++stats.retired_vertices;
+      if (f & kAnnounced) patch.retired.push_back(v->info().id);
+    }
+    if (evicting() && evictable(v)) evict(v);
   }
   recheck.clear();
+  stats.peak_vertices = std::max<std::uint64_t>(stats.peak_vertices, dt.number_of_vertices());
+  stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
 }
 
 Patch StreamEngine::State::take_patch() {
@@ -371,7 +441,7 @@ Patch StreamEngine::finish() {
   ++s.stats.slices;
   s.future.close();
   s.advance();
-  const std::uint64_t unretired = s.dt.number_of_vertices() - s.stats.retired_vertices;
+  const std::uint64_t unretired = s.dt.number_of_vertices() + s.stats.evicted_vertices - s.stats.retired_vertices;
   if (!s.waiting.empty() || unretired != 0 || !s.unsealed.empty() || s.convection->pending() != 0)
     throw std::logic_error("stream finished with undecided cells or vertices: waiting " + std::to_string(s.waiting.size()) +
                            ", unretired " + std::to_string(unretired) + ", unsealed " +

@@ -54,6 +54,7 @@ struct PatchChecker {
   std::set<std::uint64_t> retired;
   std::multiset<Triangle> triangles;
   std::size_t before_finish = 0;
+  streaming::StreamStats last_slice, stats;  // after the last slice, after finish()
 
   void take(const streaming::Patch& p) {
     for (const auto& v : p.new_vertices) {
@@ -106,9 +107,11 @@ PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size
   }
   EXPECT_EQ(at, points.size()) << "slicing does not cover the input";
   checker.before_finish = checker.triangles.size();
+  checker.last_slice = engine.stats();
   checker.take(engine.finish());
   EXPECT_EQ(checker.retired.size(), checker.announced.size()) << "finish leaves vertices unretired";
-  EXPECT_EQ(engine.stats().triangles, checker.triangles.size());
+  checker.stats = engine.stats();
+  EXPECT_EQ(checker.stats.triangles, checker.triangles.size());
   return checker;
 }
 
@@ -184,6 +187,27 @@ TEST(ExactStream, OpenSheetIsEmittedBeforeTheEnd) {
   const auto points = sorted_along(random_patch(1500, 7, 0.01), Axis::x);
   const PatchChecker got = stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::raw, 0);
   EXPECT_GT(got.before_finish, got.triangles.size() / 3) << got.before_finish << " of " << got.triangles.size();
+}
+
+TEST(ExactStream, EvictsWhatNoDecisionCanReach) {
+  // Behind the sweep, vertices whose cells have all their decisions made leave the
+  // triangulation while the stream goes on; the result still equals the in-core one. (Points
+  // filling a cube: their hull is certain early, so most cells settle behind the sweep.)
+  const auto points = sorted_along(random_in_cube(3000, 8), Axis::x);
+  const PatchChecker got = stream(points, equal_slices(points.size(), 30), Axis::x, core::SurfaceMode::raw, 0);
+  EXPECT_TRUE(got.triangles == in_core(points, core::SurfaceMode::raw, 0));
+  EXPECT_GT(got.last_slice.evicted_vertices, points.size() / 4);
+  EXPECT_LT(got.stats.peak_vertices, points.size() * 3 / 4);
+  EXPECT_EQ(got.stats.vertices + got.stats.evicted_vertices, points.size() - got.stats.duplicates_merged);
+}
+
+TEST(ExactStream, DensityRuleKeepsEveryVertex) {
+  // A freed vertex could still be among the k nearest neighbours of a vertex whose rho is not
+  // final: with the density rule on, nothing is evicted.
+  const auto points = sorted_along(random_patch(1500, 8, 0.01), Axis::x);
+  const PatchChecker got = stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::raw, 2.0);
+  EXPECT_EQ(got.stats.evicted_vertices, 0u);
+  EXPECT_EQ(got.stats.peak_vertices, points.size() - got.stats.duplicates_merged);
 }
 
 }  // namespace

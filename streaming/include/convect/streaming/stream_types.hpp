@@ -60,13 +60,16 @@ struct StreamStats {
   std::uint64_t slices = 0;
   std::uint64_t points = 0;              // accepted points, duplicates included
   std::uint64_t duplicates_merged = 0;
-  std::uint64_t vertices = 0;            // in the triangulation
+  std::uint64_t vertices = 0;            // in the triangulation now
   std::uint64_t final_cells = 0;         // cells marked final so far
   std::uint64_t pending_half_facets = 0; // waiting for a final cell or rho
   std::uint64_t unsealed_cells = 0;      // final, unswept, not yet known never to be swept
   std::uint64_t triangles = 0;           // emitted
   std::uint64_t thin_facets = 0;         // emitted thin facets (raw mode)
   std::uint64_t retired_vertices = 0;
+  std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed
+  std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
+  std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
 };
 
 }  // namespace convect::streaming
