@@ -3,6 +3,8 @@ add_library(convect_streaming STATIC
   src/future_region.cpp
   src/streaming_density.cpp
   src/stream_engine.cpp
+  src/slice_source.cpp
+  src/patch_writer.cpp
   src/file_stream.cpp
   src/external_sort.cpp
 )

@@ -2,7 +2,7 @@
 add_library(convect_tools_support STATIC surface_sampler.cpp)
 target_link_libraries(convect_tools_support PUBLIC convect_core)
 
-add_executable(convect convect_main.cpp cli_options.cpp)
+add_executable(convect convect_main.cpp cli_options.cpp shared_flags.cpp)
 target_link_libraries(convect PRIVATE convect_streaming)
 
 add_executable(convect-sample convect_sample_main.cpp)

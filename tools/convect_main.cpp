@@ -109,16 +109,9 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   const auto start = Clock::now();
   tools::ProgressPrinter progress(!o.quiet);
   streaming::FileStreamOptions so;
-  so.input = o.input;
-  so.input_format = o.input_format;
+  so.source = tools::slice_source_options(o, o.input);
   so.output = o.output;
   so.output_format = format;
-  so.axis = o.axis;
-  so.slice_points = o.slice_points;
-  so.slice_thickness = o.slice_thickness;
-  so.bounds = o.bounds;
-  so.tmp_dir = o.tmp_dir;
-  so.memory_limit_bytes = o.memory_limit_mb << 20;
   so.mode = o.mode;
   so.pocket_ratio = o.pocket_ratio;
   so.pocket_k = o.pocket_k;

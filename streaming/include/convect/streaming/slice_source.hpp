@@ -1,0 +1,72 @@
+#pragma once
+// A point file cut into the slices a scanner would send (paper 001 section 3.2): read in
+// batches, in sweep order (the file itself when it is sorted, its out-of-core sort otherwise),
+// with the promise each slice makes about the points after it. Shared by `convect --stream`
+// and `convect-replay`, so that both send the same slices.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "convect/core/point_reader.hpp"
+#include "convect/core/progress.hpp"
+#include "convect/streaming/stream_types.hpp"
+
+namespace convect::streaming {
+
+struct SliceSourceOptions {
+  std::string input;
+  std::optional<core::PointFormat> input_format;
+  Axis axis = Axis::z;
+  /// Points per slice (used when slice_thickness is 0).
+  std::uint64_t slice_points = 50000;
+  /// When > 0, slices are bands of this thickness along the axis instead.
+  double slice_thickness = 0;
+  /// The bounding box; when absent, a first pass over the file computes it and checks whether
+  /// the file is sorted along the axis. A given box means the file is taken as sorted.
+  std::optional<Box> bounds;
+  /// Where an unsorted file is sorted out of core, and how much memory a sorted run may take.
+  std::string tmp_dir;
+  std::uint64_t memory_limit_bytes = std::uint64_t{1} << 30;
+};
+
+/// One slice: its points, their ids (positions in the file, given only when the file was
+/// sorted: otherwise the stream position is the file position), and the promise that no later
+/// point lies below `next_lower_bound` along the axis.
+struct Slice {
+  std::vector<core::Vec3> points;
+  std::vector<std::uint32_t> ids;
+  double next_lower_bound = 0;
+};
+
+class SliceSource {
+ public:
+  /// Runs the first pass and the sort. Throws core::InvalidInput for a bad slice size,
+  /// core::InputError for an unreadable or empty file, core::OutputError when the temporary
+  /// files cannot be written. `progress` hears "first pass" and "sort" (bytes).
+  SliceSource(const SliceSourceOptions& o, const core::ProgressCallback& progress);
+  ~SliceSource();
+  SliceSource(const SliceSource&) = delete;
+  SliceSource& operator=(const SliceSource&) = delete;
+
+  /// Fills `out` with the next slice; false at the end of the file. Throws core::InputError for
+  /// a file given a box that is not sorted along the axis.
+  bool next(Slice& out);
+
+  const Box& bounds() const;
+  /// Points in the file (0 when a given box skipped the first pass).
+  std::uint64_t total_points() const;
+  /// Points handed out so far.
+  std::uint64_t points_read() const;
+  /// 0 when the file was already sorted.
+  std::uint64_t sorted_runs() const;
+  double first_pass_seconds() const;
+  double sort_seconds() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace convect::streaming

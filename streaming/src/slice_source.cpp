@@ -1,0 +1,145 @@
+#include "convect/streaming/slice_source.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "convect/core/error.hpp"
+#include "convect/streaming/external_sort.hpp"
+
+namespace convect::streaming {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t kBatch = 1u << 16;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double coord(const core::Vec3& p, Axis a) { return a == Axis::x ? p.x : a == Axis::y ? p.y : p.z; }
+const char* axis_name(Axis a) { return a == Axis::x ? "x" : a == Axis::y ? "y" : "z"; }
+
+std::string format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// First pass: the bounding box, the point count, and whether the file is sorted.
+Box scan(const SliceSourceOptions& o, std::uint64_t& count, bool& sorted, const core::ProgressCallback& progress) {
+  auto reader = core::open_point_reader(o.input, o.input_format);
+  core::PointBatch batch;
+  Box b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+  double last = -INFINITY;
+  count = 0;
+  sorted = true;
+  while (reader->read(batch, kBatch) > 0) {
+    for (const core::Vec3& p : batch.points) {
+      const double c = coord(p, o.axis);
+      sorted = sorted && c >= last;
+      last = c;
+      b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
+      b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
+      ++count;
+    }
+    if (progress) progress({"first pass", reader->bytes_read(), reader->file_size()});
+  }
+  if (count == 0) throw core::InputError(o.input, "", "no points");
+  return b;
+}
+
+}  // namespace
+
+struct SliceSource::State {
+  SliceSourceOptions options;
+  Box bounds;
+  std::uint64_t total = 0, read = 0, runs = 0;
+  double first_pass_seconds = 0, sort_seconds = 0;
+  std::unique_ptr<ExternalSort> sorter;
+  std::unique_ptr<core::PointReader> reader;
+  core::PointBatch batch;
+  std::vector<std::uint32_t> positions;  // file positions of a sorted batch
+  std::size_t at = 0;                    // next point of `batch`
+  double band_top = -INFINITY;           // slice_thickness: the current slice holds points below it
+  double last = -INFINITY;               // the previous point's coordinate, to catch an unsorted file
+  bool done = false;
+
+  bool refill() {
+    at = 0;
+    const std::size_t n = sorter ? sorter->read(batch.points, positions, kBatch) : reader->read(batch, kBatch);
+    return n > 0;
+  }
+};
+
+SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallback& progress)
+    : state_(std::make_unique<State>()) {
+  if (o.slice_thickness == 0 && o.slice_points == 0) throw core::InvalidInput("slice size must be positive");
+  if (!(o.slice_thickness >= 0) || !std::isfinite(o.slice_thickness))
+    throw core::InvalidInput("slice thickness must be a finite number >= 0");
+  State& s = *state_;
+  s.options = o;
+  auto t0 = Clock::now();
+  bool sorted = true;
+  s.bounds = o.bounds ? *o.bounds : scan(o, s.total, sorted, progress);
+  s.first_pass_seconds = seconds_since(t0);
+  t0 = Clock::now();
+  if (sorted) {
+    s.reader = core::open_point_reader(o.input, o.input_format);
+  } else {
+    s.sorter = std::make_unique<ExternalSort>(o.input, o.input_format, o.axis,
+                                              o.tmp_dir.empty() ? std::filesystem::temp_directory_path().string() : o.tmp_dir,
+                                              o.memory_limit_bytes, progress);
+    s.runs = s.sorter->runs();
+  }
+  s.sort_seconds = seconds_since(t0);
+}
+
+SliceSource::~SliceSource() = default;
+
+bool SliceSource::next(Slice& out) {
+  State& s = *state_;
+  const SliceSourceOptions& o = s.options;
+  out.points.clear();
+  out.ids.clear();
+  if (s.done) return false;
+  for (;;) {
+    if (s.at == s.batch.points.size() && !s.refill()) break;
+    const core::Vec3& p = s.batch.points[s.at];
+    const double c = coord(p, o.axis);
+    if (c < s.last)
+      throw core::InputError(o.input, "point " + std::to_string(s.read),
+                             std::string("not sorted along ") + axis_name(o.axis) + ": " + format(c) + " follows " +
+                                 format(s.last) +
+                                 " (a file streamed with a given bounding box must be sorted; without one it is sorted out of core)");
+    if (o.slice_thickness > 0) {
+      if (s.band_top == -INFINITY) s.band_top = c + o.slice_thickness;
+      if (c >= s.band_top) {
+        out.next_lower_bound = s.band_top;
+        s.band_top += o.slice_thickness * std::floor((c - s.band_top) / o.slice_thickness + 1);
+        return true;  // p opens the next slice
+      }
+    }
+    s.last = c;
+    out.points.push_back(p);
+    if (s.sorter) out.ids.push_back(s.positions[s.at]);
+    ++s.at;
+    ++s.read;
+    if (o.slice_thickness == 0 && out.points.size() == o.slice_points) {
+      out.next_lower_bound = c;  // no later point lies below c
+      return true;
+    }
+  }
+  s.done = true;
+  if (s.read == 0) throw core::InputError(o.input, "", "no points");
+  if (out.points.empty()) return false;
+  out.next_lower_bound = coord(out.points.back(), o.axis);
+  return true;
+}
+
+const Box& SliceSource::bounds() const { return state_->bounds; }
+std::uint64_t SliceSource::total_points() const { return state_->total; }
+std::uint64_t SliceSource::points_read() const { return state_->read; }
+std::uint64_t SliceSource::sorted_runs() const { return state_->runs; }
+double SliceSource::first_pass_seconds() const { return state_->first_pass_seconds; }
+double SliceSource::sort_seconds() const { return state_->sort_seconds; }
+
+}  // namespace convect::streaming

@@ -1,0 +1,116 @@
+#include "shared_flags.hpp"
+
+#include <cmath>
+
+namespace convect::tools {
+namespace {
+
+std::optional<core::PointFormat> parse_point_format(const std::string& name) {
+  if (name == "ply") return core::PointFormat::ply;
+  if (name == "xyz") return core::PointFormat::xyz;
+  if (name == "off") return core::PointFormat::off;
+  if (name == "obj") return core::PointFormat::obj;
+  return std::nullopt;
+}
+
+/// "xmin,ymin,zmin,xmax,ymax,zmax".
+streaming::Box parse_box(const std::string& text) {
+  double v[6];
+  std::size_t at = 0;
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t comma = i < 5 ? text.find(',', at) : text.size();
+    if (comma == std::string::npos) throw UsageError("--bbox expects xmin,ymin,zmin,xmax,ymax,zmax");
+    v[i] = parse_number("--bbox", text.substr(at, comma - at));
+    at = comma + 1;
+  }
+  if (v[0] > v[3] || v[1] > v[4] || v[2] > v[5]) throw UsageError("--bbox: a minimum exceeds its maximum");
+  return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
+}
+
+}  // namespace
+
+bool parse_shared_flag(Arguments& args, SharedFlags& f) {
+  const std::string arg = args.current();
+  if (arg == "--raw") {
+    f.mode = core::SurfaceMode::raw;
+  } else if (arg == "--pocket-ratio") {
+    f.pocket_ratio = parse_number(arg, args.value());
+    if (f.pocket_ratio < 0) throw UsageError("--pocket-ratio must be >= 0");
+  } else if (arg == "--pocket-k") {
+    const double k = parse_number(arg, args.value());
+    if (k < 1 || k > 64 || k != std::floor(k)) throw UsageError("--pocket-k must be an integer in [1, 64]");
+    f.pocket_k = static_cast<int>(k);
+  } else if (arg == "--format") {
+    const std::string name = args.value();
+    f.output_format = core::parse_mesh_format(name);
+    if (!f.output_format) throw UsageError("unknown output format '" + name + "' (ply, ply-ascii, off, obj)");
+  } else if (arg == "--input-format") {
+    const std::string name = args.value();
+    f.input_format = parse_point_format(name);
+    if (!f.input_format) throw UsageError("unknown input format '" + name + "' (ply, xyz, off, obj)");
+  } else if (arg == "--slice-points") {
+    const double n = parse_number(arg, args.value());
+    if (n < 1 || n != std::floor(n)) throw UsageError("--slice-points must be a positive integer");
+    f.slice_points = static_cast<std::uint64_t>(n);
+  } else if (arg == "--slice-thickness") {
+    f.slice_thickness = parse_number(arg, args.value());
+    if (f.slice_thickness <= 0) throw UsageError("--slice-thickness must be > 0");
+  } else if (arg == "--axis") {
+    const std::string a = args.value();
+    if (a != "x" && a != "y" && a != "z") throw UsageError("--axis must be x, y or z");
+    f.axis = a == "x" ? streaming::Axis::x : a == "y" ? streaming::Axis::y : streaming::Axis::z;
+  } else if (arg == "--tmp-dir") {
+    f.tmp_dir = args.value();
+  } else if (arg == "--memory-limit") {
+    const double mb = parse_number(arg, args.value());
+    if (mb < 1 || mb != std::floor(mb)) throw UsageError("--memory-limit must be a whole number of MB >= 1");
+    f.memory_limit_mb = static_cast<std::uint64_t>(mb);
+  } else if (arg == "--bbox") {
+    f.bounds = parse_box(args.value());
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string reconstruction_flags_help() {
+  return R"(  --raw                 write the raw convection result exactly as defined (surface facets and
+                        thin facets; see README "Raw mode"); default: the surface without its
+                        thin facets
+  --pocket-ratio A      density rule of paper section 3.5: a facet whose diametral radius exceeds
+                        A times the smallest rho of its vertices is opened too; 0 (default)
+                        disables it
+  --pocket-k K          rho(v) is the distance from v to its K-th nearest other point (default 4)
+  --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
+                        extension)
+  --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
+)";
+}
+
+std::string slicing_flags_help() {
+  return R"(  --slice-points N      points per slice (default 50000)
+  --slice-thickness T   slices are bands of thickness T along the axis instead
+  --axis x|y|z          the sweep axis (default z)
+  --bbox X0,Y0,Z0,X1,Y1,Z1
+                        the bounding box of the points; without it a first pass over INPUT
+                        computes it and checks the order (with it, INPUT must be sorted)
+  --tmp-dir DIR         where to sort an unsorted INPUT (default: the system's temporary
+                        folder); the files are removed on success and on error
+  --memory-limit MB     memory for one sorted run (default 1024)
+)";
+}
+
+streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const std::string& input) {
+  streaming::SliceSourceOptions o;
+  o.input = input;
+  o.input_format = f.input_format;
+  o.axis = f.axis;
+  o.slice_points = f.slice_points;
+  o.slice_thickness = f.slice_thickness;
+  o.bounds = f.bounds;
+  o.tmp_dir = f.tmp_dir;
+  o.memory_limit_bytes = f.memory_limit_mb << 20;
+  return o;
+}
+
+}  // namespace convect::tools

@@ -1,0 +1,42 @@
+#pragma once
+// The flags `convect` and `convect-replay` share: reconstruction parameters, file formats and
+// the slicing of a file into a stream, parsed and documented once.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "arguments.hpp"
+#include "convect/core/mesh_io.hpp"
+#include "convect/core/point_reader.hpp"
+#include "convect/core/reconstruct.hpp"
+#include "convect/streaming/slice_source.hpp"
+
+namespace convect::tools {
+
+struct SharedFlags {
+  std::optional<core::PointFormat> input_format;
+  std::optional<core::MeshFormat> output_format;
+  core::SurfaceMode mode = core::SurfaceMode::surface;
+  double pocket_ratio = 0;
+  int pocket_k = 4;
+  std::uint64_t slice_points = 50000;
+  double slice_thickness = 0;
+  streaming::Axis axis = streaming::Axis::z;
+  std::optional<streaming::Box> bounds;
+  std::string tmp_dir;
+  std::uint64_t memory_limit_mb = 1024;
+};
+
+/// When args.current() is a shared flag, consumes it (and its value) into `f` and returns true.
+/// Throws UsageError for a bad value.
+bool parse_shared_flag(Arguments& args, SharedFlags& f);
+
+/// Help lines for the reconstruction and format flags.
+std::string reconstruction_flags_help();
+/// Help lines for the slicing flags.
+std::string slicing_flags_help();
+
+/// How `input` is cut into slices under these flags.
+streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const std::string& input);
+
+}  // namespace convect::tools
