@@ -23,6 +23,8 @@ find_package(CGAL REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(streaming)
+add_subdirectory(proto)
+add_subdirectory(server)
 add_subdirectory(tools)
 
 enable_testing()

@@ -11,3 +11,9 @@ target_link_libraries(convect-sample PRIVATE convect_tools_support)
 add_executable(convect-bench convect_bench_main.cpp)
 target_link_libraries(convect-bench PRIVATE convect_tools_support)
 target_precompile_headers(convect-bench REUSE_FROM convect_core)
+
+add_executable(convectd convectd_main.cpp)
+target_link_libraries(convectd PRIVATE convect_server)
+
+add_executable(convect-replay replay_main.cpp replay_client.cpp shared_flags.cpp)
+target_link_libraries(convect-replay PRIVATE convect_proto)

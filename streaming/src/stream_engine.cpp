@@ -454,6 +454,12 @@ StreamStats StreamEngine::stats() const {
   out.vertices = state_->dt.number_of_vertices();
   out.pending_half_facets = state_->convection ? state_->convection->pending() : 0;
   out.unsealed_cells = state_->unsealed.size();
+  const State& s = *state_;
+  out.memory_bytes = s.dt.tds().cells().capacity() * sizeof(core::Delaunay::Cell) +
+                     s.dt.tds().vertices().capacity() * sizeof(core::Delaunay::Vertex) +
+                     s.waiting.capacity() * sizeof(Waiting) +
+                     (s.unsealed.capacity() + s.scratch.capacity()) * sizeof(Cell_handle) +
+                     (s.created.capacity() + s.recheck.capacity()) * sizeof(Vertex_handle);
   return out;
 }
 

@@ -69,6 +69,7 @@ struct StreamStats {
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
+  std::uint64_t memory_bytes = 0;        // estimated: the triangulation's storage and the queues
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
 };
 

@@ -1,0 +1,71 @@
+#include "convect/proto/connection.hpp"
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/write.hpp>
+#include <charconv>
+
+namespace convect::proto {
+
+namespace asio = boost::asio;
+
+std::pair<std::string, std::uint16_t> split_address(const std::string& address) {
+  const std::size_t colon = address.rfind(':');
+  unsigned port = 0;
+  if (colon == std::string::npos || colon == 0) throw core::InvalidInput("'" + address + "' is not HOST:PORT");
+  const char* end = address.data() + address.size();
+  auto [ptr, ec] = std::from_chars(address.data() + colon + 1, end, port);
+  if (ec != std::errc() || ptr != end || port > 65535) throw core::InvalidInput("'" + address + "' has no valid port");
+  return {address.substr(0, colon), static_cast<std::uint16_t>(port)};
+}
+
+Connection::Connection(const std::string& address) : socket_(io_) {
+  const auto [host, port] = split_address(address);
+  boost::system::error_code ec;
+  asio::ip::tcp::resolver resolver(io_);
+  const auto endpoints = resolver.resolve(host, std::to_string(port), ec);
+  if (!ec) asio::connect(socket_, endpoints, ec);
+  if (ec) throw core::Error("cannot connect to " + address + ": " + ec.message());
+  socket_.set_option(asio::ip::tcp::no_delay(true));
+}
+
+void Connection::send(const ClientMessage& message) {
+  const std::string frame = encode_frame(message, compress_, max_frame_bytes_);
+  boost::system::error_code ec;
+  asio::write(socket_, asio::buffer(frame), ec);
+  if (ec) throw core::Error("connection lost while sending: " + ec.message());
+  bytes_sent_ += frame.size();
+}
+
+bool Connection::receive(ServerMessage& message) {
+  std::array<std::uint8_t, kHeaderBytes> header;
+  boost::system::error_code ec;
+  const std::size_t got = asio::read(socket_, asio::buffer(header), ec);
+  if (ec == asio::error::eof && got == 0) return false;
+  if (ec) throw core::Error("connection lost while receiving: " + ec.message());
+  const FrameHeader h = parse_header(header, max_frame_bytes_, compress_);
+  std::string payload(h.length, '\0');
+  asio::read(socket_, asio::buffer(payload), ec);
+  if (ec) throw core::Error("connection lost inside a frame: " + ec.message());
+  bytes_received_ += kHeaderBytes + h.length;
+  decode_payload(h, payload, max_frame_bytes_, message);
+  return true;
+}
+
+void Connection::shutdown_send() {
+  boost::system::error_code ec;
+  socket_.shutdown(asio::ip::tcp::socket::shutdown_send, ec);
+}
+
+void Connection::interrupt() {
+  boost::system::error_code ec;
+  socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
+}
+
+void Connection::close() {
+  boost::system::error_code ec;
+  socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
+  socket_.close(ec);
+}
+
+}  // namespace convect::proto

@@ -1,0 +1,192 @@
+#include "replay_client.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "convect/proto/connection.hpp"
+#include "convect/proto/patch_messages.hpp"
+#include "convect/streaming/patch_writer.hpp"
+
+namespace convect::tools {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+core::Error server_error(const proto::Error& e) {
+  std::string text = "server: " + proto::error_code_name(e.code()) + ": " + e.message();
+  if (e.has_sequence()) text += " (slice " + std::to_string(e.sequence()) + ")";
+  return core::Error(text);
+}
+
+/// The receiving side: patches into the writer, lag per slice, until Summary or an error.
+class Receiver {
+ public:
+  Receiver(proto::Connection& c, streaming::PatchWriter& w, ReplayStats& s) : connection_(c), writer_(w), stats_(s) {}
+
+  void slice_sent() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sent_.push_back(Clock::now());
+  }
+
+  void run() {
+    try {
+      proto::ServerMessage m;
+      while (!done_) {
+        if (!connection_.receive(m)) throw core::Error("the server closed the stream before its summary");
+        take(m);
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = e.what();
+      connection_.interrupt();  // unblocks the sender
+    }
+  }
+
+  /// The failure that ended the receiving side, if any.
+  std::string error() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return error_;
+  }
+  std::vector<double> lags() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lags_;
+  }
+
+ private:
+  void take(const proto::ServerMessage& m) {
+    switch (m.kind_case()) {
+      case proto::ServerMessage::kPatch: {
+        const streaming::Patch p = proto::from_message(m.patch());
+        writer_.take(p);
+        stats_.triangles += p.triangles.size();
+        ++stats_.patches;
+        return;
+      }
+      case proto::ServerMessage::kProgress: {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (lags_.size() < sent_.size()) lags_.push_back(seconds_since(sent_[lags_.size()]));
+        return;
+      }
+      case proto::ServerMessage::kSummary:
+        stats_.server_peak_vertices = m.summary().figures().peak_vertices();
+        stats_.server_evicted_vertices = m.summary().figures().evicted_vertices();
+        done_ = true;
+        return;
+      case proto::ServerMessage::kError:
+        throw server_error(m.error());
+      default:
+        throw core::Error("the server sent an unexpected message");
+    }
+  }
+
+  proto::Connection& connection_;
+  streaming::PatchWriter& writer_;
+  ReplayStats& stats_;
+  std::mutex mutex_;
+  std::vector<Clock::time_point> sent_;
+  std::vector<double> lags_;
+  std::string error_;
+  bool done_ = false;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+}  // namespace
+
+ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progress) {
+  ReplayStats stats;
+  auto t0 = Clock::now();
+  streaming::SliceSource source(slice_source_options(o.flags, o.input), progress);
+  stats.prepare_seconds = seconds_since(t0);
+
+  streaming::StreamOptions so;
+  so.bounds = source.bounds();
+  so.axis = o.flags.axis;
+  so.mode = o.flags.mode;
+  so.pocket_ratio = o.flags.pocket_ratio;
+  so.pocket_k = o.flags.pocket_k;
+  const core::MeshFormat format = o.flags.output_format ? *o.flags.output_format : core::mesh_format_for_path(o.output);
+  streaming::PatchWriter writer(o.output, format);
+
+  t0 = Clock::now();
+  proto::Connection connection(o.address);
+  proto::ClientMessage open;
+  *open.mutable_open() = proto::open_message(so, o.client_name, o.compress);
+  connection.send(open);
+  proto::ServerMessage reply;
+  if (!connection.receive(reply)) throw core::Error("the server at " + o.address + " closed the connection");
+  if (reply.has_error()) throw server_error(reply.error());
+  if (!reply.has_accepted()) throw core::Error("the server did not accept the stream");
+  const std::uint32_t max_frame = reply.accepted().limits().max_frame_bytes();
+  connection.set_limits(max_frame, reply.accepted().compress());
+
+  Receiver receiver(connection, writer, stats);
+  std::thread receiving([&] { receiver.run(); });
+  try {
+    streaming::Slice slice;
+    proto::ClientMessage m;
+    for (std::uint64_t sequence = 0; source.next(slice); ++sequence) {
+      if (o.rate > 0) {  // a scanner's pace: this slice goes out once the previous points are due
+        const auto due = t0 + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>(static_cast<double>(stats.points) / o.rate));
+        std::this_thread::sleep_until(due);
+      }
+      if (slice.points.size() * 3 * sizeof(double) + 64 > max_frame)
+        throw core::InvalidInput("a slice of " + std::to_string(slice.points.size()) +
+                                 " points exceeds the server's frame limit of " + std::to_string(max_frame) +
+                                 " bytes: use a smaller --slice-points");
+      proto::Slice& s = *m.mutable_slice();
+      s.Clear();
+      s.set_sequence(sequence);
+      s.set_next_lower_bound(slice.next_lower_bound);
+      s.mutable_coordinates()->Reserve(static_cast<int>(3 * slice.points.size()));
+      for (const core::Vec3& p : slice.points) {
+        s.add_coordinates(p.x);
+        s.add_coordinates(p.y);
+        s.add_coordinates(p.z);
+      }
+      s.mutable_ids()->Add(slice.ids.begin(), slice.ids.end());
+      receiver.slice_sent();
+      connection.send(m);
+      stats.points += slice.points.size();
+      ++stats.slices;
+      if (progress) progress({"replay", source.points_read(), source.total_points() ? source.total_points() : source.points_read()});
+    }
+    m.mutable_finish();
+    connection.send(m);
+  } catch (const core::InputError&) {
+    connection.interrupt();
+    receiving.join();
+    throw;
+  } catch (const core::InvalidInput&) {
+    connection.interrupt();
+    receiving.join();
+    throw;
+  } catch (const std::exception&) {
+    // A send failed: the receiving side knows why (usually an Error from the server).
+    receiving.join();
+    if (!receiver.error().empty()) throw core::Error(receiver.error());
+    throw;
+  }
+  receiving.join();
+  if (!receiver.error().empty()) throw core::Error(receiver.error());
+  connection.close();
+  stats.stream_seconds = seconds_since(t0);
+  writer.finish();
+  const std::vector<double> lags = receiver.lags();
+  stats.lag_median_s = percentile(lags, 0.5);
+  stats.lag_p99_s = percentile(lags, 0.99);
+  stats.lag_max_s = lags.empty() ? 0 : *std::max_element(lags.begin(), lags.end());
+  stats.bytes_sent = connection.bytes_sent();
+  stats.bytes_received = connection.bytes_received();
+  return stats;
+}
+
+}  // namespace convect::tools
