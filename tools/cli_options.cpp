@@ -21,7 +21,9 @@ streaming (paper 001; exact regime: the output equals the in-core one triangle f
   --stream              reconstruct slice by slice along the sweep axis, writing patches as
                         they become certain; an INPUT not sorted along the axis is first
                         sorted out of core (zstd-compressed runs in --tmp-dir)
-)" + slicing_flags_help() + R"(  --quiet               no progress on stderr
+)" + slicing_flags_help() + R"(  --evict               free the vertices no pending decision can reach (less memory, more
+                        time; see README "Eviction")
+  --quiet               no progress on stderr
   --help                this text
   --version             the version
 
@@ -48,6 +50,8 @@ CliOptions parse_cli(int argc, char** argv) {
       o.stats_path = value();
     } else if (arg == "--stream") {
       o.stream = true;
+    } else if (arg == "--evict") {
+      o.evict = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown flag " + arg + " (see --help)");
     } else {

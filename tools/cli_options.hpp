@@ -13,6 +13,7 @@ struct CliOptions : SharedFlags {
   std::string output;
   std::string stats_path;
   bool stream = false;
+  bool evict = false;
   bool quiet = false;
   bool help = false;
   bool version = false;

@@ -112,6 +112,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.source = tools::slice_source_options(o, o.input);
   so.output = o.output;
   so.output_format = format;
+  so.evict = o.evict;
   so.mode = o.mode;
   so.pocket_ratio = o.pocket_ratio;
   so.pocket_k = o.pocket_k;

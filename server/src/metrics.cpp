@@ -15,7 +15,7 @@ std::string Metrics::prometheus_text() const {
   metric("sessions_active", "gauge", "Stream sessions open now.", sessions_active.load());
   metric("sessions_total", "counter", "Stream sessions accepted.", sessions_total.load());
   metric("sessions_finished_total", "counter", "Stream sessions that ended with a summary.", sessions_finished.load());
-  metric("sessions_refused_total", "counter", "Connections refused at the session limit.", sessions_refused.load());
+  metric("sessions_refused_total", "counter", "Streams refused at the session limit.", sessions_refused.load());
   metric("points_total", "counter", "Points received in accepted slices.", points.load());
   metric("slices_total", "counter", "Slices processed by the engines.", slices.load());
   metric("patches_total", "counter", "Patch messages sent.", patches.load());

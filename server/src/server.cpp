@@ -14,7 +14,12 @@ namespace convect::server {
 
 struct Server::State : std::enable_shared_from_this<Server::State> {
   explicit State(const ServerOptions& o)
-      : options(o), work(io.get_executor()), acceptor(io), workers(std::max(1u, o.threads)), shutdown_timer(io) {}
+      : options(o),
+        work(io.get_executor()),
+        control(asio::make_strand(io)),
+        acceptor(control),
+        workers(std::max(1u, o.threads)),
+        shutdown_timer(control) {}
 
   void accept();
   void stop();
@@ -27,10 +32,13 @@ struct Server::State : std::enable_shared_from_this<Server::State> {
   std::mutex mutex;  // guards sessions
   std::vector<std::weak_ptr<Session>> sessions;
   std::uint64_t next_id = 1;
-  bool stopping = false;  // on the io_context only
+  bool stopping = false;  // on `control` only
   asio::io_context io;
   // Keeps run() going while a session only waits for its engine job; released by stop().
   asio::executor_work_guard<asio::io_context::executor_type> work;
+  // Accepting and stopping run on one strand: a connection accepted as the server stops is
+  // either refused or registered before the sessions are told.
+  asio::strand<asio::io_context::executor_type> control;
   tcp::acceptor acceptor;
   asio::thread_pool workers;
   asio::steady_timer shutdown_timer;
@@ -53,14 +61,12 @@ void Server::State::accept() {
   acceptor.async_accept(asio::make_strand(io), [self = shared_from_this()](const boost::system::error_code& ec, tcp::socket socket) {
     if (self->stopping) return;
     if (!ec) {
-      // Refusal counts live stream sessions, so a refused connection never holds a slot.
-      const bool full = self->metrics.sessions_active.load() >= static_cast<std::int64_t>(self->options.max_sessions);
       auto session = std::make_shared<Session>(std::move(socket), self->workers, self->options, self->metrics, self->next_id++);
       {
         std::lock_guard<std::mutex> lock(self->mutex);
         self->sessions.push_back(session);
       }
-      session->start(full);
+      session->start();
     } else if (self->options.log) {
       self->options.log("accept failed: " + ec.message());
     }
@@ -125,7 +131,7 @@ void Server::run() {
 }
 
 void Server::stop() {
-  asio::post(state_->io, [s = state_] { s->stop(); });
+  asio::post(state_->control, [s = state_] { s->stop(); });
 }
 
 std::string Server::metrics_text() const { return state_->metrics.prometheus_text(); }

@@ -66,18 +66,8 @@ void Session::log(const std::string& what) const {
   if (options_.log) options_.log("session " + std::to_string(id_) + " (" + peer_ + (client_name_.empty() ? "" : ", " + client_name_) + "): " + what);
 }
 
-void Session::start(bool refuse) {
-  asio::post(strand_, [self = shared_from_this(), refuse] {
-    if (refuse) {
-      ++self->metrics_.sessions_refused;
-      self->fail(proto::SERVER_BUSY, "the server has reached its limit of " +
-                                         std::to_string(self->options_.max_sessions) + " sessions; try again later");
-      return;
-    }
-    self->counted_ = true;
-    ++self->metrics_.sessions_active;
-    self->read_header();
-  });
+void Session::start() {
+  asio::post(strand_, [self = shared_from_this()] { self->read_header(); });
 }
 
 void Session::shut_down() {
@@ -187,6 +177,15 @@ void Session::handle(const proto::ClientMessage& m) {
 
 void Session::open(const proto::OpenStream& m) {
   const streaming::StreamOptions o = proto::stream_options(m);
+  // A stream takes its slot when it opens (a status request takes none); the increment is
+  // checked after the fact, so that two opening at once cannot both pass.
+  if (++metrics_.sessions_active > static_cast<std::int64_t>(options_.max_sessions)) {
+    --metrics_.sessions_active;
+    ++metrics_.sessions_refused;
+    throw proto::ProtocolError(proto::SERVER_BUSY, "the server has reached its limit of " +
+                                                       std::to_string(options_.max_sessions) + " sessions; try again later");
+  }
+  counted_ = true;
   try {
     engine_ = std::make_unique<streaming::StreamEngine>(o);
   } catch (const core::Error& e) {
@@ -398,7 +397,7 @@ void Session::fail(proto::ErrorCode code, const std::string& message, std::optio
   e.set_message(message);
   e.set_has_sequence(sequence.has_value());
   if (sequence) e.set_sequence(*sequence);
-  enqueue(proto::encode_frame(m, compress_ && code != proto::SERVER_BUSY, options_.max_frame_bytes));
+  enqueue(proto::encode_frame(m, compress_, options_.max_frame_bytes));
 }
 
 void Session::close() {

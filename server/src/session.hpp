@@ -26,8 +26,8 @@ class Session : public std::enable_shared_from_this<Session> {
           std::uint64_t id);
   ~Session();
 
-  /// Starts reading; `refuse` set: tells the client the server is full and closes.
-  void start(bool refuse);
+  /// Starts reading.
+  void start();
   /// Tells the client the server is stopping and closes (posted to the strand).
   void shut_down();
   /// Closes the socket at once (posted to the strand).

@@ -27,6 +27,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   so.mode = o.mode;
   so.pocket_ratio = o.pocket_ratio;
   so.pocket_k = o.pocket_k;
+  so.evict = o.evict;
   StreamEngine engine(so);
   PatchWriter writer(o.output, o.output_format);
   Slice slice;

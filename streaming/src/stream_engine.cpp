@@ -27,6 +27,8 @@ constexpr std::uint8_t kAnnounced = 1;  // sent in some patch's new_vertices
 constexpr std::uint8_t kRetired = 2;    // no later triangle uses it
 constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
 constexpr std::uint8_t kAnchor = 8;     // never evicted: keeps the triangulation three-dimensional
+constexpr std::uint8_t kEvicting = 16;  // listed in `evicting`
+constexpr std::uint8_t kLink = 32;      // scratch: next to an evicted vertex
 
 /// A cell that is not final yet, with the bound expected to make it final. The cell may be
 /// destroyed meanwhile and its memory reused by another cell: that one has an entry of its own,
@@ -72,7 +74,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   bool decided(Cell_handle c, int i) const;
   bool dead(Cell_handle c) const;
   bool evictable(Vertex_handle v);
-  void evict(Vertex_handle v);
+  void evict();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
   void touch(Vertex_handle v);
   void touch_cell(Cell_handle c);
@@ -84,7 +86,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
 
   /// Eviction needs every rho that a freed vertex could change to be final already; the density
   /// rule does not track that, so with it on, nothing is evicted.
-  bool evicting() const { return options.pocket_ratio == 0; }
+  bool evicting() const { return options.evict && options.pocket_ratio == 0; }
 
   bool candidate(Cell_handle c) const {
     return !dt.is_infinite(c) && convection->final(c) && !convection->swept(c) && !(c->info().bits & kSealed);
@@ -100,7 +102,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   StreamStats stats;
   Patch patch;
   std::vector<Waiting> waiting;  // a min-heap on threshold (std::push_heap with greater)
-  std::vector<Vertex_handle> created, recheck;
+  std::vector<Vertex_handle> created, recheck, to_evict, link;
   std::vector<Cell_handle> unsealed;
   std::vector<Cell_handle> scratch;
   /// Final cells in the triangulation, those left by evictions included.
@@ -120,6 +122,14 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
     throw SliceError(slice + ": a stream holds at most 4294967294 points");
   if (ids && ids->size() != points.size())
     throw SliceError(slice + ": " + std::to_string(ids->size()) + " ids for " + std::to_string(points.size()) + " points");
+  if (ids) {
+    std::vector<std::uint32_t> sorted(*ids);
+    std::sort(sorted.begin(), sorted.end());
+    if (!sorted.empty() && sorted.back() == std::numeric_limits<std::uint32_t>::max())
+      throw SliceError(slice + ": id 4294967295 is reserved");
+    const auto repeat = std::adjacent_find(sorted.begin(), sorted.end());
+    if (repeat != sorted.end()) throw SliceError(slice + ": id " + std::to_string(*repeat) + " is given twice");
+  }
   const Box& b = options.bounds;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const core::Vec3& p = points[i];
@@ -162,18 +172,15 @@ void StreamEngine::State::advance() {
     for (int i = 0; i < 4; ++i) dt.finite_cells_begin()->vertex(i)->info().flags |= kAnchor;
   } else {
     // Every cell this slice created is incident to a vertex it created.
-    std::vector<Cell_handle> fresh;
     for (Vertex_handle v : created) {
       scratch.clear();
       dt.incident_cells(v, std::back_inserter(scratch));
       for (Cell_handle c : scratch) {
-        if (c->info().bits & kMark) continue;
-        c->info().bits |= kMark;
-        fresh.push_back(c);
+        if (!(c->info().bits & core::kFreshCell)) continue;
+        c->info().bits &= ~core::kFreshCell;
         wait_for(c);
       }
     }
-    for (Cell_handle c : fresh) c->info().bits &= ~kMark;
   }
   created.clear();
   update_finality();
@@ -269,7 +276,7 @@ void StreamEngine::State::seal() {
 
 void StreamEngine::State::touch(Vertex_handle v) {
   std::uint8_t& f = v->info().flags;
-  if (dt.is_infinite(v) || (f & kQueued) || ((f & kRetired) && !evicting())) return;
+  if (dt.is_infinite(v) || (f & (kQueued | kEvicting)) || ((f & kRetired) && !evicting())) return;
   f |= kQueued;
   recheck.push_back(v);
 }
@@ -370,18 +377,47 @@ bool StreamEngine::State::evictable(Vertex_handle v) {
   return std::all_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return dead(c); });
 }
 
-void StreamEngine::State::evict(Vertex_handle v) {
-  // Every cell around v is final, so no later point conflicts with them and v never gains a
-  // cell: the triangulation without v holds every cell of the full one that avoids v, and
-  // fills the region of v's cells with cells no later point conflicts with either (they lie
-  // below the bound). Those fillers are marked final and sealed: inert, like the cells they
-  // stand for, whose facets are all decided.
-  const std::size_t removed = scratch.size();  // evictable(v) listed v's cells
-  scratch.clear();
-  dt.remove_and_give_new_cells(v, std::back_inserter(scratch));
-  for (Cell_handle c : scratch) c->info().bits = core::Convection::kFinal | kSealed;
-  final_alive = final_alive - removed + scratch.size();
-  ++stats.evicted_vertices;
+void StreamEngine::State::evict() {
+  // Every cell around an evicted vertex is final, so no later point conflicts with them and the
+  // vertex never gains a cell: the triangulation without these vertices holds every cell of the
+  // full one that avoids them, and fills the region of their cells with cells no later point
+  // conflicts with either (they lie below the bound). Those fillers (the fresh cells around the
+  // link of the removed vertices) are marked final and sealed: inert, like the cells they stand
+  // for, whose facets are all decided. CGAL removes each connected cluster of vertices as one
+  // hole.
+  if (to_evict.empty()) return;
+  std::size_t removed = 0;
+  link.clear();
+  for (Vertex_handle v : to_evict) {
+    scratch.clear();
+    dt.incident_cells(v, std::back_inserter(scratch));
+    for (Cell_handle c : scratch) {
+      if (c->info().bits & kMark) continue;  // shared with a vertex seen before; destroyed anyway
+      c->info().bits |= kMark;
+      ++removed;
+      for (int i = 0; i < 4; ++i) {
+        Vertex_handle w = c->vertex(i);
+        if (dt.is_infinite(w) || (w->info().flags & (kEvicting | kLink))) continue;
+        w->info().flags |= kLink;
+        link.push_back(w);
+      }
+    }
+  }
+  for (Vertex_handle v : to_evict) dt.remove(v);
+  stats.evicted_vertices += to_evict.size();
+  to_evict.clear();
+  std::size_t fillers = 0;
+  for (Vertex_handle w : link) {
+    w->info().flags &= ~kLink;
+    scratch.clear();
+    dt.incident_cells(w, std::back_inserter(scratch));
+    for (Cell_handle c : scratch) {
+      if (!(c->info().bits & core::kFreshCell)) continue;
+      c->info().bits = core::Convection::kFinal | kSealed;
+      ++fillers;
+    }
+  }
+  final_alive = final_alive - removed + fillers;
 }
 
 void StreamEngine::State::retire() {
@@ -394,9 +430,13 @@ void StreamEngine::State::retire() {
       ++stats.retired_vertices;
       if (f & kAnnounced) patch.retired.push_back(v->info().id);
     }
-    if (evicting() && evictable(v)) evict(v);
+    if (evicting() && !(f & kEvicting) && evictable(v)) {
+      f |= kEvicting;
+      to_evict.push_back(v);
+    }
   }
   recheck.clear();
+  evict();
   stats.peak_vertices = std::max<std::uint64_t>(stats.peak_vertices, dt.number_of_vertices());
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
 }

@@ -88,8 +88,9 @@ std::vector<Vec3> sorted_along(std::vector<Vec3> points, Axis axis) {
 
 /// Streams `points` (sorted along `axis`) in slices of the given sizes (zero: an empty slice).
 PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size_t>& sizes, Axis axis,
-                    core::SurfaceMode mode, double ratio) {
+                    core::SurfaceMode mode, double ratio, bool evict = true) {
   streaming::StreamOptions o;
+  o.evict = evict;
   o.bounds = bounding_box(points);
   o.axis = axis;
   o.mode = mode;

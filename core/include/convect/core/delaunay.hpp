@@ -29,10 +29,13 @@ struct VertexInfo {
 /// bits 0-3: facet i is open (crossed to sweep a cell, or its coupled half-facets collapsed);
 /// bits 4-7: the half-facet of facet i seen from this (swept) cell was tested and rejected;
 /// bit 8: swept; bit 9: final (no later point can conflict with the cell);
-/// bits 10-11: left to the streaming engine (sealed, scratch mark).
-/// Zero on construction: CGAL recycles the memory of destroyed cells for new ones.
+/// bits 10-11: left to the streaming engine (sealed, scratch mark);
+/// bit 12 (kFreshCell): set on construction, cleared by Convection's constructor and by the
+/// streaming engine when it first sees the cell, so that the cells made by an operation can be
+/// told apart from the ones it kept. CGAL constructs a new state for every cell it creates.
+constexpr std::uint16_t kFreshCell = 1u << 12;
 struct CellState {
-  std::uint16_t bits = 0;
+  std::uint16_t bits = kFreshCell;
 };
 
 using Vertex_base = CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>;

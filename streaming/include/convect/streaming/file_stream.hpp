@@ -19,6 +19,7 @@ struct FileStreamOptions {
   core::SurfaceMode mode = core::SurfaceMode::surface;
   double pocket_ratio = 0;
   int pocket_k = 4;
+  bool evict = false;
 };
 
 struct FileStreamStats {

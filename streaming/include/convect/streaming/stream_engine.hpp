@@ -23,7 +23,10 @@ class StreamEngine {
   /// finite or lower than the previous one; the stream is then unchanged. Empty slices are legal.
   /// Returns the triangles that became certain. A point's id is its index in the stream, or
   /// ids[i] when `ids` is given (distinct ids below 2^32 - 1, e.g. positions in a file that was
-  /// sorted before streaming, so that the result equals the in-core one on that file).
+  /// sorted before streaming, so that the result equals the in-core one on that file). An id
+  /// repeated inside the slice, or the reserved 2^32 - 1, is refused; an id repeated across
+  /// slices is not detected (that would take memory in the stream's length) and breaks the
+  /// patch rules for that vertex.
   Patch add_slice(const std::vector<core::Vec3>& points, double next_lower_bound,
                   const std::vector<std::uint32_t>* ids = nullptr);
 

@@ -28,6 +28,9 @@ struct StreamOptions {
   core::SurfaceMode mode = core::SurfaceMode::surface;
   double pocket_ratio = 0;
   int pocket_k = 4;
+  /// Free the vertices and cells no pending decision can reach (see README "Eviction": it
+  /// saves memory at a cost in time that the exact regime does not repay yet, hence off).
+  bool evict = false;
 };
 
 /// A vertex announced by a patch: its id is the index of its point in the stream (the first
