@@ -73,6 +73,7 @@ class Receiver {
       case proto::ServerMessage::kSummary:
         stats_.server_peak_vertices = m.summary().figures().peak_vertices();
         stats_.server_evicted_vertices = m.summary().figures().evicted_vertices();
+        stats_.server_memory_bytes = m.summary().figures().memory_bytes();
         done_ = true;
         return;
       case proto::ServerMessage::kError:

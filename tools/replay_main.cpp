@@ -103,7 +103,8 @@ void write_stats(const std::string& path, const tools::ReplayStats& s) {
   j << "{\n  \"points\": " << s.points << ",\n  \"slices\": " << s.slices << ",\n  \"patches\": " << s.patches
     << ",\n  \"triangles\": " << s.triangles << ",\n  \"bytes_sent\": " << s.bytes_sent
     << ",\n  \"bytes_received\": " << s.bytes_received << ",\n  \"server_peak_vertices\": " << s.server_peak_vertices
-    << ",\n  \"server_evicted_vertices\": " << s.server_evicted_vertices << ",\n  \"lag_seconds\": {\"median\": "
+    << ",\n  \"server_evicted_vertices\": " << s.server_evicted_vertices
+    << ",\n  \"server_memory_bytes\": " << s.server_memory_bytes << ",\n  \"lag_seconds\": {\"median\": "
     << s.lag_median_s << ", \"p99\": " << s.lag_p99_s << ", \"max\": " << s.lag_max_s
     << "},\n  \"seconds\": {\"prepare\": " << s.prepare_seconds << ", \"stream\": " << s.stream_seconds
     << "},\n  \"points_per_second\": " << throughput << ",\n  \"peak_rss_bytes\": " << tools::peak_rss_bytes() << "\n}\n";
