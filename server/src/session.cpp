@@ -98,6 +98,7 @@ void Session::read_header() {
 }
 
 void Session::on_header(const boost::system::error_code& ec) {
+  if (phase_ == Phase::draining) return drain();
   if (phase_ == Phase::closed || phase_ == Phase::closing) return;
   if (ec) {
     log(ec == asio::error::eof ? "the client disconnected" : "connection lost: " + ec.message());
@@ -118,6 +119,7 @@ void Session::on_header(const boost::system::error_code& ec) {
 }
 
 void Session::on_payload(const boost::system::error_code& ec) {
+  if (phase_ == Phase::draining) return drain();
   if (phase_ == Phase::closed || phase_ == Phase::closing) return;
   reading_ = false;
   read_timer_.cancel();
@@ -347,7 +349,7 @@ void Session::enqueue(std::string frame) {
 void Session::write_next() {
   if (writing_ || phase_ == Phase::closed) return;
   if (outgoing_.empty()) {
-    if (phase_ == Phase::closing) close();  // everything said
+    if (phase_ == Phase::closing) drain_then_close();  // everything said
     return;
   }
   writing_ = true;
@@ -379,7 +381,7 @@ void Session::write_next() {
 }
 
 void Session::fail(proto::ErrorCode code, const std::string& message, std::optional<std::uint64_t> sequence) {
-  if (phase_ == Phase::closing || phase_ == Phase::closed) return;
+  if (phase_ == Phase::closing || phase_ == Phase::draining || phase_ == Phase::closed) return;
   ++metrics_.errors[code];
   log(proto::error_code_name(code) + ": " + message);
   phase_ = Phase::closing;
@@ -398,6 +400,30 @@ void Session::fail(proto::ErrorCode code, const std::string& message, std::optio
   e.set_has_sequence(sequence.has_value());
   if (sequence) e.set_sequence(*sequence);
   enqueue(proto::encode_frame(m, compress_, options_.max_frame_bytes));
+}
+
+void Session::drain_then_close() {
+  // Closing a socket with unread input makes the kernel send a reset, which can destroy the
+  // last frames before the client reads them: stop sending, read and drop what the client
+  // still sends until it closes or for a second, then close.
+  phase_ = Phase::draining;
+  boost::system::error_code ec;
+  socket_.shutdown(tcp::socket::shutdown_send, ec);
+  read_timer_.expires_after(std::chrono::seconds(1));
+  read_timer_.async_wait(asio::bind_executor(strand_, [self = shared_from_this()](const boost::system::error_code& e) {
+    if (!e) self->close();
+  }));
+  if (!reading_) drain();  // otherwise the pending read comes back to drain()
+}
+
+void Session::drain() {
+  if (phase_ != Phase::draining) return;
+  reading_ = true;
+  socket_.async_read_some(asio::buffer(drain_buffer_),
+                          asio::bind_executor(strand_, [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
+                            if (ec) return self->close();
+                            self->drain();
+                          }));
 }
 
 void Session::close() {

@@ -64,10 +64,13 @@ class Session : public std::enable_shared_from_this<Session> {
   void enqueue(std::string frame);
   void write_next();
   void fail(proto::ErrorCode code, const std::string& message, std::optional<std::uint64_t> sequence = std::nullopt);
+  void drain_then_close();
+  void drain();
   void close();
   void log(const std::string& what) const;
 
-  enum class Phase { awaiting_open, streaming, closing, closed };
+  /// closing: the last frames are queued; draining: they are sent, input is read and dropped.
+  enum class Phase { awaiting_open, streaming, closing, draining, closed };
 
   tcp::socket socket_;
   asio::strand<asio::any_io_executor> strand_;
@@ -84,6 +87,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::array<std::uint8_t, proto::kHeaderBytes> header_{};
   proto::FrameHeader frame_;
   std::string payload_;
+  std::array<char, 4096> drain_buffer_{};
   std::unique_ptr<streaming::StreamEngine> engine_;  // touched only by engine jobs once open
   std::deque<QueuedSlice> slices_;
   std::deque<std::string> outgoing_;

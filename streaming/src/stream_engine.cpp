@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
@@ -26,9 +27,7 @@ constexpr std::uint16_t kMark = 1u << 11;    // scratch: reachable in the sealin
 constexpr std::uint8_t kAnnounced = 1;  // sent in some patch's new_vertices
 constexpr std::uint8_t kRetired = 2;    // no later triangle uses it
 constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
-constexpr std::uint8_t kAnchor = 8;     // never evicted: keeps the triangulation three-dimensional
-constexpr std::uint8_t kEvicting = 16;  // listed in `evicting`
-constexpr std::uint8_t kLink = 32;      // scratch: next to an evicted vertex
+constexpr std::uint8_t kEvicting = 8;   // listed in `to_evict`
 
 /// A cell that is not final yet, with the bound expected to make it final. The cell may be
 /// destroyed meanwhile and its memory reused by another cell: that one has an entry of its own,
@@ -102,7 +101,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   StreamStats stats;
   Patch patch;
   std::vector<Waiting> waiting;  // a min-heap on threshold (std::push_heap with greater)
-  std::vector<Vertex_handle> created, recheck, to_evict, link;
+  std::vector<Vertex_handle> created, recheck;
+  std::vector<Vertex_handle> to_evict;  // dead vertices, removed by the next rebuild
   std::vector<Cell_handle> unsealed;
   std::vector<Cell_handle> scratch;
   /// Final cells in the triangulation, those left by evictions included.
@@ -169,7 +169,6 @@ void StreamEngine::State::advance() {
     convection = std::make_unique<Convection>(dt, core::ConvectionParams{options.pocket_ratio, options.pocket_k},
                                               Convection::Regime::streaming, &density);
     for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) wait_for(c);
-    for (int i = 0; i < 4; ++i) dt.finite_cells_begin()->vertex(i)->info().flags |= kAnchor;
   } else {
     // Every cell this slice created is incident to a vertex it created.
     for (Vertex_handle v : created) {
@@ -371,53 +370,86 @@ bool StreamEngine::State::dead(Cell_handle c) const {
 }
 
 bool StreamEngine::State::evictable(Vertex_handle v) {
-  if (v->info().flags & kAnchor) return false;
   scratch.clear();
   dt.incident_cells(v, std::back_inserter(scratch));
   return std::all_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return dead(c); });
 }
 
 void StreamEngine::State::evict() {
-  // Every cell around an evicted vertex is final, so no later point conflicts with them and the
-  // vertex never gains a cell: the triangulation without these vertices holds every cell of the
-  // full one that avoids them, and fills the region of their cells with cells no later point
-  // conflicts with either (they lie below the bound). Those fillers (the fresh cells around the
-  // link of the removed vertices) are marked final and sealed: inert, like the cells they stand
-  // for, whose facets are all decided. CGAL removes each connected cluster of vertices as one
-  // hole.
-  if (to_evict.empty()) return;
-  std::size_t removed = 0;
-  link.clear();
-  for (Vertex_handle v : to_evict) {
-    scratch.clear();
-    dt.incident_cells(v, std::back_inserter(scratch));
-    for (Cell_handle c : scratch) {
-      if (c->info().bits & kMark) continue;  // shared with a vertex seen before; destroyed anyway
-      c->info().bits |= kMark;
-      ++removed;
-      for (int i = 0; i < 4; ++i) {
-        Vertex_handle w = c->vertex(i);
-        if (dt.is_infinite(w) || (w->info().flags & (kEvicting | kLink))) continue;
-        w->info().flags |= kLink;
-        link.push_back(w);
-      }
-    }
+  // Every cell around a vertex in `to_evict` is final and dead: no later point conflicts with
+  // them, so the vertex never gains a cell, and no later step reads them. The Delaunay
+  // triangulation of the other vertices holds every cell of the current one that avoids the
+  // evicted vertices (a Delaunay cell stays Delaunay in a subset), and fills the region of their
+  // cells with "fillers" that no later point conflicts with either: later points lie outside
+  // that region, and the fillers of a larger set are those of the smaller one. The cells found
+  // in the current triangulation keep their state; fillers are marked final and sealed: inert,
+  // like the cells they stand for, whose facets are all decided. Rebuilding costs a Delaunay
+  // construction of the kept vertices and holds both triangulations for a moment, so it waits
+  // until at least half the vertices can go.
+  const std::size_t kept = dt.number_of_vertices() - to_evict.size();
+  if (to_evict.size() < 64 || to_evict.size() < kept) return;
+  std::vector<std::pair<core::Point, core::VertexInfo>> points;
+  points.reserve(kept);
+  std::unordered_map<std::uint32_t, Vertex_handle> old_vertex;
+  old_vertex.reserve(kept);
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    if (v->info().flags & kEvicting) continue;
+    points.emplace_back(v->point(), v->info());
+    old_vertex.emplace(v->info().id, v);
   }
-  for (Vertex_handle v : to_evict) dt.remove(v);
+  core::Delaunay next;
+  next.insert(points.begin(), points.end());
+  points = {};
+  if (next.dimension() < 3) {
+    to_evict.clear();  // keep them: the others alone do not span three dimensions
+    return;
+  }
+  // The cells that lists name, to find again.
+  std::unordered_map<Cell_handle, Cell_handle> moved;
+  auto old_of = [&](Vertex_handle w) { return next.is_infinite(w) ? dt.infinite_vertex() : old_vertex.at(w->info().id); };
+  for (Cell_handle c : unsealed) moved.emplace(c, Cell_handle());
+  convection->remap_pending([&](const core::HalfFacet& h) {
+    moved.emplace(h.cell, Cell_handle());
+    return h;
+  });
+  waiting.clear();
+  final_alive = 0;
+  for (auto c = next.all_cells_begin(); c != next.all_cells_end(); ++c) {
+    Cell_handle old;
+    int i[4];
+    if (!dt.tds().is_cell(old_of(c->vertex(0)), old_of(c->vertex(1)), old_of(c->vertex(2)), old_of(c->vertex(3)), old,
+                          i[0], i[1], i[2], i[3])) {
+      c->info().bits = core::Convection::kFinal | kSealed;  // a filler
+      ++final_alive;
+      continue;
+    }
+    // Facet bits follow their opposite vertex: new vertex k is old vertex i[k].
+    const std::uint16_t b = old->info().bits;
+    std::uint16_t bits = b & ~std::uint16_t(0xff);
+    for (int k = 0; k < 4; ++k) {
+      if (b & (1u << i[k])) bits |= std::uint16_t(1u << k);
+      if (b & (1u << (4 + i[k]))) bits |= std::uint16_t(1u << (4 + k));
+    }
+    c->info().bits = bits;
+    if (convection->final(c)) {
+      ++final_alive;
+    } else {
+      waiting.push_back({future.final_threshold(next, c), c});
+    }
+    auto m = moved.find(old);
+    if (m != moved.end()) m->second = c;
+  }
+  std::make_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
+  for (Cell_handle& c : unsealed) c = moved.at(c);
+  convection->remap_pending([&](const core::HalfFacet& h) {
+    Cell_handle c = moved.at(h.cell);
+    int k = 0;
+    while (old_of(c->vertex(k)) != h.cell->vertex(h.index)) ++k;
+    return core::HalfFacet{c, k};
+  });
   stats.evicted_vertices += to_evict.size();
   to_evict.clear();
-  std::size_t fillers = 0;
-  for (Vertex_handle w : link) {
-    w->info().flags &= ~kLink;
-    scratch.clear();
-    dt.incident_cells(w, std::back_inserter(scratch));
-    for (Cell_handle c : scratch) {
-      if (!(c->info().bits & core::kFreshCell)) continue;
-      c->info().bits = core::Convection::kFinal | kSealed;
-      ++fillers;
-    }
-  }
-  final_alive = final_alive - removed + fillers;
+  dt.swap(next);
 }
 
 void StreamEngine::State::retire() {
@@ -436,9 +468,9 @@ void StreamEngine::State::retire() {
     }
   }
   recheck.clear();
-  evict();
   stats.peak_vertices = std::max<std::uint64_t>(stats.peak_vertices, dt.number_of_vertices());
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
+  evict();
 }
 
 Patch StreamEngine::State::take_patch() {

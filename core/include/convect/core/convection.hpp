@@ -106,6 +106,12 @@ class Convection {
   /// Gives the pending half-facets another chance at the next shrink() (streaming).
   void retry_pending();
   std::size_t pending() const { return pending_.size(); }
+  /// Replaces each pending half-facet h by f(h) (streaming, when the caller rebuilds the
+  /// triangulation and moves the cell states over).
+  template <class F>
+  void remap_pending(F f) {
+    for (HalfFacet& h : pending_) h = f(h);
+  }
 
   /// Runs SHRINK from the current front to its fixpoint. `progress` hears of swept cells out of
   /// all finite cells (an upper bound: most runs end below 100% of it).
