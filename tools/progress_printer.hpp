@@ -17,8 +17,8 @@ class ProgressPrinter {
   explicit ProgressPrinter(bool enabled)
       : enabled_(enabled), tty_(isatty(fileno(stderr)) != 0), start_(Clock::now()), last_(start_) {}
 
-  /// Reports `p`; `unit` names what is counted ("points", "bytes").
-  void report(const core::Progress& p, const char* unit) {
+  /// Reports `p`; `unit` names what is counted ("points", "bytes"); `detail` ends the line.
+  void report(const core::Progress& p, const char* unit, const std::string& detail = {}) {
     if (!enabled_) return;
     const auto now = Clock::now();
     if (stage_ != p.stage) {
@@ -32,8 +32,8 @@ class ProgressPrinter {
     const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
     const double rate = elapsed > 0 ? static_cast<double>(p.done) / elapsed : 0;
     const double percent = p.total ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0;
-    std::fprintf(stderr, "%s%-10s %5.1f%%  %.3g %s/s%s", tty_ ? "\r" : "", p.stage, percent, rate, unit,
-                 (tty_ && !finished) ? "" : "\n");
+    std::fprintf(stderr, "%s%-10s %5.1f%%  %.3g %s/s%s%s", tty_ ? "\r" : "", p.stage, percent, rate, unit,
+                 detail.c_str(), (tty_ && !finished) ? "" : "\n");
     std::fflush(stderr);
   }
 

@@ -54,6 +54,13 @@ class Receiver {
     std::lock_guard<std::mutex> lock(mutex_);
     return lags_;
   }
+  /// Patches received, slices processed and the last lag, for progress.
+  void progress(ReplayProgress& p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    p.patches_received = patches_;
+    p.slices_processed = lags_.size();
+    p.last_lag_s = lags_.empty() ? 0 : lags_.back();
+  }
 
  private:
   void take(const proto::ServerMessage& m) {
@@ -63,6 +70,8 @@ class Receiver {
         writer_.take(p);
         stats_.triangles += p.triangles.size();
         ++stats_.patches;
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++patches_;
         return;
       }
       case proto::ServerMessage::kProgress: {
@@ -89,6 +98,7 @@ class Receiver {
   std::mutex mutex_;
   std::vector<Clock::time_point> sent_;
   std::vector<double> lags_;
+  std::uint64_t patches_ = 0;
   std::string error_;
   bool done_ = false;
 };
@@ -158,7 +168,13 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
       connection.send(m);
       stats.points += slice.points.size();
       ++stats.slices;
-      if (progress) progress({"replay", source.points_read(), source.total_points() ? source.total_points() : source.points_read()});
+      if (o.on_progress) {
+        ReplayProgress p;
+        p.points_sent = source.points_read();
+        p.points_total = source.total_points();
+        receiver.progress(p);
+        o.on_progress(p);
+      }
     }
     m.mutable_finish();
     connection.send(m);

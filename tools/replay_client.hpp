@@ -2,12 +2,20 @@
 // `convect-replay`'s work: a point file played to convectd slice by slice, as a scanner would
 // send it, while the patches coming back are written to a mesh file.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "convect/core/progress.hpp"
 #include "shared_flags.hpp"
 
 namespace convect::tools {
+
+/// What the replay has done so far, after each slice sent.
+struct ReplayProgress {
+  std::uint64_t points_sent = 0, points_total = 0;  // total: 0 when unknown (a given box)
+  std::uint64_t patches_received = 0, slices_processed = 0;
+  double last_lag_s = 0;  // of the last slice the server reported processed
+};
 
 struct ReplayOptions {
   std::string address;  // HOST:PORT
@@ -17,6 +25,7 @@ struct ReplayOptions {
   double rate = 0;
   bool compress = false;
   std::string client_name = "convect-replay";
+  std::function<void(const ReplayProgress&)> on_progress;
 };
 
 struct ReplayStats {
@@ -32,8 +41,8 @@ struct ReplayStats {
 
 /// Replays `o.input` to the server into `o.output`. Throws core::InputError for the input,
 /// core::Error for the connection and for an Error from the server (its code and message);
-/// nothing is left under `o.output` on failure. `progress` hears "first pass", "sort" (bytes)
-/// and "replay" (points sent).
+/// nothing is left under `o.output` on failure. `progress` hears "first pass" and "sort"
+/// (bytes); `o.on_progress` hears of each slice sent.
 ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progress);
 
 }  // namespace convect::tools
