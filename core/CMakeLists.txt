@@ -16,9 +16,11 @@ set(CONVECT_CORE_IO_SOURCES
   src/io/mesh_reader.cpp
 )
 
-# Mesh figures (no CGAL).
+# Mesh figures (no CGAL, except the distances: CGAL's AABB and kd-trees).
 set(CONVECT_CORE_MESH_SOURCES
   src/mesh/mesh_topology.cpp
+  src/mesh/mesh_quality.cpp
+  src/mesh/surface_distance.cpp
 )
 
 # The reconstruction engine (CGAL).

@@ -17,3 +17,6 @@ target_link_libraries(convectd PRIVATE convect_server)
 
 add_executable(convect-replay replay_main.cpp replay_client.cpp shared_flags.cpp)
 target_link_libraries(convect-replay PRIVATE convect_proto)
+
+add_executable(convect-eval convect_eval_main.cpp)
+target_link_libraries(convect-eval PRIVATE convect_core)

@@ -4,5 +4,5 @@ target_link_libraries(tools_tests PRIVATE convect_tools_support GTest::gtest_mai
 target_include_directories(tools_tests PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/tests
   ${CMAKE_SOURCE_DIR}/tools)
 target_precompile_headers(tools_tests REUSE_FROM convect_core)
-add_dependencies(tools_tests convect)
+add_dependencies(tools_tests convect convect-eval)
 gtest_discover_tests(tools_tests DISCOVERY_MODE PRE_TEST)

@@ -26,10 +26,10 @@ struct RunResult {
   std::string err;
 };
 
-/// Runs `convect ARGS`, capturing stdout and stderr.
-RunResult run_convect(const std::string& args, const TempDir& dir) {
+/// Runs the tool `name` of build/bin with ARGS, capturing stdout and stderr.
+RunResult run_tool(const std::string& name, const std::string& args, const TempDir& dir) {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string command = std::string(CONVECT_BIN_DIR) + "/convect " + args + " >" + out + " 2>" + err;
+  const std::string command = std::string(CONVECT_BIN_DIR) + "/" + name + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(command.c_str());
   auto slurp = [](const std::string& p) {
     std::ifstream in(p);
@@ -39,6 +39,8 @@ RunResult run_convect(const std::string& args, const TempDir& dir) {
   };
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
+
+RunResult run_convect(const std::string& args, const TempDir& dir) { return run_tool("convect", args, dir); }
 
 /// A noisy torus sample as an XYZ file.
 std::string torus_xyz(const TempDir& dir, std::vector<core::Vec3>* points = nullptr) {
@@ -259,6 +261,43 @@ TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
   for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
                            "a b --bbox 1,1,1,0,0,0"})
     EXPECT_EQ(run_convect(args, dir).exit_code, 2) << args;
+}
+
+TEST(ConvectEval, ReportsTheFiguresOfAKnownMesh) {
+  // The unit corner tetrahedron, oriented outward, against itself: closed, genus 0, volume 1/6,
+  // at distance 0 both ways.
+  TempDir dir;
+  core::Mesh tet;
+  tet.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tet.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  core::write_mesh(dir.file("tet.ply"), tet, core::MeshFormat::ply_binary);
+  core::write_mesh(dir.file("ref.off"), tet, core::MeshFormat::off);
+  const RunResult r = run_tool("convect-eval", dir.file("tet.ply") + " " + dir.file("ref.off") + " --samples 2000 --json " + dir.file("q.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* line : {"triangles               4\n", "boundary edges          0\n", "non-manifold edges      0\n",
+                           "non-manifold vertices   0\n", "inconsistent edges      0\n", "components              1\n",
+                           "euler characteristic    2\n", "signed volume           0.166667\n"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << " not in:\n" << r.out;
+  std::ifstream json(dir.file("q.json"));
+  std::stringstream text;
+  text << json.rdbuf();
+  const std::string q = text.str();
+  EXPECT_NE(q.find("\"euler_characteristic\": 2"), std::string::npos) << q;
+  for (const char* key : {"\"output_to_reference\"", "\"reference_to_output\""}) {
+    const std::size_t at = q.find("\"max\": ", q.find(key));
+    ASSERT_NE(at, std::string::npos) << key << " in " << q;
+    EXPECT_LT(std::stod(q.substr(at + 7)), 1e-12) << key;  // rounding only
+  }
+}
+
+TEST(ConvectEval, BadInputAndUsage) {
+  TempDir dir;
+  EXPECT_EQ(run_tool("convect-eval", dir.file("missing.ply"), dir).exit_code, 1);
+  EXPECT_EQ(run_tool("convect-eval", "", dir).exit_code, 2);
+  EXPECT_EQ(run_tool("convect-eval", "a.ply --bogus", dir).exit_code, 2);
+  const RunResult help = run_tool("convect-eval", "--help", dir);
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* flag : {"--samples", "--seed", "--json"}) EXPECT_NE(help.out.find(flag), std::string::npos) << flag;
 }
 
 }  // namespace
