@@ -68,6 +68,8 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << "  \"collapses\": " << s.collapses << ",\n"
     << "  \"triangles\": " << s.triangles << ",\n"
     << "  \"thin_facets\": " << s.thin_facets << ",\n"
+    << "  \"split_vertices\": " << s.split_vertices << ",\n"
+    << "  \"paired_edges\": " << s.paired_edges << ",\n"
     << "  \"components\": " << core::count_components(mesh) << ",\n"
     << "  \"boundary_edges\": " << edges.boundary << ",\n"
     << "  \"non_manifold_edges\": " << edges.non_manifold << ",\n"

@@ -124,7 +124,7 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
   so.pocket_ratio = o.flags.pocket_ratio;
   so.pocket_k = o.flags.pocket_k;
   const core::MeshFormat format = o.flags.output_format ? *o.flags.output_format : core::mesh_format_for_path(o.output);
-  streaming::PatchWriter writer(o.output, format);
+  streaming::PatchWriter writer(o.output, format, o.flags.mode == core::SurfaceMode::surface);
 
   t0 = Clock::now();
   proto::Connection connection(o.address);

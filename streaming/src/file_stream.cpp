@@ -29,7 +29,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   so.pocket_k = o.pocket_k;
   so.evict = o.evict;
   StreamEngine engine(so);
-  PatchWriter writer(o.output, o.output_format);
+  PatchWriter writer(o.output, o.output_format, o.mode == core::SurfaceMode::surface);
   Slice slice;
   while (source.next(slice)) {
     writer.take(engine.add_slice(slice.points, slice.next_lower_bound, slice.ids.empty() ? nullptr : &slice.ids));

@@ -8,6 +8,7 @@
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/error.hpp"
+#include "convect/core/manifold_split.hpp"
 
 namespace convect::core {
 namespace {
@@ -70,6 +71,12 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
     if (t.thin && options.mode != SurfaceMode::raw) continue;
     result.mesh.triangles.push_back(
         {slot[t.vertices[0]->info().id], slot[t.vertices[1]->info().id], slot[t.vertices[2]->info().id]});
+  }
+  if (options.mode == SurfaceMode::surface) {
+    const SplitCounts split = split_non_manifold(result.mesh);
+    for (std::uint32_t v : split.copies_of) result.input_index.push_back(result.input_index[v]);
+    stats.split_vertices = split.added_vertices;
+    stats.paired_edges = split.paired_edges;
   }
   stats.triangles = result.mesh.triangles.size();
   stats.extraction_seconds = seconds_since(t0);

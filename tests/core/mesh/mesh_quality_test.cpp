@@ -1,54 +1,12 @@
 // The evaluator's figures on meshes whose answers are known by construction.
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_quality.hpp"
+#include "core/mesh/test_meshes.hpp"
 
 namespace convect::core {
 namespace {
-
-/// The unit corner tetrahedron, oriented outward: volume 1/6.
-Mesh tetrahedron(Vec3 offset = {0, 0, 0}) {
-  Mesh m;
-  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (Vec3& v : m.vertices) v = {v.x + offset.x, v.y + offset.y, v.z + offset.z};
-  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  return m;
-}
-
-/// A torus as an n by m grid of quads, each split in two, oriented outward.
-Mesh grid_torus(int n, int m) {
-  Mesh t;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      const double a = 2 * M_PI * i / n, b = 2 * M_PI * j / m;
-      t.vertices.push_back({(1 + 0.3 * std::cos(b)) * std::cos(a), (1 + 0.3 * std::cos(b)) * std::sin(a), 0.3 * std::sin(b)});
-    }
-  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(((i + n) % n) * m + (j + m) % m); };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      t.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      t.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return t;
-}
-
-/// The unit square at height z, two triangles facing +z.
-Mesh square(double z) {
-  Mesh m;
-  m.vertices = {{0, 0, z}, {1, 0, z}, {1, 1, z}, {0, 1, z}};
-  m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return m;
-}
-
-Mesh join(Mesh a, const Mesh& b) {
-  const auto base = static_cast<std::uint32_t>(a.vertices.size());
-  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (Triangle t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-  return a;
-}
 
 TEST(MeshQuality, ClosedTetrahedron) {
   const MeshQuality q = evaluate_mesh(tetrahedron());

@@ -15,7 +15,8 @@ enum class SurfaceMode {
   /// included.
   raw,
   /// The default: the raw result without its thin facets (the paper's "SHRINK with removal of
-  /// thin parts" for volumes, section 3.2). Not yet guaranteed closed or manifold.
+  /// thin parts" for volumes, section 3.2), with the vertices and edges where the surface touches
+  /// itself split (split_non_manifold). Not yet guaranteed closed.
   surface,
 };
 
@@ -38,13 +39,16 @@ struct ReconstructionStats {
   std::uint64_t collapses = 0;
   std::uint64_t triangles = 0;
   std::uint64_t thin_facets = 0;     // thin facets in the raw result (written only in raw mode)
+  std::uint64_t split_vertices = 0;  // copies made by the manifold split (surface mode)
+  std::uint64_t paired_edges = 0;    // edges of 3+ triangles whose sheets the split paired
   double delaunay_seconds = 0;
   double convection_seconds = 0;
   double extraction_seconds = 0;
 };
 
 struct Reconstruction {
-  /// Output vertices are the input points used by some triangle, in input order.
+  /// Output vertices are the input points used by some triangle, in input order, then the
+  /// copies the manifold split made (surface mode).
   Mesh mesh;
   /// For each output vertex, the index of its point in the input.
   std::vector<std::uint32_t> input_index;

@@ -1,9 +1,17 @@
 #pragma once
-// Patches into a mesh file as they arrive (paper 001 section 3.2): vertices are numbered in
-// announcement order and forgotten when retired, so the writer holds only the open vertices.
+// Patches into a mesh file as they arrive (paper 001 section 3.2), holding only the open
+// vertices: announced and not yet retired.
+//
+// Plain: vertices are numbered in announcement order and triangles written as they come.
+// Split (the default mode's manifold output, issue 3): a vertex is written once per fan when it
+// retires, exactly as core::split_non_manifold would split the whole mesh (all the triangles of
+// a vertex, and so of its edges, have arrived by then), and a triangle is written once its three
+// vertices have retired.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/mesh_stream_writer.hpp"
@@ -14,23 +22,44 @@ namespace convect::streaming {
 class PatchWriter {
  public:
   /// Throws core::OutputError when the temporary files beside `path` cannot be created.
-  PatchWriter(const std::string& path, core::MeshFormat format) : writer_(path, format) {}
+  PatchWriter(const std::string& path, core::MeshFormat format, bool split = false)
+      : writer_(path, format), split_(split) {}
 
   /// Throws core::InvalidInput for a triangle on a vertex never announced or already retired, or
   /// a vertex announced twice (a patch stream that breaks its own rules, e.g. from a peer).
   void take(const Patch& p);
-  /// Writes the final file.
-  void finish() { writer_.finish(); }
+  /// Writes the final file. Throws core::InvalidInput when announced vertices were never retired
+  /// in split mode (their triangles cannot be written).
+  void finish();
 
   std::uint64_t patches() const { return patches_; }
   /// The most vertices announced and not yet retired at once.
   std::uint64_t max_open_vertices() const { return max_open_; }
   std::uint64_t triangles() const { return writer_.triangles(); }
+  /// Split mode: vertex copies made for second and later fans.
+  std::uint64_t added_vertices() const { return added_vertices_; }
 
  private:
+  /// A triangle waiting for its vertices' fans (split mode).
+  struct Waiting {
+    std::array<std::uint64_t, 3> ids;
+    std::array<core::Vec3, 3> positions;
+    std::array<std::uint32_t, 3> out;  // output vertex of each corner, once its vertex retired
+  };
+  struct Open {
+    core::Vec3 position;
+    std::vector<std::uint32_t> star;  // slots in waiting_ of its triangles
+  };
+  void take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where);
+  void retire(std::uint64_t id);
+
   core::MeshStreamWriter writer_;
-  std::unordered_map<std::uint64_t, std::uint32_t> index_;
-  std::uint64_t patches_ = 0, max_open_ = 0;
+  bool split_;
+  std::unordered_map<std::uint64_t, std::uint32_t> index_;  // plain: id -> output vertex
+  std::unordered_map<std::uint64_t, Open> open_;            // split
+  std::vector<Waiting> waiting_;
+  std::vector<std::uint32_t> free_slots_;
+  std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0;
 };
 
 }  // namespace convect::streaming

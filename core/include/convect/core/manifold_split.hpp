@@ -1,0 +1,43 @@
+#pragma once
+// Making a mesh manifold where its surface touches itself (issue 3, "manifold output"; paper
+// 000 section 3.4: the pseudo-surface may share vertices and edges between sheets): the sheets
+// through an edge of three or more triangles are paired around it, and every vertex is
+// duplicated once per fan of its triangles.
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "convect/core/geometry_types.hpp"
+
+namespace convect::core {
+
+struct SplitCounts {
+  std::uint64_t paired_edges = 0;     // edges of three or more triangles whose sheets were paired
+  std::uint64_t added_vertices = 0;   // copies made for the second and later fans of a vertex
+  std::uint64_t remaining_non_manifold_edges = 0;  // pairs that still share both end vertices
+  /// For each added vertex, in order (they are appended), the vertex it copies.
+  std::vector<std::uint32_t> copies_of;
+};
+
+/// Splits `mesh` in place. Around an edge of three or more triangles, ordered by angle, two
+/// consecutive triangles continue each other when they traverse the edge in opposite directions
+/// and their normals face away from the wedge between them (they bound the inside of the same
+/// solid); a two-triangle edge joins its triangles when they traverse it in opposite directions.
+/// A vertex gets one copy per group of its triangles joined across its edges. Triangles keep
+/// their order and orientation; normals, when present, are copied with their vertex.
+SplitCounts split_non_manifold(Mesh& mesh);
+
+/// A triangle around an edge (a, b): whether it traverses the edge a -> b, and its third corner.
+struct EdgeTriangle {
+  bool forward;
+  Vec3 apex;
+};
+
+/// The rule split_non_manifold applies at one edge, for callers that see a vertex's triangles
+/// one vertex at a time (the streaming writer): the pairs of indices into `around` whose
+/// triangles continue each other across the edge from `a` to `b`. The result does not depend on
+/// which end is called `a`.
+std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a, const Vec3& b,
+                                                                  const std::vector<EdgeTriangle>& around);
+
+}  // namespace convect::core

@@ -1,0 +1,133 @@
+#include "convect/core/manifold_split.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <tuple>
+#include <vector>
+
+#include "convect/core/mesh_topology.hpp"
+
+namespace convect::core {
+namespace {
+
+Vec3 minus(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3 cross(const Vec3& a, const Vec3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+/// A triangle's use of an undirected edge lo < hi.
+struct EdgeUse {
+  std::uint32_t lo, hi, triangle;
+  bool forward;  // traverses lo -> hi
+};
+
+std::uint32_t third_vertex(const Triangle& t, std::uint32_t lo, std::uint32_t hi) {
+  for (std::uint32_t v : t)
+    if (v != lo && v != hi) return v;
+  return lo;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a, const Vec3& b,
+                                                                  const std::vector<EdgeTriangle>& around) {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  if (around.size() == 2) {
+    if (around[0].forward != around[1].forward) pairs.emplace_back(0, 1);
+    return pairs;
+  }
+  if (around.size() < 3) return pairs;
+  // Order the triangles by angle around the axis a -> b. A forward triangle's normal,
+  // axis x (apex - a), faces increasing angles; a backward one's faces decreasing angles. A
+  // backward triangle followed by a forward one bounds an inside wedge: the two are the same
+  // solid's surface continuing across the edge. (With the axis reversed, the order and the
+  // directions both reverse: the same pairs.)
+  const Vec3 axis = minus(b, a);
+  const double axis2 = dot(axis, axis);
+  auto perpendicular = [&](const Vec3& apex) {
+    const Vec3 w = minus(apex, a);
+    const double s = dot(w, axis) / axis2;
+    return Vec3{w.x - s * axis.x, w.y - s * axis.y, w.z - s * axis.z};
+  };
+  const Vec3 e1 = perpendicular(around[0].apex), e2 = cross(axis, e1);
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t k = 0; k < around.size(); ++k) {
+    const Vec3 w = perpendicular(around[k].apex);
+    order.emplace_back(std::atan2(dot(w, e2), dot(w, e1)), k);
+  }
+  std::sort(order.begin(), order.end());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t here = order[k].second, next = order[(k + 1) % order.size()].second;
+    if (!around[here].forward && around[next].forward) pairs.emplace_back(here, next);
+  }
+  return pairs;
+}
+
+SplitCounts split_non_manifold(Mesh& m) {
+  SplitCounts counts;
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * m.triangles.size());
+  for (std::uint32_t i = 0; i < m.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = m.triangles[i][k], b = m.triangles[i][(k + 1) % 3];
+      if (a != b) uses.push_back({std::min(a, b), std::max(a, b), i, a < b});
+    }
+  std::sort(uses.begin(), uses.end(),
+            [](const EdgeUse& x, const EdgeUse& y) { return std::tie(x.lo, x.hi) < std::tie(y.lo, y.hi); });
+
+  // Corners (3 * triangle + k) joined across the edges where two triangles continue each other.
+  std::vector<std::uint32_t> parent(3 * m.triangles.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](std::uint32_t c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  auto corner = [&](std::uint32_t t, std::uint32_t v) {
+    const Triangle& tri = m.triangles[t];
+    return 3 * t + (tri[0] == v ? 0u : tri[1] == v ? 1u : 2u);
+  };
+  auto join = [&](const EdgeUse& x, const EdgeUse& y) {
+    for (std::uint32_t v : {x.lo, x.hi}) parent[find(corner(x.triangle, v))] = find(corner(y.triangle, v));
+  };
+  std::vector<EdgeTriangle> around;
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+    around.clear();
+    for (std::size_t k = i; k < j; ++k)
+      around.push_back({uses[k].forward, m.vertices[third_vertex(m.triangles[uses[k].triangle], uses[k].lo, uses[k].hi)]});
+    counts.paired_edges += j - i > 2;
+    for (const auto& [x, y] : continuing_pairs(m.vertices[uses[i].lo], m.vertices[uses[i].hi], around))
+      join(uses[i + x], uses[i + y]);
+    i = j;
+  }
+
+  // One vertex per group of corners: the first group of a vertex keeps it, the others get copies.
+  const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> group_vertex(parent.size(), none);
+  std::vector<bool> taken(m.vertices.size(), false);
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t v = m.triangles[t][k];
+      std::uint32_t& out = group_vertex[find(3 * t + k)];
+      if (out == none) {
+        if (!taken[v]) {
+          taken[v] = true;
+          out = v;
+        } else {
+          out = static_cast<std::uint32_t>(m.vertices.size());
+          m.vertices.push_back(m.vertices[v]);
+          counts.copies_of.push_back(v);
+          if (!m.normals.empty()) m.normals.push_back(m.normals[v]);
+          ++counts.added_vertices;
+        }
+      }
+    }
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+    for (std::uint32_t k = 0; k < 3; ++k) m.triangles[t][k] = group_vertex[find(3 * t + k)];
+  counts.remaining_non_manifold_edges = count_edges(m).non_manifold;
+  return counts;
+}
+
+}  // namespace convect::core

@@ -1,0 +1,100 @@
+// split_non_manifold on meshes whose manifold form is known: solids touching at an edge or a
+// vertex come apart, a manifold mesh is left alone.
+#include <gtest/gtest.h>
+
+#include "convect/core/manifold_split.hpp"
+#include "convect/core/mesh_quality.hpp"
+#include "core/mesh/test_meshes.hpp"
+
+namespace convect::core {
+namespace {
+
+void expect_manifold(const Mesh& m) {
+  const MeshQuality q = evaluate_mesh(m);
+  EXPECT_EQ(q.non_manifold_edges, 0u);
+  EXPECT_EQ(q.non_manifold_vertices, 0u);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+}
+
+TEST(ManifoldSplit, SolidsSharingAnEdgeComeApart) {
+  // Two tetrahedra on either side of the z axis, sharing the edge (0,0,0)-(0,0,1).
+  Mesh m = join(tetrahedron({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}),
+                tetrahedron({0, 0, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}));
+  for (Triangle& t : m.triangles)  // glue the shared edge: vertices 4, 5 are 0, 1
+    for (std::uint32_t& v : t) v = v == 4 ? 0 : v == 5 ? 1 : v;
+  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
+  const double volume = evaluate_mesh(m).signed_volume;
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.paired_edges, 1u);
+  EXPECT_EQ(c.added_vertices, 2u);
+  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
+  expect_manifold(m);
+  const MeshQuality q = evaluate_mesh(m);
+  EXPECT_EQ(q.components, 2u);
+  EXPECT_EQ(q.euler_characteristic, 4);  // two spheres
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_DOUBLE_EQ(q.signed_volume, volume);
+}
+
+TEST(ManifoldSplit, FourSolidsAroundOneEdge) {
+  // Four tetrahedra in the four quadrants around the z axis: eight triangles on the edge,
+  // paired into four sheets.
+  Mesh m;
+  const Vec3 dirs[4] = {{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
+  for (int i = 0; i < 4; ++i) {
+    Mesh t = tetrahedron({0, 0, 0}, {0, 0, 1}, dirs[i], dirs[(i + 1) % 4]);
+    // Shrink the far corners a little so that neighbours share only the axis.
+    t.vertices[2] = {0.9 * t.vertices[2].x + 0.1 * t.vertices[3].x, 0.9 * t.vertices[2].y + 0.1 * t.vertices[3].y, 0};
+    t.vertices[3] = {0.1 * t.vertices[2].x + 0.9 * t.vertices[3].x, 0.1 * t.vertices[2].y + 0.9 * t.vertices[3].y, 0};
+    m = join(m, t);
+  }
+  for (Triangle& t : m.triangles)
+    for (std::uint32_t& v : t) v = v % 4 == 0 ? 0 : v % 4 == 1 ? 1 : v;
+  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
+  EXPECT_EQ(c.added_vertices, 6u);
+  expect_manifold(m);
+  EXPECT_EQ(evaluate_mesh(m).components, 4u);
+  EXPECT_EQ(evaluate_mesh(m).euler_characteristic, 8);
+}
+
+TEST(ManifoldSplit, SolidsSharingAVertexComeApart) {
+  Mesh m = join(tetrahedron(), tetrahedron({-1, -1, -1}));
+  for (Triangle& t : m.triangles)
+    for (std::uint32_t& v : t)
+      if (v == 7) v = 0;
+  ASSERT_EQ(evaluate_mesh(m).non_manifold_vertices, 1u);
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.paired_edges, 0u);
+  EXPECT_EQ(c.added_vertices, 1u);
+  expect_manifold(m);
+  EXPECT_EQ(evaluate_mesh(m).components, 2u);
+}
+
+TEST(ManifoldSplit, ManifoldMeshIsLeftAlone) {
+  Mesh m = grid_torus(16, 8);
+  const Mesh before = m;
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.paired_edges + c.added_vertices + c.remaining_non_manifold_edges, 0u);
+  EXPECT_EQ(m.triangles, before.triangles);
+  EXPECT_EQ(m.vertices.size(), before.vertices.size());
+}
+
+TEST(ManifoldSplit, InconsistentNeighboursAreCut) {
+  // A square whose second triangle is flipped: the two do not continue each other, so the
+  // shared edge's vertices are duplicated and the result is two consistent pieces.
+  Mesh m = square(0);
+  std::swap(m.triangles[1][1], m.triangles[1][2]);
+  m.normals.assign(m.vertices.size(), {0, 0, 1});
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.added_vertices, 2u);
+  EXPECT_EQ(m.normals.size(), m.vertices.size());
+  const MeshQuality q = evaluate_mesh(m);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_EQ(q.components, 2u);
+  EXPECT_EQ(q.boundary_edges, 6u);
+}
+
+}  // namespace
+}  // namespace convect::core

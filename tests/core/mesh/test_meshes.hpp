@@ -1,0 +1,68 @@
+#pragma once
+// Small meshes with known figures, for the mesh tests.
+#include <cmath>
+
+#include "convect/core/geometry_types.hpp"
+
+namespace convect::core {
+
+/// The unit corner tetrahedron, oriented outward: volume 1/6.
+inline Mesh tetrahedron(Vec3 offset = {0, 0, 0}) {
+  Mesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (Vec3& v : m.vertices) v = {v.x + offset.x, v.y + offset.y, v.z + offset.z};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+/// A torus as an n by m grid of quads, each split in two, oriented outward.
+inline Mesh grid_torus(int n, int m) {
+  Mesh t;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double a = 2 * M_PI * i / n, b = 2 * M_PI * j / m;
+      t.vertices.push_back({(1 + 0.3 * std::cos(b)) * std::cos(a), (1 + 0.3 * std::cos(b)) * std::sin(a), 0.3 * std::sin(b)});
+    }
+  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(((i + n) % n) * m + (j + m) % m); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      t.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return t;
+}
+
+/// The unit square at height z, two triangles facing +z.
+inline Mesh square(double z) {
+  Mesh m;
+  m.vertices = {{0, 0, z}, {1, 0, z}, {1, 1, z}, {0, 1, z}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+inline Mesh join(Mesh a, const Mesh& b) {
+  const auto base = static_cast<std::uint32_t>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (Triangle t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  return a;
+}
+
+/// The tetrahedron p0..p3 with its faces oriented outward, whatever the order of the corners.
+inline Mesh tetrahedron(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3) {
+  Mesh m;
+  m.vertices = {p0, p1, p2, p3};
+  for (std::uint32_t skip = 0; skip < 4; ++skip) {
+    Triangle t{};
+    int k = 0;
+    for (std::uint32_t v = 0; v < 4; ++v)
+      if (v != skip) t[k++] = v;
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]], &d = m.vertices[skip];
+    const Vec3 u{b.x - a.x, b.y - a.y, b.z - a.z}, w{c.x - a.x, c.y - a.y, c.z - a.z};
+    const Vec3 n{u.y * w.z - u.z * w.y, u.z * w.x - u.x * w.z, u.x * w.y - u.y * w.x};
+    if (n.x * (d.x - a.x) + n.y * (d.y - a.y) + n.z * (d.z - a.z) > 0) std::swap(t[1], t[2]);
+    m.triangles.push_back(t);
+  }
+  return m;
+}
+
+}  // namespace convect::core

@@ -1,0 +1,114 @@
+// PatchWriter's split mode writes what core::split_non_manifold makes of the whole mesh, in
+// whatever order the vertices retire; the plain mode writes the patches as they are.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "convect/core/manifold_split.hpp"
+#include "convect/core/mesh_io.hpp"
+#include "convect/core/mesh_quality.hpp"
+#include "convect/streaming/patch_writer.hpp"
+#include "core/io/io_test_support.hpp"
+#include "core/mesh/test_meshes.hpp"
+
+namespace convect::test {
+namespace {
+
+using core::Mesh;
+using core::Vec3;
+using Key = std::array<std::array<double, 3>, 3>;
+
+/// A triangle by its corner coordinates, rotated to start at the smallest (orientation kept).
+std::multiset<Key> triangle_set(const Mesh& m) {
+  std::multiset<Key> out;
+  for (const core::Triangle& t : m.triangles) {
+    Key k;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& v = m.vertices[t[i]];
+      k[i] = {v.x, v.y, v.z};
+    }
+    std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+    out.insert(k);
+  }
+  return out;
+}
+
+/// `m` as patches: all vertices and triangles at once, then retirements in `order`, a few per
+/// patch.
+Mesh written(const Mesh& m, const std::vector<std::uint64_t>& order, bool split, const core::test::TempDir& dir) {
+  const std::string path = dir.file("out.ply");
+  streaming::PatchWriter w(path, core::MeshFormat::ply_binary, split);
+  streaming::Patch first;
+  for (std::uint64_t i = 0; i < m.vertices.size(); ++i) first.new_vertices.push_back({i, m.vertices[i]});
+  for (const core::Triangle& t : m.triangles) first.triangles.push_back({t[0], t[1], t[2]});
+  w.take(first);
+  for (std::size_t i = 0; i < order.size(); i += 3) {
+    streaming::Patch p;
+    for (std::size_t k = i; k < std::min(order.size(), i + 3); ++k) p.retired.push_back(order[k]);
+    w.take(p);
+  }
+  w.finish();
+  return core::read_mesh(path);
+}
+
+/// Two tetrahedra sharing an edge and a third touching them at a vertex: non-manifold at an
+/// edge and at a vertex.
+Mesh touching_solids() {
+  Mesh m = core::join(core::tetrahedron({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}),
+                      core::tetrahedron({0, 0, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}));
+  m = core::join(m, core::tetrahedron({0, 0, 1}, {0.5, 0.5, 2}, {-0.5, 0.5, 2}, {0, -0.5, 2}));
+  for (core::Triangle& t : m.triangles)
+    for (std::uint32_t& v : t) v = v == 4 ? 0 : v == 5 || v == 8 ? 1 : v;
+  return m;
+}
+
+TEST(PatchWriter, SplitEqualsTheWholeMeshSplitInEveryRetirementOrder) {
+  const Mesh input = touching_solids();
+  Mesh expected = input;
+  core::split_non_manifold(expected);
+  ASSERT_GT(expected.vertices.size(), input.vertices.size());
+  std::vector<std::uint64_t> order(input.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 rng(5);
+  core::test::TempDir dir;
+  for (int round = 0; round < 6; ++round) {
+    std::shuffle(order.begin(), order.end(), rng);
+    Mesh got = written(input, order, true, dir);
+    EXPECT_TRUE(triangle_set(got) == triangle_set(expected)) << "round " << round;
+    const core::MeshQuality q = core::evaluate_mesh(got);
+    EXPECT_EQ(got.vertices.size(), q.vertices);  // no unused vertex written
+    EXPECT_EQ(q.vertices, expected.vertices.size() - 3);  // the unused glued-away corners
+    EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u);
+    EXPECT_EQ(q.components, 3u);
+  }
+}
+
+TEST(PatchWriter, PlainModeKeepsTheVerticesShared) {
+  const Mesh input = touching_solids();
+  std::vector<std::uint64_t> order(input.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  core::test::TempDir dir;
+  const Mesh got = written(input, order, false, dir);
+  EXPECT_TRUE(triangle_set(got) == triangle_set(input));
+  EXPECT_EQ(core::evaluate_mesh(got).non_manifold_edges, 1u);
+}
+
+TEST(PatchWriter, UnretiredVerticesInSplitModeAreAnError) {
+  core::test::TempDir dir;
+  streaming::PatchWriter w(dir.file("out.ply"), core::MeshFormat::ply_binary, true);
+  streaming::Patch p;
+  p.new_vertices = {{0, {0, 0, 0}}, {1, {1, 0, 0}}, {2, {0, 1, 0}}};
+  p.triangles = {{0, 1, 2}};
+  p.retired = {0, 1};
+  w.take(p);
+  EXPECT_THROW(w.finish(), core::InvalidInput);
+  streaming::Patch bad;
+  bad.triangles = {{0, 1, 7}};
+  EXPECT_THROW(w.take(bad), core::InvalidInput);
+}
+
+}  // namespace
+}  // namespace convect::test
