@@ -20,7 +20,7 @@ for i in $(seq 1 "$clients"); do
   "$bin/convect-sample" torus "$work/scan$i.ply" --points $((points / clients)) --seed $((10 + i)) --sort x
 done
 
-"$bin/convectd" --listen 127.0.0.1:0 --threads 2 --quiet > "$work/listen.txt" &
+"$bin/convectd" --listen 127.0.0.1:0 --threads 2 --max-session-memory 20000 --quiet > "$work/listen.txt" &
 server=$!
 for _ in $(seq 50); do grep -q listening "$work/listen.txt" 2>/dev/null && break; sleep 0.1; done
 address=$(awk '{print $NF}' "$work/listen.txt")

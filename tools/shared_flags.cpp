@@ -76,7 +76,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
 std::string reconstruction_flags_help() {
   return R"(  --raw                 write the raw convection result exactly as defined (surface facets and
                         thin facets; see README "Raw mode"); default: the surface without its
-                        thin facets
+                        thin facets, split where it touches itself (one vertex per fan)
   --pocket-ratio A      density rule of paper section 3.5: a facet whose diametral radius exceeds
                         A times the smallest rho of its vertices is opened too; 0 (default)
                         disables it

@@ -6,6 +6,7 @@
 
 #include "convect/core/error.hpp"
 #include "convect/core/manifold_split.hpp"
+#include "convect/core/surface_normals.hpp"
 
 namespace convect::streaming {
 namespace {
@@ -108,12 +109,15 @@ void PatchWriter::retire(std::uint64_t id) {
       parent[find(uses[i + x].local)] = find(uses[i + y].local);
     i = j;
   }
+  std::vector<std::vector<std::array<core::Vec3, 3>>> fans(star.size());
+  for (std::uint32_t i = 0; i < star.size(); ++i) fans[find(i)].push_back(waiting_[star[i]].positions);
   std::vector<std::uint32_t> fan_vertex(star.size(), kUnset);
   bool first = true;
   for (std::uint32_t i = 0; i < star.size(); ++i) {
     std::uint32_t& out = fan_vertex[find(i)];
     if (out == kUnset) {
-      out = writer_.add_vertex(v.position);
+      const core::Vec3 normal = core::fan_normal(fans[find(i)]);
+      out = writer_.add_vertex(v.position, &normal);
       added_vertices_ += !first;
       first = false;
     }

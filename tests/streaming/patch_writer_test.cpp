@@ -10,6 +10,7 @@
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/mesh_quality.hpp"
+#include "convect/core/surface_normals.hpp"
 #include "convect/streaming/patch_writer.hpp"
 #include "core/io/io_test_support.hpp"
 #include "core/mesh/test_meshes.hpp"
@@ -84,6 +85,34 @@ TEST(PatchWriter, SplitEqualsTheWholeMeshSplitInEveryRetirementOrder) {
     EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u);
     EXPECT_EQ(q.components, 3u);
   }
+}
+
+TEST(PatchWriter, SplitWritesTheInCoreNormals) {
+  // The streamed vertices, each with its normal, are those of the whole mesh split and given
+  // core::vertex_normals (same bits: the PLY file stores both as floats).
+  const Mesh input = touching_solids();
+  Mesh expected = input;
+  core::split_non_manifold(expected);
+  expected.normals = core::vertex_normals(expected);
+  core::test::TempDir dir;
+  core::write_mesh(dir.file("expected.ply"), expected, core::MeshFormat::ply_binary);
+  const Mesh want = core::read_mesh(dir.file("expected.ply"));
+  std::vector<std::uint64_t> order(input.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::reverse(order.begin(), order.end());
+  const Mesh got = written(input, order, true, dir);
+  ASSERT_EQ(got.normals.size(), got.vertices.size());
+  auto pairs = [](const Mesh& m, bool used_only) {
+    std::vector<bool> used(m.vertices.size(), !used_only);
+    for (const core::Triangle& t : m.triangles)
+      for (std::uint32_t v : t) used[v] = true;
+    std::multiset<std::array<double, 6>> out;
+    for (std::size_t i = 0; i < m.vertices.size(); ++i)
+      if (used[i])
+        out.insert({m.vertices[i].x, m.vertices[i].y, m.vertices[i].z, m.normals[i].x, m.normals[i].y, m.normals[i].z});
+    return out;
+  };
+  EXPECT_TRUE(pairs(got, false) == pairs(want, true));
 }
 
 TEST(PatchWriter, PlainModeKeepsTheVerticesShared) {

@@ -91,10 +91,15 @@ TEST(ConvectCli, OutputEqualsInCoreReconstruction) {
 TEST(ConvectCli, FormatFlagChoosesTheOutputFormat) {
   TempDir dir;
   const std::string in = torus_xyz(dir);
+  // The default mode writes vertex normals: OFF with normals is NOFF; raw mode writes none.
   ASSERT_EQ(run_convect(in + " " + dir.file("out.mesh") + " --format off --quiet", dir).exit_code, 0);
   std::ifstream f(dir.file("out.mesh"));
   std::string header;
   f >> header;
+  EXPECT_EQ(header, "NOFF");
+  ASSERT_EQ(run_convect(in + " " + dir.file("raw.mesh") + " --format off --raw --quiet", dir).exit_code, 0);
+  std::ifstream raw(dir.file("raw.mesh"));
+  raw >> header;
   EXPECT_EQ(header, "OFF");
 }
 

@@ -9,6 +9,7 @@
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/error.hpp"
 #include "convect/core/manifold_split.hpp"
+#include "convect/core/surface_normals.hpp"
 
 namespace convect::core {
 namespace {
@@ -77,6 +78,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
     for (std::uint32_t v : split.copies_of) result.input_index.push_back(result.input_index[v]);
     stats.split_vertices = split.added_vertices;
     stats.paired_edges = split.paired_edges;
+    result.mesh.normals = vertex_normals(result.mesh);
   }
   stats.triangles = result.mesh.triangles.size();
   stats.extraction_seconds = seconds_since(t0);

@@ -24,18 +24,20 @@ std::FILE* create(const std::string& path, const std::string& for_output) {
 class SpooledMesh : public io::MeshData {
  public:
   SpooledMesh(std::FILE* vertices, std::FILE* triangles, std::uint64_t nv, std::uint64_t nt, bool all_float,
-              const std::string& path)
-      : vertices_(vertices), triangles_(triangles), nv_(nv), nt_(nt), all_float_(all_float), path_(path) {}
+              bool normals, const std::string& path)
+      : vertices_(vertices), triangles_(triangles), nv_(nv), nt_(nt), all_float_(all_float), normals_(normals),
+        path_(path) {}
   std::size_t vertex_count() const override { return nv_; }
   std::size_t triangle_count() const override { return nt_; }
-  bool has_normals() const override { return false; }
+  bool has_normals() const override { return normals_; }
   bool all_float() const override { return all_float_; }
   void vertices(const VertexVisitor& visit) const override {
     std::rewind(vertices_);
-    Vec3 p;
+    Vec3 p, n;
     for (std::uint64_t i = 0; i < nv_; ++i) {
       read(vertices_, &p, sizeof p);
-      visit(p, nullptr);
+      if (normals_) read(vertices_, &n, sizeof n);
+      visit(p, normals_ ? &n : nullptr);
     }
   }
   void triangles(const TriangleVisitor& visit) const override {
@@ -55,12 +57,14 @@ class SpooledMesh : public io::MeshData {
   std::FILE* triangles_;
   std::uint64_t nv_, nt_;
   bool all_float_;
+  bool normals_;
   const std::string& path_;
 };
 
 }  // namespace
 
-MeshStreamWriter::MeshStreamWriter(std::string path, MeshFormat format) : path_(std::move(path)), format_(format) {
+MeshStreamWriter::MeshStreamWriter(std::string path, MeshFormat format, bool normals)
+    : path_(std::move(path)), format_(format), normals_(normals) {
   static std::atomic<unsigned> counter{0};
   const std::string suffix = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   vertex_path_ = path_ + ".vertices" + suffix;
@@ -87,10 +91,13 @@ void MeshStreamWriter::write(std::FILE* file, const void* data, std::size_t size
     throw OutputError(path_, std::string("cannot write a temporary file: ") + std::strerror(errno));
 }
 
-std::uint32_t MeshStreamWriter::add_vertex(const Vec3& position) {
+std::uint32_t MeshStreamWriter::add_vertex(const Vec3& position, const Vec3* normal) {
   if (vertices_ >= std::numeric_limits<std::int32_t>::max()) throw OutputError(path_, "too many vertices");
+  if ((normal != nullptr) != normals_)
+    throw std::invalid_argument(normals_ ? "MeshStreamWriter: a vertex without its normal" : "MeshStreamWriter: a normal for a writer without normals");
   all_float_ = all_float_ && io::is_float(position);
   write(vertex_file_, &position, sizeof position);
+  if (normal) write(vertex_file_, normal, sizeof *normal);
   return static_cast<std::uint32_t>(vertices_++);
 }
 
@@ -104,7 +111,7 @@ void MeshStreamWriter::add_triangle(const Triangle& triangle) {
 void MeshStreamWriter::finish() {
   if (std::fflush(vertex_file_) != 0 || std::fflush(triangle_file_) != 0)
     throw OutputError(path_, std::string("cannot write a temporary file: ") + std::strerror(errno));
-  io::write_mesh_data(path_, SpooledMesh(vertex_file_, triangle_file_, vertices_, triangles_, all_float_, path_), format_);
+  io::write_mesh_data(path_, SpooledMesh(vertex_file_, triangle_file_, vertices_, triangles_, all_float_, normals_, path_), format_);
 }
 
 }  // namespace convect::core

@@ -12,15 +12,17 @@ namespace convect::core {
 
 class MeshStreamWriter {
  public:
-  /// Creates the temporary files next to `path`. Throws OutputError when that fails.
-  MeshStreamWriter(std::string path, MeshFormat format);
+  /// Creates the temporary files next to `path`. Throws OutputError when that fails. With
+  /// `normals`, every vertex comes with a normal, written as write_mesh writes them.
+  MeshStreamWriter(std::string path, MeshFormat format, bool normals = false);
   /// Removes the temporary files; `path` is untouched unless finish() succeeded.
   ~MeshStreamWriter();
   MeshStreamWriter(const MeshStreamWriter&) = delete;
   MeshStreamWriter& operator=(const MeshStreamWriter&) = delete;
 
-  /// Appends a vertex; returns its index in the output.
-  std::uint32_t add_vertex(const Vec3& position);
+  /// Appends a vertex (and its normal, which must be given exactly when the writer has normals);
+  /// returns its index in the output.
+  std::uint32_t add_vertex(const Vec3& position, const Vec3* normal = nullptr);
   /// Appends a triangle of indices returned by add_vertex.
   void add_triangle(const Triangle& triangle);
   /// Writes the final file (same formats and guarantees as write_mesh).
@@ -34,6 +36,7 @@ class MeshStreamWriter {
 
   std::string path_;
   MeshFormat format_;
+  bool normals_;
   std::string vertex_path_, triangle_path_;
   std::FILE* vertex_file_ = nullptr;
   std::FILE* triangle_file_ = nullptr;

@@ -16,7 +16,8 @@ enum class SurfaceMode {
   raw,
   /// The default: the raw result without its thin facets (the paper's "SHRINK with removal of
   /// thin parts" for volumes, section 3.2), with the vertices and edges where the surface touches
-  /// itself split (split_non_manifold). Not yet guaranteed closed.
+  /// itself split (split_non_manifold), and per-vertex normals from the surface
+  /// (vertex_normals). Not yet guaranteed closed.
   surface,
 };
 

@@ -6,7 +6,7 @@
 // Split (the default mode's manifold output, issue 3): a vertex is written once per fan when it
 // retires, exactly as core::split_non_manifold would split the whole mesh (all the triangles of
 // a vertex, and so of its edges, have arrived by then), and a triangle is written once its three
-// vertices have retired.
+// vertices have retired. Each fan vertex gets the normal of its fan (core/surface_normals.hpp).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -22,8 +22,10 @@ namespace convect::streaming {
 class PatchWriter {
  public:
   /// Throws core::OutputError when the temporary files beside `path` cannot be created.
+  /// Split mode writes per-vertex normals too (core::fan_normal of each fan, as the in-core
+  /// default mode does).
   PatchWriter(const std::string& path, core::MeshFormat format, bool split = false)
-      : writer_(path, format), split_(split) {}
+      : writer_(path, format, split), split_(split) {}
 
   /// Throws core::InvalidInput for a triangle on a vertex never announced or already retired, or
   /// a vertex announced twice (a patch stream that breaks its own rules, e.g. from a peer).

@@ -1,0 +1,44 @@
+#include "convect/core/surface_normals.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace convect::core {
+namespace {
+
+bool less(const Vec3& a, const Vec3& b) {
+  return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+}
+
+}  // namespace
+
+Vec3 fan_normal(std::vector<std::array<Vec3, 3>>& triangles) {
+  // Each triangle starts at its smallest corner (a rotation keeps its orientation), then the
+  // triangles are sorted: the sum no longer depends on the order the caller found them in.
+  for (auto& t : triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end(), less), t.end());
+  std::sort(triangles.begin(), triangles.end(), [](const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), less);
+  });
+  Vec3 n{0, 0, 0};
+  for (const auto& t : triangles) {
+    const Vec3 u{t[1].x - t[0].x, t[1].y - t[0].y, t[1].z - t[0].z}, w{t[2].x - t[0].x, t[2].y - t[0].y, t[2].z - t[0].z};
+    n = {n.x + u.y * w.z - u.z * w.y, n.y + u.z * w.x - u.x * w.z, n.z + u.x * w.y - u.y * w.x};
+  }
+  const double length = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+  if (!(length > 0)) return {0, 0, 0};
+  return {n.x / length, n.y / length, n.z / length};
+}
+
+std::vector<Vec3> vertex_normals(const Mesh& mesh) {
+  std::vector<std::vector<std::array<Vec3, 3>>> fans(mesh.vertices.size());
+  for (const Triangle& t : mesh.triangles) {
+    const std::array<Vec3, 3> corners{mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+    for (std::uint32_t v : t) fans[v].push_back(corners);
+  }
+  std::vector<Vec3> normals(mesh.vertices.size(), Vec3{0, 0, 0});
+  for (std::size_t v = 0; v < fans.size(); ++v)
+    if (!fans[v].empty()) normals[v] = fan_normal(fans[v]);
+  return normals;
+}
+
+}  // namespace convect::core
