@@ -63,7 +63,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit"})
+                           "--tmp-dir", "--memory-limit", "--evict"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -206,7 +206,8 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   const std::string in = sorted_torus_xyz(dir);
   // Reconstruction flags, then slicing flags.
   const std::vector<std::pair<std::string, std::string>> runs = {
-      {"", "--slice-points 37"}, {"--raw", "--slice-thickness 0.05"}, {"--pocket-ratio 2", "--slice-points 100"}};
+      {"", "--slice-points 37"}, {"--raw", "--slice-thickness 0.05"}, {"", "--slice-points 37 --evict"},
+      {"--pocket-ratio 2", "--slice-points 100"}};
   for (const auto& [flags, slicing] : runs) {
     ASSERT_EQ(run_convect(in + " " + dir.file("core.ply") + " --quiet " + flags, dir).exit_code, 0);
     const RunResult r = run_convect(in + " " + dir.file("stream.ply") + " --quiet --stream " + flags + " " + slicing +
