@@ -266,7 +266,7 @@ void StreamEngine::State::seal() {
     touch_cell(t);
     for (int i = 0; i < 4; ++i) {
       Cell_handle s = t->neighbor(i);
-      touch_cell(s);  // its facet toward t is decided now
+      if (evicting()) touch_cell(s);  // its facet toward t is decided now: s may be dead
       if (convection->swept(s) && convection->rejected(s, s->index(t))) emit(core::outward_facet(t, i), false);
     }
   }
@@ -285,9 +285,11 @@ void StreamEngine::State::touch_cell(Cell_handle c) {
 }
 
 void StreamEngine::State::touch_facet(const core::HalfFacet& h) {
-  // A decision on a facet may retire its vertices and free the two cells, hence all five.
-  touch_cell(h.cell);
+  // A decision on a facet may retire the vertices of the cell behind it (an opening sweeps it);
+  // when evicting, it may also free the cell in front, whose apex is then touched too.
+  for (int k = 0; k < 3; ++k) touch(h.vertex(k));
   touch(h.hidden()->vertex(h.hidden()->index(h.cell)));
+  if (evicting()) touch(h.cell->vertex(h.index));
 }
 
 void StreamEngine::State::after_reject(const core::HalfFacet& h) {
