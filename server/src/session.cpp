@@ -405,11 +405,11 @@ void Session::fail(proto::ErrorCode code, const std::string& message, std::optio
 void Session::drain_then_close() {
   // Closing a socket with unread input makes the kernel send a reset, which can destroy the
   // last frames before the client reads them: stop sending, read and drop what the client
-  // still sends until it closes or for a second, then close.
+  // still sends until it closes (it has then read everything), or for the idle timeout.
   phase_ = Phase::draining;
   boost::system::error_code ec;
   socket_.shutdown(tcp::socket::shutdown_send, ec);
-  read_timer_.expires_after(std::chrono::seconds(1));
+  read_timer_.expires_after(options_.idle_timeout);
   read_timer_.async_wait(asio::bind_executor(strand_, [self = shared_from_this()](const boost::system::error_code& e) {
     if (!e) self->close();
   }));
