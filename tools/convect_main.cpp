@@ -93,6 +93,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"final_cells\": " << s.engine.final_cells << ",\n"
     << "  \"triangles\": " << s.engine.triangles << ",\n"
     << "  \"thin_facets\": " << s.engine.thin_facets << ",\n"
+    << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
     << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"

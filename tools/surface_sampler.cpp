@@ -11,11 +11,6 @@ namespace {
 using core::Vec3;
 using Rng = std::mt19937_64;
 
-Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3 sub(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 scale(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double norm(Vec3 a) { return std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z); }
-Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 
 Vec3 unit_sphere_point(Rng& rng) {
   std::normal_distribution<double> g;

@@ -43,6 +43,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   stats.engine = engine.stats();
   stats.patches = writer.patches();
   stats.max_open_vertices = writer.max_open_vertices();
+  stats.split_vertices = writer.added_vertices();
   t0 = Clock::now();
   writer.finish();
   stats.write_seconds = seconds_since(t0);

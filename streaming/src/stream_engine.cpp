@@ -410,10 +410,7 @@ void StreamEngine::State::evict() {
   std::unordered_map<Cell_handle, Cell_handle> moved;
   auto old_of = [&](Vertex_handle w) { return next.is_infinite(w) ? dt.infinite_vertex() : old_vertex.at(w->info().id); };
   for (Cell_handle c : unsealed) moved.emplace(c, Cell_handle());
-  convection->remap_pending([&](const core::HalfFacet& h) {
-    moved.emplace(h.cell, Cell_handle());
-    return h;
-  });
+  for (const core::HalfFacet& h : convection->pending_half_facets()) moved.emplace(h.cell, Cell_handle());
   waiting.clear();
   final_alive = 0;
   for (auto c = next.all_cells_begin(); c != next.all_cells_end(); ++c) {

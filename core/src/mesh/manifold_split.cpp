@@ -12,10 +12,6 @@
 namespace convect::core {
 namespace {
 
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 cross(const Vec3& a, const Vec3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-
 /// A triangle's use of an undirected edge lo < hi.
 struct EdgeUse {
   std::uint32_t lo, hi, triangle;
@@ -43,10 +39,10 @@ std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a,
   // backward triangle followed by a forward one bounds an inside wedge: the two are the same
   // solid's surface continuing across the edge. (With the axis reversed, the order and the
   // directions both reverse: the same pairs.)
-  const Vec3 axis = minus(b, a);
+  const Vec3 axis = sub(b, a);
   const double axis2 = dot(axis, axis);
   auto perpendicular = [&](const Vec3& apex) {
-    const Vec3 w = minus(apex, a);
+    const Vec3 w = sub(apex, a);
     const double s = dot(w, axis) / axis2;
     return Vec3{w.x - s * axis.x, w.y - s * axis.y, w.z - s * axis.z};
   };

@@ -20,11 +20,8 @@ Vec3 fan_normal(std::vector<std::array<Vec3, 3>>& triangles) {
     return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), less);
   });
   Vec3 n{0, 0, 0};
-  for (const auto& t : triangles) {
-    const Vec3 u{t[1].x - t[0].x, t[1].y - t[0].y, t[1].z - t[0].z}, w{t[2].x - t[0].x, t[2].y - t[0].y, t[2].z - t[0].z};
-    n = {n.x + u.y * w.z - u.z * w.y, n.y + u.z * w.x - u.x * w.z, n.z + u.x * w.y - u.y * w.x};
-  }
-  const double length = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+  for (const auto& t : triangles) n = add(n, cross(sub(t[1], t[0]), sub(t[2], t[0])));
+  const double length = norm(n);
   if (!(length > 0)) return {0, 0, 0};
   return {n.x / length, n.y / length, n.z / length};
 }

@@ -106,6 +106,7 @@ class Convection {
   /// Gives the pending half-facets another chance at the next shrink() (streaming).
   void retry_pending();
   std::size_t pending() const { return pending_.size(); }
+  const std::vector<HalfFacet>& pending_half_facets() const { return pending_; }
   /// Replaces each pending half-facet h by f(h) (streaming, when the caller rebuilds the
   /// triangulation and moves the cell states over).
   template <class F>
