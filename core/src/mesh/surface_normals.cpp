@@ -27,14 +27,27 @@ Vec3 fan_normal(std::vector<std::array<Vec3, 3>>& triangles) {
 }
 
 std::vector<Vec3> vertex_normals(const Mesh& mesh) {
-  std::vector<std::vector<std::array<Vec3, 3>>> fans(mesh.vertices.size());
-  for (const Triangle& t : mesh.triangles) {
-    const std::array<Vec3, 3> corners{mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
-    for (std::uint32_t v : t) fans[v].push_back(corners);
+  // The triangles of each vertex in one flat array (counting sort by vertex), then one fan at a
+  // time through a reused buffer.
+  const std::size_t n = mesh.vertices.size();
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (const Triangle& t : mesh.triangles)
+    for (std::uint32_t v : t) ++start[v + 1];
+  for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> incident(start[n]), fill(start.begin(), start.end() - 1);
+  for (std::uint32_t i = 0; i < mesh.triangles.size(); ++i)
+    for (std::uint32_t v : mesh.triangles[i]) incident[fill[v]++] = i;
+  std::vector<Vec3> normals(n, Vec3{0, 0, 0});
+  std::vector<std::array<Vec3, 3>> fan;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (start[v] == start[v + 1]) continue;
+    fan.clear();
+    for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) {
+      const Triangle& t = mesh.triangles[incident[k]];
+      fan.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+    }
+    normals[v] = fan_normal(fan);
   }
-  std::vector<Vec3> normals(mesh.vertices.size(), Vec3{0, 0, 0});
-  for (std::size_t v = 0; v < fans.size(); ++v)
-    if (!fans[v].empty()) normals[v] = fan_normal(fans[v]);
   return normals;
 }
 
