@@ -1,6 +1,7 @@
 # convect_streaming: the streaming engine (paper 001 section 3.2) over core's convection.
 add_library(convect_streaming STATIC
   src/future_region.cpp
+  src/scaffolding.cpp
   src/streaming_density.cpp
   src/stream_engine.cpp
   src/slice_source.cpp

@@ -17,11 +17,11 @@ OUTPUT  mesh: .ply (binary, default), .off, .obj; the file appears only when com
 flags:
 )" + reconstruction_flags_help() + R"(  --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
 
-streaming (paper 001; exact regime: the output equals the in-core one triangle for triangle):
+streaming (paper 001):
   --stream              reconstruct slice by slice along the sweep axis, writing patches as
                         they become certain; an INPUT not sorted along the axis is first
                         sorted out of core (zstd-compressed runs in --tmp-dir)
-)" + slicing_flags_help() + R"(  --evict               free the vertices no pending decision can reach (less memory, more
+)" + regime_flags_help() + slicing_flags_help() + R"(  --evict               free the vertices no pending decision can reach (less memory, more
                         time; see README "Eviction")
   --quiet               no progress on stderr
   --help                this text

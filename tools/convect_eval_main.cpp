@@ -24,7 +24,9 @@ both), signed volume (positive: a closed mesh oriented outward). With REFERENCE 
 with faces, .off, .obj; or a point set: .xyz, or a .ply without faces), also the one-sided
 distances, mean / 95th percentile / max, from OUTPUT to REFERENCE and from REFERENCE to OUTPUT,
 relative to the diagonal of REFERENCE's bounding box. A mesh is measured at its vertices and at
---samples area-weighted random points; a point set at its points.
+--samples area-weighted random points; a point set at its points. With a mesh REFERENCE, also
+the triangles that differ (by exact vertex coordinates, orientation included): how far a
+streamed result is from the in-core one.
 
 flags:
   --samples N     random points per mesh surface (default 200000)
@@ -131,6 +133,15 @@ int main(int argc, char** argv) {
       line("output_to_reference", to_ref);
       line("reference_to_output", to_out);
       json << ",\n  \"reference_diagonal\": " << diag;
+      if (ref.is_mesh()) {
+        const std::uint64_t extra = core::triangles_not_in(mesh, ref.mesh), missing = core::triangles_not_in(ref.mesh, mesh);
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "triangles differing     %llu not in REFERENCE, %llu of REFERENCE missing (%.4f%% of REFERENCE)\n",
+                      static_cast<unsigned long long>(extra), static_cast<unsigned long long>(missing),
+                      ref.mesh.triangles.empty() ? 0.0 : 100.0 * double(missing) / double(ref.mesh.triangles.size()));
+        text << buf;
+        json << ",\n  \"triangles_not_in_reference\": " << extra << ",\n  \"reference_triangles_missing\": " << missing;
+      }
     }
     json << "\n}\n";
     std::fputs(text.str().c_str(), stdout);

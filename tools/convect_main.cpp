@@ -84,7 +84,13 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
 void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamStats& s, double total_s) {
   std::ostringstream j;
   start_stats(j, o);
-  j << "  \"regime\": \"exact\",\n"
+  j << "  \"regime\": \"" << (o.max_lag == 0 ? "exact" : "bounded") << "\",\n"
+    << "  \"max_lag\": " << o.max_lag << ",\n"
+    << "  \"forced_decisions\": " << s.engine.forced_decisions << ",\n"
+    << "  \"forced_seals\": " << s.engine.forced_seals << ",\n"
+    << "  \"scaffold_inserted\": " << s.engine.scaffold_inserted << ",\n"
+    << "  \"scaffold_removed\": " << s.engine.scaffold_removed << ",\n"
+    << "  \"refinement_refused\": " << s.engine.refinement_refused << ",\n"
     << "  \"points_read\": " << s.engine.points << ",\n"
     << "  \"duplicates_merged\": " << s.engine.duplicates_merged << ",\n"
     << "  \"slices\": " << s.engine.slices << ",\n"
@@ -115,10 +121,8 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.source = tools::slice_source_options(o, o.input);
   so.output = o.output;
   so.output_format = format;
-  so.evict = o.evict;
-  so.mode = o.mode;
-  so.pocket_ratio = o.pocket_ratio;
-  so.pocket_k = o.pocket_k;
+  so.stream = tools::stream_options(o);
+  so.stream.evict = o.evict;
   const streaming::FileStreamStats s = streaming::stream_file(so, [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");  // first pass, sort: bytes
   });

@@ -117,12 +117,8 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
   streaming::SliceSource source(slice_source_options(o.flags, o.input), progress);
   stats.prepare_seconds = seconds_since(t0);
 
-  streaming::StreamOptions so;
+  streaming::StreamOptions so = stream_options(o.flags);
   so.bounds = source.bounds();
-  so.axis = o.flags.axis;
-  so.mode = o.flags.mode;
-  so.pocket_ratio = o.flags.pocket_ratio;
-  so.pocket_k = o.flags.pocket_k;
   const core::MeshFormat format = o.flags.output_format ? *o.flags.output_format : core::mesh_format_for_path(o.output);
   streaming::PatchWriter writer(o.output, format, o.flags.mode == core::SurfaceMode::surface);
 

@@ -37,7 +37,7 @@ flags:
   --quiet               no progress on stderr
   --help                this text
 )") + tools::reconstruction_flags_help() +
-         tools::slicing_flags_help() + R"(
+         tools::regime_flags_help() + tools::slicing_flags_help() + R"(
 Exit code 0 on success; 1 with "error: ..." on stderr (the input, the connection, or an error
 from the server with its code); 2 for a malformed command line.
 )";

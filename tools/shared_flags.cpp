@@ -67,6 +67,12 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     f.memory_limit_mb = static_cast<std::uint64_t>(mb);
   } else if (arg == "--bbox") {
     f.bounds = parse_box(args.value());
+  } else if (arg == "--exact") {
+    f.max_lag = 0;
+  } else if (arg == "--max-lag") {
+    const double n = parse_number(arg, args.value());
+    if (n < 1 || n > 1e6 || n != std::floor(n)) throw UsageError("--max-lag must be an integer in [1, 1000000] (--exact: no horizon)");
+    f.max_lag = static_cast<unsigned>(n);
   } else {
     return false;
   }
@@ -98,6 +104,27 @@ std::string slicing_flags_help() {
                         folder); the files are removed on success and on error
   --memory-limit MB     memory for one sorted run (default 1024)
 )";
+}
+
+std::string regime_flags_help() {
+  return R"(  --exact               exact regime (default): decisions wait as long as they must, and
+                        the output equals the in-core one triangle for triangle (memory as
+                        the geometry demands)
+  --max-lag N           bounded regime: a decision still waiting N slices (and at least 2% of
+                        the box's diagonal) after its region was loaded is forced, by
+                        refinement with scaffolding points or by sealing; memory follows the
+                        active band; counted in --stats (see README "Bounded regime")
+)";
+}
+
+streaming::StreamOptions stream_options(const SharedFlags& f) {
+  streaming::StreamOptions o;
+  o.axis = f.axis;
+  o.mode = f.mode;
+  o.pocket_ratio = f.pocket_ratio;
+  o.pocket_k = f.pocket_k;
+  o.max_lag = f.max_lag;
+  return o;
 }
 
 streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const std::string& input) {

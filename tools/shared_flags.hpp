@@ -25,6 +25,9 @@ struct SharedFlags {
   std::optional<streaming::Box> bounds;
   std::string tmp_dir;
   std::uint64_t memory_limit_mb = 1024;
+  /// The streaming regime: 0 exact (the default until the bounded one meets its targets, see
+  /// README "Bounded regime"), N > 0 bounded with a horizon of N slices.
+  unsigned max_lag = 0;
 };
 
 /// When args.current() is a shared flag, consumes it (and its value) into `f` and returns true.
@@ -35,6 +38,12 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f);
 std::string reconstruction_flags_help();
 /// Help lines for the slicing flags.
 std::string slicing_flags_help();
+
+/// Help lines for the streaming regime flags.
+std::string regime_flags_help();
+
+/// The engine's options under these flags (the bounds are left to the caller).
+streaming::StreamOptions stream_options(const SharedFlags& f);
 
 /// How `input` is cut into slices under these flags.
 streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const std::string& input);

@@ -43,6 +43,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (!std::isfinite(p.pocket_ratio()) || p.pocket_ratio() < 0 || p.pocket_ratio() > 1e6)
     throw ProtocolError(BAD_PARAMETERS, "pocket_ratio must be in [0, 1e6]");
   if (p.pocket_k() > 64) throw ProtocolError(BAD_PARAMETERS, "pocket_k must be in [1, 64] (0: the default 4)");
+  if (p.max_lag() > 1000000) throw ProtocolError(BAD_PARAMETERS, "max_lag must be in [0, 1000000] (0: exact)");
   if (open.client_name().size() > 256) throw ProtocolError(BAD_PARAMETERS, "client_name is longer than 256 bytes");
   if (!Axis_IsValid(open.axis())) throw ProtocolError(BAD_PARAMETERS, "unknown axis");
   streaming::StreamOptions o;
@@ -51,6 +52,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   o.mode = p.raw() ? core::SurfaceMode::raw : core::SurfaceMode::surface;
   o.pocket_ratio = p.pocket_ratio();
   o.pocket_k = p.pocket_k() == 0 ? 4 : static_cast<int>(p.pocket_k());
+  o.max_lag = p.max_lag();
   return o;
 }
 
@@ -59,6 +61,7 @@ Parameters effective_parameters(const streaming::StreamOptions& o) {
   p.set_raw(o.mode == core::SurfaceMode::raw);
   p.set_pocket_ratio(o.pocket_ratio);
   p.set_pocket_k(static_cast<std::uint32_t>(o.pocket_k));
+  p.set_max_lag(o.max_lag);
   return p;
 }
 
@@ -105,6 +108,8 @@ void to_message(const streaming::StreamStats& s, double seconds, StreamFigures& 
   out.set_vertices_held(s.vertices);
   out.set_peak_vertices(s.peak_vertices);
   out.set_evicted_vertices(s.evicted_vertices);
+  out.set_forced_decisions(s.forced_decisions);
+  out.set_scaffold_points(s.scaffold_points);
   out.set_memory_bytes(s.memory_bytes);
   out.set_seconds(seconds);
 }

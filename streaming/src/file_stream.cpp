@@ -21,15 +21,11 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   stats.sorted_runs = source.sorted_runs();
 
   auto t0 = Clock::now();
-  StreamOptions so;
+  StreamOptions so = o.stream;
   so.bounds = source.bounds();
   so.axis = o.source.axis;
-  so.mode = o.mode;
-  so.pocket_ratio = o.pocket_ratio;
-  so.pocket_k = o.pocket_k;
-  so.evict = o.evict;
   StreamEngine engine(so);
-  PatchWriter writer(o.output, o.output_format, o.mode == core::SurfaceMode::surface);
+  PatchWriter writer(o.output, o.output_format, so.mode == core::SurfaceMode::surface);
   Slice slice;
   while (source.next(slice)) {
     writer.take(engine.add_slice(slice.points, slice.next_lower_bound, slice.ids.empty() ? nullptr : &slice.ids));

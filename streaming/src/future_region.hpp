@@ -3,12 +3,13 @@
 // is where every later point must fall, so a ball that F cannot reach is final. All tests are
 // certified (interval arithmetic or exact predicates): when in doubt they answer "not final",
 // which only delays a decision.
+#include "convect/core/convection.hpp"
 #include "convect/core/delaunay.hpp"
 #include "convect/streaming/stream_types.hpp"
 
 namespace convect::streaming {
 
-class FutureRegion {
+class FutureRegion final : public core::LaterPoints {
  public:
   FutureRegion(const Box& bounds, Axis axis) : bounds_(bounds), axis_(static_cast<int>(axis)) {}
 
@@ -30,6 +31,9 @@ class FutureRegion {
   /// True when every point of F is at squared distance > r2 from `center` with room for the
   /// rounding of a double squared distance, so that no later point can come within r2.
   bool farther_than(const core::Point& center, double r2) const;
+  bool cannot_enter(const core::Point& center, double squared_radius) const override {
+    return farther_than(center, squared_radius);
+  }
 
  private:
   /// F as a box (meaningful when not empty).

@@ -1,8 +1,10 @@
 #include "convect/streaming/stream_engine.hpp"
 
-#include <cmath>
-#include <limits>
 #include <algorithm>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -10,6 +12,7 @@
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "future_region.hpp"
+#include "scaffolding.hpp"
 #include "streaming_density.hpp"
 
 namespace convect::streaming {
@@ -20,14 +23,16 @@ using core::Convection;
 using core::Vertex_handle;
 
 // Cell bits left to the streaming engine (see core/delaunay.hpp).
-constexpr std::uint16_t kSealed = 1u << 10;  // final, unswept, and never to be swept
-constexpr std::uint16_t kMark = 1u << 11;    // scratch: reachable in the sealing search
+constexpr std::uint16_t kSealed = Convection::kSealed;
+constexpr std::uint16_t kMark = 1u << 11;        // scratch: reachable in the sealing search
+constexpr std::uint16_t kHorizonMark = 1u << 13; // scratch: reachable only from beyond the horizon
 
 // Vertex flags.
 constexpr std::uint8_t kAnnounced = 1;  // sent in some patch's new_vertices
 constexpr std::uint8_t kRetired = 2;    // no later triangle uses it
 constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
 constexpr std::uint8_t kEvicting = 8;   // listed in `to_evict`
+constexpr std::uint8_t kCorner = 16;    // a scaffolding corner of the box: stays to the end
 
 /// A cell that is not final yet, with the bound expected to make it final. The cell may be
 /// destroyed meanwhile and its memory reused by another cell: that one has an entry of its own,
@@ -49,6 +54,16 @@ std::string describe(const core::Vec3& p) {
 
 bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
+double coord(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == Axis::y ? p.y() : p.z(); }
+
+/// Points by their exact coordinates (a triangulation holds each point once).
+struct PointHash {
+  std::size_t operator()(const core::Point& p) const {
+    const std::hash<double> h;
+    return h(p.x()) ^ (h(p.y()) * 0x9e3779b97f4a7c15ull) ^ (h(p.z()) * 0xc2b2ae3d27d4eb4full);
+  }
+};
+
 }  // namespace
 
 /// The state of one stream. Invariants between calls: every swept cell is final; every cell that
@@ -58,15 +73,26 @@ bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.
 /// cells final) and again whenever a decision around it changes (`recheck`).
 struct StreamEngine::State final : core::ConvectionObserver {
   explicit State(const StreamOptions& o)
-      : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future) {}
+      : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future), scaffold_box(scaffolding_box(o.bounds)) {}
 
   void validate(const std::vector<core::Vec3>& points, double next_lower_bound,
                 const std::vector<std::uint32_t>* ids) const;
   void advance();
+  void start_convection();
+  void wait_for_new_cells();
+  void refine();
+  bool acceptable(const core::Point& p, Cell_handle near, double clearance);
+  void remove_scaffold_above();
+  void wait_for_fresh(Cell_handle seed);
   void wait_for(Cell_handle c);
   void compact_waiting();
   void update_finality();
   void seal();
+  std::optional<double> horizon() const;
+  void measure_spacing();
+  bool beyond_horizon(Cell_handle c) const;
+  bool has_scaffold(Cell_handle c) const;
+  void spread(std::size_t from, std::uint16_t mark, bool through_horizon);
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
   bool retirable(Vertex_handle v);
@@ -86,6 +112,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   /// Eviction needs every rho that a freed vertex could change to be final already; the density
   /// rule does not track that, so with it on, nothing is evicted.
   bool evicting() const { return options.evict && options.pocket_ratio == 0; }
+  bool bounded() const { return options.max_lag > 0; }
 
   bool candidate(Cell_handle c) const {
     return !dt.is_infinite(c) && convection->final(c) && !convection->swept(c) && !(c->info().bits & kSealed);
@@ -107,6 +134,17 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::vector<Cell_handle> scratch;
   /// Final cells in the triangulation, those left by evictions included.
   std::size_t final_alive = 0;
+  // Bounded regime.
+  Box scaffold_box;                      // where scaffolding points may go
+  std::deque<double> recent_bounds;      // the promises of the last max_lag + 1 slices
+  std::uint64_t scaffold_alive = 0;      // scaffolding points in the triangulation, corners included
+  std::vector<Vertex_handle> refinement; // refinement points in the triangulation
+  struct {
+    double sum = 0;
+    std::uint64_t count = 0;
+    void add(double d) { sum += d, ++count; }
+    double mean() const { return sum / double(count); }
+  } spacing;                             // sample spacing, measured on each slice
 };
 
 void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double next_lower_bound,
@@ -166,27 +204,216 @@ void StreamEngine::State::compact_waiting() {
 void StreamEngine::State::advance() {
   if (dt.dimension() < 3) return;
   if (!convection) {
-    convection = std::make_unique<Convection>(dt, core::ConvectionParams{options.pocket_ratio, options.pocket_k},
-                                              Convection::Regime::streaming, &density);
-    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) wait_for(c);
+    start_convection();
   } else {
-    // Every cell this slice created is incident to a vertex it created.
-    for (Vertex_handle v : created) {
-      scratch.clear();
-      dt.incident_cells(v, std::back_inserter(scratch));
-      for (Cell_handle c : scratch) {
-        if (!(c->info().bits & core::kFreshCell)) continue;
-        c->info().bits &= ~core::kFreshCell;
-        wait_for(c);
-      }
-    }
+    wait_for_new_cells();
   }
-  created.clear();
   update_finality();
   convection->retry_pending();
   convection->shrink(this);
+  refine();
   seal();
   retire();
+}
+
+void StreamEngine::State::start_convection() {
+  if (bounded()) {
+    // The box's corners are scaffolding from the start: the hull is the box, so every infinite
+    // cell is final at once and the front starts there, ahead of the samples' own hull.
+    for (const core::Point& corner : box_corners(scaffold_box)) {
+      Vertex_handle v = dt.insert(corner);
+      v->info().scaffold = true;
+      v->info().flags |= kCorner;
+      ++scaffold_alive;
+    }
+  }
+  convection = std::make_unique<Convection>(dt, core::ConvectionParams{options.pocket_ratio, options.pocket_k},
+                                            Convection::Regime::streaming, &density, &future);
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) wait_for(c);
+  created.clear();
+}
+
+void StreamEngine::State::wait_for_new_cells() {
+  // Every cell made since the last call is incident to a vertex listed in `created`: one that was
+  // inserted, or a neighbour of one that was removed.
+  for (Vertex_handle v : created) {
+    scratch.clear();
+    dt.incident_cells(v, std::back_inserter(scratch));
+    for (Cell_handle c : scratch) {
+      if (!(c->info().bits & core::kFreshCell)) continue;
+      c->info().bits &= ~core::kFreshCell;
+      wait_for(c);
+    }
+  }
+  created.clear();
+}
+
+void StreamEngine::State::refine() {
+  // The bounded regime's horizon: a half-facet still waiting for a cell that reaches below the
+  // horizon (horizon()) gets that cell refined (paper 001 section 3.2, "Rule") until
+  // the cells it meets are final, and the convection goes on through them. A refinement point
+  // keeps `clearance` from every point: a circumcenter of a cell too big to be final near the
+  // target has more, and the clearance bounds how many points one slice can add.
+  const std::optional<double> horizon_at = horizon();
+  if (!horizon_at) return;
+  const double target = *horizon_at;
+  const double clearance = (bound - target) / 8;
+  std::vector<core::HalfFacet> bad;
+  for (;;) {
+    bad.clear();
+    for (const core::HalfFacet& h : convection->pending_half_facets()) {
+      Cell_handle t = h.hidden();
+      if (dt.is_infinite(t) || convection->final(t) || (t->info().bits & kMark)) continue;
+      double low = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 4; ++k) low = std::min(low, coord(t->vertex(k)->point(), options.axis));
+      if (low >= target) continue;
+      t->info().bits |= kMark;
+      bad.push_back(h);
+    }
+    for (const core::HalfFacet& h : bad) h.hidden()->info().bits &= ~kMark;
+    // In an order and from a side fixed by the geometry alone: the memory layout of the cells,
+    // hence the order of the lists, differs from run to run (CGAL's removal), and the points
+    // inserted first shape the rest.
+    std::vector<std::pair<std::array<core::Point, 4>, Cell_handle>> ordered;
+    for (const core::HalfFacet& h : bad) {
+      std::array<core::Point, 4> key;
+      for (int k = 0; k < 4; ++k) key[k] = h.hidden()->vertex(k)->point();
+      std::sort(key.begin(), key.end());
+      ordered.emplace_back(key, h.hidden());
+    }
+    std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::size_t inserted = 0;
+    for (const auto& [key, t] : ordered) {
+      // An earlier insertion of this round may have destroyed t (and reused its memory).
+      if (!dt.tds().cells().is_used(t) || (t->info().bits & core::kFreshCell) || convection->final(t)) continue;
+      // The front enters through the largest facet toward a swept cell.
+      int entered = -1;
+      double largest = -1;
+      for (int i = 0; i < 4; ++i) {
+        if (!convection->swept(t->neighbor(i))) continue;
+        const double area = CGAL::squared_area(t->vertex((i + 1) & 3)->point(), t->vertex((i + 2) & 3)->point(),
+                                               t->vertex((i + 3) & 3)->point());
+        if (area > largest) largest = area, entered = i;
+      }
+      if (entered < 0) continue;
+      std::optional<core::Point> p = refinement_point(t, scaffold_box);
+      // Clear of the samples by twice the cell's longest edge between samples too: scaffolding
+      // next to the sampled surface could break its facets and let the sweep through.
+      double spacing = 0;
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b)
+          if (!t->vertex(a)->info().scaffold && !t->vertex(b)->info().scaffold)
+            spacing = std::max(spacing, std::sqrt(CGAL::squared_distance(t->vertex(a)->point(), t->vertex(b)->point())));
+      const double keep = std::max(clearance, 2 * spacing);
+      if (!p || !acceptable(*p, t, keep)) p = inner_refinement_point(t, entered, scaffold_box);
+      if (!p || !acceptable(*p, t, keep)) {
+        ++stats.refinement_refused;
+        continue;
+      }
+      Vertex_handle v = dt.insert(*p, t);
+      v->info().scaffold = true;
+      refinement.push_back(v);
+      created.push_back(v);
+      ++scaffold_alive;
+      ++stats.scaffold_inserted;
+      ++inserted;
+    }
+    if (inserted == 0) return;
+    wait_for_new_cells();
+    update_finality();
+    convection->retry_pending();
+    convection->shrink(this);
+  }
+}
+
+bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, double clearance) {
+  // Far enough from every point, and destroying no decision: no finite swept cell and no sealed
+  // cell may be in conflict with p. A final unswept cell that is not sealed may: nothing was
+  // decided behind its facets that depends on it (a rejection depends on the half-ball alone), it
+  // goes from the lists, and the cells that replace it start waiting. A point on the hull (a face
+  // of the scaffolding box) destroys infinite cells, swept at once: they lose their pending
+  // half-facets, and the infinite cells that replace them are swept in turn.
+  core::Delaunay::Locate_type type;
+  int li = 0, lj = 0;
+  Cell_handle c = dt.locate(p, type, li, lj, near);
+  if (type == core::Delaunay::VERTEX) return false;
+  // The cells in conflict with p (with the symbolic perturbation insertion uses) are connected
+  // and include c; p's nearest point is a vertex of
+  // one of them (it becomes p's neighbour).
+  scratch.assign(1, c);
+  c->info().bits |= kMark;
+  bool ok = true;
+  std::size_t destroyed_final = 0, destroyed_unsealed = 0;
+  for (std::size_t q = 0; q < scratch.size() && ok; ++q) {
+    Cell_handle t = scratch[q];
+    const bool infinite = dt.is_infinite(t);
+    if ((convection->swept(t) && !infinite) || (t->info().bits & kSealed)) ok = false;
+    destroyed_final += convection->final(t);
+    destroyed_unsealed += convection->final(t) && !infinite;
+    for (int k = 0; k < 4; ++k)
+      if (!dt.is_infinite(t->vertex(k)) && CGAL::squared_distance(p, t->vertex(k)->point()) < clearance * clearance)
+        ok = false;
+    for (int i = 0; i < 4 && ok; ++i) {
+      Cell_handle n = t->neighbor(i);
+      if ((n->info().bits & kMark) || dt.side_of_sphere(n, p, true) != CGAL::ON_BOUNDED_SIDE) continue;
+      n->info().bits |= kMark;
+      scratch.push_back(n);
+    }
+  }
+  if (ok) {
+    auto gone = [&](Cell_handle t) { return (t->info().bits & kMark) != 0; };
+    if (destroyed_final > destroyed_unsealed)
+      convection->erase_pending_if([&](const core::HalfFacet& h) { return gone(h.cell); });
+    if (destroyed_unsealed > 0) unsealed.erase(std::remove_if(unsealed.begin(), unsealed.end(), gone), unsealed.end());
+    final_alive -= destroyed_final;
+  }
+  for (Cell_handle t : scratch) t->info().bits &= ~kMark;
+  return ok;
+}
+
+void StreamEngine::State::remove_scaffold_above() {
+  // Paper 001 section 3.2: before a slice is loaded, the scaffolding above the loaded region
+  // goes, so that it cannot interfere with the new points. Its cells are not final (a final
+  // cell's circumsphere lies below the bound, and so do its vertices), so no decision is undone;
+  // a point outside the stream's box may have final cells (no later point reaches them): it
+  // stays, harmless. The cells that fill a hole are found from the cells around it, which the
+  // removal keeps.
+  std::size_t kept = 0;
+  std::vector<Cell_handle> around;
+  for (Vertex_handle v : refinement) {
+    around.clear();
+    dt.incident_cells(v, std::back_inserter(around));
+    if (coord(v->point(), options.axis) < bound ||
+        std::any_of(around.begin(), around.end(), [&](Cell_handle c) { return convection->final(c); })) {
+      refinement[kept++] = v;
+      continue;
+    }
+    for (Cell_handle& c : around) c = c->neighbor(c->index(v));
+    dt.remove(v);
+    --scaffold_alive;
+    ++stats.scaffold_removed;
+    for (Cell_handle c : around)
+      for (int i = 0; i < 4; ++i) wait_for_fresh(c->neighbor(i));
+  }
+  refinement.resize(kept);
+}
+
+void StreamEngine::State::wait_for_fresh(Cell_handle seed) {
+  // Every fresh cell connected to `seed` through fresh cells starts waiting.
+  if (!(seed->info().bits & core::kFreshCell)) return;
+  std::vector<Cell_handle> stack{seed};
+  seed->info().bits &= ~core::kFreshCell;
+  while (!stack.empty()) {
+    Cell_handle c = stack.back();
+    stack.pop_back();
+    wait_for(c);
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle n = c->neighbor(i);
+      if (!(n->info().bits & core::kFreshCell)) continue;
+      n->info().bits &= ~core::kFreshCell;
+      stack.push_back(n);
+    }
+  }
 }
 
 void StreamEngine::State::update_finality() {
@@ -224,41 +451,121 @@ bool StreamEngine::State::certainly_closed(Cell_handle from, Cell_handle into) {
   return convection->openable({from, from->index(into)}) == Convection::Openness::no;
 }
 
+bool StreamEngine::State::has_scaffold(Cell_handle c) const {
+  for (int k = 0; k < 4; ++k)
+    if (c->vertex(k)->info().scaffold) return true;
+  return false;
+}
+
+std::optional<double> StreamEngine::State::horizon() const {
+  // The promise of max_lag slices ago, and at least 2% of the box's diagonal and ten sample
+  // spacings behind the bound: thin slices give no cell the room to become final within a few
+  // of them, and refinement needs room to stay clear of the samples.
+  if (!bounded() || future.empty() || recent_bounds.size() <= options.max_lag || spacing.count == 0)
+    return std::nullopt;
+  const double room = std::max(0.02 * core::norm(core::sub(options.bounds.max, options.bounds.min)), 10 * spacing.mean());
+  return std::min(recent_bounds.front(), bound - room);
+}
+
+void StreamEngine::State::measure_spacing() {
+  // The distance from a new sample to its nearest sample, on up to 64 samples of each slice (the
+  // nearest neighbour is a Delaunay neighbour).
+  std::vector<Vertex_handle> adjacent;
+  for (std::size_t i = 0; i < created.size() && i < 64; ++i) {
+    adjacent.clear();
+    dt.finite_adjacent_vertices(created[i], std::back_inserter(adjacent));
+    double nearest = std::numeric_limits<double>::infinity();
+    for (Vertex_handle w : adjacent)
+      if (!w->info().scaffold) nearest = std::min(nearest, CGAL::squared_distance(created[i]->point(), w->point()));
+    if (std::isfinite(nearest)) spacing.add(std::sqrt(nearest));
+  }
+}
+
+bool StreamEngine::State::beyond_horizon(Cell_handle c) const {
+  // A cell still not final although it reaches below the horizon: the bounded regime stops
+  // waiting for it (see seal()).
+  const std::optional<double> horizon_at = horizon();
+  if (!horizon_at || dt.is_infinite(c) || convection->final(c)) return false;
+  for (int k = 0; k < 4; ++k)
+    if (coord(c->vertex(k)->point(), options.axis) < *horizon_at) return true;
+  return false;
+}
+
+void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, bool through_horizon) {
+  // Marks every candidate cell that a chain of half-facets not certainly closed links to the
+  // cells scratch[from..], which carry `mark`; through_horizon: the chains may pass through cells
+  // beyond the horizon, as they stand now.
+  for (std::size_t q = from; q < scratch.size(); ++q) {
+    Cell_handle t = scratch[q];
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle u = t->neighbor(i);
+      if (u->info().bits & (kMark | kHorizonMark)) continue;
+      const bool enter = candidate(u) ? !certainly_closed(t, u)
+                                      : through_horizon && beyond_horizon(u) &&
+                                            convection->openable({t, i}) != Convection::Openness::no;
+      if (!enter) continue;
+      u->info().bits |= mark;
+      scratch.push_back(u);
+    }
+  }
+}
+
 void StreamEngine::State::seal() {
   // A final unswept cell is sealed (never to be swept) unless a chain of half-facets that are not
   // certainly closed links it to a cell that may still open it: a cell not final yet, or a swept
   // cell whose half-facet waits. Search that reachable set; the rest is sealed.
+  // The bounded regime's forced rule: a cell beyond the horizon (beyond_horizon) is taken as it
+  // stands, so a chain counts through it only when it comes from the waiting front (or from
+  // scaffolding, which is empty space to be swept). What the front cannot reach, the inside of a
+  // closed object whose big cells would wait for the object's end, is sealed by force, and the
+  // cells sealed so, which the exact rule would have kept waiting, are counted.
   std::size_t kept = 0;
   for (Cell_handle t : unsealed)
     if (candidate(t)) unsealed[kept++] = t;
   unsealed.resize(kept);
   scratch.clear();
+  auto reach = [&](Cell_handle c) {
+    c->info().bits |= kMark;
+    scratch.push_back(c);
+  };
+  std::vector<Cell_handle> horizon_seeds;
   for (Cell_handle t : unsealed) {
-    for (int i = 0; i < 4; ++i) {
+    bool horizon = false;
+    for (int i = 0; i < 4 && !(t->info().bits & kMark); ++i) {
       Cell_handle n = t->neighbor(i);
-      if (candidate(n) || (n->info().bits & kSealed)) continue;
-      if (!certainly_closed(n, t)) {
-        t->info().bits |= kMark;
-        scratch.push_back(t);
-        break;
+      if (candidate(n) || (n->info().bits & kSealed) || certainly_closed(n, t)) continue;
+      if (beyond_horizon(n)) {
+        horizon = true;
+      } else {
+        reach(t);
       }
     }
+    if (horizon && !(t->info().bits & kMark)) horizon_seeds.push_back(t);
   }
-  for (std::size_t q = 0; q < scratch.size(); ++q) {
-    Cell_handle t = scratch[q];
-    for (int i = 0; i < 4; ++i) {
-      Cell_handle u = t->neighbor(i);
-      if (!candidate(u) || (u->info().bits & kMark)) continue;
-      if (!certainly_closed(t, u)) {
-        u->info().bits |= kMark;
-        scratch.push_back(u);
-      }
+  for (const core::HalfFacet& h : convection->pending_half_facets()) {
+    Cell_handle u = h.hidden();
+    if (!(u->info().bits & kMark) && beyond_horizon(u)) reach(u);
+  }
+  spread(0, kMark, true);
+  // What only the horizon's cells could still open, one connected region at a time: sealed by
+  // force unless the region holds scaffolding (empty space, to be swept: a sealed cell's facets
+  // are output).
+  for (Cell_handle t : horizon_seeds) {
+    if (t->info().bits & (kMark | kHorizonMark)) continue;
+    const std::size_t region = scratch.size();
+    t->info().bits |= kHorizonMark;
+    scratch.push_back(t);
+    spread(region, kHorizonMark, false);
+    const bool scaffold = std::any_of(scratch.begin() + region, scratch.end(), [&](Cell_handle c) { return has_scaffold(c); });
+    if (scaffold) {
+      for (auto c = scratch.begin() + region; c != scratch.end(); ++c) (*c)->info().bits |= kMark;
+    } else {
+      stats.forced_seals += scratch.size() - region;
     }
   }
   kept = 0;
   for (Cell_handle t : unsealed) {
     if (t->info().bits & kMark) {
-      t->info().bits &= ~kMark;
       unsealed[kept++] = t;
       continue;
     }
@@ -271,11 +578,15 @@ void StreamEngine::State::seal() {
     }
   }
   unsealed.resize(kept);
+  for (Cell_handle t : scratch) t->info().bits &= ~(kMark | kHorizonMark);
 }
 
 void StreamEngine::State::touch(Vertex_handle v) {
   std::uint8_t& f = v->info().flags;
-  if (dt.is_infinite(v) || (f & (kQueued | kEvicting)) || ((f & kRetired) && !evicting())) return;
+  // A scaffolding point is never retired (it is not announced); it is looked at to be evicted.
+  if (dt.is_infinite(v) || (f & (kQueued | kEvicting | kCorner)) || ((f & kRetired) && !evicting()) ||
+      (v->info().scaffold && !evicting()))
+    return;
   f |= kQueued;
   recheck.push_back(v);
 }
@@ -392,12 +703,12 @@ void StreamEngine::State::evict() {
   if (to_evict.size() < 64 || to_evict.size() < kept) return;
   std::vector<std::pair<core::Point, core::VertexInfo>> points;
   points.reserve(kept);
-  std::unordered_map<std::uint32_t, Vertex_handle> old_vertex;
+  std::unordered_map<core::Point, Vertex_handle, PointHash> old_vertex;
   old_vertex.reserve(kept);
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
     if (v->info().flags & kEvicting) continue;
     points.emplace_back(v->point(), v->info());
-    old_vertex.emplace(v->info().id, v);
+    old_vertex.emplace(v->point(), v);
   }
   core::Delaunay next;
   next.insert(points.begin(), points.end());
@@ -408,16 +719,23 @@ void StreamEngine::State::evict() {
   }
   // The cells that lists name, to find again.
   std::unordered_map<Cell_handle, Cell_handle> moved;
-  auto old_of = [&](Vertex_handle w) { return next.is_infinite(w) ? dt.infinite_vertex() : old_vertex.at(w->info().id); };
+  auto old_of = [&](Vertex_handle w) { return next.is_infinite(w) ? dt.infinite_vertex() : old_vertex.at(w->point()); };
   for (Cell_handle c : unsealed) moved.emplace(c, Cell_handle());
   for (const core::HalfFacet& h : convection->pending_half_facets()) moved.emplace(h.cell, Cell_handle());
   waiting.clear();
   final_alive = 0;
   for (auto c = next.all_cells_begin(); c != next.all_cells_end(); ++c) {
+    // is_cell walks the cells around its first vertex: start from a sample, whose degree is
+    // small, rather than from the infinite vertex or a scaffolding corner.
+    int first = 0;
+    while (first < 3 && (next.is_infinite(c->vertex(first)) || c->vertex(first)->info().scaffold)) ++first;
+    Vertex_handle w[4];
+    int at[4] = {0, 0, 0, 0}, i[4];
+    for (int m = 0; m < 4; ++m) w[m] = old_of(c->vertex((first + m) & 3));
     Cell_handle old;
-    int i[4];
-    if (!dt.tds().is_cell(old_of(c->vertex(0)), old_of(c->vertex(1)), old_of(c->vertex(2)), old_of(c->vertex(3)), old,
-                          i[0], i[1], i[2], i[3])) {
+    const bool found = dt.tds().is_cell(w[0], w[1], w[2], w[3], old, at[0], at[1], at[2], at[3]);
+    for (int m = 0; m < 4; ++m) i[(first + m) & 3] = at[m];
+    if (!found) {
       c->info().bits = core::Convection::kFinal | kSealed;  // a filler
       ++final_alive;
       continue;
@@ -446,16 +764,26 @@ void StreamEngine::State::evict() {
     while (old_of(c->vertex(k)) != h.cell->vertex(h.index)) ++k;
     return core::HalfFacet{c, k};
   });
-  stats.evicted_vertices += to_evict.size();
+  for (Vertex_handle v : to_evict) {
+    if (v->info().scaffold) {
+      --scaffold_alive;
+    } else {
+      ++stats.evicted_vertices;
+    }
+  }
   to_evict.clear();
   dt.swap(next);
+  refinement.clear();
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    if (v->info().scaffold && !(v->info().flags & kCorner)) refinement.push_back(v);
+
 }
 
 void StreamEngine::State::retire() {
   for (Vertex_handle v : recheck) {
     std::uint8_t& f = v->info().flags;
     f &= ~kQueued;
-    if (!(f & kRetired)) {
+    if (!v->info().scaffold && !(f & kRetired)) {
       if (!retirable(v)) continue;
       f |= kRetired;
       ++stats.retired_vertices;
@@ -494,12 +822,16 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
                               const std::vector<std::uint32_t>* ids) {
   State& s = *state_;
   s.validate(points, next_lower_bound, ids);
+  if (s.bounded()) s.remove_scaffold_above();
   s.stats.duplicates_merged +=
       core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
   s.stats.points += points.size();
   ++s.stats.slices;
+  if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing();
   s.bound = next_lower_bound;
   s.future.raise(next_lower_bound);
+  s.recent_bounds.push_back(next_lower_bound);
+  if (s.recent_bounds.size() > s.options.max_lag + 1) s.recent_bounds.pop_front();
   s.advance();
   return s.take_patch();
 }
@@ -512,7 +844,8 @@ Patch StreamEngine::finish() {
   ++s.stats.slices;
   s.future.close();
   s.advance();
-  const std::uint64_t unretired = s.dt.number_of_vertices() + s.stats.evicted_vertices - s.stats.retired_vertices;
+  const std::uint64_t unretired =
+      s.dt.number_of_vertices() - s.scaffold_alive + s.stats.evicted_vertices - s.stats.retired_vertices;
   if (!s.waiting.empty() || unretired != 0 || !s.unsealed.empty() || s.convection->pending() != 0)
     throw std::logic_error("stream finished with undecided cells or vertices: waiting " + std::to_string(s.waiting.size()) +
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
@@ -522,7 +855,9 @@ Patch StreamEngine::finish() {
 
 StreamStats StreamEngine::stats() const {
   StreamStats out = state_->stats;
-  out.vertices = state_->dt.number_of_vertices();
+  out.vertices = state_->dt.number_of_vertices() - state_->scaffold_alive;
+  out.scaffold_points = state_->scaffold_alive;
+  out.forced_decisions = state_->convection ? state_->convection->counts().scaffold_tests : 0;
   out.pending_half_facets = state_->convection ? state_->convection->pending() : 0;
   out.unsealed_cells = state_->unsealed.size();
   const State& s = *state_;

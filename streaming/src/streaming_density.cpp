@@ -45,6 +45,10 @@ double StreamingDensity::kth_nearest(core::Vertex_handle v, int& found) {
     std::pop_heap(heap_.begin(), heap_.end(), greater);
     const Candidate nearest = heap_.back();
     heap_.pop_back();
+    if (nearest.vertex->info().scaffold) {  // not a sample: looked through, not counted
+      push_neighbors(nearest.vertex);
+      continue;
+    }
     last = nearest.squared_distance;
     if (++found < k_) push_neighbors(nearest.vertex);
   }

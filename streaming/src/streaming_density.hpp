@@ -18,7 +18,8 @@ class StreamingDensity : public core::DensitySource {
  private:
   /// The k-th nearest squared distance among the loaded points, by a best-first walk of the
   /// Delaunay graph: the i-th nearest neighbour of v is a Delaunay neighbour of v or of one of
-  /// its i-1 nearest neighbours. `found` is min(k, number of other vertices).
+  /// its i-1 nearest neighbours. Scaffolding points are walked through, not counted. `found` is
+  /// min(k, number of other samples).
   double kth_nearest(core::Vertex_handle v, int& found);
 
   struct Candidate {

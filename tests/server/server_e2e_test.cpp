@@ -215,6 +215,8 @@ TEST_F(Convectd, ReplayOutputEqualsLocalStream) {
       {blobby, "--raw --pocket-ratio 2 --slice-points 1000"},
       {torus, "--axis x --slice-thickness 0.1"},
       {torus, "--compress --raw --slice-points 250 --name compressed-torus"},
+      {torus, "--exact --slice-points 200"},
+      {torus, "--max-lag 3 --axis y --slice-points 150"},
   };
   for (const auto& [input, flag_text] : cases) {
     SCOPED_TRACE(input + " " + flag_text);
@@ -302,6 +304,7 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
     EXPECT_EQ(r.accepted->parameters().raw(), k.raw);
     EXPECT_EQ(r.accepted->parameters().pocket_ratio(), k.pocket_ratio);
     EXPECT_EQ(r.accepted->parameters().pocket_k(), 4u);
+    EXPECT_EQ(r.accepted->parameters().max_lag(), 0u);  // exact
     EXPECT_GT(r.accepted->limits().max_frame_bytes(), 0u);
     EXPECT_EQ(r.accepted->compress(), k.compress);
     const std::uint64_t n = (points.size() + k.slice_points - 1) / k.slice_points;
@@ -612,6 +615,11 @@ TEST_F(Convectd, ParametersOutOfRangeAreBadParameters) {
     proto::ClientMessage open = open_message(kBox);
     open.mutable_open()->mutable_parameters()->set_pocket_ratio(ratio);
     open.mutable_open()->mutable_parameters()->set_pocket_k(k);
+    EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
+  }
+  {  // A horizon beyond the range.
+    proto::ClientMessage open = open_message(kBox);
+    open.mutable_open()->mutable_parameters()->set_max_lag(2000000);
     EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
   }
   {  // A client name over 256 bytes.

@@ -63,7 +63,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit", "--evict"})
+                           "--tmp-dir", "--memory-limit", "--evict", "--exact", "--max-lag"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -210,7 +210,7 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
       {"--pocket-ratio 2", "--slice-points 100"}};
   for (const auto& [flags, slicing] : runs) {
     ASSERT_EQ(run_convect(in + " " + dir.file("core.ply") + " --quiet " + flags, dir).exit_code, 0);
-    const RunResult r = run_convect(in + " " + dir.file("stream.ply") + " --quiet --stream " + flags + " " + slicing +
+    const RunResult r = run_convect(in + " " + dir.file("stream.ply") + " --quiet --stream --exact " + flags + " " + slicing +
                                         " --stats " + dir.file("s.json"), dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file("core.ply"))) << flags << " " << slicing;
@@ -221,12 +221,29 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   EXPECT_NE(s.str().find("\"slices\": 11"), std::string::npos) << s.str();  // 1000 points by 100, and finish
 }
 
+TEST(ConvectCliStream, RegimeIsExactByDefaultAndReported) {
+  TempDir dir;
+  const std::string in = sorted_torus_xyz(dir);
+  for (const auto& [flags, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"", "\"regime\": \"exact\",\n  \"max_lag\": 0,"},
+           {"--max-lag 5", "\"regime\": \"bounded\",\n  \"max_lag\": 5,"},
+           {"--exact", "\"regime\": \"exact\",\n  \"max_lag\": 0,"}}) {
+    const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --quiet --stream --slice-points 50 " + flags +
+                                        " --stats " + dir.file("s.json"), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream f(dir.file("s.json"));
+    std::stringstream s;
+    s << f.rdbuf();
+    EXPECT_NE(s.str().find(expected), std::string::npos) << flags << ":\n" << s.str();
+  }
+}
+
 TEST(ConvectCliStream, UnsortedInputIsSortedOutOfCoreAndEqualsInCore) {
   TempDir dir;
   const std::string in = torus_xyz(dir);  // not sorted along z
   ASSERT_EQ(run_convect(in + " " + dir.file("core.ply") + " --quiet --raw", dir).exit_code, 0);
   std::filesystem::create_directories(dir.file("tmp"));
-  const RunResult r = run_convect(in + " " + dir.file("stream.ply") + " --quiet --raw --stream --slice-points 50" +
+  const RunResult r = run_convect(in + " " + dir.file("stream.ply") + " --quiet --raw --stream --exact --slice-points 50" +
                                       " --memory-limit 1 --tmp-dir " + dir.file("tmp") + " --stats " + dir.file("s.json"),
                                   dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -265,6 +282,7 @@ TEST(ConvectCliStream, StatsTellTheSort) {
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
   TempDir dir;
   for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
+                           "a b --stream --max-lag 0", "a b --stream --max-lag 1.5",
                            "a b --bbox 1,1,1,0,0,0"})
     EXPECT_EQ(run_convect(args, dir).exit_code, 2) << args;
 }

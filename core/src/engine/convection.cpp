@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 #include "convect/core/error.hpp"
 #include "convect/core/predicates.hpp"
@@ -40,9 +41,10 @@ std::array<Vertex_handle, 3> outward_facet(Cell_handle c, int i) {
   return {a, d, b};
 }
 
-Convection::Convection(Delaunay& dt, ConvectionParams params, Regime regime, DensitySource* density)
+Convection::Convection(Delaunay& dt, ConvectionParams params, Regime regime, DensitySource* density,
+                       const LaterPoints* later)
     : dt_(dt), params_(params), regime_(regime), squared_ratio_(params.pocket_ratio * params.pocket_ratio),
-      density_(density) {
+      density_(density), later_(later) {
   if (dt.dimension() != 3) throw InvalidInput("convection needs a triangulation of dimension 3");
   if (!(params.pocket_ratio >= 0) || !std::isfinite(params.pocket_ratio))
     throw InvalidInput("pocket ratio must be a finite number >= 0");
@@ -80,14 +82,57 @@ void Convection::retry_pending() {
 Convection::Openness Convection::openable(const HalfFacet& h) {
   ++counts_.tests;
   Cell_handle hidden = h.hidden();
+  if (hidden->info().bits & kSealed) return Openness::no;
+  if (h.vertex(0)->info().scaffold || h.vertex(1)->info().scaffold || h.vertex(2)->info().scaffold) {
+    ++counts_.scaffold_tests;
+    return Openness::yes;
+  }
   const Point& a = h.vertex(0)->point();
   const Point& b = h.vertex(1)->point();
   const Point& c = h.vertex(2)->point();
   if (!dt_.is_infinite(hidden)) {
-    const Point& d = hidden->vertex(hidden->index(h.cell))->point();
-    if (in_diametral_sphere(a, b, c, d)) return Openness::yes;
+    Vertex_handle apex = hidden->vertex(hidden->index(h.cell));
+    if (apex->info().scaffold) ++counts_.scaffold_tests;
+    if (in_diametral_sphere(a, b, c, apex->point()) && (!apex->info().scaffold || sample_in_half_ball(h)))
+      return Openness::yes;
   }
   return density_openness(h.vertex(0), h.vertex(1), h.vertex(2));
+}
+
+bool Convection::sample_in_half_ball(const HalfFacet& h) const {
+  // Breadth-first over the cells that may meet the open half-ball: a cell with a vertex strictly
+  // on the hidden side whose circumball meets the diametral ball (a cell lies in its circumball).
+  // The half-ball is convex, so the cells meeting it are connected through facets, and every
+  // point inside it is a vertex of one of them.
+  const Point& a = h.vertex(0)->point();
+  const Point& b = h.vertex(1)->point();
+  const Point& c = h.vertex(2)->point();
+  Cell_handle hidden = h.hidden();
+  const CGAL::Orientation side = CGAL::orientation(a, b, c, hidden->vertex(hidden->index(h.cell))->point());
+  const Point center = CGAL::circumcenter(a, b, c);
+  const double radius = std::sqrt(CGAL::squared_radius(a, b, c));
+  std::vector<Cell_handle> queue{hidden};
+  std::unordered_set<Cell_handle> seen{h.cell, hidden};
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    Cell_handle t = queue[q];
+    for (int i = 0; i < 4; ++i) {
+      Vertex_handle v = t->vertex(i);
+      if (dt_.is_infinite(v) || v->info().scaffold) continue;
+      if (CGAL::orientation(a, b, c, v->point()) == side && in_diametral_sphere(a, b, c, v->point())) return true;
+    }
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle n = t->neighbor(i);
+      if (dt_.is_infinite(n) || !seen.insert(n).second) continue;
+      bool on_side = false;
+      for (int k = 0; k < 4; ++k) on_side = on_side || CGAL::orientation(a, b, c, n->vertex(k)->point()) == side;
+      if (!on_side) continue;
+      const Point cc = CGAL::circumcenter(n->vertex(0)->point(), n->vertex(1)->point(), n->vertex(2)->point(),
+                                          n->vertex(3)->point());
+      const double reach = radius + std::sqrt(CGAL::squared_distance(cc, n->vertex(0)->point()));
+      if (std::sqrt(CGAL::squared_distance(cc, center)) <= reach * (1 + 1e-9)) queue.push_back(n);
+    }
+  }
+  return false;
 }
 
 Convection::Openness Convection::density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c) {
@@ -108,6 +153,21 @@ void Convection::mark_open(const HalfFacet& h) {
   n->info().bits |= std::uint16_t(1u << n->index(h.cell));
 }
 
+void Convection::reject(const HalfFacet& h, ConvectionObserver* observer) {
+  h.cell->info().bits |= std::uint16_t(1u << (4 + h.index));
+  if (regime_ == Regime::in_core) rejected_.push_back(h);  // on the result unless hidden is swept later
+  if (observer) observer->after_reject(h);
+}
+
+bool Convection::half_ball_settled(const HalfFacet& h) const {
+  const Point& a = h.vertex(0)->point();
+  const Point& b = h.vertex(1)->point();
+  const Point& c = h.vertex(2)->point();
+  // The center is rounded: a relative margin covers it.
+  const double r = std::sqrt(CGAL::squared_radius(a, b, c)) * (1 + 1e-9);
+  return later_->cannot_enter(CGAL::circumcenter(a, b, c), r * r);
+}
+
 void Convection::sweep(Cell_handle c, int entered_through) {
   c->info().bits |= kSwept;
   ++counts_.swept_cells;
@@ -124,7 +184,13 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
     if (open(h.cell, h.index)) continue;
     Cell_handle hidden = h.hidden();
     if (!final(hidden)) {
-      pending_.push_back(h);
+      // The half-ball's content is certain once no later point can enter it; rejecting needs no
+      // more than that, opening needs the final cell to sweep.
+      if (later_ && !dt_.is_infinite(hidden) && half_ball_settled(h) && openable(h) == Openness::no) {
+        reject(h, observer);
+      } else {
+        pending_.push_back(h);
+      }
       continue;
     }
     const Openness openness = openable(h);
@@ -133,9 +199,7 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
       continue;
     }
     if (openness == Openness::no) {
-      h.cell->info().bits |= std::uint16_t(1u << (4 + h.index));
-      if (regime_ == Regime::in_core) rejected_.push_back(h);  // on the result unless hidden is swept later
-      if (observer) observer->after_reject(h);
+      reject(h, observer);
       continue;
     }
     if (swept(hidden)) {

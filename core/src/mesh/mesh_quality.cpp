@@ -68,6 +68,34 @@ std::uint64_t count_non_manifold_vertices(const Mesh& m) {
 
 }  // namespace
 
+std::uint64_t triangles_not_in(const Mesh& a, const Mesh& b) {
+  using Key = std::array<double, 9>;
+  auto keys = [](const Mesh& m) {
+    std::vector<Key> out;
+    out.reserve(m.triangles.size());
+    for (const Triangle& t : m.triangles) {
+      std::array<Vec3, 3> p{m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]};
+      auto less = [](const Vec3& u, const Vec3& v) { return std::tie(u.x, u.y, u.z) < std::tie(v.x, v.y, v.z); };
+      std::rotate(p.begin(), std::min_element(p.begin(), p.end(), less), p.end());
+      out.push_back({p[0].x, p[0].y, p[0].z, p[1].x, p[1].y, p[1].z, p[2].x, p[2].y, p[2].z});
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const std::vector<Key> ka = keys(a), kb = keys(b);
+  std::uint64_t missing = 0;
+  auto j = kb.begin();
+  for (const Key& k : ka) {
+    while (j != kb.end() && *j < k) ++j;
+    if (j != kb.end() && *j == k) {
+      ++j;
+    } else {
+      ++missing;
+    }
+  }
+  return missing;
+}
+
 MeshQuality evaluate_mesh(const Mesh& m) {
   MeshQuality q;
   q.triangles = m.triangles.size();

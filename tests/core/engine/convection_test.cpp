@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "brute_force_convection.hpp"
+#include "convect/core/convection.hpp"
 #include "convect/core/error.hpp"
+#include "convect/core/predicates.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "test_points.hpp"
 
@@ -117,6 +119,45 @@ TEST(RawConvection, OutputVerticesAreUsedInputPointsInInputOrder) {
   for (const auto& t : r.mesh.triangles)
     for (auto v : t) used[v] = true;
   EXPECT_EQ(std::count(used.begin(), used.end(), false), 0);
+}
+
+// Scaffolding points (streaming, bounded regime) are not samples: a facet through one always
+// opens, and a sample facet opens exactly when a sample lies strictly inside its half-ball on the
+// hidden side, whatever scaffolding lies there too. Checked on every half-facet against a scan of
+// all samples.
+TEST(ScaffoldConvection, OpensByTheSamplesAlone) {
+  std::vector<Vec3> points = random_in_cube(300, 11);
+  core::Delaunay dt;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    core::Vertex_handle v = dt.insert(core::Point(points[i].x, points[i].y, points[i].z));
+    v->info().id = static_cast<std::uint32_t>(i);
+    v->info().scaffold = i % 5 == 0;
+  }
+  core::Convection convection(dt, {});
+  std::size_t scaffold_apex_inside = 0, opened = 0;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    for (int i = 0; i < 4; ++i) {
+      const core::HalfFacet h{c, i};
+      if (dt.is_infinite(h.hidden())) continue;
+      bool through_scaffold = false;
+      for (int k = 0; k < 3; ++k) through_scaffold = through_scaffold || h.vertex(k)->info().scaffold;
+      const core::Point &a = h.vertex(0)->point(), &b = h.vertex(1)->point(), &p = h.vertex(2)->point();
+      core::Vertex_handle apex = h.hidden()->vertex(h.hidden()->index(c));
+      const CGAL::Orientation side = CGAL::orientation(a, b, p, apex->point());
+      bool sample_inside = false;
+      for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+        sample_inside = sample_inside || (!v->info().scaffold && CGAL::orientation(a, b, p, v->point()) == side &&
+                                          core::in_diametral_sphere(a, b, p, v->point()));
+      if (!through_scaffold && apex->info().scaffold && core::in_diametral_sphere(a, b, p, apex->point()))
+        ++scaffold_apex_inside;
+      const bool expected = through_scaffold || sample_inside;
+      opened += expected;
+      ASSERT_EQ(convection.openable(h) == core::Convection::Openness::yes, expected);
+    }
+  }
+  // The interesting case, a scaffold apex inside the ball, occurred often enough to matter.
+  EXPECT_GT(scaffold_apex_inside, 20u);
+  EXPECT_GT(opened, 0u);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The evaluator's figures on meshes whose answers are known by construction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_quality.hpp"
 #include "core/mesh/test_meshes.hpp"
@@ -17,6 +19,24 @@ TEST(MeshQuality, ClosedTetrahedron) {
   EXPECT_EQ(q.boundary_edges + q.non_manifold_edges + q.non_manifold_vertices + q.inconsistent_edges, 0u);
   EXPECT_EQ(q.components, 1u);
   EXPECT_NEAR(q.signed_volume, 1.0 / 6, 1e-15);
+}
+
+TEST(MeshQuality, TrianglesNotInComparesPositionsUpToRotation) {
+  const Mesh a = tetrahedron();
+  Mesh b = a;
+  // Renumbered vertices and rotated triangles are the same triangles.
+  std::reverse(b.vertices.begin(), b.vertices.end());
+  for (Triangle& t : b.triangles) t = {3 - t[1], 3 - t[2], 3 - t[0]};
+  EXPECT_EQ(triangles_not_in(a, b), 0u);
+  // A flipped triangle is a different one, both ways; a missing one counts on one side.
+  std::swap(b.triangles[0][1], b.triangles[0][2]);
+  b.triangles.pop_back();
+  EXPECT_EQ(triangles_not_in(a, b), 2u);
+  EXPECT_EQ(triangles_not_in(b, a), 1u);
+  // Multiplicity counts.
+  b = a;
+  b.triangles.push_back(a.triangles[0]);
+  EXPECT_EQ(triangles_not_in(b, a), 1u);
 }
 
 TEST(MeshQuality, FlippedTriangleMakesItsThreeEdgesInconsistent) {

@@ -16,7 +16,10 @@
 // In the streaming regime (paper 001 section 3.2) the triangulation grows between calls to
 // shrink(): only cells marked final (they can never be destroyed) are swept, an infinite cell
 // joins the swept set when it becomes final, and a half-facet whose hidden cell is not final yet,
-// or whose density test is not certain yet, waits in a pending list.
+// or whose density test is not certain yet, waits in a pending list, unless its half-ball can
+// no longer change and holds no sample: then it is rejected at once, whatever cell comes to lie
+// behind it (the "decide early": openness is a property of the half-ball alone).
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -60,7 +63,8 @@ class ConvectionObserver {
   /// Half-facet `h` and its coupled half-facet are about to collapse.
   virtual void before_collapse(const HalfFacet& /*h*/) {}
   virtual void after_collapse(const HalfFacet& /*h*/) {}
-  /// Half-facet `h` was tested, certainly not openable; its hidden cell is final.
+  /// Half-facet `h` was tested, certainly not openable; its hidden cell is final, or (streaming)
+  /// not yet, when the half-ball was settled.
   virtual void after_reject(const HalfFacet& /*h*/) {}
 };
 
@@ -70,6 +74,14 @@ class DensitySource {
   virtual ~DensitySource() = default;
   /// rho(v)^2, or nullopt while a later point may still change it.
   virtual std::optional<double> squared_rho(Vertex_handle v) = 0;
+};
+
+/// What the streaming engine knows of the points still to come (paper 001 section 3.2).
+class LaterPoints {
+ public:
+  virtual ~LaterPoints() = default;
+  /// True when no later point can fall inside or on the ball (center, squared radius).
+  virtual bool cannot_enter(const Point& center, double squared_radius) const = 0;
 };
 
 /// One oriented output triangle: its normal (right-hand rule) points away from the unswept side,
@@ -84,6 +96,9 @@ struct ConvectionCounts {
   std::uint64_t swept_cells = 0;   // finite cells swept
   std::uint64_t collapses = 0;     // coupled half-facet pairs collapsed
   std::uint64_t tests = 0;         // half-facets tested
+  /// Tests that met a scaffolding point (streaming, bounded regime): the facet or its hidden
+  /// cell has one, so the decision was forced rather than read off the samples' triangulation.
+  std::uint64_t scaffold_tests = 0;
 };
 
 /// Runs SHRINK on a triangulation whose cell states it owns.
@@ -97,9 +112,10 @@ class Convection {
   };
 
   /// `density` provides rho when pocket_ratio > 0; when null, an exact kd-tree over the current
-  /// vertices is built (in-core use). The triangulation must have dimension 3.
+  /// vertices is built (in-core use). `later` (streaming) lets half-facets be rejected before
+  /// their hidden cell is final. The triangulation must have dimension 3.
   Convection(Delaunay& dt, ConvectionParams params, Regime regime = Regime::in_core,
-             DensitySource* density = nullptr);
+             DensitySource* density = nullptr, const LaterPoints* later = nullptr);
 
   /// Marks `c` final (streaming): an infinite cell is swept and its hull facet joins the front.
   void finalize(Cell_handle c);
@@ -112,6 +128,12 @@ class Convection {
   template <class F>
   void remap_pending(F f) {
     for (HalfFacet& h : pending_) h = f(h);
+  }
+  /// Drops the pending half-facets h for which gone(h) (streaming: seen from cells about to be
+  /// destroyed).
+  template <class F>
+  void erase_pending_if(F gone) {
+    pending_.erase(std::remove_if(pending_.begin(), pending_.end(), gone), pending_.end());
   }
 
   /// Runs SHRINK from the current front to its fixpoint. `progress` hears of swept cells out of
@@ -129,7 +151,9 @@ class Convection {
 
   enum class Openness { no, yes, unknown };
   /// The opening condition for half-facet `h` (see the file comment); unknown only when the
-  /// density rule needs a rho that is not final yet.
+  /// density rule needs a rho that is not final yet. Scaffolding points are not samples: a facet
+  /// through one is empty space and always opens, and when only the hidden apex is one, the
+  /// half-ball is searched for samples (sample_in_half_ball).
   Openness openable(const HalfFacet& h);
 
   const ConvectionCounts& counts() const { return counts_; }
@@ -138,11 +162,22 @@ class Convection {
 
   static constexpr std::uint16_t kSwept = 1u << 8;
   static constexpr std::uint16_t kFinal = 1u << 9;
+  /// Set by the streaming engine on a final unswept cell that will never be swept: no half-facet
+  /// opens toward it. In the exact regime none would anyway; the bounded regime seals some cells
+  /// by its horizon, and this keeps the emitted triangles around them valid.
+  static constexpr std::uint16_t kSealed = 1u << 10;
 
  private:
+  /// True when a sample vertex lies strictly inside the diametral ball of h's facet, on the side
+  /// of its hidden cell: the oriented Gabriel test of paper 000 (Definition 3) read off the samples
+  /// alone, for a hidden apex that is a scaffolding point inside that ball.
+  bool sample_in_half_ball(const HalfFacet& h) const;
   /// The density rule alone for the facet (a, b, c): no when it is off.
   Openness density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c);
   void mark_open(const HalfFacet& h);
+  void reject(const HalfFacet& h, ConvectionObserver* observer);
+  /// True when no later point can enter the diametral ball of h's facet (streaming).
+  bool half_ball_settled(const HalfFacet& h) const;
   void sweep(Cell_handle c, int entered_through);
 
   Delaunay& dt_;
@@ -151,6 +186,7 @@ class Convection {
   double squared_ratio_;
   std::unique_ptr<DensitySource> own_density_;  // the kd-tree source, when none was given
   DensitySource* density_;
+  const LaterPoints* later_;
   std::vector<HalfFacet> front_;
   std::vector<HalfFacet> pending_;   // waiting for a final hidden cell or a final rho
   std::vector<HalfFacet> rejected_;  // in-core: half-facets tested and found not openable

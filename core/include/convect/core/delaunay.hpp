@@ -22,6 +22,9 @@ struct VertexInfo {
   std::uint32_t id = std::numeric_limits<std::uint32_t>::max();
   /// Left to the streaming engine (listed as active, announced in a patch, retired).
   std::uint8_t flags = 0;
+  /// A scaffolding point of the streaming engine's bounded regime (paper 001 section 3.2), not a
+  /// sample: no output uses it, and the convection sees through it (see Convection::openable).
+  bool scaffold = false;
   double squared_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -29,7 +32,8 @@ struct VertexInfo {
 /// bits 0-3: facet i is open (crossed to sweep a cell, or its coupled half-facets collapsed);
 /// bits 4-7: the half-facet of facet i seen from this (swept) cell was tested and rejected;
 /// bit 8: swept; bit 9: final (no later point can conflict with the cell);
-/// bits 10-11: left to the streaming engine (sealed, scratch mark);
+/// bit 10: sealed (streaming): final, unswept and never to be swept, see Convection::kSealed;
+/// bit 11 and bit 13: left to the streaming engine (scratch marks);
 /// bit 12 (kFreshCell): set on construction, cleared by Convection's constructor and by the
 /// streaming engine when it first sees the cell, so that the cells made by an operation can be
 /// told apart from the ones it kept. CGAL constructs a new state for every cell it creates.

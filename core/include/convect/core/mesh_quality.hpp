@@ -43,6 +43,11 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, std::size_t count, std::uint6
 /// ones skipped). Throws InvalidInput when `mesh` has no non-degenerate triangle.
 DistanceStats distances_to_mesh(const std::vector<Vec3>& points, const Mesh& mesh);
 
+/// The triangles of `a` that `b` does not have, compared by the exact coordinates of their
+/// vertices in order up to rotation (orientation counts; vertex numbering does not), with
+/// multiplicity: how far a streamed result is from the in-core one.
+std::uint64_t triangles_not_in(const Mesh& a, const Mesh& b);
+
 /// The distance from each of `points` to the nearest of `targets`. Throws InvalidInput when
 /// `targets` is empty.
 DistanceStats distances_to_points(const std::vector<Vec3>& points, const std::vector<Vec3>& targets);

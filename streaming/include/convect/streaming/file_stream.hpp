@@ -16,10 +16,8 @@ struct FileStreamOptions {
   SliceSourceOptions source;
   std::string output;
   core::MeshFormat output_format = core::MeshFormat::ply_binary;
-  core::SurfaceMode mode = core::SurfaceMode::surface;
-  double pocket_ratio = 0;
-  int pocket_k = 4;
-  bool evict = false;
+  /// The engine's options; the bounds and the axis come from `source`.
+  StreamOptions stream;
 };
 
 struct FileStreamStats {

@@ -1,7 +1,9 @@
 #pragma once
-// The streaming engine, exact regime: slices in, certain surface patches out (paper 001
-// section 3.2 over the convection of paper 000). The union of the patches equals the in-core
-// reconstruction (convect::core::reconstruct) triangle for triangle, for every slicing.
+// The streaming engine: slices in, certain surface patches out (paper 001 section 3.2 over the
+// convection of paper 000). In the exact regime (max_lag 0) the union of the patches equals the
+// in-core reconstruction (convect::core::reconstruct) triangle for triangle, for every slicing; in
+// the bounded regime decisions that wait too long are forced by refinement with scaffolding
+// points, and the result may differ from in-core where they were.
 #include <memory>
 #include <vector>
 

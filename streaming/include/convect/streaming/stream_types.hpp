@@ -14,6 +14,7 @@ namespace convect::streaming {
 
 enum class Axis { x = 0, y = 1, z = 2 };
 
+
 /// A closed axis-aligned box.
 struct Box {
   core::Vec3 min, max;
@@ -31,6 +32,10 @@ struct StreamOptions {
   /// Free the vertices and cells no pending decision can reach (see README "Eviction": it
   /// saves memory at a cost in time that the exact regime does not repay yet, hence off).
   bool evict = false;
+  /// 0: the exact regime, where a decision waits as long as it must. N > 0: the bounded regime,
+  /// where a decision still waiting N slices after the region it lies in was loaded is forced by
+  /// refinement with scaffolding points (see README "Bounded regime").
+  unsigned max_lag = 0;
 };
 
 /// A vertex announced by a patch: its id is the index of its point in the stream (the first
@@ -74,6 +79,15 @@ struct StreamStats {
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
   std::uint64_t memory_bytes = 0;        // estimated: the triangulation's storage and the queues
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
+  // Bounded regime.
+  std::uint64_t scaffold_points = 0;     // in the triangulation now, the box corners included
+  std::uint64_t scaffold_inserted = 0;   // refinement points inserted so far
+  std::uint64_t scaffold_removed = 0;    // refinement points above the bound, removed before a slice
+  std::uint64_t refinement_refused = 0;  // cells not refined: their refinement point was too close
+                                         // to a point, or would undo a decision
+  std::uint64_t forced_decisions = 0;    // convection tests that met a scaffolding point
+  std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
+                                         // could still open them
 };
 
 }  // namespace convect::streaming

@@ -1,0 +1,35 @@
+#pragma once
+// Refinement with scaffolding points, the bounded regime's way of certifying the cells that a
+// lagging decision waits for (paper 001 section 3.2, "Rule"). A scaffolding point is never a
+// sample: no output triangle uses one and the convection sees through it
+// (core::Convection::openable).
+#include <array>
+#include <optional>
+
+#include "convect/core/delaunay.hpp"
+#include "convect/streaming/stream_types.hpp"
+
+namespace convect::streaming {
+
+/// The box the scaffolding lives in: the stream's box grown by 1% of its diagonal (at least
+/// 1e-6 in absolute terms), so that its corners, which are scaffolding from the start, never
+/// coincide with a sample and every hull facet of the triangulation faces outside the stream's box.
+Box scaffolding_box(const Box& bounds);
+
+/// The eight corners of `box`.
+std::array<core::Point, 8> box_corners(const Box& box);
+
+/// The paper's refinement point for bad cell `t` (finite): its circumcenter when that lies in
+/// `box`; otherwise the circumcenter of a facet of t that the cell's circumcenter sees (lies
+/// beyond), when that lies in `box`; otherwise the midpoint of an edge of that facet that the
+/// facet's circumcenter sees. nullopt when t is flat (no circumcenter).
+std::optional<core::Point> refinement_point(core::Cell_handle t, const Box& box);
+
+/// A second choice for bad cell `t` entered through its facet `entered` (the front waits on t
+/// behind that facet), for when the paper's point lies on the front's side, in cells already
+/// swept: the point of t's circumsphere's axis normal to the facet halfway between the facet's
+/// plane and the sphere, on t's side. It destroys t and stays clear of the front. nullopt when t
+/// is flat or the point leaves `box`.
+std::optional<core::Point> inner_refinement_point(core::Cell_handle t, int entered, const Box& box);
+
+}  // namespace convect::streaming

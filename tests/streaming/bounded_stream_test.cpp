@@ -1,0 +1,121 @@
+// The bounded streaming regime: decisions that wait longer than the horizon are forced
+// (refinement with scaffolding points, sealing by force), so that patches arrive while the
+// stream goes on and memory follows the active band. Checked against the definition of a good
+// surface (closed, manifold, oriented), against the in-core result, and against the exact regime
+// on the same input.
+#include <cmath>
+
+#include "convect/core/mesh_quality.hpp"
+#include "stream_test_support.hpp"
+
+namespace convect::test {
+namespace {
+
+/// The streamed triangles as a mesh, vertices merged by position.
+core::Mesh mesh_of(const std::multiset<Triangle>& triangles) {
+  core::Mesh m;
+  std::map<std::array<double, 3>, std::uint32_t> index;
+  for (const Triangle& t : triangles) {
+    core::Triangle out;
+    for (int k = 0; k < 3; ++k) {
+      auto [it, added] = index.emplace(t[k], static_cast<std::uint32_t>(m.vertices.size()));
+      if (added) m.vertices.push_back({t[k][0], t[k][1], t[k][2]});
+      out[k] = it->second;
+    }
+    m.triangles.push_back(out);
+  }
+  return m;
+}
+
+/// Triangles in one set and not in the other, both ways.
+std::size_t differing(const std::multiset<Triangle>& a, const std::multiset<Triangle>& b) {
+  std::vector<Triangle> d;
+  std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));
+  return d.size();
+}
+
+/// A closed capsule along x: a cylinder of the given length and radius with hemispherical caps.
+std::vector<Vec3> random_on_capsule(std::size_t n, unsigned seed, double length, double radius) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  const double side = 2 * M_PI * radius * length, caps = 4 * M_PI * radius * radius;
+  std::vector<Vec3> p(n);
+  for (Vec3& q : p) {
+    if (u(rng) < side / (side + caps)) {
+      const double a = 2 * M_PI * u(rng);
+      q = {length * u(rng), radius * std::cos(a), radius * std::sin(a)};
+    } else {
+      Vec3 d{g(rng), g(rng), g(rng)};
+      d = core::scale(d, radius / core::norm(d));
+      q = {d.x < 0 ? d.x : d.x + length, d.y, d.z};
+    }
+  }
+  return p;
+}
+
+void expect_closed_manifold(const PatchChecker& got, std::int64_t euler) {
+  const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.non_manifold_edges, 0u);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_EQ(q.euler_characteristic, euler);
+  EXPECT_GT(q.signed_volume, 0);
+}
+
+TEST(BoundedStream, ClosedTorusStaysClosedAndMatchesInCore) {
+  const auto points = sorted_along(random_on_torus(4000, 21, 1.0, 0.35, 0.002), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, 0);
+  for (unsigned lag : {1u, 2u, 4u}) {
+    SCOPED_TRACE("max_lag " + std::to_string(lag));
+    const PatchChecker got =
+        stream(points, equal_slices(points.size(), 40), Axis::x, core::SurfaceMode::surface, 0, true, lag);
+    expect_closed_manifold(got, 0);
+    // Measured: 10 of 8,000 either way (a small bubble of the in-core result is swept).
+    EXPECT_LE(differing(got.triangles, expected), expected.size() / 500) << differing(got.triangles, expected);
+    // Scaffolding never reaches the output: every vertex is an input point.
+    for (const auto& [id, position] : got.announced) ASSERT_LT(id, points.size());
+  }
+}
+
+TEST(BoundedStream, EmitsWhileStreamingWhereTheExactRegimeWaits) {
+  // A closed object: the exact regime can seal its inside only once it is complete; the bounded
+  // regime seals it by force behind the horizon, so patches arrive and vertices leave.
+  const auto points = sorted_along(random_on_capsule(6000, 22, 8.0, 0.5), Axis::x);
+  const auto slices = equal_slices(points.size(), 60);
+  const PatchChecker exact = stream(points, slices, Axis::x, core::SurfaceMode::surface, 0, true, 0);
+  const PatchChecker bounded = stream(points, slices, Axis::x, core::SurfaceMode::surface, 0, true, 2);
+  EXPECT_LT(exact.before_finish, exact.triangles.size() / 10);
+  EXPECT_GT(bounded.before_finish, bounded.triangles.size() * 8 / 10);
+  EXPECT_GT(bounded.last_slice.forced_seals, 0u);
+  EXPECT_GT(exact.stats.peak_vertices, points.size() * 9 / 10);
+  EXPECT_LT(bounded.stats.peak_vertices, points.size() / 3);
+  EXPECT_EQ(exact.stats.forced_seals + exact.stats.forced_decisions + exact.stats.scaffold_inserted, 0u);
+  expect_closed_manifold(bounded, 2);
+  EXPECT_LE(differing(bounded.triangles, exact.triangles), exact.triangles.size() / 1000);
+}
+
+class BoundedStreamOnDataset : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
+  // The raw datasets are sparse (2k to 12k points) and 30 slices make the horizon short next to
+  // their features: forced decisions change a few percent of the triangles (measured 0.1% to 5%;
+  // dense scans of the same models stay under 0.1%, see README "Bounded regime"), never the
+  // closedness or the orientation.
+  const auto points = sorted_along(dataset(GetParam()), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, 0);
+  const PatchChecker got =
+      stream(points, equal_slices(points.size(), 30), Axis::x, core::SurfaceMode::surface, 0, true, 2);
+  const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_LE(differing(got.triangles, expected), expected.size() / 10) << differing(got.triangles, expected) << " of "
+                                                                      << expected.size();
+  for (const auto& [id, position] : got.announced) ASSERT_LT(id, points.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, BoundedStreamOnDataset,
+                         ::testing::Values("triceratops.off", "knot2.off", "mech-holes-shark.off", "kitten.xyz"));
+
+}  // namespace
+}  // namespace convect::test

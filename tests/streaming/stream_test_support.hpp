@@ -1,0 +1,137 @@
+#pragma once
+// Streaming a point set through the engine in tests: slicings, and a collector that checks the
+// patch invariants as patches arrive (never a triangle twice, every vertex announced before or
+// with its first use, never a retired vertex used again).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include "../core/engine/test_points.hpp"
+#include "convect/core/reconstruct.hpp"
+#include "convect/streaming/stream_engine.hpp"
+
+namespace convect::test {
+
+using streaming::Axis;
+using Triangle = std::array<std::array<double, 3>, 3>;
+
+inline Triangle canonical(Triangle t) {
+  std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  return t;
+}
+
+inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, core::SurfaceMode mode, double ratio) {
+  core::ReconstructionOptions o;
+  o.mode = mode;
+  o.pocket_ratio = ratio;
+  const core::Reconstruction r = core::reconstruct(points, o);
+  std::multiset<Triangle> out;
+  for (const auto& t : r.mesh.triangles) {
+    Triangle c;
+    for (int k = 0; k < 3; ++k) c[k] = {r.mesh.vertices[t[k]].x, r.mesh.vertices[t[k]].y, r.mesh.vertices[t[k]].z};
+    out.insert(canonical(c));
+  }
+  return out;
+}
+
+inline double coord(const Vec3& p, Axis a) { return a == Axis::x ? p.x : a == Axis::y ? p.y : p.z; }
+
+inline streaming::Box bounding_box(const std::vector<Vec3>& points) {
+  streaming::Box b{points[0], points[0]};
+  for (const Vec3& p : points) {
+    b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
+    b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
+  }
+  return b;
+}
+
+/// Collects patches and checks the stream invariants as they arrive.
+struct PatchChecker {
+  std::map<std::uint64_t, Vec3> announced;
+  std::set<std::uint64_t> retired;
+  std::multiset<Triangle> triangles;
+  std::size_t before_finish = 0;
+  streaming::StreamStats last_slice, stats;  // after the last slice, after finish()
+
+  void take(const streaming::Patch& p) {
+    for (const auto& v : p.new_vertices) {
+      EXPECT_TRUE(announced.emplace(v.id, v.position).second) << "vertex " << v.id << " announced twice";
+    }
+    for (const auto& t : p.triangles) {
+      Triangle c;
+      for (int k = 0; k < 3; ++k) {
+        auto it = announced.find(t[k]);
+        ASSERT_NE(it, announced.end()) << "triangle uses unannounced vertex " << t[k];
+        EXPECT_EQ(retired.count(t[k]), 0u) << "triangle uses retired vertex " << t[k];
+        c[k] = {it->second.x, it->second.y, it->second.z};
+      }
+      const Triangle key = canonical(c);
+      EXPECT_EQ(triangles.count(key), 0u) << "triangle emitted twice";
+      triangles.insert(key);
+    }
+    for (std::uint64_t id : p.retired) {
+      EXPECT_TRUE(announced.count(id)) << "retired vertex " << id << " was never announced";
+      EXPECT_TRUE(retired.insert(id).second) << "vertex " << id << " retired twice";
+    }
+  }
+};
+
+/// `points` in the order a scanner sweeping along `axis` delivers them.
+inline std::vector<Vec3> sorted_along(std::vector<Vec3> points, Axis axis) {
+  std::stable_sort(points.begin(), points.end(),
+                   [axis](const Vec3& a, const Vec3& b) { return coord(a, axis) < coord(b, axis); });
+  return points;
+}
+
+/// Streams `points` (sorted along `axis`) in slices of the given sizes (zero: an empty slice),
+/// in the exact regime unless max_lag > 0.
+inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size_t>& sizes, Axis axis,
+                    core::SurfaceMode mode, double ratio, bool evict = true, unsigned max_lag = 0) {
+  streaming::StreamOptions o;
+  o.evict = evict;
+  o.max_lag = max_lag;
+  o.bounds = bounding_box(points);
+  o.axis = axis;
+  o.mode = mode;
+  o.pocket_ratio = ratio;
+  streaming::StreamEngine engine(o);
+  PatchChecker checker;
+  std::size_t at = 0;
+  double bound = coord(points[0], axis);
+  for (std::size_t size : sizes) {
+    const std::size_t end = std::min(points.size(), at + size);
+    std::vector<Vec3> slice(points.begin() + at, points.begin() + end);
+    at = end;
+    if (at < points.size()) bound = coord(points[at], axis);
+    checker.take(engine.add_slice(slice, bound));
+  }
+  EXPECT_EQ(at, points.size()) << "slicing does not cover the input";
+  checker.before_finish = checker.triangles.size();
+  checker.last_slice = engine.stats();
+  checker.take(engine.finish());
+  EXPECT_EQ(checker.retired.size(), checker.announced.size()) << "finish leaves vertices unretired";
+  checker.stats = engine.stats();
+  EXPECT_EQ(checker.stats.triangles, checker.triangles.size());
+  return checker;
+}
+
+inline std::vector<std::size_t> equal_slices(std::size_t n, std::size_t count) {
+  std::vector<std::size_t> s(count, (n + count - 1) / count);
+  return s;
+}
+
+inline std::vector<std::size_t> random_slices(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<std::size_t> size(0, std::max<std::size_t>(2, n / 20));
+  std::vector<std::size_t> s;
+  for (std::size_t total = 0; total < n;) {
+    s.push_back(rng() % 4 == 0 ? 0 : size(rng));  // one slice in four is empty
+    total += s.back();
+  }
+  return s;
+}
+
+}  // namespace convect::test
