@@ -725,10 +725,14 @@ void StreamEngine::State::evict() {
   waiting.clear();
   final_alive = 0;
   for (auto c = next.all_cells_begin(); c != next.all_cells_end(); ++c) {
-    // is_cell walks the cells around its first vertex: start from a sample, whose degree is
-    // small, rather than from the infinite vertex or a scaffolding corner.
+    // is_cell walks the cells around its first vertex: start from the vertex of smallest expected
+    // degree, a sample, else a refinement point, else a corner, never the infinite vertex.
+    auto rank = [&](Vertex_handle w) {
+      return next.is_infinite(w) ? 3 : !w->info().scaffold ? 0 : (w->info().flags & kCorner) ? 2 : 1;
+    };
     int first = 0;
-    while (first < 3 && (next.is_infinite(c->vertex(first)) || c->vertex(first)->info().scaffold)) ++first;
+    for (int k = 1; k < 4; ++k)
+      if (rank(c->vertex(k)) < rank(c->vertex(first))) first = k;
     Vertex_handle w[4];
     int at[4] = {0, 0, 0, 0}, i[4];
     for (int m = 0; m < 4; ++m) w[m] = old_of(c->vertex((first + m) & 3));

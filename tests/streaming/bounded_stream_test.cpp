@@ -100,7 +100,7 @@ class BoundedStreamOnDataset : public ::testing::TestWithParam<const char*> {};
 TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
   // The raw datasets are sparse (2k to 12k points) and 30 slices make the horizon short next to
   // their features: forced decisions change a few percent of the triangles (measured 0.1% to 5%;
-  // dense scans of the same models stay under 0.1%, see README "Bounded regime"), never the
+  // dense scans of the same models 0.5% to 1.3%, see README "Bounded regime"), never the
   // closedness or the orientation.
   const auto points = sorted_along(dataset(GetParam()), Axis::x);
   const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, 0);
