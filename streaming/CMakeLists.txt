@@ -5,6 +5,7 @@ add_library(convect_streaming STATIC
   src/streaming_density.cpp
   src/stream_engine.cpp
   src/slice_source.cpp
+  src/spacing_filter.cpp
   src/patch_writer.cpp
   src/file_stream.cpp
   src/external_sort.cpp

@@ -60,6 +60,7 @@ CliOptions parse_cli(int argc, char** argv) {
   }
   if (o.help || o.version) return o;
   if (positional.size() != 2) throw UsageError("expected INPUT and OUTPUT (see --help)");
+  if (o.min_spacing > 0 && !o.stream) throw UsageError("--min-spacing needs --stream");
   o.input = positional[0];
   o.output = positional[1];
   return o;

@@ -67,6 +67,9 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     f.memory_limit_mb = static_cast<std::uint64_t>(mb);
   } else if (arg == "--bbox") {
     f.bounds = parse_box(args.value());
+  } else if (arg == "--min-spacing") {
+    f.min_spacing = parse_number(arg, args.value());
+    if (!(f.min_spacing > 0)) throw UsageError("--min-spacing must be > 0");
   } else if (arg == "--exact") {
     f.max_lag = 0;
   } else if (arg == "--max-lag") {
@@ -103,6 +106,9 @@ std::string slicing_flags_help() {
   --tmp-dir DIR         where to sort an unsorted INPUT (default: the system's temporary
                         folder); the files are removed on success and on error
   --memory-limit MB     memory for one sorted run (default 1024)
+  --min-spacing S       drop a point closer than S to a point already kept (simplification while
+                        streaming; memory follows a band of width S); the output's vertex ids
+                        stay the points' positions in INPUT
 )";
 }
 
@@ -137,6 +143,7 @@ streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const s
   o.bounds = f.bounds;
   o.tmp_dir = f.tmp_dir;
   o.memory_limit_bytes = f.memory_limit_mb << 20;
+  o.min_spacing = f.min_spacing;
   return o;
 }
 

@@ -25,6 +25,7 @@ struct SharedFlags {
   std::optional<streaming::Box> bounds;
   std::string tmp_dir;
   std::uint64_t memory_limit_mb = 1024;
+  double min_spacing = 0;
   /// The streaming regime: 0 exact (the default until the bounded one meets its targets, see
   /// README "Bounded regime"), N > 0 bounded with a horizon of N slices.
   unsigned max_lag = 0;

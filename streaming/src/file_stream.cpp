@@ -35,6 +35,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
     }
   }
   writer.take(engine.finish());
+  stats.points_dropped = source.points_dropped();
   stats.stream_seconds = seconds_since(t0);
   stats.engine = engine.stats();
   stats.patches = writer.patches();

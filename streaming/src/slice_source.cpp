@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "convect/core/error.hpp"
 #include "convect/streaming/external_sort.hpp"
+#include "spacing_filter.hpp"
 
 namespace convect::streaming {
 namespace {
@@ -62,6 +64,8 @@ struct SliceSource::State {
   double band_top = -INFINITY;           // slice_thickness: the current slice holds points below it
   double last = -INFINITY;               // the previous point's coordinate, to catch an unsorted file
   bool done = false;
+  std::optional<SpacingFilter> spacing;  // min_spacing > 0
+  std::uint64_t dropped = 0;
 
   bool refill() {
     at = 0;
@@ -75,8 +79,11 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
   if (o.slice_thickness == 0 && o.slice_points == 0) throw core::InvalidInput("slice size must be positive");
   if (!(o.slice_thickness >= 0) || !std::isfinite(o.slice_thickness))
     throw core::InvalidInput("slice thickness must be a finite number >= 0");
+  if (!(o.min_spacing >= 0) || !std::isfinite(o.min_spacing))
+    throw core::InvalidInput("min spacing must be a finite number >= 0");
   State& s = *state_;
   s.options = o;
+  if (o.min_spacing > 0) s.spacing.emplace(o.min_spacing, o.axis);
   auto t0 = Clock::now();
   bool sorted = true;
   s.bounds = o.bounds ? *o.bounds : scan(o, s.total, sorted, progress);
@@ -119,10 +126,15 @@ bool SliceSource::next(Slice& out) {
       }
     }
     s.last = c;
-    out.points.push_back(p);
-    if (s.sorter) out.ids.push_back(s.positions[s.at]);
+    const std::uint32_t position = s.sorter ? s.positions[s.at] : static_cast<std::uint32_t>(s.read);
     ++s.at;
     ++s.read;
+    if (s.spacing && !s.spacing->keep(p)) {
+      ++s.dropped;
+      continue;
+    }
+    out.points.push_back(p);
+    if (s.sorter || s.spacing) out.ids.push_back(position);
     if (o.slice_thickness == 0 && out.points.size() == o.slice_points) {
       out.next_lower_bound = c;  // no later point lies below c
       return true;
@@ -138,6 +150,7 @@ bool SliceSource::next(Slice& out) {
 const Box& SliceSource::bounds() const { return state_->bounds; }
 std::uint64_t SliceSource::total_points() const { return state_->total; }
 std::uint64_t SliceSource::points_read() const { return state_->read; }
+std::uint64_t SliceSource::points_dropped() const { return state_->dropped; }
 std::uint64_t SliceSource::sorted_runs() const { return state_->runs; }
 double SliceSource::first_pass_seconds() const { return state_->first_pass_seconds; }
 double SliceSource::sort_seconds() const { return state_->sort_seconds; }

@@ -63,7 +63,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit", "--evict", "--exact", "--max-lag"})
+                           "--tmp-dir", "--memory-limit", "--evict", "--exact", "--max-lag", "--min-spacing"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -238,6 +238,36 @@ TEST(ConvectCliStream, RegimeIsExactByDefaultAndReported) {
   }
 }
 
+TEST(ConvectCliStream, MinSpacingDropsPointsCloserThanItToAKeptOne) {
+  TempDir dir;
+  const std::string in = sorted_torus_xyz(dir);
+  const double spacing = 0.12;
+  const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --quiet --raw --stream --slice-points 100 --min-spacing " +
+                                      std::to_string(spacing) + " --stats " + dir.file("s.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<core::Vec3> input;
+  torus_xyz(dir, &input);
+  const core::Mesh out = core::read_mesh(dir.file("o.ply"));
+  // Every output vertex is an input point, and no two are closer than the spacing (raw mode: the
+  // default mode's manifold split would add copies).
+  std::set<std::array<double, 3>> points;
+  for (const core::Vec3& p : input) points.insert({p.x, p.y, p.z});
+  for (std::size_t i = 0; i < out.vertices.size(); ++i) {
+    const core::Vec3& p = out.vertices[i];
+    ASSERT_TRUE(points.count({p.x, p.y, p.z}));
+    for (std::size_t j = 0; j < i; ++j) ASSERT_GE(core::norm(core::sub(p, out.vertices[j])), spacing);
+  }
+  std::ifstream f(dir.file("s.json"));
+  std::stringstream s;
+  s << f.rdbuf();
+  const std::size_t at = s.str().find("\"points_dropped\": ");
+  ASSERT_NE(at, std::string::npos) << s.str();
+  const long dropped = std::stol(s.str().substr(at + 18));
+  EXPECT_GT(dropped, static_cast<long>(input.size() / 4));
+  EXPECT_LE(out.vertices.size(), input.size() - static_cast<std::size_t>(dropped));
+  EXPECT_GT(out.triangles.size(), 0u);
+}
+
 TEST(ConvectCliStream, UnsortedInputIsSortedOutOfCoreAndEqualsInCore) {
   TempDir dir;
   const std::string in = torus_xyz(dir);  // not sorted along z
@@ -282,7 +312,8 @@ TEST(ConvectCliStream, StatsTellTheSort) {
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
   TempDir dir;
   for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
-                           "a b --stream --max-lag 0", "a b --stream --max-lag 1.5",
+                           "a b --stream --max-lag 0", "a b --stream --max-lag 1.5", "a b --min-spacing 0.1",
+                           "a b --stream --min-spacing -1",
                            "a b --bbox 1,1,1,0,0,0"})
     EXPECT_EQ(run_convect(args, dir).exit_code, 2) << args;
 }

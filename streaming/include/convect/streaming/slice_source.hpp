@@ -29,11 +29,14 @@ struct SliceSourceOptions {
   /// Where an unsorted file is sorted out of core, and how much memory a sorted run may take.
   std::string tmp_dir;
   std::uint64_t memory_limit_bytes = std::uint64_t{1} << 30;
+  /// When > 0, a point closer than this to a point already sent is dropped (paper 001,
+  /// introduction: simplification while streaming); memory follows a band of this width.
+  double min_spacing = 0;
 };
 
 /// One slice: its points, their ids (positions in the file, given only when the file was
-/// sorted: otherwise the stream position is the file position), and the promise that no later
-/// point lies below `next_lower_bound` along the axis.
+/// sorted or points are dropped: otherwise the stream position is the file position), and the
+/// promise that no later point lies below `next_lower_bound` along the axis.
 struct Slice {
   std::vector<core::Vec3> points;
   std::vector<std::uint32_t> ids;
@@ -57,8 +60,10 @@ class SliceSource {
   const Box& bounds() const;
   /// Points in the file (0 when a given box skipped the first pass).
   std::uint64_t total_points() const;
-  /// Points handed out so far.
+  /// Points read so far, dropped ones included.
   std::uint64_t points_read() const;
+  /// Points dropped by min_spacing so far.
+  std::uint64_t points_dropped() const;
   /// 0 when the file was already sorted.
   std::uint64_t sorted_runs() const;
   double first_pass_seconds() const;
