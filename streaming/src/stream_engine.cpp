@@ -131,6 +131,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::vector<Vertex_handle> created, recheck;
   std::vector<Vertex_handle> to_evict;  // dead vertices, removed by the next rebuild
   std::vector<Cell_handle> unsealed;
+  std::size_t finalized_since_seal = 0;  // finite cells made final since seal() last searched
   std::vector<Cell_handle> scratch;
   /// Final cells in the triangulation, those left by evictions included.
   std::size_t final_alive = 0;
@@ -436,6 +437,7 @@ void StreamEngine::State::update_finality() {
       for (int i = 0; i < 4; ++i) touch(w.cell->vertex(i));
     } else {
       unsealed.push_back(w.cell);
+      ++finalized_since_seal;
     }
   }
   for (Cell_handle c : retry) {
@@ -519,6 +521,12 @@ void StreamEngine::State::seal() {
   // scaffolding, which is empty space to be swept). What the front cannot reach, the inside of a
   // closed object whose big cells would wait for the object's end, is sealed by force, and the
   // cells sealed so, which the exact rule would have kept waiting, are counted.
+  // In the exact regime the search, which costs the whole unsealed list, runs again only once the
+  // cells made final since its last run number at least half that list (and at the end): what it
+  // seals only comes later, and the cost stays linear in the stream where a closed object's
+  // inside would make it quadratic.
+  if (!bounded() && !future.empty() && 2 * finalized_since_seal < unsealed.size()) return;
+  finalized_since_seal = 0;
   std::size_t kept = 0;
   for (Cell_handle t : unsealed)
     if (candidate(t)) unsealed[kept++] = t;
@@ -720,6 +728,9 @@ void StreamEngine::State::evict() {
   // The cells that lists name, to find again.
   std::unordered_map<Cell_handle, Cell_handle> moved;
   auto old_of = [&](Vertex_handle w) { return next.is_infinite(w) ? dt.infinite_vertex() : old_vertex.at(w->point()); };
+  // seal() may not have pruned the list since cells in it were swept (and may go now).
+  unsealed.erase(std::remove_if(unsealed.begin(), unsealed.end(), [&](Cell_handle c) { return !candidate(c); }),
+                 unsealed.end());
   for (Cell_handle c : unsealed) moved.emplace(c, Cell_handle());
   for (const core::HalfFacet& h : convection->pending_half_facets()) moved.emplace(h.cell, Cell_handle());
   waiting.clear();

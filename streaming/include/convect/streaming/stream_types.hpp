@@ -71,7 +71,8 @@ struct StreamStats {
   std::uint64_t vertices = 0;            // in the triangulation now
   std::uint64_t final_cells = 0;         // cells marked final so far
   std::uint64_t pending_half_facets = 0; // waiting for a final cell or rho
-  std::uint64_t unsealed_cells = 0;      // final, unswept, not yet known never to be swept
+  std::uint64_t unsealed_cells = 0;      // final, unswept, not yet known never to be swept (exact
+                                         // regime: an upper bound between two sealing searches)
   std::uint64_t triangles = 0;           // emitted
   std::uint64_t thin_facets = 0;         // emitted thin facets (raw mode)
   std::uint64_t retired_vertices = 0;
