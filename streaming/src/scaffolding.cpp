@@ -10,6 +10,16 @@ bool inside(const core::Point& p, const Box& b) {
          p.z() <= b.max.z;
 }
 
+/// The circumcenter of finite cell t, nullopt when t is flat.
+std::optional<core::Point> circumcenter(core::Cell_handle t) {
+  const core::Point& p0 = t->vertex(0)->point();
+  const core::Point& p1 = t->vertex(1)->point();
+  const core::Point& p2 = t->vertex(2)->point();
+  const core::Point& p3 = t->vertex(3)->point();
+  if (CGAL::coplanar(p0, p1, p2, p3)) return std::nullopt;
+  return CGAL::circumcenter(p0, p1, p2, p3);
+}
+
 }  // namespace
 
 Box scaffolding_box(const Box& bounds) {
@@ -27,12 +37,9 @@ std::array<core::Point, 8> box_corners(const Box& box) {
 }
 
 std::optional<core::Point> refinement_point(core::Cell_handle t, const Box& box) {
-  const core::Point& p0 = t->vertex(0)->point();
-  const core::Point& p1 = t->vertex(1)->point();
-  const core::Point& p2 = t->vertex(2)->point();
-  const core::Point& p3 = t->vertex(3)->point();
-  if (CGAL::coplanar(p0, p1, p2, p3)) return std::nullopt;
-  const core::Point ct = CGAL::circumcenter(p0, p1, p2, p3);
+  const std::optional<core::Point> center = circumcenter(t);
+  if (!center) return std::nullopt;
+  const core::Point& ct = *center;
   if (inside(ct, box)) return ct;
   // A facet that ct sees: ct and the opposite vertex on different sides of its plane (one exists,
   // since ct lies outside the box and so outside t). Of several, the one whose plane is farthest
@@ -67,13 +74,10 @@ std::optional<core::Point> refinement_point(core::Cell_handle t, const Box& box)
 }
 
 std::optional<core::Point> inner_refinement_point(core::Cell_handle t, int entered, const Box& box) {
-  const core::Point& p0 = t->vertex(0)->point();
-  const core::Point& p1 = t->vertex(1)->point();
-  const core::Point& p2 = t->vertex(2)->point();
-  const core::Point& p3 = t->vertex(3)->point();
-  if (CGAL::coplanar(p0, p1, p2, p3)) return std::nullopt;
-  const core::Point ct = CGAL::circumcenter(p0, p1, p2, p3);
-  const double radius = std::sqrt(CGAL::squared_distance(ct, p0));
+  const std::optional<core::Point> center = circumcenter(t);
+  if (!center) return std::nullopt;
+  const core::Point& ct = *center;
+  const double radius = std::sqrt(CGAL::squared_distance(ct, t->vertex(0)->point()));
   const core::Point& a = t->vertex((entered + 1) & 3)->point();
   core::Vector n = CGAL::cross_product(t->vertex((entered + 2) & 3)->point() - a,
                                        t->vertex((entered + 3) & 3)->point() - a);

@@ -78,6 +78,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void validate(const std::vector<core::Vec3>& points, double next_lower_bound,
                 const std::vector<std::uint32_t>* ids) const;
   void advance();
+  /// Marks what became final and runs the convection as far as it can go.
+  void sweep_final();
   void start_convection();
   void wait_for_new_cells();
   void refine();
@@ -90,9 +92,9 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void seal();
   std::optional<double> horizon() const;
   void measure_spacing();
-  bool beyond_horizon(Cell_handle c) const;
+  bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
   bool has_scaffold(Cell_handle c) const;
-  void spread(std::size_t from, std::uint16_t mark, bool through_horizon);
+  void spread(std::size_t from, std::uint16_t mark, const std::optional<double>& horizon_at);
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
   bool retirable(Vertex_handle v);
@@ -209,12 +211,16 @@ void StreamEngine::State::advance() {
   } else {
     wait_for_new_cells();
   }
-  update_finality();
-  convection->retry_pending();
-  convection->shrink(this);
+  sweep_final();
   refine();
   seal();
   retire();
+}
+
+void StreamEngine::State::sweep_final() {
+  update_finality();
+  convection->retry_pending();
+  convection->shrink(this);
 }
 
 void StreamEngine::State::start_convection() {
@@ -235,8 +241,8 @@ void StreamEngine::State::start_convection() {
 }
 
 void StreamEngine::State::wait_for_new_cells() {
-  // Every cell made since the last call is incident to a vertex listed in `created`: one that was
-  // inserted, or a neighbour of one that was removed.
+  // Every cell made since the last call is incident to a vertex listed in `created`, one that
+  // was inserted (removals find their new cells themselves, remove_scaffold_above).
   for (Vertex_handle v : created) {
     scratch.clear();
     dt.incident_cells(v, std::back_inserter(scratch));
@@ -259,29 +265,25 @@ void StreamEngine::State::refine() {
   if (!horizon_at) return;
   const double target = *horizon_at;
   const double clearance = (bound - target) / 8;
-  std::vector<core::HalfFacet> bad;
+  // The cells to refine, each keyed by its sorted points: they are refined in an order and from a
+  // side fixed by the geometry alone, since the memory layout of the cells, hence the order of
+  // the lists, differs from run to run (CGAL's removal), and the points inserted first shape
+  // the rest.
+  std::vector<std::pair<std::array<core::Point, 4>, Cell_handle>> ordered;
   for (;;) {
-    bad.clear();
+    ordered.clear();
     for (const core::HalfFacet& h : convection->pending_half_facets()) {
       Cell_handle t = h.hidden();
       if (dt.is_infinite(t) || convection->final(t) || (t->info().bits & kMark)) continue;
-      double low = std::numeric_limits<double>::infinity();
-      for (int k = 0; k < 4; ++k) low = std::min(low, coord(t->vertex(k)->point(), options.axis));
-      if (low >= target) continue;
-      t->info().bits |= kMark;
-      bad.push_back(h);
-    }
-    for (const core::HalfFacet& h : bad) h.hidden()->info().bits &= ~kMark;
-    // In an order and from a side fixed by the geometry alone: the memory layout of the cells,
-    // hence the order of the lists, differs from run to run (CGAL's removal), and the points
-    // inserted first shape the rest.
-    std::vector<std::pair<std::array<core::Point, 4>, Cell_handle>> ordered;
-    for (const core::HalfFacet& h : bad) {
       std::array<core::Point, 4> key;
-      for (int k = 0; k < 4; ++k) key[k] = h.hidden()->vertex(k)->point();
+      for (int k = 0; k < 4; ++k) key[k] = t->vertex(k)->point();
+      if (std::none_of(key.begin(), key.end(), [&](const core::Point& q) { return coord(q, options.axis) < target; }))
+        continue;
       std::sort(key.begin(), key.end());
-      ordered.emplace_back(key, h.hidden());
+      t->info().bits |= kMark;
+      ordered.emplace_back(key, t);
     }
+    for (const auto& entry : ordered) entry.second->info().bits &= ~kMark;
     std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     std::size_t inserted = 0;
     for (const auto& [key, t] : ordered) {
@@ -321,9 +323,7 @@ void StreamEngine::State::refine() {
     }
     if (inserted == 0) return;
     wait_for_new_cells();
-    update_finality();
-    convection->retry_pending();
-    convection->shrink(this);
+    sweep_final();
   }
 }
 
@@ -339,8 +339,7 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
   Cell_handle c = dt.locate(p, type, li, lj, near);
   if (type == core::Delaunay::VERTEX) return false;
   // The cells in conflict with p (with the symbolic perturbation insertion uses) are connected
-  // and include c; p's nearest point is a vertex of
-  // one of them (it becomes p's neighbour).
+  // and include c; p's nearest point is a vertex of one of them (it becomes p's neighbour).
   scratch.assign(1, c);
   c->info().bits |= kMark;
   bool ok = true;
@@ -483,27 +482,26 @@ void StreamEngine::State::measure_spacing() {
   }
 }
 
-bool StreamEngine::State::beyond_horizon(Cell_handle c) const {
+bool StreamEngine::State::beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const {
   // A cell still not final although it reaches below the horizon: the bounded regime stops
   // waiting for it (see seal()).
-  const std::optional<double> horizon_at = horizon();
   if (!horizon_at || dt.is_infinite(c) || convection->final(c)) return false;
   for (int k = 0; k < 4; ++k)
     if (coord(c->vertex(k)->point(), options.axis) < *horizon_at) return true;
   return false;
 }
 
-void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, bool through_horizon) {
+void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std::optional<double>& horizon_at) {
   // Marks every candidate cell that a chain of half-facets not certainly closed links to the
-  // cells scratch[from..], which carry `mark`; through_horizon: the chains may pass through cells
-  // beyond the horizon, as they stand now.
+  // cells scratch[from..], which carry `mark`; with a horizon, the chains may also pass through
+  // the cells beyond it, as they stand now.
   for (std::size_t q = from; q < scratch.size(); ++q) {
     Cell_handle t = scratch[q];
     for (int i = 0; i < 4; ++i) {
       Cell_handle u = t->neighbor(i);
       if (u->info().bits & (kMark | kHorizonMark)) continue;
       const bool enter = candidate(u) ? !certainly_closed(t, u)
-                                      : through_horizon && beyond_horizon(u) &&
+                                      : beyond_horizon(u, horizon_at) &&
                                             convection->openable({t, i}) != Convection::Openness::no;
       if (!enter) continue;
       u->info().bits |= mark;
@@ -527,6 +525,7 @@ void StreamEngine::State::seal() {
   // inside would make it quadratic.
   if (!bounded() && !future.empty() && 2 * finalized_since_seal < unsealed.size()) return;
   finalized_since_seal = 0;
+  const std::optional<double> horizon_at = horizon();
   std::size_t kept = 0;
   for (Cell_handle t : unsealed)
     if (candidate(t)) unsealed[kept++] = t;
@@ -542,7 +541,7 @@ void StreamEngine::State::seal() {
     for (int i = 0; i < 4 && !(t->info().bits & kMark); ++i) {
       Cell_handle n = t->neighbor(i);
       if (candidate(n) || (n->info().bits & kSealed) || certainly_closed(n, t)) continue;
-      if (beyond_horizon(n)) {
+      if (beyond_horizon(n, horizon_at)) {
         horizon = true;
       } else {
         reach(t);
@@ -552,9 +551,9 @@ void StreamEngine::State::seal() {
   }
   for (const core::HalfFacet& h : convection->pending_half_facets()) {
     Cell_handle u = h.hidden();
-    if (!(u->info().bits & kMark) && beyond_horizon(u)) reach(u);
+    if (!(u->info().bits & kMark) && beyond_horizon(u, horizon_at)) reach(u);
   }
-  spread(0, kMark, true);
+  spread(0, kMark, horizon_at);
   // What only the horizon's cells could still open, one connected region at a time: sealed by
   // force unless the region holds scaffolding (empty space, to be swept: a sealed cell's facets
   // are output).
@@ -563,7 +562,7 @@ void StreamEngine::State::seal() {
     const std::size_t region = scratch.size();
     t->info().bits |= kHorizonMark;
     scratch.push_back(t);
-    spread(region, kHorizonMark, false);
+    spread(region, kHorizonMark, std::nullopt);
     const bool scaffold = std::any_of(scratch.begin() + region, scratch.end(), [&](Cell_handle c) { return has_scaffold(c); });
     if (scaffold) {
       for (auto c = scratch.begin() + region; c != scratch.end(); ++c) (*c)->info().bits |= kMark;

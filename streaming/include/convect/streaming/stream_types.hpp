@@ -86,7 +86,8 @@ struct StreamStats {
   std::uint64_t scaffold_removed = 0;    // refinement points above the bound, removed before a slice
   std::uint64_t refinement_refused = 0;  // cells not refined: their refinement point was too close
                                          // to a point, or would undo a decision
-  std::uint64_t forced_decisions = 0;    // convection tests that met a scaffolding point
+  std::uint64_t forced_decisions = 0;    // half-facet tests that met a scaffolding point (those of
+                                         // the sealing search included)
   std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
                                          // could still open them
 };
