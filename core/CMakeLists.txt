@@ -30,6 +30,7 @@ set(CONVECT_CORE_ENGINE_SOURCES
   src/engine/delaunay_insertion.cpp
   src/engine/predicates.cpp
   src/engine/local_density.cpp
+  src/engine/bubbles.cpp
   src/engine/convection.cpp
   src/engine/pseudo_surface.cpp
   src/engine/reconstruct.cpp

@@ -50,7 +50,8 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
     << "  \"output\": \"" << o.output << "\",\n"
     << "  \"mode\": \"" << (o.mode == core::SurfaceMode::raw ? "raw" : "surface") << "\",\n"
     << "  \"pocket_ratio\": " << o.pocket_ratio << ",\n"
-    << "  \"pocket_k\": " << o.pocket_k << ",\n";
+    << "  \"pocket_k\": " << o.pocket_k << ",\n"
+    << "  \"bubble_cells\": " << o.bubble_cells << ",\n";
 }
 
 void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, double read_s, double write_s,
@@ -68,6 +69,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << "  \"collapses\": " << s.collapses << ",\n"
     << "  \"triangles\": " << s.triangles << ",\n"
     << "  \"thin_facets\": " << s.thin_facets << ",\n"
+    << "  \"bubble_triangles\": " << s.bubble_triangles << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
     << "  \"components\": " << core::count_components(mesh) << ",\n"
@@ -100,6 +102,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"final_cells\": " << s.engine.final_cells << ",\n"
     << "  \"triangles\": " << s.engine.triangles << ",\n"
     << "  \"thin_facets\": " << s.engine.thin_facets << ",\n"
+    << "  \"bubble_triangles\": " << s.engine.bubble_triangles << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
@@ -153,6 +156,7 @@ int run(const tools::CliOptions& o) {
   options.mode = o.mode;
   options.pocket_ratio = o.pocket_ratio;
   options.pocket_k = o.pocket_k;
+  options.bubble_cells = o.bubble_cells;
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

@@ -40,6 +40,10 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     const double k = parse_number(arg, args.value());
     if (k < 1 || k > 64 || k != std::floor(k)) throw UsageError("--pocket-k must be an integer in [1, 64]");
     f.pocket_k = static_cast<int>(k);
+  } else if (arg == "--bubble-cells") {
+    const double n = parse_number(arg, args.value());
+    if (n < 0 || n > 1000 || n != std::floor(n)) throw UsageError("--bubble-cells must be an integer in [0, 1000]");
+    f.bubble_cells = static_cast<std::size_t>(n);
   } else if (arg == "--format") {
     const std::string name = args.value();
     f.output_format = core::parse_mesh_format(name);
@@ -90,6 +94,9 @@ std::string reconstruction_flags_help() {
                         A times the smallest rho of its vertices is opened too; 0 (default)
                         disables it
   --pocket-k K          rho(v) is the distance from v to its K-th nearest other point (default 4)
+  --bubble-cells K      default surface: drop the small closed components the convection leaves
+                        beside the surface, unswept regions of at most K Delaunay cells
+                        (default 8; 0 keeps them; see README "Default mode")
   --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
                         extension)
   --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
@@ -129,6 +136,7 @@ streaming::StreamOptions stream_options(const SharedFlags& f) {
   o.mode = f.mode;
   o.pocket_ratio = f.pocket_ratio;
   o.pocket_k = f.pocket_k;
+  o.bubble_cells = f.bubble_cells;
   o.max_lag = f.max_lag;
   return o;
 }

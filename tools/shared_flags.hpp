@@ -19,6 +19,7 @@ struct SharedFlags {
   core::SurfaceMode mode = core::SurfaceMode::surface;
   double pocket_ratio = 0;
   int pocket_k = 4;
+  std::size_t bubble_cells = core::kDefaultBubbleCells;
   std::uint64_t slice_points = 50000;
   double slice_thickness = 0;
   streaming::Axis axis = streaming::Axis::z;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "convect/core/bubbles.hpp"
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "future_region.hpp"
@@ -135,6 +136,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::vector<Cell_handle> unsealed;
   std::size_t finalized_since_seal = 0;  // finite cells made final since seal() last searched
   std::vector<Cell_handle> scratch;
+  std::vector<Cell_handle> region;  // the cells of one region classify_region searched
   /// Final cells in the triangulation, those left by evictions included.
   std::size_t final_alive = 0;
   // Bounded regime.
@@ -570,10 +572,37 @@ void StreamEngine::State::seal() {
       stats.forced_seals += scratch.size() - region;
     }
   }
+  // A region small enough to be a bubble (core/bubbles.hpp) is sealed whole once it is known,
+  // its facets unwritten; one that may still be is left waiting.
+  auto role = [&](Cell_handle n) {
+    if (convection->swept(n)) return core::RegionRole::outside;
+    if (n->info().bits & kSealed) return core::RegionRole::large;  // a bubble touches no other region
+    return candidate(n) && !(n->info().bits & kMark) ? core::RegionRole::member : core::RegionRole::undecided;
+  };
+  const std::size_t bubble_cells = options.mode == core::SurfaceMode::surface ? options.bubble_cells : 0;
   kept = 0;
   for (Cell_handle t : unsealed) {
+    if (t->info().bits & kSealed) continue;  // in a bubble found from another of its cells
     if (t->info().bits & kMark) {
       unsealed[kept++] = t;
+      continue;
+    }
+    const core::RegionVerdict verdict = bubble_cells == 0 ? core::RegionVerdict::large
+                                                           : core::classify_region(t, bubble_cells, role, region);
+    if (verdict == core::RegionVerdict::undecided) {
+      unsealed[kept++] = t;
+      continue;
+    }
+    if (verdict == core::RegionVerdict::bubble) {
+      for (Cell_handle m : region) m->info().bits |= kSealed | Convection::kBubble;
+      for (Cell_handle m : region) {
+        touch_cell(m);
+        for (int i = 0; i < 4; ++i) {
+          Cell_handle s = m->neighbor(i);
+          if (evicting()) touch_cell(s);
+          stats.bubble_triangles += convection->swept(s);
+        }
+      }
       continue;
     }
     t->info().bits |= kSealed;
@@ -615,7 +644,7 @@ void StreamEngine::State::after_reject(const core::HalfFacet& h) {
   Cell_handle hidden = h.hidden();
   const int back = hidden->index(h.cell);
   if (!convection->swept(hidden)) {
-    if (hidden->info().bits & kSealed) emit(core::outward_facet(hidden, back), false);
+    if ((hidden->info().bits & (kSealed | Convection::kBubble)) == kSealed) emit(core::outward_facet(hidden, back), false);
     return;
   }
   if (!convection->rejected(hidden, back)) return;  // the other side decides later

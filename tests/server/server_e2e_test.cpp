@@ -9,6 +9,7 @@
 #include <random>
 #include <regex>
 
+#include "convect/core/bubbles.hpp"
 #include "convect/proto/connection.hpp"
 #include "core/engine/test_points.hpp"
 #include "server_test_support.hpp"
@@ -305,6 +306,7 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
     EXPECT_EQ(r.accepted->parameters().pocket_ratio(), k.pocket_ratio);
     EXPECT_EQ(r.accepted->parameters().pocket_k(), 4u);
     EXPECT_EQ(r.accepted->parameters().max_lag(), 0u);  // exact
+    EXPECT_EQ(r.accepted->parameters().bubble_cells(), core::kDefaultBubbleCells);
     EXPECT_GT(r.accepted->limits().max_frame_bytes(), 0u);
     EXPECT_EQ(r.accepted->compress(), k.compress);
     const std::uint64_t n = (points.size() + k.slice_points - 1) / k.slice_points;
@@ -620,6 +622,11 @@ TEST_F(Convectd, ParametersOutOfRangeAreBadParameters) {
   {  // A horizon beyond the range.
     proto::ClientMessage open = open_message(kBox);
     open.mutable_open()->mutable_parameters()->set_max_lag(2000000);
+    EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
+  }
+  {  // A bubble size beyond the range.
+    proto::ClientMessage open = open_message(kBox);
+    open.mutable_open()->mutable_parameters()->set_bubble_cells(1001);
     EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
   }
   {  // A client name over 256 bytes.

@@ -6,18 +6,23 @@
 namespace convect::test {
 namespace {
 
-void expect_equals_in_core(const std::vector<Vec3>& input, core::SurfaceMode mode, double ratio, Axis axis = Axis::z) {
+/// Returns the in-core default surface's bubble facet count (0 in raw mode).
+std::uint64_t expect_equals_in_core(const std::vector<Vec3>& input, core::SurfaceMode mode, double ratio,
+                                    Axis axis = Axis::z) {
   // Ids are stream positions and decide the orientation of thin facets: compare with the in-core
   // run on the points in stream order.
   const std::vector<Vec3> points = sorted_along(input, axis);
-  const std::multiset<Triangle> expected = in_core(points, mode, ratio);
+  std::uint64_t bubbles = 0;
+  const std::multiset<Triangle> expected = in_core(points, mode, ratio, &bubbles);
   const std::vector<std::vector<std::size_t>> slicings = {
       {points.size()}, equal_slices(points.size(), 10), random_slices(points.size(), 1), random_slices(points.size(), 2)};
   for (const auto& sizes : slicings) {
     const PatchChecker got = stream(points, sizes, axis, mode, ratio);
     EXPECT_EQ(got.triangles.size(), expected.size()) << sizes.size() << " slices";
     EXPECT_TRUE(got.triangles == expected) << sizes.size() << " slices: streamed differs from in-core";
+    EXPECT_EQ(got.stats.bubble_triangles, bubbles) << sizes.size() << " slices";
   }
+  return bubbles;
 }
 
 TEST(ExactStream, EqualsInCoreOnNoisyTorusRaw) {
@@ -52,6 +57,8 @@ TEST_P(ExactStreamOnDataset, EqualsInCore) {
   const auto points = dataset(GetParam());
   expect_equals_in_core(points, core::SurfaceMode::raw, 0);
   expect_equals_in_core(points, core::SurfaceMode::surface, 2.0, Axis::x);
+  // The default surface: every dataset has bubbles (1 to 5, measured), dropped alike.
+  EXPECT_GT(expect_equals_in_core(points, core::SurfaceMode::surface, 0, Axis::y), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, ExactStreamOnDataset,

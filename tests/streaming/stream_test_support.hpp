@@ -23,11 +23,15 @@ inline Triangle canonical(Triangle t) {
   return t;
 }
 
-inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, core::SurfaceMode mode, double ratio) {
+/// The in-core triangles; `bubble_triangles`, when given, receives the count of bubble facets
+/// the default surface dropped.
+inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, core::SurfaceMode mode, double ratio,
+                                       std::uint64_t* bubble_triangles = nullptr) {
   core::ReconstructionOptions o;
   o.mode = mode;
   o.pocket_ratio = ratio;
   const core::Reconstruction r = core::reconstruct(points, o);
+  if (bubble_triangles) *bubble_triangles = r.stats.bubble_triangles;
   std::multiset<Triangle> out;
   for (const auto& t : r.mesh.triangles) {
     Triangle c;

@@ -230,11 +230,11 @@ std::vector<RawTriangle> Convection::raw_surface() const {
     const int back = hidden->index(h.cell);
     if (!swept(hidden)) {
       // Oriented away from the unswept side: as facet `back` of the unswept cell, outward.
-      out.push_back({outward_facet(hidden, back), false});
+      out.push_back({outward_facet(hidden, back), false, hidden});
     } else if (!open(h.cell, h.index) && id(h.cell->vertex(h.index)) < id(hidden->vertex(back))) {
       // Thin facet, rejected from both sides: written once, from the side whose opposite vertex
       // has the smaller id (away from that vertex).
-      out.push_back({outward_facet(h.cell, h.index), true});
+      out.push_back({outward_facet(h.cell, h.index), true, Cell_handle()});
     }
   }
   return out;

@@ -1,5 +1,6 @@
 #include "convect/core/reconstruct.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -55,13 +56,20 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
 
   t0 = Clock::now();
   std::vector<RawTriangle> raw = convection.raw_surface();
+  for (const RawTriangle& t : raw) stats.thin_facets += t.thin;
+  const std::size_t convection_surface_size = raw.size() - stats.thin_facets;
+  if (options.mode == SurfaceMode::surface) {
+    std::vector<Cell_handle> scratch;
+    auto dropped = [&](const RawTriangle& t) {
+      return t.thin || in_bubble(t.inside, convection, options.bubble_cells, scratch);
+    };
+    raw.erase(std::remove_if(raw.begin(), raw.end(), dropped), raw.end());
+    stats.bubble_triangles = convection_surface_size - raw.size();
+  }
   // Output vertices: those used by a kept triangle, in input order.
   std::vector<std::uint32_t> slot(points.size(), std::numeric_limits<std::uint32_t>::max());
-  for (const RawTriangle& t : raw) {
-    stats.thin_facets += t.thin;
-    if (t.thin && options.mode != SurfaceMode::raw) continue;
+  for (const RawTriangle& t : raw)
     for (Vertex_handle v : t.vertices) slot[v->info().id] = 0;
-  }
   for (std::uint32_t i = 0; i < slot.size(); ++i) {
     if (slot[i] != 0) continue;
     slot[i] = static_cast<std::uint32_t>(result.input_index.size());
@@ -69,7 +77,6 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
     result.mesh.vertices.push_back(points[i]);
   }
   for (const RawTriangle& t : raw) {
-    if (t.thin && options.mode != SurfaceMode::raw) continue;
     result.mesh.triangles.push_back(
         {slot[t.vertices[0]->info().id], slot[t.vertices[1]->info().id], slot[t.vertices[2]->info().id]});
   }

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <map>
 #include <set>
 #include <vector>
@@ -30,9 +31,13 @@ inline CoordTriangle canonical(CoordTriangle t) {
 struct RawResult {
   std::multiset<CoordTriangle> surface;  // swept/unswept facets
   std::multiset<CoordTriangle> thin;     // swept/swept facets openable from neither side
+  /// The surface facets whose unswept cell lies in a region (unswept cells connected through
+  /// facets) of at most `bubble_cells` cells: what the default surface drops.
+  std::multiset<CoordTriangle> bubble;
 };
 
-inline RawResult brute_force_raw(const std::vector<core::Vec3>& input, double pocket_ratio, int k) {
+inline RawResult brute_force_raw(const std::vector<core::Vec3>& input, double pocket_ratio, int k,
+                                 std::size_t bubble_cells = 0) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using EK = CGAL::Exact_predicates_exact_constructions_kernel;
   using Vb = CGAL::Triangulation_vertex_base_with_info_3<std::size_t, K>;
@@ -94,6 +99,21 @@ inline RawResult brute_force_raw(const std::vector<core::Vec3>& input, double po
     }
   }
 
+  // Unswept regions by union-find over all facets between unswept cells, then their sizes.
+  std::map<Cell, Cell> parent;
+  std::function<Cell(Cell)> root = [&](Cell c) {
+    Cell& p = parent.try_emplace(c, c).first->second;
+    if (p != c) p = root(p);
+    return p;
+  };
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    if (swept.count(c)) continue;
+    for (int i = 0; i < 4; ++i)
+      if (!swept.count(c->neighbor(i))) parent[root(c)] = root(c->neighbor(i));
+  }
+  std::map<Cell, std::size_t> region_size;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
+    if (!swept.count(c)) ++region_size[root(c)];
   auto coords = [](Vertex v) { return std::array<double, 3>{v->point().x(), v->point().y(), v->point().z()}; };
   auto oriented_away_from = [&](Cell c, int i) {
     auto f = facet_points(c, i);
@@ -113,6 +133,7 @@ inline RawResult brute_force_raw(const std::vector<core::Vec3>& input, double po
       if (!cs && ns) {
         // c is unswept (so finite): orient away from its opposite vertex, on the unswept side.
         result.surface.insert(oriented_away_from(c, i));
+        if (region_size[root(c)] <= bubble_cells) result.bubble.insert(oriented_away_from(c, i));
       } else if (cs && ns && Cell(c) < n && !openable(c, i) && !openable(n, j)) {
         const bool from_c = id(c->vertex(i)) < id(n->vertex(j));
         result.thin.insert(from_c ? oriented_away_from(c, i) : oriented_away_from(n, j));

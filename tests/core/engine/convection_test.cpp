@@ -26,8 +26,11 @@ std::multiset<CoordTriangle> canonical_triangles(const core::Mesh& mesh) {
   return out;
 }
 
-void expect_matches_definition(const std::vector<Vec3>& points, double pocket_ratio, int k = 4) {
-  const RawResult expected = brute_force_raw(points, pocket_ratio, k);
+/// Checks the raw result against the definition, and the default surface (before its manifold
+/// split, which keeps coordinates) against the raw one without its thin facets and bubbles.
+/// Returns the definition's result.
+RawResult expect_matches_definition(const std::vector<Vec3>& points, double pocket_ratio, int k = 4) {
+  const RawResult expected = brute_force_raw(points, pocket_ratio, k, core::kDefaultBubbleCells);
   core::ReconstructionOptions o;
   o.mode = core::SurfaceMode::raw;
   o.pocket_ratio = pocket_ratio;
@@ -39,10 +42,13 @@ void expect_matches_definition(const std::vector<Vec3>& points, double pocket_ra
   EXPECT_EQ(r.stats.thin_facets, expected.thin.size());
   EXPECT_EQ(got.size(), all.size());
   EXPECT_TRUE(got == all) << "engine and definition differ (" << got.size() << " vs " << all.size() << " triangles)";
-  // The default mode is the raw result without its thin facets.
   o.mode = core::SurfaceMode::surface;
   const core::Reconstruction s = core::reconstruct(points, o);
-  EXPECT_EQ(s.mesh.triangles.size(), expected.surface.size());
+  std::multiset<CoordTriangle> kept = expected.surface;
+  for (const CoordTriangle& t : expected.bubble) kept.erase(kept.find(t));
+  EXPECT_EQ(s.stats.bubble_triangles, expected.bubble.size());
+  EXPECT_TRUE(canonical_triangles(s.mesh) == kept) << "default surface and definition differ";
+  return expected;
 }
 
 TEST(RawConvection, MatchesDefinitionOnRandomCubePoints) {
@@ -82,7 +88,8 @@ class RawConvectionOnDataset : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RawConvectionOnDataset, MatchesDefinition) {
   const auto points = dataset(GetParam());
-  expect_matches_definition(points, 0);
+  // Every dataset has bubbles under the plain test (1 to 5 of them, measured): the rule is exercised.
+  EXPECT_GT(expect_matches_definition(points, 0).bubble.size(), 0u);
   expect_matches_definition(points, 2.0);
 }
 

@@ -89,6 +89,8 @@ class LaterPoints {
 struct RawTriangle {
   std::array<Vertex_handle, 3> vertices;
   bool thin;
+  /// The unswept cell behind the triangle (none for a thin facet).
+  Cell_handle inside;
 };
 
 /// Counts of what SHRINK did.
@@ -166,6 +168,9 @@ class Convection {
   /// opens toward it. In the exact regime none would anyway; the bounded regime seals some cells
   /// by its horizon, and this keeps the emitted triangles around them valid.
   static constexpr std::uint16_t kSealed = 1u << 10;
+  /// Set on the cells of a bubble (bubbles.hpp), sealed too: the default surface drops their
+  /// facets.
+  static constexpr std::uint16_t kBubble = 1u << 14;
 
  private:
   /// True when a sample vertex lies strictly inside the diametral ball of h's facet, on the side

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "convect/core/bubbles.hpp"
 #include "convect/core/geometry_types.hpp"
 #include "convect/core/progress.hpp"
 
@@ -17,7 +18,7 @@ enum class SurfaceMode {
   /// The default: the raw result without its thin facets (the paper's "SHRINK with removal of
   /// thin parts" for volumes, section 3.2), with the vertices and edges where the surface touches
   /// itself split (split_non_manifold), and per-vertex normals from the surface
-  /// (vertex_normals). Not yet guaranteed closed.
+  /// (vertex_normals), without its bubbles (bubbles.hpp). Not yet guaranteed closed.
   surface,
 };
 
@@ -27,6 +28,9 @@ struct ReconstructionOptions {
   double pocket_ratio = 0;
   /// k of rho(v).
   int pocket_k = 4;
+  /// Surface mode: unswept regions of at most this many cells are bubbles, dropped (bubbles.hpp);
+  /// 0 keeps them.
+  std::size_t bubble_cells = kDefaultBubbleCells;
   ProgressCallback progress;
 };
 
@@ -40,6 +44,7 @@ struct ReconstructionStats {
   std::uint64_t collapses = 0;
   std::uint64_t triangles = 0;
   std::uint64_t thin_facets = 0;     // thin facets in the raw result (written only in raw mode)
+  std::uint64_t bubble_triangles = 0;  // facets of bubbles, dropped (surface mode)
   std::uint64_t split_vertices = 0;  // copies made by the manifold split (surface mode)
   std::uint64_t paired_edges = 0;    // edges of 3+ triangles whose sheets the split paired
   double delaunay_seconds = 0;

@@ -29,6 +29,8 @@ struct StreamOptions {
   core::SurfaceMode mode = core::SurfaceMode::surface;
   double pocket_ratio = 0;
   int pocket_k = 4;
+  /// Surface mode: the largest bubble in cells (core/bubbles.hpp); 0 keeps bubbles.
+  std::size_t bubble_cells = core::kDefaultBubbleCells;
   /// Free the vertices and cells no pending decision can reach (see README "Eviction": it
   /// saves memory at a cost in time that the exact regime does not repay yet, hence off).
   bool evict = false;
@@ -75,6 +77,7 @@ struct StreamStats {
                                          // regime: an upper bound between two sealing searches)
   std::uint64_t triangles = 0;           // emitted
   std::uint64_t thin_facets = 0;         // emitted thin facets (raw mode)
+  std::uint64_t bubble_triangles = 0;    // facets of bubbles, dropped (surface mode)
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
