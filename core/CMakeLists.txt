@@ -28,8 +28,10 @@ set(CONVECT_CORE_MESH_SOURCES
 # The reconstruction engine (CGAL).
 set(CONVECT_CORE_ENGINE_SOURCES
   src/engine/delaunay_insertion.cpp
+  src/engine/delaunay_k_nearest.cpp
   src/engine/predicates.cpp
   src/engine/local_density.cpp
+  src/engine/nested_passes.cpp
   src/engine/bubbles.cpp
   src/engine/convection.cpp
   src/engine/pseudo_surface.cpp

@@ -20,3 +20,8 @@ target_link_libraries(convect-replay PRIVATE convect_proto)
 
 add_executable(convect-eval convect_eval_main.cpp)
 target_link_libraries(convect-eval PRIVATE convect_core)
+
+# The peer of issue 3's benchmark: CGAL's advancing front reconstruction, same file I/O.
+add_executable(convect-afsr convect_afsr_main.cpp)
+target_link_libraries(convect-afsr PRIVATE convect_core)
+target_precompile_headers(convect-afsr REUSE_FROM convect_core)

@@ -15,7 +15,12 @@ INPUT   points: .ply (ascii or binary), .xyz/.pts/.txt (3 or 6 columns), .off, .
 OUTPUT  mesh: .ply (binary, default), .off, .obj; the file appears only when complete
 
 flags:
-)" + reconstruction_flags_help() + R"(  --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
+)" + reconstruction_flags_help() + R"(  --nested              default surface, in-core: run SHRINK again on the points it left
+                        unreached, so that surfaces nested inside the first one are found too
+                        (two concentric spheres give two surfaces, the inner one facing the
+                        cavity); off by default: it also closes the pockets the first pass
+                        leaves as cavities (see README "Nested components")
+  --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
 
 streaming (paper 001):
   --stream              reconstruct slice by slice along the sweep axis, writing patches as
@@ -52,6 +57,8 @@ CliOptions parse_cli(int argc, char** argv) {
       o.stream = true;
     } else if (arg == "--evict") {
       o.evict = true;
+    } else if (arg == "--nested") {
+      o.nested = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown flag " + arg + " (see --help)");
     } else {
@@ -61,6 +68,8 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.help || o.version) return o;
   if (positional.size() != 2) throw UsageError("expected INPUT and OUTPUT (see --help)");
   if (o.min_spacing > 0 && !o.stream) throw UsageError("--min-spacing needs --stream");
+  if (o.nested && o.stream) throw UsageError("--nested is in-core only for now (it cannot be used with --stream)");
+  if (o.nested && o.mode == core::SurfaceMode::raw) throw UsageError("--nested applies to the default surface, not to --raw");
   o.input = positional[0];
   o.output = positional[1];
   return o;

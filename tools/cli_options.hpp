@@ -14,6 +14,7 @@ struct CliOptions : SharedFlags {
   std::string stats_path;
   bool stream = false;
   bool evict = false;
+  bool nested = false;
   bool quiet = false;
   bool help = false;
   bool version = false;

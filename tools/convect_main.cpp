@@ -70,6 +70,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << "  \"triangles\": " << s.triangles << ",\n"
     << "  \"thin_facets\": " << s.thin_facets << ",\n"
     << "  \"bubble_triangles\": " << s.bubble_triangles << ",\n"
+    << "  \"nested_passes\": " << s.nested_passes << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
     << "  \"components\": " << core::count_components(mesh) << ",\n"
@@ -157,6 +158,7 @@ int run(const tools::CliOptions& o) {
   options.pocket_ratio = o.pocket_ratio;
   options.pocket_k = o.pocket_k;
   options.bubble_cells = o.bubble_cells;
+  options.nested = o.nested;
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

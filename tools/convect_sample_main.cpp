@@ -31,6 +31,10 @@ flags:
   --rotate       apply a random rotation (seeded)
   --seed S       random seed (default 1)
   --sort AXIS    write the points in the order a scanner sweeping x, y or z delivers them
+  --reference-out FILE
+                 (mesh SOURCE only) also write the source mesh turned by the rotation the
+                 points received (unchanged without --rotate), .ply/.off/.obj: the true
+                 surface of the scan, as a reference for convect-eval
   --help         this text
 )";
 
@@ -69,7 +73,7 @@ void write_xyz(const std::string& path, const std::vector<core::Vec3>& points) {
 int main(int argc, char** argv) {
   try {
     tools::SampleOptions o;
-    std::string source, output;
+    std::string source, output, reference_out;
     int sort_axis = -1;
     tools::Arguments args(argc, argv);
     while (args.next()) {
@@ -89,6 +93,8 @@ int main(int argc, char** argv) {
         sort_axis = axis[0] - 'x';
       } else if (a == "--rotate") {
         o.random_rotation = true;
+      } else if (a == "--reference-out") {
+        reference_out = args.value();
       } else if (a.size() > 1 && a[0] == '-') {
         throw tools::UsageError("unknown flag " + a + " (see --help)");
       } else if (source.empty()) {
@@ -102,8 +108,20 @@ int main(int argc, char** argv) {
     if (output.empty()) throw tools::UsageError("expected SOURCE and OUTPUT (see --help)");
     bool analytic = false;
     for (const std::string& s : tools::analytic_shapes()) analytic = analytic || s == source;
+    if (analytic && !reference_out.empty()) throw tools::UsageError("--reference-out needs a mesh file as SOURCE");
     core::Mesh cloud;
-    cloud.vertices = analytic ? tools::sample_shape(source, o) : tools::sample_mesh(core::read_mesh(source), o);
+    if (analytic) {
+      cloud.vertices = tools::sample_shape(source, o);
+    } else {
+      core::Mesh reference = core::read_mesh(source);
+      tools::Rotation rotation;
+      cloud.vertices = tools::sample_mesh(reference, o, &rotation);
+      if (!reference_out.empty()) {
+        for (core::Vec3& v : reference.vertices) v = rotation(v);
+        for (core::Vec3& n : reference.normals) n = rotation(n);
+        core::write_mesh(reference_out, reference, core::mesh_format_for_path(reference_out));
+      }
+    }
     if (sort_axis >= 0)
       std::stable_sort(cloud.vertices.begin(), cloud.vertices.end(), [sort_axis](const core::Vec3& p, const core::Vec3& q) {
         return (sort_axis == 0 ? p.x : sort_axis == 1 ? p.y : p.z) < (sort_axis == 0 ? q.x : sort_axis == 1 ? q.y : q.z);

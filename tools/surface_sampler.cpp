@@ -54,9 +54,11 @@ Vec3 cube_point(Rng& rng) {
   return {a, b, s};
 }
 
-/// Applies noise and rotation, both relative to the samples' own bounding box.
-void perturb(std::vector<Vec3>& points, const SampleOptions& o, Rng& rng) {
-  if (points.empty()) return;
+/// Applies noise and rotation, both relative to the samples' own bounding box; returns the
+/// rotation applied (the identity without `random_rotation`).
+Rotation perturb(std::vector<Vec3>& points, const SampleOptions& o, Rng& rng) {
+  Rotation r;
+  if (points.empty()) return r;
   Vec3 lo = points[0], hi = points[0];
   for (const Vec3& p : points) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
@@ -72,13 +74,12 @@ void perturb(std::vector<Vec3>& points, const SampleOptions& o, Rng& rng) {
     double w = g(rng), x = g(rng), y = g(rng), z = g(rng);
     const double n = std::sqrt(w * w + x * x + y * y + z * z);
     w /= n, x /= n, y /= n, z /= n;
-    const double m[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
-                            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
-                            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
-    for (Vec3& p : points)
-      p = {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z, m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z,
-           m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z};
+    r = {{{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+          {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+          {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}}};
+    for (Vec3& p : points) p = r(p);
   }
+  return r;
 }
 
 }  // namespace
@@ -112,7 +113,7 @@ std::vector<Vec3> sample_shape(const std::string& shape, const SampleOptions& o)
   return points;
 }
 
-std::vector<Vec3> sample_mesh(const core::Mesh& mesh, const SampleOptions& o) {
+std::vector<Vec3> sample_mesh(const core::Mesh& mesh, const SampleOptions& o, Rotation* rotation) {
   std::vector<double> cumulative;
   cumulative.reserve(mesh.triangles.size());
   double total = 0;
@@ -136,7 +137,8 @@ std::vector<Vec3> sample_mesh(const core::Mesh& mesh, const SampleOptions& o) {
     const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
     p = add(a, add(scale(sub(b, a), s), scale(sub(c, a), w)));
   }
-  perturb(points, o, rng);
+  const Rotation applied = perturb(points, o, rng);
+  if (rotation) *rotation = applied;
   return points;
 }
 

@@ -25,8 +25,20 @@ const std::vector<std::string>& analytic_shapes();
 /// Samples an analytic shape by name. Throws std::invalid_argument for an unknown name.
 std::vector<core::Vec3> sample_shape(const std::string& shape, const SampleOptions& options);
 
+/// A rotation about the origin, as a row-major 3x3 matrix (the identity by default).
+struct Rotation {
+  double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  core::Vec3 operator()(const core::Vec3& p) const {
+    return {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z, m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z,
+            m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z};
+  }
+};
+
 /// Samples the triangles of `mesh`, each picked with probability proportional to its area.
-/// Throws std::invalid_argument when the mesh has no triangle of positive area.
-std::vector<core::Vec3> sample_mesh(const core::Mesh& mesh, const SampleOptions& options);
+/// When `rotation` is given, stores there the rotation applied to the samples (the identity
+/// without `random_rotation`), so that the mesh itself can be turned the same way. Throws
+/// std::invalid_argument when the mesh has no triangle of positive area.
+std::vector<core::Vec3> sample_mesh(const core::Mesh& mesh, const SampleOptions& options,
+                                    Rotation* rotation = nullptr);
 
 }  // namespace convect::tools

@@ -1,6 +1,7 @@
 #include "convect/core/reconstruct.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -10,6 +11,7 @@
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/error.hpp"
 #include "convect/core/manifold_split.hpp"
+#include "convect/core/nested_passes.hpp"
 #include "convect/core/surface_normals.hpp"
 
 namespace convect::core {
@@ -28,6 +30,28 @@ void check_points(const std::vector<Vec3>& points) {
     const Vec3& p = points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw InvalidInput("point " + std::to_string(i) + " has a non-finite coordinate");
+  }
+}
+
+using IdTriangle = std::array<std::uint32_t, 3>;
+
+/// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result, else without
+/// its thin facets and bubbles; `flip` reverses the triangles (a nested cavity's surface).
+void append_surface(const Convection& convection, const ReconstructionOptions& options, bool flip,
+                    std::vector<IdTriangle>& out, ReconstructionStats& stats) {
+  std::vector<Cell_handle> scratch;
+  for (const RawTriangle& t : convection.raw_surface()) {
+    stats.thin_facets += t.thin;
+    if (options.mode == SurfaceMode::surface) {
+      if (t.thin) continue;
+      if (in_bubble(t.inside, convection, options.bubble_cells, scratch)) {
+        ++stats.bubble_triangles;
+        continue;
+      }
+    }
+    IdTriangle ids{t.vertices[0]->info().id, t.vertices[1]->info().id, t.vertices[2]->info().id};
+    if (flip) std::swap(ids[1], ids[2]);
+    out.push_back(ids);
   }
 }
 
@@ -55,31 +79,33 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   stats.convection_seconds = seconds_since(t0);
 
   t0 = Clock::now();
-  std::vector<RawTriangle> raw = convection.raw_surface();
-  for (const RawTriangle& t : raw) stats.thin_facets += t.thin;
-  const std::size_t convection_surface_size = raw.size() - stats.thin_facets;
-  if (options.mode == SurfaceMode::surface) {
-    std::vector<Cell_handle> scratch;
-    auto dropped = [&](const RawTriangle& t) {
-      return t.thin || in_bubble(t.inside, convection, options.bubble_cells, scratch);
-    };
-    raw.erase(std::remove_if(raw.begin(), raw.end(), dropped), raw.end());
-    stats.bubble_triangles = convection_surface_size - raw.size();
+  std::vector<IdTriangle> triangles;
+  append_surface(convection, options, false, triangles, stats);
+  if (options.mode == SurfaceMode::surface && options.nested) {
+    // Nested components: SHRINK again on what the previous pass left unreached (nested_passes.hpp).
+    std::vector<std::pair<Point, VertexInfo>> rest = nested_points(dt, convection, options.pocket_k);
+    while (rest.size() >= 4) {
+      Delaunay nested;
+      nested.insert(rest.begin(), rest.end());
+      if (nested.dimension() < 3) break;
+      Convection pass(nested, {options.pocket_ratio, options.pocket_k});
+      pass.shrink();
+      ++stats.nested_passes;
+      append_surface(pass, options, stats.nested_passes % 2 == 1, triangles, stats);
+      rest = nested_points(nested, pass, options.pocket_k);
+    }
   }
   // Output vertices: those used by a kept triangle, in input order.
   std::vector<std::uint32_t> slot(points.size(), std::numeric_limits<std::uint32_t>::max());
-  for (const RawTriangle& t : raw)
-    for (Vertex_handle v : t.vertices) slot[v->info().id] = 0;
+  for (const IdTriangle& t : triangles)
+    for (std::uint32_t id : t) slot[id] = 0;
   for (std::uint32_t i = 0; i < slot.size(); ++i) {
     if (slot[i] != 0) continue;
     slot[i] = static_cast<std::uint32_t>(result.input_index.size());
     result.input_index.push_back(i);
     result.mesh.vertices.push_back(points[i]);
   }
-  for (const RawTriangle& t : raw) {
-    result.mesh.triangles.push_back(
-        {slot[t.vertices[0]->info().id], slot[t.vertices[1]->info().id], slot[t.vertices[2]->info().id]});
-  }
+  for (const IdTriangle& t : triangles) result.mesh.triangles.push_back({slot[t[0]], slot[t[1]], slot[t[2]]});
   if (options.mode == SurfaceMode::surface) {
     const SplitCounts split = split_non_manifold(result.mesh);
     for (std::uint32_t v : split.copies_of) result.input_index.push_back(result.input_index[v]);

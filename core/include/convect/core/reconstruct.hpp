@@ -18,7 +18,8 @@ enum class SurfaceMode {
   /// The default: the raw result without its thin facets (the paper's "SHRINK with removal of
   /// thin parts" for volumes, section 3.2), with the vertices and edges where the surface touches
   /// itself split (split_non_manifold), and per-vertex normals from the surface
-  /// (vertex_normals), without its bubbles (bubbles.hpp). Not yet guaranteed closed.
+  /// (vertex_normals), without its bubbles (bubbles.hpp), and (option `nested`) with the
+  /// surfaces nested inside it (nested_passes.hpp). Not yet guaranteed closed.
   surface,
 };
 
@@ -31,6 +32,9 @@ struct ReconstructionOptions {
   /// Surface mode: unswept regions of at most this many cells are bubbles, dropped (bubbles.hpp);
   /// 0 keeps them.
   std::size_t bubble_cells = kDefaultBubbleCells;
+  /// Surface mode: repeat SHRINK on the points each pass leaves unreached (nested_passes.hpp).
+  /// Off by default: on inputs with pockets it finds their insides as cavities.
+  bool nested = false;
   ProgressCallback progress;
 };
 
@@ -45,6 +49,7 @@ struct ReconstructionStats {
   std::uint64_t triangles = 0;
   std::uint64_t thin_facets = 0;     // thin facets in the raw result (written only in raw mode)
   std::uint64_t bubble_triangles = 0;  // facets of bubbles, dropped (surface mode)
+  std::uint64_t nested_passes = 0;     // SHRINK passes on unreached points (surface mode)
   std::uint64_t split_vertices = 0;  // copies made by the manifold split (surface mode)
   std::uint64_t paired_edges = 0;    // edges of 3+ triangles whose sheets the split paired
   double delaunay_seconds = 0;
