@@ -36,6 +36,7 @@ set(CONVECT_CORE_ENGINE_SOURCES
   src/engine/convection.cpp
   src/engine/pseudo_surface.cpp
   src/engine/reconstruct.cpp
+  src/engine/thin_parts.cpp
 )
 
 add_library(convect_core STATIC ${CONVECT_CORE_IO_SOURCES} ${CONVECT_CORE_MESH_SOURCES}

@@ -15,6 +15,7 @@ struct CliOptions : SharedFlags {
   bool stream = false;
   bool evict = false;
   bool nested = false;
+  bool open = false;
   bool quiet = false;
   bool help = false;
   bool version = false;

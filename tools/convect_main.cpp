@@ -71,6 +71,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << "  \"thin_facets\": " << s.thin_facets << ",\n"
     << "  \"bubble_triangles\": " << s.bubble_triangles << ",\n"
     << "  \"nested_passes\": " << s.nested_passes << ",\n"
+    << "  \"thin_kept\": " << s.thin_kept << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
     << "  \"components\": " << core::count_components(mesh) << ",\n"
@@ -159,6 +160,7 @@ int run(const tools::CliOptions& o) {
   options.pocket_k = o.pocket_k;
   options.bubble_cells = o.bubble_cells;
   options.nested = o.nested;
+  if (o.open) options.thin_parts = core::ThinParts::convect;
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

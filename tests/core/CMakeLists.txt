@@ -21,6 +21,7 @@ add_executable(core_engine_tests
   engine/nested_passes_test.cpp
   engine/pseudo_surface_test.cpp
   engine/predicates_test.cpp
+  engine/thin_parts_test.cpp
 )
 target_link_libraries(core_engine_tests PRIVATE convect_core GTest::gtest_main)
 target_precompile_headers(core_engine_tests REUSE_FROM convect_core)

@@ -63,7 +63,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit", "--evict", "--exact", "--max-lag", "--min-spacing", "--bubble-cells", "--nested"})
+                           "--tmp-dir", "--memory-limit", "--evict", "--exact", "--max-lag", "--min-spacing", "--bubble-cells", "--nested", "--open"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -159,7 +159,8 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
   for (const char* args : {"", "a.xyz", "a.xyz b.ply --bogus", "a.xyz b.ply --pocket-ratio x",
                            "a.xyz b.ply --pocket-ratio -1", "a.xyz b.ply --pocket-k 0", "a.xyz b.ply --format stl",
                            "a.xyz b.ply --bubble-cells -1", "a.xyz b.ply --bubble-cells 2.5",
-                           "a.xyz b.ply --nested --stream", "a.xyz b.ply --nested --raw"}) {
+                           "a.xyz b.ply --nested --stream", "a.xyz b.ply --nested --raw",
+                           "a.xyz b.ply --open --stream", "a.xyz b.ply --open --raw"}) {
     const RunResult r = run_convect(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;

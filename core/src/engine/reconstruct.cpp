@@ -13,6 +13,7 @@
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/nested_passes.hpp"
 #include "convect/core/surface_normals.hpp"
+#include "convect/core/thin_parts.hpp"
 
 namespace convect::core {
 namespace {
@@ -33,25 +34,34 @@ void check_points(const std::vector<Vec3>& points) {
   }
 }
 
-using IdTriangle = std::array<std::uint32_t, 3>;
-
-/// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result, else without
-/// its thin facets and bubbles; `flip` reverses the triangles (a nested cavity's surface).
-void append_surface(const Convection& convection, const ReconstructionOptions& options, bool flip,
-                    std::vector<IdTriangle>& out, ReconstructionStats& stats) {
+/// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result; else without
+/// its bubbles, and with the thin facets options.thin_parts says. `flip` reverses the triangles
+/// (a nested cavity's surface).
+void append_surface(const Convection& convection, const ReconstructionOptions& options, const std::vector<Vec3>& points,
+                    bool flip, std::vector<IdTriangle>& out, ReconstructionStats& stats) {
   std::vector<Cell_handle> scratch;
+  std::vector<IdTriangle> surface, thin;
   for (const RawTriangle& t : convection.raw_surface()) {
     stats.thin_facets += t.thin;
-    if (options.mode == SurfaceMode::surface) {
-      if (t.thin) continue;
-      if (in_bubble(t.inside, convection, options.bubble_cells, scratch)) {
-        ++stats.bubble_triangles;
-        continue;
-      }
+    if (options.mode == SurfaceMode::surface && !t.thin && in_bubble(t.inside, convection, options.bubble_cells, scratch)) {
+      ++stats.bubble_triangles;
+      continue;
     }
     IdTriangle ids{t.vertices[0]->info().id, t.vertices[1]->info().id, t.vertices[2]->info().id};
     if (flip) std::swap(ids[1], ids[2]);
-    out.push_back(ids);
+    (t.thin ? thin : surface).push_back(ids);
+  }
+  out.insert(out.end(), surface.begin(), surface.end());
+  if (options.mode == SurfaceMode::raw) {
+    out.insert(out.end(), thin.begin(), thin.end());
+  } else if (options.thin_parts == ThinParts::convect) {
+    const std::vector<bool> kept = surviving_thin_facets(thin, surface, [&](std::uint32_t id) { return points[id]; });
+    std::vector<IdTriangle> sheets;
+    for (std::size_t i = 0; i < thin.size(); ++i)
+      if (kept[i]) sheets.push_back(thin[i]);
+    orient_sheets(sheets);
+    stats.thin_kept += sheets.size();
+    out.insert(out.end(), sheets.begin(), sheets.end());
   }
 }
 
@@ -80,7 +90,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
 
   t0 = Clock::now();
   std::vector<IdTriangle> triangles;
-  append_surface(convection, options, false, triangles, stats);
+  append_surface(convection, options, points, false, triangles, stats);
   if (options.mode == SurfaceMode::surface && options.nested) {
     // Nested components: SHRINK again on what the previous pass left unreached (nested_passes.hpp).
     std::vector<std::pair<Point, VertexInfo>> rest = nested_points(dt, convection, options.pocket_k);
@@ -91,7 +101,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
       Convection pass(nested, {options.pocket_ratio, options.pocket_k});
       pass.shrink();
       ++stats.nested_passes;
-      append_surface(pass, options, stats.nested_passes % 2 == 1, triangles, stats);
+      append_surface(pass, options, points, stats.nested_passes % 2 == 1, triangles, stats);
       rest = nested_points(nested, pass, options.pocket_k);
     }
   }

@@ -15,12 +15,22 @@ enum class SurfaceMode {
   /// Exactly the raw SHRINK result of paper 000 section 3.2 (see convection.hpp), thin facets
   /// included.
   raw,
-  /// The default: the raw result without its thin facets (the paper's "SHRINK with removal of
-  /// thin parts" for volumes, section 3.2), with the vertices and edges where the surface touches
-  /// itself split (split_non_manifold), and per-vertex normals from the surface
-  /// (vertex_normals), without its bubbles (bubbles.hpp), and (option `nested`) with the
-  /// surfaces nested inside it (nested_passes.hpp). Not yet guaranteed closed.
+  /// The default: the raw result without its thin facets, or (option thin_parts) with what the
+  /// convection on thin parts keeps of them (thin_parts.hpp; the paper's section 3.2), without its
+  /// bubbles (bubbles.hpp), with the vertices and edges where the surface touches itself split
+  /// (split_non_manifold), per-vertex normals from the surface (vertex_normals), and (option
+  /// nested) the surfaces nested inside it (nested_passes.hpp). Not yet guaranteed closed.
   surface,
+};
+
+/// What the default surface does with thin facets (thin_parts.hpp).
+enum class ThinParts {
+  /// Drops them all: the input samples closed surfaces (the paper's SHRINK with removal of thin
+  /// parts, for volumes).
+  drop,
+  /// `--open`: runs the convection on thin parts and keeps what survives, oriented consistently
+  /// sheet by sheet: surfaces with boundaries.
+  convect,
 };
 
 struct ReconstructionOptions {
@@ -35,6 +45,7 @@ struct ReconstructionOptions {
   /// Surface mode: repeat SHRINK on the points each pass leaves unreached (nested_passes.hpp).
   /// Off by default: on inputs with pockets it finds their insides as cavities.
   bool nested = false;
+  ThinParts thin_parts = ThinParts::drop;
   ProgressCallback progress;
 };
 
@@ -49,6 +60,7 @@ struct ReconstructionStats {
   std::uint64_t triangles = 0;
   std::uint64_t thin_facets = 0;     // thin facets in the raw result (written only in raw mode)
   std::uint64_t bubble_triangles = 0;  // facets of bubbles, dropped (surface mode)
+  std::uint64_t thin_kept = 0;         // thin facets kept by the convection on thin parts
   std::uint64_t nested_passes = 0;     // SHRINK passes on unreached points (surface mode)
   std::uint64_t split_vertices = 0;  // copies made by the manifold split (surface mode)
   std::uint64_t paired_edges = 0;    // edges of 3+ triangles whose sheets the split paired

@@ -1,0 +1,41 @@
+#pragma once
+// Thin parts (paper 000 section 3.2): facets the convection reached from both sides, each found
+// Gabriel from both ("coupled half-facets that both meet the Gabriel property"). An open sheet
+// (a scan of a surface with boundaries) is nothing but thin facets; a volume gets a few small
+// ones where its sweep met itself. The paper: "the most natural thing to do is to pursue and
+// complete the convection process on these thin parts, starting from their boundary (an edge
+// adjacent to only 2 coupled half-facets)". Here that convection runs in the sheet, one
+// dimension down: a thin facet whose edge e has no other facet of the result is opened across e
+// when its third vertex lies strictly inside the circle of diameter e (the 2D oriented Gabriel
+// test: its angle there is obtuse), which frees its two other edges, and so on. What survives is
+// kept as a wanted sheet; a volume's thin facets, slivers hanging off it, are opened away.
+//
+// The result is a closure (opening only frees edges), so it does not depend on the order: the
+// in-core pass below and the streaming engine's incremental one give the same facets.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "convect/core/geometry_types.hpp"
+
+namespace convect::core {
+
+using IdTriangle = std::array<std::uint32_t, 3>;
+
+/// True when thin facet t opens across its edge (t[k], t[k+1]): the third vertex lies strictly
+/// inside the circle of diameter that edge (exact predicate).
+bool opens_across(const std::array<Vec3, 3>& t, int k);
+
+/// Which of the thin facets survive the convection on thin parts, `surface` being the other
+/// facets of the result (never opened, they hold the edges they share); position(id) gives a
+/// vertex's coordinates.
+std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
+                                        const std::function<Vec3(std::uint32_t)>& position);
+
+/// Orients `sheets` consistently: across every edge exactly two of them share, the two traverse
+/// it in opposite directions where the sheet allows (a Moebius band does not). Each connected
+/// sheet keeps the orientation of its facet with the smallest vertex id.
+void orient_sheets(std::vector<IdTriangle>& sheets);
+
+}  // namespace convect::core

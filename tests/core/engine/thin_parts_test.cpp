@@ -1,0 +1,121 @@
+// The convection on thin parts (paper 000 section 3.2, thin_parts.hpp), checked against a
+// brute-force fixpoint of its definition, and `--open` (ThinParts::convect) end to end.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "convect/core/convection.hpp"
+#include "convect/core/delaunay_insertion.hpp"
+#include "convect/core/mesh_quality.hpp"
+#include "convect/core/reconstruct.hpp"
+#include "convect/core/thin_parts.hpp"
+#include "test_points.hpp"
+
+namespace convect::test {
+namespace {
+
+using core::IdTriangle;
+
+TEST(ThinParts, OpensAcrossAnEdgeExactlyWhenTheOppositeAngleIsObtuse) {
+  const Vec3 a{0, 0, 0}, b{2, 0, 0};
+  EXPECT_TRUE(core::opens_across({a, b, Vec3{1, 0.5, 0}}, 0));   // inside the circle of diameter ab
+  EXPECT_FALSE(core::opens_across({a, b, Vec3{1, 1, 0}}, 0));    // on it: a right angle
+  EXPECT_FALSE(core::opens_across({a, b, Vec3{1, 1.5, 0}}, 0));  // outside
+  EXPECT_FALSE(core::opens_across({a, b, Vec3{1, 0.5, 0}}, 1));  // edge b-c: the angle at a is acute
+}
+
+/// The definition by brute force: repeat until nothing changes, opening a kept thin facet across
+/// an edge that no other kept thin facet and no surface facet has, when opens_across says so.
+std::vector<bool> brute_force(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
+                              const std::vector<Vec3>& points) {
+  auto has_edge = [](const IdTriangle& t, std::uint32_t a, std::uint32_t b) {
+    for (int k = 0; k < 3; ++k)
+      if ((t[k] == a && t[(k + 1) % 3] == b) || (t[k] == b && t[(k + 1) % 3] == a)) return true;
+    return false;
+  };
+  std::vector<bool> kept(thin.size(), true);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < thin.size(); ++i) {
+      if (!kept[i]) continue;
+      for (int k = 0; k < 3 && kept[i]; ++k) {
+        const std::uint32_t a = thin[i][k], b = thin[i][(k + 1) % 3];
+        std::size_t others = 0;
+        for (std::size_t j = 0; j < thin.size(); ++j) others += j != i && kept[j] && has_edge(thin[j], a, b);
+        for (const IdTriangle& s : surface) others += has_edge(s, a, b);
+        if (others == 0 && core::opens_across({points[thin[i][0]], points[thin[i][1]], points[thin[i][2]]}, k)) {
+          kept[i] = false;
+          changed = true;
+        }
+      }
+    }
+  }
+  return kept;
+}
+
+/// The raw result's thin and surface facets as input ids.
+void raw_facets(const std::vector<Vec3>& points, double ratio, std::vector<IdTriangle>& thin,
+                std::vector<IdTriangle>& surface) {
+  core::Delaunay dt;
+  core::insert_points(dt, points, nullptr, 0, nullptr, {});
+  core::Convection c(dt, {ratio, 4});
+  c.shrink();
+  for (const core::RawTriangle& t : c.raw_surface())
+    (t.thin ? thin : surface).push_back({t.vertices[0]->info().id, t.vertices[1]->info().id, t.vertices[2]->info().id});
+}
+
+TEST(ThinParts, SurvivorsAreTheDefinitionsFixpoint) {
+  for (const auto& [points, ratio] : {std::pair{random_patch(500, 3, 0.01), 0.0},
+                                       std::pair{random_on_torus(1500, 7, 1.0, 0.35, 0.002), 0.0},
+                                       std::pair{dataset("triceratops.off"), 5.0}}) {
+    std::vector<IdTriangle> thin, surface;
+    raw_facets(points, ratio, thin, surface);
+    ASSERT_GT(thin.size(), 10u);
+    const std::vector<bool> got =
+        core::surviving_thin_facets(thin, surface, [&](std::uint32_t id) { return points[id]; });
+    const std::vector<bool> expected = brute_force(thin, surface, points);
+    EXPECT_TRUE(got == expected);
+    // Both outcomes occur: some facets open, some stay.
+    EXPECT_GT(std::count(got.begin(), got.end(), false), 0);
+    EXPECT_GT(std::count(got.begin(), got.end(), true), 0);
+  }
+}
+
+TEST(ThinParts, SheetsAreOrientedConsistently) {
+  // Two triangles of a square traversing their shared edge the same way: one is flipped, the one
+  // with the smaller vertex id keeps its orientation.
+  std::vector<IdTriangle> square{{0, 1, 2}, {1, 2, 3}};
+  core::orient_sheets(square);
+  EXPECT_EQ(square[0], (IdTriangle{0, 1, 2}));
+  EXPECT_EQ(square[1], (IdTriangle{1, 3, 2}));
+  // A random sheet's thin facets, written with arbitrary orientations by the raw result.
+  const std::vector<Vec3> points = random_patch(800, 4, 0.01);
+  std::vector<IdTriangle> thin, surface;
+  raw_facets(points, 0, thin, surface);
+  core::Mesh mesh{points, {}, {}};  // vertices, normals, triangles
+  for (const IdTriangle& t : thin) mesh.triangles.push_back(t);
+  ASSERT_GT(evaluate_mesh(mesh).inconsistent_edges, 0u);
+  core::orient_sheets(mesh.triangles);
+  EXPECT_EQ(evaluate_mesh(mesh).inconsistent_edges, 0u);
+}
+
+TEST(ThinParts, OpenPatchGivesADisc) {
+  // A nearly flat patch: the convection sweeps both sides, so the result is all thin facets.
+  const std::vector<Vec3> points = random_patch(2000, 5, 0.0001);
+  core::ReconstructionOptions o;
+  EXPECT_EQ(core::reconstruct(points, o).mesh.triangles.size(), 0u);  // dropped, as for volumes
+  o.thin_parts = core::ThinParts::convect;
+  const core::Reconstruction r = core::reconstruct(points, o);
+  const core::MeshQuality q = evaluate_mesh(r.mesh);
+  EXPECT_GT(q.triangles, 3000u);
+  EXPECT_EQ(q.components, 1u);
+  EXPECT_EQ(q.euler_characteristic, 1);  // a disc
+  EXPECT_GT(q.boundary_edges, 0u);
+  EXPECT_EQ(q.non_manifold_edges, 0u);
+  EXPECT_EQ(q.non_manifold_vertices, 0u);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_EQ(r.stats.thin_kept, q.triangles);
+}
+
+}  // namespace
+}  // namespace convect::test
