@@ -120,6 +120,16 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
   save_text(o.stats_path, j.str());
 }
 
+/// Says so when the dropped thin facets outnumber the kept triangles: the input is most likely a
+/// surface with boundaries, which only --open (in-core) keeps.
+void warn_if_open(const tools::CliOptions& o, std::uint64_t thin_dropped, std::uint64_t triangles) {
+  if (o.open || o.mode == core::SurfaceMode::raw || thin_dropped <= triangles) return;
+  std::fprintf(stderr,
+               "warning: %llu thin facets were dropped, more than the %llu triangles kept: the input looks like "
+               "a surface with boundaries; try --open (in-core)\n",
+               static_cast<unsigned long long>(thin_dropped), static_cast<unsigned long long>(triangles));
+}
+
 int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   const auto start = Clock::now();
   tools::ProgressPrinter progress(!o.quiet);
@@ -133,6 +143,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
     progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");  // first pass, sort: bytes
   });
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
+  warn_if_open(o, s.engine.thin_facets, s.engine.triangles);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points in %llu slices -> %llu triangles in %llu patches, %.2f s\n", o.output.c_str(),
                  static_cast<unsigned long long>(s.engine.points), static_cast<unsigned long long>(s.engine.slices),
@@ -171,6 +182,7 @@ int run(const tools::CliOptions& o) {
   core::write_mesh(o.output, result.mesh, format);
   const double write_s = seconds_since(t0);
   if (!o.stats_path.empty()) write_stats(o, result, read_s, write_s, seconds_since(start));
+  warn_if_open(o, result.stats.thin_facets - result.stats.thin_kept, result.stats.triangles);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %.2f s\n",
                  o.output.c_str(), static_cast<unsigned long long>(result.stats.input_points),

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -86,6 +87,33 @@ TEST(ConvectCli, OutputEqualsInCoreReconstruction) {
     EXPECT_EQ(written.triangles, expected.mesh.triangles);
     EXPECT_GT(written.triangles.size(), 1000u);
   }
+}
+
+TEST(ConvectCli, OpenSheetIsKeptWithOpenAndWarnedOfWithout) {
+  TempDir dir;
+  std::ostringstream text;
+  text.precision(17);
+  std::vector<core::Vec3> points;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) {  // a wavy sheet over a jittered grid
+      const double x = (i + 0.3 * ((j * 7) % 5) / 5.0) / 30, y = (j + 0.3 * ((i * 3) % 7) / 7.0) / 30;
+      points.push_back({x, y, 0.05 * std::sin(3 * x) * std::cos(2 * y)});
+      text << points.back().x << ' ' << points.back().y << ' ' << points.back().z << '\n';
+    }
+  const std::string in = dir.write("sheet.xyz", text.str());
+  const RunResult closed = run_convect(in + " " + dir.file("closed.ply"), dir);
+  ASSERT_EQ(closed.exit_code, 0) << closed.err;
+  EXPECT_NE(closed.err.find("warning: "), std::string::npos) << closed.err;
+  EXPECT_NE(closed.err.find("--open"), std::string::npos) << closed.err;
+  const RunResult open = run_convect(in + " " + dir.file("open.ply") + " --open --quiet", dir);
+  ASSERT_EQ(open.exit_code, 0) << open.err;
+  EXPECT_TRUE(open.err.empty()) << open.err;
+  core::ReconstructionOptions o;
+  o.thin_parts = core::ThinParts::convect;
+  const core::Reconstruction expected = core::reconstruct(points, o);
+  const core::Mesh written = core::read_mesh(dir.file("open.ply"));
+  EXPECT_EQ(written.triangles, expected.mesh.triangles);
+  EXPECT_GT(written.triangles.size(), 1000u);
 }
 
 TEST(ConvectCli, FormatFlagChoosesTheOutputFormat) {
