@@ -112,9 +112,9 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void after_open(const core::HalfFacet& h) override { touch_facet(h); }
   Patch take_patch();
 
-  /// Eviction needs every rho that a freed vertex could change to be final already; the density
-  /// rule does not track that, so with it on, nothing is evicted.
-  bool evicting() const { return options.evict && options.pocket_ratio == 0; }
+  /// With the density rule on, the vertices that stay keep their distances to the evicted ones
+  /// they may still need (StreamingDensity::keep_leaving_neighbours).
+  bool evicting() const { return options.evict; }
   bool bounded() const { return options.max_lag > 0; }
 
   bool candidate(Cell_handle c) const {
@@ -737,6 +737,8 @@ void StreamEngine::State::evict() {
   // until at least half the vertices can go.
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
   if (to_evict.size() < 64 || to_evict.size() < kept) return;
+  if (options.pocket_ratio > 0)
+    density.keep_leaving_neighbours([](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; });
   std::vector<std::pair<core::Point, core::VertexInfo>> points;
   points.reserve(kept);
   std::unordered_map<core::Point, Vertex_handle, PointHash> old_vertex;
@@ -760,6 +762,9 @@ void StreamEngine::State::evict() {
   unsealed.erase(std::remove_if(unsealed.begin(), unsealed.end(), [&](Cell_handle c) { return !candidate(c); }),
                  unsealed.end());
   for (Cell_handle c : unsealed) moved.emplace(c, Cell_handle());
+  // A half-facet waiting for a rho may have opened from its other side since (a collapse): its
+  // cell may be dead now, and shrink() would skip it anyway.
+  convection->erase_pending_if([&](const core::HalfFacet& h) { return convection->open(h.cell, h.index); });
   for (const core::HalfFacet& h : convection->pending_half_facets()) moved.emplace(h.cell, Cell_handle());
   waiting.clear();
   final_alive = 0;

@@ -83,13 +83,15 @@ TEST(ExactStream, EvictsWhatNoDecisionCanReach) {
   EXPECT_EQ(got.stats.vertices + got.stats.evicted_vertices, points.size() - got.stats.duplicates_merged);
 }
 
-TEST(ExactStream, DensityRuleKeepsEveryVertex) {
-  // A freed vertex could still be among the k nearest neighbours of a vertex whose rho is not
-  // final: with the density rule on, nothing is evicted.
-  const auto points = sorted_along(random_patch(1500, 8, 0.01), Axis::x);
-  const PatchChecker got = stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::raw, 2.0);
-  EXPECT_EQ(got.stats.evicted_vertices, 0u);
-  EXPECT_EQ(got.stats.peak_vertices, points.size() - got.stats.duplicates_merged);
+TEST(ExactStream, DensityRuleSurvivesEviction) {
+  // A freed vertex may be among the k nearest neighbours of a vertex whose rho is not final yet:
+  // the vertices that stay keep their distances to it, so rho and the result stay exact.
+  for (double ratio : {2.0, 5.0}) {
+    const auto points = sorted_along(random_patch(1500, 8, 0.01), Axis::x);
+    const PatchChecker got = stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::raw, ratio);
+    EXPECT_GT(got.stats.evicted_vertices, points.size() / 4) << ratio;
+    EXPECT_TRUE(got.triangles == in_core(points, core::SurfaceMode::raw, ratio)) << ratio;
+  }
 }
 
 }  // namespace
