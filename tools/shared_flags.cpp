@@ -91,8 +91,9 @@ std::string reconstruction_flags_help() {
                         thin facets; see README "Raw mode"); default: the surface without its
                         thin facets, split where it touches itself (one vertex per fan)
   --pocket-ratio A      density rule of paper section 3.5: a facet whose diametral radius exceeds
-                        A times the smallest rho of its vertices is opened too; 0 (default)
-                        disables it
+                        A times the smallest rho of its vertices is opened too, which digs out
+                        pockets (default 5, chosen by measurement: README "Pockets"); 0 disables
+                        it (the plain SHRINK)
   --pocket-k K          rho(v) is the distance from v to its K-th nearest other point (default 4)
   --bubble-cells K      default surface: drop the small closed components the convection leaves
                         beside the surface, unswept regions of at most K Delaunay cells

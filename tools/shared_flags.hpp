@@ -17,7 +17,7 @@ struct SharedFlags {
   std::optional<core::PointFormat> input_format;
   std::optional<core::MeshFormat> output_format;
   core::SurfaceMode mode = core::SurfaceMode::surface;
-  double pocket_ratio = 0;
+  double pocket_ratio = core::kDefaultPocketRatio;
   int pocket_k = 4;
   std::size_t bubble_cells = core::kDefaultBubbleCells;
   std::uint64_t slice_points = 50000;

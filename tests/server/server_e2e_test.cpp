@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "convect/core/bubbles.hpp"
+#include "convect/core/reconstruct.hpp"
 #include "convect/proto/connection.hpp"
 #include "core/engine/test_points.hpp"
 #include "server_test_support.hpp"
@@ -299,7 +300,7 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
     ASSERT_TRUE(r.complete());
     std::vector<std::string> flags{"--axis", axis, "--slice-points", std::to_string(k.slice_points)};
     if (k.raw) flags.push_back("--raw");
-    if (k.pocket_ratio > 0) flags = concat(flags, {"--pocket-ratio", std::to_string(k.pocket_ratio)});
+    flags = concat(flags, {"--pocket-ratio", std::to_string(k.pocket_ratio)});
     EXPECT_TRUE(same_triangles(r.triangles, local_stream(dir_, in.path, flags)));
     // Accepted tells the parameters in effect, defaults filled in.
     EXPECT_EQ(r.accepted->parameters().raw(), k.raw);
@@ -313,6 +314,16 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
     EXPECT_TRUE(r.summary->figures().slices() == n || r.summary->figures().slices() == n + 1)
         << "Summary.figures.slices = " << r.summary->figures().slices() << " for " << n << " slices";
   }
+  // Parameters left out take the defaults of `convect`.
+  const SortedInput in = sorted_input(dir_, "sorted_default.xyz", points, proto::AXIS_Z);
+  proto::ClientMessage open = open_message(in.box);
+  open.mutable_open()->mutable_parameters()->clear_pocket_ratio();
+  open.mutable_open()->mutable_parameters()->clear_bubble_cells();
+  const SessionResult r = run_session(address(), open, slices_of(in, 500), {});
+  ASSERT_TRUE(r.complete());
+  EXPECT_EQ(r.accepted->parameters().pocket_ratio(), core::kDefaultPocketRatio);
+  EXPECT_EQ(r.accepted->parameters().bubble_cells(), core::kDefaultBubbleCells);
+  EXPECT_TRUE(same_triangles(r.triangles, local_stream(dir_, in.path, {"--axis", "z", "--slice-points", "500"})));
 }
 
 TEST_F(Convectd, SliceIdsMakeTheResultThatOfTheFileOrder) {

@@ -10,6 +10,11 @@
 
 namespace convect::core {
 
+/// The default A of the density rule (paper 000 section 3.5), chosen by measurement: from 4 to 8
+/// the pockets of the scanned models open and their topology comes right, below 2 the sweep runs
+/// through the sampled surface (README "Pockets").
+constexpr double kDefaultPocketRatio = 5;
+
 /// What `reconstruct` produces.
 enum class SurfaceMode {
   /// Exactly the raw SHRINK result of paper 000 section 3.2 (see convection.hpp), thin facets
@@ -36,7 +41,7 @@ enum class ThinParts {
 struct ReconstructionOptions {
   SurfaceMode mode = SurfaceMode::surface;
   /// A of the density rule (section 3.5); 0 disables it.
-  double pocket_ratio = 0;
+  double pocket_ratio = kDefaultPocketRatio;
   /// k of rho(v).
   int pocket_k = 4;
   /// Surface mode: unswept regions of at most this many cells are bubbles, dropped (bubbles.hpp);

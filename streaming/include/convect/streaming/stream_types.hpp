@@ -27,7 +27,7 @@ struct StreamOptions {
   /// The coordinate along which points arrive in non-decreasing order, slice by slice.
   Axis axis = Axis::z;
   core::SurfaceMode mode = core::SurfaceMode::surface;
-  double pocket_ratio = 0;
+  double pocket_ratio = core::kDefaultPocketRatio;
   int pocket_k = 4;
   /// Surface mode: the largest bubble in cells (core/bubbles.hpp); 0 keeps bubbles.
   std::size_t bubble_cells = core::kDefaultBubbleCells;
