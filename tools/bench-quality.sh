@@ -5,7 +5,8 @@
 # 0.2% of the diagonal), measured against the mesh turned by the same rotation; and the shared
 # point sets as they are, measured against their own points. Prints one markdown row per input
 # and method: convect-eval's figures, total time and peak RSS from the tool's --stats file, and
-# for convect its Delaunay time and total / Delaunay.
+# for convect its Delaunay time and total / Delaunay. The open model (mech-holes-shark) runs with
+# `convect --open`, the closed ones with the defaults.
 #
 #   tools/bench-quality.sh [POINTS...]     (default 100000)
 #
@@ -37,12 +38,13 @@ print("| " + " | ".join(str(c) for c in cells) + " |")
 EOF
 }
 
-run() {  # input points noise scan reference: both methods on one point file
-  local name=$1 n=$2 noise=$3 scan=$4 ref=$5
-  local -a methods=("convect:convect" "advancing front:convect-afsr")
+run() {  # input points noise scan reference [convect flags]: both methods on one point file
+  local name=$1 n=$2 noise=$3 scan=$4 ref=$5 flags=${6:-}
+  local -a methods=("convect${flags:+ $flags}:convect $flags" "advancing front:convect-afsr")
   for m in "${methods[@]}"; do
-    local method=${m%%:*} tool=${m#*:}
-    if "$bin/$tool" "$scan" "$work/out.ply" --quiet --stats "$work/s.json" &&
+    local method=${m%%:*} command=${m#*:}
+    # shellcheck disable=SC2086  # the command's flags are words
+    if "$bin/"$command "$scan" "$work/out.ply" --quiet --stats "$work/s.json" &&
       "$bin/convect-eval" "$work/out.ply" "$ref" --json "$work/e.json" > /dev/null; then
       row "$name" "$n" "$noise" "$method" "$work/s.json" "$work/e.json"
     else
@@ -59,11 +61,13 @@ echo "| input | points | noise | method | triangles | boundary edges | non-manif
   "components | Euler | out->ref mean / max | ref->out mean / max | total s | Delaunay s | peak RSS MB |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for model in triceratops knot2 mech-holes-shark; do
+  flags=""
+  [ "$model" = mech-holes-shark ] && flags="--open"  # a surface with boundaries (304 boundary edges)
   for n in "${points[@]}"; do
     for noise in 0 0.0005 0.002; do
       "$bin/convect-sample" "$datasets/$model.off" "$work/scan.ply" --points "$n" --noise "$noise" --rotate \
         --seed 3 --reference-out "$work/ref.ply"
-      run "$model" "$n" "$(awk "BEGIN { print $noise * 100 }")%" "$work/scan.ply" "$work/ref.ply"
+      run "$model" "$n" "$(awk "BEGIN { print $noise * 100 }")%" "$work/scan.ply" "$work/ref.ply" "$flags"
     done
   done
 done

@@ -10,10 +10,10 @@
 
 namespace convect::core {
 
-/// The default A of the density rule (paper 000 section 3.5), chosen by measurement: from 4 to 8
-/// the pockets of the scanned models open and their topology comes right, below 2 the sweep runs
-/// through the sampled surface (README "Pockets").
-constexpr double kDefaultPocketRatio = 5;
+/// The default A of the density rule (paper 000 section 3.5), chosen by measurement on scans of
+/// the shared models: at 100k points A = 4 to 8 opens their pockets and gives their topology, at
+/// 1M points 5 runs through the surface and 8 does not (README "Pockets").
+constexpr double kDefaultPocketRatio = 8;
 
 /// What `reconstruct` produces.
 enum class SurfaceMode {
