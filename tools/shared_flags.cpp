@@ -42,7 +42,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     f.pocket_k = static_cast<int>(k);
   } else if (arg == "--bubble-cells") {
     const double n = parse_number(arg, args.value());
-    if (n < 0 || n > 1000 || n != std::floor(n)) throw UsageError("--bubble-cells must be an integer in [0, 1000]");
+    if (n < 0 || n > 100 || n != std::floor(n)) throw UsageError("--bubble-cells must be an integer in [0, 100]");
     f.bubble_cells = static_cast<std::size_t>(n);
   } else if (arg == "--format") {
     const std::string name = args.value();
@@ -97,7 +97,7 @@ std::string reconstruction_flags_help() {
   --pocket-k K          rho(v) is the distance from v to its K-th nearest other point (default 4)
   --bubble-cells K      default surface: drop the small closed components the convection leaves
                         beside the surface, unswept regions of at most K Delaunay cells
-                        (default 8; 0 keeps them; see README "Default mode")
+                        (default 8, at most 100; 0 keeps them; see README "Default mode")
   --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
                         extension)
   --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)

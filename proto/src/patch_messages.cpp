@@ -43,7 +43,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (!std::isfinite(p.pocket_ratio()) || p.pocket_ratio() < 0 || p.pocket_ratio() > 1e6)
     throw ProtocolError(BAD_PARAMETERS, "pocket_ratio must be in [0, 1e6]");
   if (p.pocket_k() > 64) throw ProtocolError(BAD_PARAMETERS, "pocket_k must be in [1, 64] (0: the default 4)");
-  if (p.bubble_cells() > 1000) throw ProtocolError(BAD_PARAMETERS, "bubble_cells must be in [0, 1000]");
+  if (p.bubble_cells() > 100) throw ProtocolError(BAD_PARAMETERS, "bubble_cells must be in [0, 100]");
   if (p.max_lag() > 1000000) throw ProtocolError(BAD_PARAMETERS, "max_lag must be in [0, 1000000] (0: exact)");
   if (open.client_name().size() > 256) throw ProtocolError(BAD_PARAMETERS, "client_name is longer than 256 bytes");
   if (!Axis_IsValid(open.axis())) throw ProtocolError(BAD_PARAMETERS, "unknown axis");

@@ -561,57 +561,57 @@ void StreamEngine::State::seal() {
   // are output).
   for (Cell_handle t : horizon_seeds) {
     if (t->info().bits & (kMark | kHorizonMark)) continue;
-    const std::size_t region = scratch.size();
+    const std::size_t first = scratch.size();
     t->info().bits |= kHorizonMark;
     scratch.push_back(t);
-    spread(region, kHorizonMark, std::nullopt);
-    const bool scaffold = std::any_of(scratch.begin() + region, scratch.end(), [&](Cell_handle c) { return has_scaffold(c); });
+    spread(first, kHorizonMark, std::nullopt);
+    const bool scaffold = std::any_of(scratch.begin() + first, scratch.end(), [&](Cell_handle c) { return has_scaffold(c); });
     if (scaffold) {
-      for (auto c = scratch.begin() + region; c != scratch.end(); ++c) (*c)->info().bits |= kMark;
+      for (auto c = scratch.begin() + first; c != scratch.end(); ++c) (*c)->info().bits |= kMark;
     } else {
-      stats.forced_seals += scratch.size() - region;
+      stats.forced_seals += scratch.size() - first;
     }
   }
-  // A region small enough to be a bubble (core/bubbles.hpp) is sealed whole once it is known,
-  // its facets unwritten; one that may still be is left waiting.
+  // The cells taken now are sealed a region at a time: a bubble's (core/bubbles.hpp) once the
+  // region is known, its facets unwritten; a region that may still be one waits. The bounded
+  // regime takes a cell beyond the horizon as it stands: a region reaching one is no bubble.
   auto role = [&](Cell_handle n) {
     if (convection->swept(n)) return core::RegionRole::outside;
-    if (n->info().bits & kSealed) return core::RegionRole::large;  // a bubble touches no other region
+    if ((n->info().bits & kSealed) || beyond_horizon(n, horizon_at)) return core::RegionRole::large;
     return candidate(n) && !(n->info().bits & kMark) ? core::RegionRole::member : core::RegionRole::undecided;
+  };
+  auto seal_cells = [&](const std::vector<Cell_handle>& cells, bool bubble) {
+    for (Cell_handle m : cells) m->info().bits |= kSealed | (bubble ? Convection::kBubble : 0);
+    for (Cell_handle m : cells) {
+      touch_cell(m);
+      for (int i = 0; i < 4; ++i) {
+        Cell_handle s = m->neighbor(i);
+        if (evicting()) touch_cell(s);  // its facet toward m is decided now: s may be dead
+        if (!convection->swept(s)) continue;
+        if (bubble) {
+          ++stats.bubble_triangles;
+        } else if (convection->rejected(s, s->index(m))) {
+          emit(core::outward_facet(m, i), false);
+        }
+      }
+    }
   };
   const std::size_t bubble_cells = options.mode == core::SurfaceMode::surface ? options.bubble_cells : 0;
   kept = 0;
   for (Cell_handle t : unsealed) {
-    if (t->info().bits & kSealed) continue;  // in a bubble found from another of its cells
+    if (t->info().bits & kSealed) continue;  // sealed with another cell of its region
     if (t->info().bits & kMark) {
       unsealed[kept++] = t;
       continue;
     }
+    region.assign(1, t);
     const core::RegionVerdict verdict = bubble_cells == 0 ? core::RegionVerdict::large
                                                            : core::classify_region(t, bubble_cells, role, region);
     if (verdict == core::RegionVerdict::undecided) {
       unsealed[kept++] = t;
       continue;
     }
-    if (verdict == core::RegionVerdict::bubble) {
-      for (Cell_handle m : region) m->info().bits |= kSealed | Convection::kBubble;
-      for (Cell_handle m : region) {
-        touch_cell(m);
-        for (int i = 0; i < 4; ++i) {
-          Cell_handle s = m->neighbor(i);
-          if (evicting()) touch_cell(s);
-          stats.bubble_triangles += convection->swept(s);
-        }
-      }
-      continue;
-    }
-    t->info().bits |= kSealed;
-    touch_cell(t);
-    for (int i = 0; i < 4; ++i) {
-      Cell_handle s = t->neighbor(i);
-      if (evicting()) touch_cell(s);  // its facet toward t is decided now: s may be dead
-      if (convection->swept(s) && convection->rejected(s, s->index(t))) emit(core::outward_facet(t, i), false);
-    }
+    seal_cells(region, verdict == core::RegionVerdict::bubble);
   }
   unsealed.resize(kept);
   for (Cell_handle t : scratch) t->info().bits &= ~(kMark | kHorizonMark);
@@ -737,8 +737,6 @@ void StreamEngine::State::evict() {
   // until at least half the vertices can go.
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
   if (to_evict.size() < 64 || to_evict.size() < kept) return;
-  if (options.pocket_ratio > 0)
-    density.keep_leaving_neighbours([](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; });
   std::vector<std::pair<core::Point, core::VertexInfo>> points;
   points.reserve(kept);
   std::unordered_map<core::Point, Vertex_handle, PointHash> old_vertex;
@@ -751,10 +749,13 @@ void StreamEngine::State::evict() {
   core::Delaunay next;
   next.insert(points.begin(), points.end());
   points = {};
-  if (next.dimension() < 3) {
-    to_evict.clear();  // keep them: the others alone do not span three dimensions
+  if (next.dimension() < 3) {  // keep them: the others alone do not span three dimensions
+    for (Vertex_handle v : to_evict) v->info().flags &= ~kEvicting;
+    to_evict.clear();
     return;
   }
+  if (options.pocket_ratio > 0)
+    density.keep_leaving_neighbours([](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; });
   // The cells that lists name, to find again.
   std::unordered_map<Cell_handle, Cell_handle> moved;
   auto old_of = [&](Vertex_handle w) { return next.is_infinite(w) ? dt.infinite_vertex() : old_vertex.at(w->point()); };

@@ -41,7 +41,11 @@ std::optional<double> StreamingDensity::squared_rho(core::Vertex_handle v) {
 void StreamingDensity::keep_leaving_neighbours(const std::function<bool(core::Vertex_handle)>& leaving) {
   int found = 0;
   for (auto v = dt_.finite_vertices_begin(); v != dt_.finite_vertices_end(); ++v) {
-    if (v->info().scaffold || leaving(v) || !std::isnan(v->info().squared_rho)) continue;
+    if (v->info().scaffold || !std::isnan(v->info().squared_rho)) continue;
+    if (leaving(v)) {
+      evicted_.erase(v->info().id);
+      continue;
+    }
     nearest_.kth_other_squared_distance(v, k_, found);
     if (std::none_of(nearest_.nearest().begin(), nearest_.nearest().end(), leaving)) continue;
     std::vector<double>& kept = evicted_[v->info().id];

@@ -637,7 +637,7 @@ TEST_F(Convectd, ParametersOutOfRangeAreBadParameters) {
   }
   {  // A bubble size beyond the range.
     proto::ClientMessage open = open_message(kBox);
-    open.mutable_open()->mutable_parameters()->set_bubble_cells(1001);
+    open.mutable_open()->mutable_parameters()->set_bubble_cells(101);
     EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
   }
   {  // A client name over 256 bytes.

@@ -94,7 +94,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   if (options.mode == SurfaceMode::surface && options.nested) {
     // Nested components: SHRINK again on what the previous pass left unreached (nested_passes.hpp).
     std::vector<std::pair<Point, VertexInfo>> rest = nested_points(dt, convection, options.pocket_k);
-    while (rest.size() >= 4) {
+    while (rest.size() >= 4 && stats.nested_passes < kMaxNestedPasses) {
       Delaunay nested;
       nested.insert(rest.begin(), rest.end());
       if (nested.dimension() < 3) break;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <unordered_map>
-#include <utility>
 
 #include "convect/core/delaunay.hpp"
 
@@ -74,13 +73,15 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
   edges.reserve(3 * sheets.size());
   for (std::uint32_t i = 0; i < sheets.size(); ++i)
     for (int k = 0; k < 3; ++k) edges[edge_key(sheets[i][k], sheets[i][(k + 1) % 3])].push_back(i);
-  // Roots in the order of their smallest vertex id, so that the result depends on the facets only.
+  // Roots in the order of their sorted vertex ids, so that the result depends on the facets only.
   std::vector<std::uint32_t> order(sheets.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  auto smallest = [&](std::uint32_t i) { return std::min({sheets[i][0], sheets[i][1], sheets[i][2]}); };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return std::make_pair(smallest(a), sheets[a]) < std::make_pair(smallest(b), sheets[b]);
-  });
+  auto sorted = [&](std::uint32_t i) {
+    IdTriangle t = sheets[i];
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return sorted(a) < sorted(b); });
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
   auto traverses = [](const IdTriangle& t, std::uint32_t a, std::uint32_t b) {

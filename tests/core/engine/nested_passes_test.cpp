@@ -6,7 +6,9 @@
 #include <cmath>
 #include <set>
 
+#include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/mesh_quality.hpp"
+#include "convect/core/nested_passes.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "test_points.hpp"
 
@@ -69,9 +71,18 @@ TEST(NestedPasses, StraySamplesBelowTheSurfaceStartNoPass) {
   std::vector<Vec3> points = random_on_sphere(3000, 5, 1.0);
   const std::vector<Vec3> strays = random_on_sphere(40, 6, 0.97);
   points.insert(points.end(), strays.begin(), strays.end());
+  core::Delaunay dt;
+  core::insert_points(dt, points, nullptr, 0, nullptr, {});
+  core::Convection convection(dt, {core::kDefaultPocketRatio, 4});
+  convection.shrink();
+  std::set<core::Vertex_handle> reached;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
+    if (convection.swept(c))
+      for (int i = 0; i < 4; ++i) reached.insert(c->vertex(i));
+  const std::size_t unreached = dt.number_of_vertices() + 1 - reached.size();  // +1: the infinite vertex
+  EXPECT_GT(unreached, 0u) << "the input should leave some strays unreached";
+  EXPECT_TRUE(core::nested_points(dt, convection, 4).empty());
   const core::Reconstruction plain = surface(points, false), nested = surface(points, true);
-  const std::set<std::uint32_t> used(plain.input_index.begin(), plain.input_index.end());
-  EXPECT_LT(used.size(), points.size()) << used.size() << " of " << points.size() << " samples on the surface";
   EXPECT_EQ(nested.stats.nested_passes, 0u);
   EXPECT_TRUE(keys(plain.mesh) == keys(nested.mesh));
 }

@@ -5,7 +5,7 @@
 // Gabriel property, it flows around it (sweeping the cells below it too) and leaves it unswept,
 // surrounded by swept cells: a closed component of a few triangles, touching the main surface at
 // its vertices (paper 000 section 3.4's collapses that split the pseudo-surface). Measured on
-// the shared datasets and on noisy scans, such regions hold one to five cells, while a sampled
+// the shared datasets and on noisy scans, such regions hold one to four cells, while a sampled
 // closed surface encloses many more. The default surface (not the raw result) drops every
 // unswept region of at most `max_cells` cells: its facets are not written.
 //
@@ -65,7 +65,7 @@ RegionVerdict classify_region(Cell_handle start, std::size_t max_cells, Role rol
 
 /// In-core (every cell final, SHRINK done): true when the unswept cell `c` lies in a bubble.
 /// Marks the cells it classifies (Convection::kBubble, or Convection::kSealed for a large
-/// region), so that the whole pass over a surface costs O(max_cells) per triangle.
+/// region), so that a pass over a surface searches each region once, at O(max_cells^2).
 bool in_bubble(Cell_handle c, const Convection& convection, std::size_t max_cells, std::vector<Cell_handle>& scratch);
 
 }  // namespace convect::core

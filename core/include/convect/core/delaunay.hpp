@@ -33,6 +33,7 @@ struct VertexInfo {
 /// bits 4-7: the half-facet of facet i seen from this (swept) cell was tested and rejected;
 /// bit 8: swept; bit 9: final (no later point can conflict with the cell);
 /// bit 10: sealed (streaming): final, unswept and never to be swept, see Convection::kSealed;
+/// in-core, in_bubble() marks with it the cells of regions too large to be bubbles;
 /// bit 11 and bit 13: left to the streaming engine (scratch marks);
 /// bit 14: in a bubble, an unswept region the default surface drops (Convection::kBubble);
 /// bit 12 (kFreshCell): set on construction, cleared by Convection's constructor and by the

@@ -2,8 +2,8 @@
 // The k-th nearest neighbour of a vertex among the samples of a Delaunay triangulation, by a
 // best-first walk of the Delaunay graph: the i-th nearest neighbour of v is a Delaunay neighbour
 // of v or of one of its i-1 nearest ones. It gives rho(v) of paper 000 section 3.5 without a
-// separate search structure (streaming: over the points loaded so far; nested passes: over
-// the whole input).
+// separate search structure (streaming: over the points loaded so far; nested passes: the k
+// nearest neighbours of an unreached point).
 #include <vector>
 
 #include "convect/core/delaunay.hpp"

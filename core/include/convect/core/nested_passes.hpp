@@ -9,12 +9,16 @@
 // points most of whose k nearest neighbours (k of rho) are unreached too, triangulates them alone
 // and runs SHRINK on them. A surface found by an odd-numbered nested pass bounds a cavity of the
 // solid around it: its triangles face into the cavity.
+#include <cstdint>
 #include <utility>
 #include <vector>
 
 #include "convect/core/convection.hpp"
 
 namespace convect::core {
+
+/// At most this many nested passes (each is a Delaunay construction and a SHRINK).
+constexpr std::uint64_t kMaxNestedPasses = 16;
 
 /// The sample points of `dt` that no swept cell of `convection` has as a vertex and most of
 /// whose k nearest other samples are unreached too, with their vertex data (rho reset).

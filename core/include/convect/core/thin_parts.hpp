@@ -10,8 +10,8 @@
 // test: its angle there is obtuse), which frees its two other edges, and so on. What survives is
 // kept as a wanted sheet; a volume's thin facets, slivers hanging off it, are opened away.
 //
-// The result is a closure (opening only frees edges), so it does not depend on the order: the
-// in-core pass below and the streaming engine's incremental one give the same facets.
+// The result is a closure (opening only frees edges), so it does not depend on the order in which
+// the facets are opened. In-core only for now (the streaming engine refuses `--open`).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -35,7 +35,8 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, con
 
 /// Orients `sheets` consistently: across every edge exactly two of them share, the two traverse
 /// it in opposite directions where the sheet allows (a Moebius band does not). Each connected
-/// sheet keeps the orientation of its facet with the smallest vertex id.
+/// sheet keeps the orientation of its first facet in the order of sorted vertex ids, whatever the
+/// rotation the facets come in.
 void orient_sheets(std::vector<IdTriangle>& sheets);
 
 }  // namespace convect::core
