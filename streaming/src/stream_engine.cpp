@@ -906,6 +906,7 @@ StreamStats StreamEngine::stats() const {
   StreamStats out = state_->stats;
   out.vertices = state_->dt.number_of_vertices() - state_->scaffold_alive;
   out.scaffold_points = state_->scaffold_alive;
+  out.rho_distances_kept = state_->density.kept_distances();
   out.forced_decisions = state_->convection ? state_->convection->counts().scaffold_tests : 0;
   out.pending_half_facets = state_->convection ? state_->convection->pending() : 0;
   out.unsealed_cells = state_->unsealed.size();

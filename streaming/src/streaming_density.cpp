@@ -50,7 +50,10 @@ void StreamingDensity::keep_leaving_neighbours(const std::function<bool(core::Ve
     if (std::none_of(nearest_.nearest().begin(), nearest_.nearest().end(), leaving)) continue;
     std::vector<double>& kept = evicted_[v->info().id];
     for (core::Vertex_handle w : nearest_.nearest())
-      if (leaving(w)) kept.push_back(core::squared_distance(coords(v->point()), coords(w->point())));
+      if (leaving(w)) {
+        kept.push_back(core::squared_distance(coords(v->point()), coords(w->point())));
+        ++kept_distances_;
+      }
     std::sort(kept.begin(), kept.end());
     if (kept.size() > std::size_t(k_)) kept.resize(k_);
   }

@@ -24,6 +24,8 @@ class StreamingDensity : public core::DensitySource {
   /// that leave. Later points only come closer, so no other leaving point can be among its final
   /// k nearest, and rho stays exact.
   void keep_leaving_neighbours(const std::function<bool(core::Vertex_handle)>& leaving);
+  /// How many such distances were kept so far.
+  std::uint64_t kept_distances() const { return kept_distances_; }
 
  private:
   /// The squared distances from v to its k nearest samples now (the walk's, and those kept from
@@ -37,6 +39,7 @@ class StreamingDensity : public core::DensitySource {
   /// By vertex id: squared distances to evicted points among its k nearest when they left.
   std::unordered_map<std::uint32_t, std::vector<double>> evicted_;
   std::vector<double> distances_;
+  std::uint64_t kept_distances_ = 0;
 };
 
 }  // namespace convect::streaming

@@ -112,6 +112,9 @@ TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
   EXPECT_LE(differing(got.triangles, expected), expected.size() / 10) << differing(got.triangles, expected) << " of "
                                                                       << expected.size();
   for (const auto& [id, position] : got.announced) ASSERT_LT(id, points.size());
+  // Forced sealing happened, and bubbles were still found and dropped beside it.
+  EXPECT_GT(got.stats.forced_seals, 0u);
+  EXPECT_GT(got.stats.bubble_triangles, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, BoundedStreamOnDataset,

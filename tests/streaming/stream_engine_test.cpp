@@ -85,7 +85,9 @@ TEST(ExactStream, EvictsWhatNoDecisionCanReach) {
 
 TEST(ExactStream, DensityRuleSurvivesEviction) {
   // A freed vertex may be among the k nearest neighbours of a vertex whose rho is not final yet:
-  // the vertices that stay keep their distances to it, so rho and the result stay exact.
+  // the vertices that stay keep their distances to it, so rho and the result stay exact (the
+  // keeping itself is tested in streaming_density_test.cpp; on this input every rho the density
+  // tests need is known before its neighbours leave).
   for (double ratio : {2.0, 5.0}) {
     const auto points = sorted_along(random_patch(1500, 8, 0.01), Axis::x);
     const PatchChecker got = stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::raw, ratio);
