@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Bounded streaming regime benchmark (issue 4): scans of the shared models and a torus, sorted
 # along x, streamed with --max-lag N (and --evict) against the exact regime and the in-core
-# result on the same file. Prints one table row per run: time, peak RSS, peak vertices held,
+# result on the same file, at the default density rule (the open model at --pocket-ratio 0).
+# Prints one table row per run: time, peak RSS, peak vertices held,
 # forced seals, scaffolding points, triangles differing from in-core, components.
 #
 #   tools/bench-bounded.sh [POINTS] [SLICE_POINTS] [LAGS...]     (defaults 200000 10000 1 2 4)
@@ -28,8 +29,9 @@ run() {  # name, file, regime flags...
   shift 2
   local start end
   start=$(date +%s.%N)
+  # shellcheck disable=SC2086  # $ratio is zero or two words
   "$bin/convect" "$file" "$work/out.ply" --stream --axis x --slice-points "$slice" --evict --quiet \
-    --stats "$work/s.json" "$@"
+    --stats "$work/s.json" $ratio "$@"
   end=$(date +%s.%N)
   quality "$work/out.ply" "$work/in.ply"
   echo "| $name | ${*} | $(awk "BEGIN { printf \"%.1f\", $end - $start }") |" \
@@ -39,10 +41,15 @@ run() {  # name, file, regime flags...
     "$(field "$work/q.json" components) |"
 }
 for model in torus triceratops knot2 mech-holes-shark; do
+  # The open model is swept through at the default density rule (README "Pockets"): without it
+  # it streams as a closed blob, a surface to compare.
+  ratio=""
+  [ "$model" = mech-holes-shark ] && ratio="--pocket-ratio 0"
   source=$model
   [ "$model" != torus ] && source="$datasets/$model.off"
   "$bin/convect-sample" "$source" "$work/scan.ply" --points "$points" --seed 3 --sort x
-  "$bin/convect" "$work/scan.ply" "$work/in.ply" --quiet
+  # shellcheck disable=SC2086  # $ratio is zero or two words
+  "$bin/convect" "$work/scan.ply" "$work/in.ply" --quiet $ratio
   run "$model $points" "$work/scan.ply" --exact
   for lag in "${lags[@]}"; do run "$model $points" "$work/scan.ply" --max-lag "$lag"; done
 done
