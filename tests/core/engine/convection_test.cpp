@@ -48,6 +48,8 @@ RawResult expect_matches_definition(const std::vector<Vec3>& points, double pock
   for (const CoordTriangle& t : expected.bubble) kept.erase(kept.find(t));
   EXPECT_EQ(s.stats.bubble_triangles, expected.bubble.size());
   EXPECT_TRUE(canonical_triangles(s.mesh) == kept) << "default surface and definition differ";
+  o.bubble_cells = 0;  // bubbles kept
+  EXPECT_TRUE(canonical_triangles(core::reconstruct(points, o).mesh) == expected.surface);
   return expected;
 }
 
