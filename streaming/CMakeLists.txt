@@ -3,6 +3,7 @@ add_library(convect_streaming STATIC
   src/future_region.cpp
   src/scaffolding.cpp
   src/streaming_density.cpp
+  src/held_sheets.cpp
   src/stream_engine.cpp
   src/slice_source.cpp
   src/spacing_filter.cpp

@@ -20,10 +20,11 @@ flags:
                         (two concentric spheres give two surfaces, the inner one facing the
                         cavity); off by default: it also closes the pockets the first pass
                         leaves as cavities (see README "Nested components")
-  --open                default surface, in-core: the input samples surfaces with boundaries;
-                        keep the thin sheets the convection on thin parts leaves (paper section
-                        3.2), oriented sheet by sheet; without it thin facets are dropped, as
-                        for volumes (see README "Open surfaces")
+  --open                default surface: the input samples surfaces with boundaries; keep the
+                        thin sheets the convection on thin parts leaves (paper section 3.2),
+                        oriented sheet by sheet; without it thin facets are dropped, as for
+                        volumes (see README "Open surfaces"; with --stream the sheets are
+                        written at the end of the stream)
   --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
 
 streaming (paper 001):
@@ -76,7 +77,6 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.min_spacing > 0 && !o.stream) throw UsageError("--min-spacing needs --stream");
   if (o.nested && o.stream) throw UsageError("--nested is in-core only for now (it cannot be used with --stream)");
   if (o.nested && o.mode == core::SurfaceMode::raw) throw UsageError("--nested applies to the default surface, not to --raw");
-  if (o.open && o.stream) throw UsageError("--open is in-core only for now (it cannot be used with --stream)");
   if (o.open && o.mode == core::SurfaceMode::raw) throw UsageError("--open applies to the default surface, not to --raw (which keeps every thin facet)");
   o.input = positional[0];
   o.output = positional[1];

@@ -126,7 +126,7 @@ void warn_if_open(const tools::CliOptions& o, std::uint64_t thin_dropped, std::u
   if (o.open || o.mode == core::SurfaceMode::raw || thin_dropped <= triangles) return;
   std::fprintf(stderr,
                "warning: %llu thin facets were dropped, more than the %llu triangles kept: the input looks like "
-               "a surface with boundaries; try --open (in-core)\n",
+               "a surface with boundaries; try --open\n",
                static_cast<unsigned long long>(thin_dropped), static_cast<unsigned long long>(triangles));
 }
 
@@ -139,11 +139,12 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.output_format = format;
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
+  if (o.open) so.stream.thin_parts = core::ThinParts::convect;
   const streaming::FileStreamStats s = streaming::stream_file(so, [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");  // first pass, sort: bytes
   });
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
-  warn_if_open(o, s.engine.thin_facets, s.engine.triangles);
+  warn_if_open(o, s.engine.thin_facets - s.engine.thin_kept, s.engine.triangles);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points in %llu slices -> %llu triangles in %llu patches, %.2f s\n", o.output.c_str(),
                  static_cast<unsigned long long>(s.engine.points), static_cast<unsigned long long>(s.engine.slices),

@@ -13,6 +13,7 @@
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "future_region.hpp"
+#include "held_sheets.hpp"
 #include "scaffolding.hpp"
 #include "streaming_density.hpp"
 
@@ -116,6 +117,10 @@ struct StreamEngine::State final : core::ConvectionObserver {
   /// they may still need (StreamingDensity::keep_leaving_neighbours).
   bool evicting() const { return options.evict; }
   bool bounded() const { return options.max_lag > 0; }
+  /// `--open`: thin facets are held until the end (held_sheets.hpp).
+  bool holding() const {
+    return options.mode == core::SurfaceMode::surface && options.thin_parts == core::ThinParts::convect;
+  }
 
   bool candidate(Cell_handle c) const {
     return !dt.is_infinite(c) && convection->final(c) && !convection->swept(c) && !(c->info().bits & kSealed);
@@ -137,6 +142,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::size_t finalized_since_seal = 0;  // finite cells made final since seal() last searched
   std::vector<Cell_handle> scratch;
   std::vector<Cell_handle> region;  // the cells of one region classify_region searched
+  HeldSheets held;
   /// Final cells in the triangulation, those left by evictions included.
   std::size_t final_alive = 0;
   // Bounded regime.
@@ -659,7 +665,18 @@ void StreamEngine::State::after_reject(const core::HalfFacet& h) {
 
 void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, bool thin) {
   if (thin) ++stats.thin_facets;
-  if (thin && options.mode != core::SurfaceMode::raw) return;
+  if (thin && options.mode != core::SurfaceMode::raw) {
+    if (!holding()) return;
+    std::array<PatchVertex, 3> vertices;
+    std::array<bool, 3> announced;
+    for (int k = 0; k < 3; ++k) {
+      const core::Point& p = triangle[k]->point();
+      vertices[k] = {triangle[k]->info().id, {p.x(), p.y(), p.z()}};
+      announced[k] = (triangle[k]->info().flags & kAnnounced) != 0;
+    }
+    held.add_thin(vertices, announced);
+    return;
+  }
   std::array<std::uint64_t, 3> ids;
   for (int k = 0; k < 3; ++k) {
     Vertex_handle v = triangle[k];
@@ -667,9 +684,11 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
     if (v->info().flags & kAnnounced) continue;
     v->info().flags |= kAnnounced;
     patch.new_vertices.push_back({ids[k], {v->point().x(), v->point().y(), v->point().z()}});
+    if (holding() && held.holds(ids[k])) held.announced(ids[k]);
   }
   patch.triangles.push_back(ids);
   ++stats.triangles;
+  if (holding()) held.add_surface(ids);
 }
 
 bool StreamEngine::State::decided(Cell_handle c, int i) const {
@@ -836,7 +855,13 @@ void StreamEngine::State::retire() {
       if (!retirable(v)) continue;
       f |= kRetired;
       ++stats.retired_vertices;
-      if (f & kAnnounced) patch.retired.push_back(v->info().id);
+      if (f & kAnnounced) {
+        if (holding() && held.holds(v->info().id)) {
+          held.defer_retirement(v->info().id);
+        } else {
+          patch.retired.push_back(v->info().id);
+        }
+      }
     }
     if (evicting() && !(f & kEvicting) && evictable(v)) {
       f |= kEvicting;
@@ -899,6 +924,11 @@ Patch StreamEngine::finish() {
     throw std::logic_error("stream finished with undecided cells or vertices: waiting " + std::to_string(s.waiting.size()) +
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
                            std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()));
+  if (s.holding()) {
+    const std::uint64_t kept = s.held.finish(s.patch);
+    s.stats.thin_kept += kept;
+    s.stats.triangles += kept;
+  }
   return s.take_patch();
 }
 

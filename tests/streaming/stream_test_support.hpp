@@ -26,10 +26,12 @@ inline Triangle canonical(Triangle t) {
 /// The in-core triangles; `bubble_triangles`, when given, receives the count of bubble facets
 /// the default surface dropped.
 inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, core::SurfaceMode mode, double ratio,
-                                       std::uint64_t* bubble_triangles = nullptr) {
+                                       std::uint64_t* bubble_triangles = nullptr,
+                                       core::ThinParts thin_parts = core::ThinParts::drop) {
   core::ReconstructionOptions o;
   o.mode = mode;
   o.pocket_ratio = ratio;
+  o.thin_parts = thin_parts;
   const core::Reconstruction r = core::reconstruct(points, o);
   if (bubble_triangles) *bubble_triangles = r.stats.bubble_triangles;
   std::multiset<Triangle> out;
@@ -93,8 +95,10 @@ inline std::vector<Vec3> sorted_along(std::vector<Vec3> points, Axis axis) {
 /// Streams `points` (sorted along `axis`) in slices of the given sizes (zero: an empty slice),
 /// in the exact regime unless max_lag > 0.
 inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size_t>& sizes, Axis axis,
-                    core::SurfaceMode mode, double ratio, bool evict = true, unsigned max_lag = 0) {
+                    core::SurfaceMode mode, double ratio, bool evict = true, unsigned max_lag = 0,
+                    core::ThinParts thin_parts = core::ThinParts::drop) {
   streaming::StreamOptions o;
+  o.thin_parts = thin_parts;
   o.evict = evict;
   o.max_lag = max_lag;
   o.bounds = bounding_box(points);

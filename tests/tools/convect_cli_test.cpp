@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "convect/core/mesh_io.hpp"
+#include "convect/core/mesh_quality.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "core/io/io_test_support.hpp"
 #include "tools_test_config.hpp"
@@ -114,6 +115,12 @@ TEST(ConvectCli, OpenSheetIsKeptWithOpenAndWarnedOfWithout) {
   const core::Mesh written = core::read_mesh(dir.file("open.ply"));
   EXPECT_EQ(written.triangles, expected.mesh.triangles);
   EXPECT_GT(written.triangles.size(), 1000u);
+  // Streamed, the sheet is written at the end of the stream: the same triangles.
+  const RunResult streamed = run_convect(in + " " + dir.file("stream.ply") + " --open --stream --axis x --slice-points 100 --quiet", dir);
+  ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
+  const core::Mesh stream_mesh = core::read_mesh(dir.file("stream.ply"));
+  EXPECT_EQ(stream_mesh.triangles.size(), written.triangles.size());
+  EXPECT_EQ(core::triangles_not_in(stream_mesh, written), 0u);
 }
 
 TEST(ConvectCli, FormatFlagChoosesTheOutputFormat) {
@@ -188,7 +195,7 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
                            "a.xyz b.ply --pocket-ratio -1", "a.xyz b.ply --pocket-k 0", "a.xyz b.ply --format stl",
                            "a.xyz b.ply --bubble-cells -1", "a.xyz b.ply --bubble-cells 2.5",
                            "a.xyz b.ply --nested --stream", "a.xyz b.ply --nested --raw",
-                           "a.xyz b.ply --open --stream", "a.xyz b.ply --open --raw"}) {
+                           "a.xyz b.ply --open --raw"}) {
     const RunResult r = run_convect(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;

@@ -69,19 +69,17 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, con
 }
 
 void orient_sheets(std::vector<IdTriangle>& sheets) {
+  // In the order of sorted vertex ids, whatever order and rotation the facets come in, so that
+  // the result depends on the facets only (the streaming engine gathers them in another order).
+  auto sorted = [](IdTriangle t) {
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::sort(sheets.begin(), sheets.end(), [&](const IdTriangle& a, const IdTriangle& b) { return sorted(a) < sorted(b); });
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
   edges.reserve(3 * sheets.size());
   for (std::uint32_t i = 0; i < sheets.size(); ++i)
     for (int k = 0; k < 3; ++k) edges[edge_key(sheets[i][k], sheets[i][(k + 1) % 3])].push_back(i);
-  // Roots in the order of their sorted vertex ids, so that the result depends on the facets only.
-  std::vector<std::uint32_t> order(sheets.size());
-  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  auto sorted = [&](std::uint32_t i) {
-    IdTriangle t = sheets[i];
-    std::sort(t.begin(), t.end());
-    return t;
-  };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return sorted(a) < sorted(b); });
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
   auto traverses = [](const IdTriangle& t, std::uint32_t a, std::uint32_t b) {
@@ -89,7 +87,7 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
       if (t[k] == a && t[(k + 1) % 3] == b) return true;
     return false;
   };
-  for (std::uint32_t root : order) {
+  for (std::uint32_t root = 0; root < sheets.size(); ++root) {
     if (done[root]) continue;
     done[root] = true;
     queue.assign(1, root);

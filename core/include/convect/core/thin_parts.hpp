@@ -11,7 +11,8 @@
 // kept as a wanted sheet; a volume's thin facets, slivers hanging off it, are opened away.
 //
 // The result is a closure (opening only frees edges), so it does not depend on the order in which
-// the facets are opened. In-core only for now (the streaming engine refuses `--open`).
+// the facets are opened. The streaming engine runs the same functions at the end of the stream
+// (streaming/src/held_sheets.hpp).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -33,10 +34,10 @@ bool opens_across(const std::array<Vec3, 3>& t, int k);
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
                                         const std::function<Vec3(std::uint32_t)>& position);
 
-/// Orients `sheets` consistently: across every edge exactly two of them share, the two traverse
-/// it in opposite directions where the sheet allows (a Moebius band does not). Each connected
-/// sheet keeps the orientation of its first facet in the order of sorted vertex ids, whatever the
-/// rotation the facets come in.
+/// Sorts `sheets` by their sorted vertex ids and orients them consistently: across every edge
+/// exactly two of them share, the two traverse it in opposite directions where the sheet allows
+/// (a Moebius band does not). Each connected sheet keeps the orientation of its first facet in
+/// that order, so the result does not depend on the order or rotation the facets come in.
 void orient_sheets(std::vector<IdTriangle>& sheets);
 
 }  // namespace convect::core

@@ -29,6 +29,9 @@ struct StreamOptions {
   core::SurfaceMode mode = core::SurfaceMode::surface;
   double pocket_ratio = core::kDefaultPocketRatio;
   int pocket_k = 4;
+  /// Surface mode: what becomes of thin facets (`--open`: ThinParts::convect, decided at the end
+  /// of the stream, see held_sheets.hpp).
+  core::ThinParts thin_parts = core::ThinParts::drop;
   /// Surface mode: the largest bubble in cells (core/bubbles.hpp); 0 keeps bubbles.
   std::size_t bubble_cells = core::kDefaultBubbleCells;
   /// Free the vertices and cells no pending decision can reach (see README "Eviction": it
@@ -78,6 +81,7 @@ struct StreamStats {
   std::uint64_t triangles = 0;           // emitted
   std::uint64_t thin_facets = 0;         // emitted thin facets (raw mode)
   std::uint64_t bubble_triangles = 0;    // facets of bubbles, dropped (surface mode)
+  std::uint64_t thin_kept = 0;           // thin facets kept by the convection on thin parts (--open)
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed
   std::uint64_t rho_distances_kept = 0;  // distances to evicted points kept for a rho not final yet

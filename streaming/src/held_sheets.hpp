@@ -1,0 +1,42 @@
+#pragma once
+// `--open` in the streaming engine: the convection on thin parts (core/thin_parts.hpp) needs a
+// sheet's free edges and its orientation needs the whole sheet, so the thin facets are held
+// until the end of the stream and decided there exactly as in-core. Held meanwhile: the thin
+// facets with their vertices' positions, the surface facets emitted (they hold the edges they
+// share with thin facets), and the retirement of announced vertices that held facets use.
+// Memory: the thin sheets plus 12 bytes per surface triangle, not the triangulation.
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "convect/core/thin_parts.hpp"
+#include "convect/streaming/stream_types.hpp"
+
+namespace convect::streaming {
+
+class HeldSheets {
+ public:
+  /// A thin facet, its vertices as (id, position) and whether each was announced already.
+  void add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced);
+  void add_surface(const std::array<std::uint64_t, 3>& ids);
+  /// True when a held facet uses vertex `id`.
+  bool holds(std::uint64_t id) const { return vertices_.count(id) != 0; }
+  /// Vertex `id`, held, was announced by a surface facet.
+  void announced(std::uint64_t id) { vertices_.at(id).announced = true; }
+  /// Vertex `id`, held and announced, retires: after the held facets are decided.
+  void defer_retirement(std::uint64_t id) { deferred_.push_back(id); }
+  /// At the end of the stream: the surviving facets, oriented, into `patch` (announcing their
+  /// vertices), then the retirements held back. Returns the facets kept.
+  std::uint64_t finish(Patch& patch);
+
+ private:
+  struct Vertex {
+    core::Vec3 position;
+    bool announced;
+  };
+  std::vector<core::IdTriangle> thin_, surface_;
+  std::unordered_map<std::uint64_t, Vertex> vertices_;
+  std::vector<std::uint64_t> deferred_;
+};
+
+}  // namespace convect::streaming
