@@ -20,11 +20,6 @@ flags:
                         (two concentric spheres give two surfaces, the inner one facing the
                         cavity); off by default: it also closes the pockets the first pass
                         leaves as cavities (see README "Nested components")
-  --open                default surface: the input samples surfaces with boundaries; keep the
-                        thin sheets the convection on thin parts leaves (paper section 3.2),
-                        oriented sheet by sheet; without it thin facets are dropped, as for
-                        volumes (see README "Open surfaces"; with --stream the sheets are
-                        written at the end of the stream)
   --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
 
 streaming (paper 001):
@@ -64,8 +59,6 @@ CliOptions parse_cli(int argc, char** argv) {
       o.evict = true;
     } else if (arg == "--nested") {
       o.nested = true;
-    } else if (arg == "--open") {
-      o.open = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown flag " + arg + " (see --help)");
     } else {

@@ -15,7 +15,6 @@ struct CliOptions : SharedFlags {
   bool stream = false;
   bool evict = false;
   bool nested = false;
-  bool open = false;
   bool quiet = false;
   bool help = false;
   bool version = false;

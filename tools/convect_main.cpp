@@ -139,7 +139,6 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.output_format = format;
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
-  if (o.open) so.stream.thin_parts = core::ThinParts::convect;
   const streaming::FileStreamStats s = streaming::stream_file(so, [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");  // first pass, sort: bytes
   });

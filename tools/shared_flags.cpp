@@ -44,6 +44,8 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     const double n = parse_number(arg, args.value());
     if (n < 0 || n > 100 || n != std::floor(n)) throw UsageError("--bubble-cells must be an integer in [0, 100]");
     f.bubble_cells = static_cast<std::size_t>(n);
+  } else if (arg == "--open") {
+    f.open = true;
   } else if (arg == "--format") {
     const std::string name = args.value();
     f.output_format = core::parse_mesh_format(name);
@@ -98,6 +100,11 @@ std::string reconstruction_flags_help() {
   --bubble-cells K      default surface: drop the small closed components the convection leaves
                         beside the surface, unswept regions of at most K Delaunay cells
                         (default 8, at most 100; 0 keeps them; see README "Default mode")
+  --open                default surface: the input samples surfaces with boundaries; keep the
+                        thin sheets the convection on thin parts leaves (paper section 3.2),
+                        oriented sheet by sheet; without it thin facets are dropped, as for
+                        volumes (see README "Open surfaces"; with --stream the sheets are
+                        written at the end of the stream)
   --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
                         extension)
   --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
@@ -138,6 +145,7 @@ streaming::StreamOptions stream_options(const SharedFlags& f) {
   o.pocket_ratio = f.pocket_ratio;
   o.pocket_k = f.pocket_k;
   o.bubble_cells = f.bubble_cells;
+  if (f.open) o.thin_parts = core::ThinParts::convect;
   o.max_lag = f.max_lag;
   return o;
 }

@@ -20,6 +20,8 @@ struct SharedFlags {
   double pocket_ratio = core::kDefaultPocketRatio;
   int pocket_k = 4;
   std::size_t bubble_cells = core::kDefaultBubbleCells;
+  /// `--open`: keep the thin sheets the convection on thin parts leaves.
+  bool open = false;
   std::uint64_t slice_points = 50000;
   double slice_thickness = 0;
   streaming::Axis axis = streaming::Axis::z;

@@ -55,6 +55,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   o.pocket_k = p.pocket_k() == 0 ? 4 : static_cast<int>(p.pocket_k());
   o.max_lag = p.max_lag();
   if (p.has_bubble_cells()) o.bubble_cells = p.bubble_cells();
+  if (p.open()) o.thin_parts = core::ThinParts::convect;
   return o;
 }
 
@@ -65,6 +66,7 @@ Parameters effective_parameters(const streaming::StreamOptions& o) {
   p.set_pocket_k(static_cast<std::uint32_t>(o.pocket_k));
   p.set_max_lag(o.max_lag);
   p.set_bubble_cells(static_cast<std::uint32_t>(o.bubble_cells));
+  p.set_open(o.thin_parts == core::ThinParts::convect);
   return p;
 }
 

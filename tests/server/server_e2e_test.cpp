@@ -254,7 +254,7 @@ TEST_F(Convectd, EightConcurrentReplaysEachEqualLocalStream) {
   add(write_xyz(dir_, "s2.xyz", random_on_sphere(2000, 22, 3.0)), "--slice-points 1500 --compress");
   add(dataset_path("blobby.xyz"), "--slice-points 250 --pocket-ratio 2");
   add(dataset_path("triceratops.off"), "--slice-points 400 --axis x");
-  add(dataset_path("knot2.off"), "--slice-points 333");
+  add(dataset_path("mech-holes-shark.off"), "--slice-points 333 --open");
   add(dataset_path("kitten.xyz"), "--slice-points 600 --raw --compress");
   for (std::size_t i = 0; i < clients.size(); ++i) {
     Client& c = clients[i];
@@ -323,6 +323,7 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
   ASSERT_TRUE(r.complete());
   EXPECT_EQ(r.accepted->parameters().pocket_ratio(), core::kDefaultPocketRatio);
   EXPECT_EQ(r.accepted->parameters().bubble_cells(), core::kDefaultBubbleCells);
+  EXPECT_FALSE(r.accepted->parameters().open());
   EXPECT_TRUE(same_triangles(r.triangles, local_stream(dir_, in.path, {"--axis", "z", "--slice-points", "500"})));
 }
 
