@@ -3,6 +3,8 @@
 // flag at fault.
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +15,20 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Runs a tool's work and returns its exit code; an exception becomes `error: ...` on stderr and
+/// exit code 1.
+template <class Work>
+int run_reporting_errors(Work&& work) {
+  try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  return 1;
+}
 
 /// `text` as a finite number, or UsageError naming `flag`.
 inline double parse_number(const std::string& flag, const std::string& text) {

@@ -165,13 +165,8 @@ int run(const tools::CliOptions& o) {
   core::PointBatch input = read_points(o, progress);
   const double read_s = seconds_since(t0);
 
-  core::ReconstructionOptions options;
-  options.mode = o.mode;
-  options.pocket_ratio = o.pocket_ratio;
-  options.pocket_k = o.pocket_k;
-  options.bubble_cells = o.bubble_cells;
+  core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.nested = o.nested;
-  if (o.open) options.thin_parts = core::ThinParts::convect;
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };
@@ -209,12 +204,5 @@ int main(int argc, char** argv) {
     std::puts("convect 0.1.0");
     return 0;
   }
-  try {
-    return run(options);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "error: out of memory\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-  }
-  return 1;
+  return tools::run_reporting_errors([&] { return run(options); });
 }

@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     std::fputs(help_text().c_str(), stdout);
     return 0;
   }
-  try {
+  return tools::run_reporting_errors([&] {
     if (!c.status_address.empty()) return print_status(c.status_address);
     tools::ProgressPrinter progress(!c.quiet);
     c.replay.on_progress = [&](const tools::ReplayProgress& p) {
@@ -144,10 +144,5 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(s.slices), static_cast<unsigned long long>(s.triangles),
                    static_cast<unsigned long long>(s.patches), s.stream_seconds, s.lag_median_s, s.lag_p99_s);
     return 0;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "error: out of memory\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-  }
-  return 1;
+  });
 }

@@ -138,6 +138,16 @@ std::string regime_flags_help() {
 )";
 }
 
+core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {
+  core::ReconstructionOptions o;
+  o.mode = f.mode;
+  o.pocket_ratio = f.pocket_ratio;
+  o.pocket_k = f.pocket_k;
+  o.bubble_cells = f.bubble_cells;
+  if (f.open) o.thin_parts = core::ThinParts::convect;
+  return o;
+}
+
 streaming::StreamOptions stream_options(const SharedFlags& f) {
   streaming::StreamOptions o;
   o.axis = f.axis;

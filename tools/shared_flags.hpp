@@ -46,6 +46,9 @@ std::string slicing_flags_help();
 /// Help lines for the streaming regime flags.
 std::string regime_flags_help();
 
+/// The in-core reconstruction's options under these flags (progress left to the caller).
+core::ReconstructionOptions reconstruction_options(const SharedFlags& f);
+
 /// The engine's options under these flags (the bounds are left to the caller).
 streaming::StreamOptions stream_options(const SharedFlags& f);
 
