@@ -96,7 +96,9 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void measure_spacing();
   bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
   bool has_scaffold(Cell_handle c) const;
+  bool settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const;
   void spread(std::size_t from, std::uint16_t mark, const std::optional<double>& horizon_at);
+  void spread_recent(std::size_t from, const std::optional<double>& horizon_at, std::vector<Cell_handle>& blocked);
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
   bool retirable(Vertex_handle v);
@@ -518,15 +520,44 @@ void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std
   }
 }
 
+bool StreamEngine::State::settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const {
+  // Final already at the bound of max_lag slices ago (the horizon): its decision has waited
+  // long enough.
+  return horizon_at && !dt.is_infinite(c) && future.final_threshold(dt, c) < *horizon_at;
+}
+
+void StreamEngine::State::spread_recent(std::size_t from, const std::optional<double>& horizon_at,
+                                        std::vector<Cell_handle>& blocked) {
+  // As spread(), for the chains that start at a cell not final yet in front of the horizon: they
+  // mark only the cells made final since the horizon; a cell settled longer ago that such a chain
+  // reaches goes to `blocked` (the forced rule of seal()).
+  for (std::size_t q = from; q < scratch.size(); ++q) {
+    Cell_handle t = scratch[q];
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle u = t->neighbor(i);
+      if ((u->info().bits & (kMark | kHorizonMark)) || !candidate(u) || certainly_closed(t, u)) continue;
+      if (settled_long_ago(u, horizon_at)) {
+        blocked.push_back(u);
+        continue;
+      }
+      u->info().bits |= kMark;
+      scratch.push_back(u);
+    }
+  }
+}
+
 void StreamEngine::State::seal() {
   // A final unswept cell is sealed (never to be swept) unless a chain of half-facets that are not
   // certainly closed links it to a cell that may still open it: a cell not final yet, or a swept
   // cell whose half-facet waits. Search that reachable set; the rest is sealed.
   // The bounded regime's forced rule: a cell beyond the horizon (beyond_horizon) is taken as it
   // stands, so a chain counts through it only when it comes from the waiting front (or from
-  // scaffolding, which is empty space to be swept). What the front cannot reach, the inside of a
-  // closed object whose big cells would wait for the object's end, is sealed by force, and the
-  // cells sealed so, which the exact rule would have kept waiting, are counted.
+  // scaffolding, which is empty space to be swept); and a cell final since before the horizon
+  // (settled_long_ago) counts only the chains from the waiting front, not those from the cells
+  // not final yet in front of the horizon. What the front cannot reach, the inside of a closed
+  // object whose big cells would wait for the object's end, or whose facets the density rule
+  // opens into one region reaching the newest slice, is sealed by force, and the cells sealed
+  // so, which the exact rule would have kept waiting, are counted.
   // In the exact regime the search, which costs the whole unsealed list, runs again only once the
   // cells made final since its last run number at least half that list (and at the end): what it
   // seals only comes later, and the cost stays linear in the stream where a closed object's
@@ -543,25 +574,39 @@ void StreamEngine::State::seal() {
     c->info().bits |= kMark;
     scratch.push_back(c);
   };
-  std::vector<Cell_handle> horizon_seeds;
+  std::vector<Cell_handle> horizon_seeds, recent_seeds;
   for (Cell_handle t : unsealed) {
-    bool horizon = false;
+    bool horizon = false, recent = false;
     for (int i = 0; i < 4 && !(t->info().bits & kMark); ++i) {
       Cell_handle n = t->neighbor(i);
       if (candidate(n) || (n->info().bits & kSealed) || certainly_closed(n, t)) continue;
       if (beyond_horizon(n, horizon_at)) {
         horizon = true;
-      } else {
+      } else if (convection->swept(n) || !horizon_at) {
         reach(t);
+      } else {
+        recent = true;
       }
     }
-    if (horizon && !(t->info().bits & kMark)) horizon_seeds.push_back(t);
+    if (t->info().bits & kMark) continue;
+    if (recent) recent_seeds.push_back(t);
+    if (horizon) horizon_seeds.push_back(t);
   }
   for (const core::HalfFacet& h : convection->pending_half_facets()) {
     Cell_handle u = h.hidden();
     if (!(u->info().bits & kMark) && beyond_horizon(u, horizon_at)) reach(u);
   }
   spread(0, kMark, horizon_at);
+  const std::size_t from_front = scratch.size();
+  for (Cell_handle t : recent_seeds) {
+    if (t->info().bits & kMark) continue;
+    if (settled_long_ago(t, horizon_at)) {
+      horizon_seeds.push_back(t);
+    } else {
+      reach(t);
+    }
+  }
+  spread_recent(from_front, horizon_at, horizon_seeds);
   // What only the horizon's cells could still open, one connected region at a time: sealed by
   // force unless the region holds scaffolding (empty space, to be swept: a sealed cell's facets
   // are output).

@@ -78,13 +78,18 @@ TEST(BoundedStream, ClosedTorusStaysClosedAndMatchesInCore) {
   }
 }
 
-TEST(BoundedStream, EmitsWhileStreamingWhereTheExactRegimeWaits) {
+class BoundedStreamOnCapsule : public ::testing::TestWithParam<double> {};
+
+TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   // A closed object: the exact regime can seal its inside only once it is complete; the bounded
-  // regime seals it by force behind the horizon, so patches arrive and vertices leave.
+  // regime seals it by force behind the horizon, so patches arrive and vertices leave. With the
+  // density rule the inside's large facets open, so the inside is one region reaching the newest
+  // slice: the cells final since before the horizon are sealed all the same.
+  const double ratio = GetParam();
   const auto points = sorted_along(random_on_capsule(6000, 22, 8.0, 0.5), Axis::x);
   const auto slices = equal_slices(points.size(), 60);
-  const PatchChecker exact = stream(points, slices, Axis::x, core::SurfaceMode::surface, 0, true, 0);
-  const PatchChecker bounded = stream(points, slices, Axis::x, core::SurfaceMode::surface, 0, true, 2);
+  const PatchChecker exact = stream(points, slices, Axis::x, core::SurfaceMode::surface, ratio, true, 0);
+  const PatchChecker bounded = stream(points, slices, Axis::x, core::SurfaceMode::surface, ratio, true, 2);
   EXPECT_LT(exact.before_finish, exact.triangles.size() / 10);
   EXPECT_GT(bounded.before_finish, bounded.triangles.size() * 8 / 10);
   EXPECT_GT(bounded.last_slice.forced_seals, 0u);
@@ -95,17 +100,20 @@ TEST(BoundedStream, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   EXPECT_LE(differing(bounded.triangles, exact.triangles), exact.triangles.size() / 1000);
 }
 
-class BoundedStreamOnDataset : public ::testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(PocketRatios, BoundedStreamOnCapsule, ::testing::Values(0.0, core::kDefaultPocketRatio));
+
+class BoundedStreamOnDataset : public ::testing::TestWithParam<std::tuple<const char*, double>> {};
 
 TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
   // The raw datasets are sparse (2k to 12k points) and 30 slices make the horizon short next to
-  // their features: forced decisions change a few percent of the triangles (measured 0.1% to 5%;
-  // dense scans of the same models 0.5% to 1.3%, see README "Bounded regime"), never the
-  // closedness or the orientation.
-  const auto points = sorted_along(dataset(GetParam()), Axis::x);
-  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, 0);
+  // their features: forced decisions change a few percent of the triangles (measured 0% to 7%;
+  // dense scans of the same models 0% at the default ratio, see README "Bounded regime"), never
+  // the closedness or the orientation.
+  const auto [name, ratio] = GetParam();
+  const auto points = sorted_along(dataset(name), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, ratio);
   const PatchChecker got =
-      stream(points, equal_slices(points.size(), 30), Axis::x, core::SurfaceMode::surface, 0, true, 2);
+      stream(points, equal_slices(points.size(), 30), Axis::x, core::SurfaceMode::surface, ratio, true, 2);
   const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.inconsistent_edges, 0u);
@@ -115,10 +123,16 @@ TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
   // Forced sealing happened, and bubbles were still found and dropped beside it.
   EXPECT_GT(got.stats.forced_seals, 0u);
   EXPECT_GT(got.stats.bubble_triangles, 0u);
+  // Vertices left while the stream went on, the density rule's large regions (which reach the
+  // newest slice) included: measured 59% to 91% of the points held at the peak; the shark at the
+  // default ratio held them all before the cells settled behind the horizon were sealed by force.
+  EXPECT_LT(got.stats.peak_vertices, points.size() * 95 / 100);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, BoundedStreamOnDataset,
-                         ::testing::Values("triceratops.off", "knot2.off", "mech-holes-shark.off", "kitten.xyz"));
+                         ::testing::Combine(::testing::Values("triceratops.off", "knot2.off", "mech-holes-shark.off",
+                                                              "kitten.xyz"),
+                                            ::testing::Values(0.0, core::kDefaultPocketRatio)));
 
 }  // namespace
 }  // namespace convect::test
