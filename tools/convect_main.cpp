@@ -139,9 +139,17 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.output_format = format;
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
-  const streaming::FileStreamStats s = streaming::stream_file(so, [&](const core::Progress& p) {
-    progress.report(p, std::string(p.stage) == "stream" ? "points" : "bytes");  // first pass, sort: bytes
-  });
+  const streaming::FileStreamStats s = streaming::stream_file(
+      so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort
+      [&](const streaming::SliceProgress& p) {
+        char detail[160];
+        std::snprintf(detail, sizeof detail, "  slice %llu, %llu patches, %llu triangles, band %llu vertices, %llu MB",
+                      static_cast<unsigned long long>(p.engine.slices), static_cast<unsigned long long>(p.patches),
+                      static_cast<unsigned long long>(p.engine.triangles),
+                      static_cast<unsigned long long>(p.engine.vertices),
+                      static_cast<unsigned long long>(tools::rss_bytes() >> 20));
+        progress.report({"stream", p.points_read, p.total_points ? p.total_points : p.points_read}, "points", detail);
+      });
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
   warn_if_open(o, s.engine.thin_facets - s.engine.thin_kept, s.engine.triangles);
   if (!o.quiet)

@@ -13,7 +13,8 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 }  // namespace
 
-FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCallback& progress) {
+FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCallback& progress,
+                            const SliceProgressCallback& after_slice) {
   FileStreamStats stats;
   SliceSource source(o.source, progress);
   stats.first_pass_seconds = source.first_pass_seconds();
@@ -29,10 +30,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   Slice slice;
   while (source.next(slice)) {
     writer.take(engine.add_slice(slice.points, slice.next_lower_bound, slice.ids.empty() ? nullptr : &slice.ids));
-    if (progress) {
-      const std::uint64_t read = source.points_read();
-      progress({"stream", read, source.total_points() ? source.total_points() : read});
-    }
+    if (after_slice) after_slice({source.points_read(), source.total_points(), writer.patches(), engine.stats()});
   }
   writer.take(engine.finish());
   stats.points_dropped = source.points_dropped();

@@ -3,6 +3,7 @@
 // section 3.2): a SliceSource cuts the file into slices, and patches go to a PatchWriter as they
 // arrive.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "convect/core/mesh_io.hpp"
@@ -19,6 +20,15 @@ struct FileStreamOptions {
   /// The engine's options; the bounds and the axis come from `source`.
   StreamOptions stream;
 };
+
+/// Where a stream stands after a slice, for progress reports.
+struct SliceProgress {
+  std::uint64_t points_read = 0;
+  std::uint64_t total_points = 0;  // 0 when not known (a file read in one pass)
+  std::uint64_t patches = 0;
+  const StreamStats& engine;       // vertices held now: the active band
+};
+using SliceProgressCallback = std::function<void(const SliceProgress&)>;
 
 struct FileStreamStats {
   StreamStats engine;
@@ -37,7 +47,8 @@ struct FileStreamStats {
 /// along the axis. Throws core::InputError for an unreadable file, SliceError for a point
 /// outside a given box, core::OutputError when the output or the temporary files cannot be
 /// written; nothing is left under `o.output`, and no temporary file, on failure. `progress`
-/// hears "first pass" and "sort" (bytes) and "stream" (points).
-FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCallback& progress);
+/// hears "first pass" and "sort" (bytes); `after_slice`, when set, hears every slice.
+FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCallback& progress,
+                            const SliceProgressCallback& after_slice = {});
 
 }  // namespace convect::streaming
