@@ -26,8 +26,8 @@ streaming (paper 001):
   --stream              reconstruct slice by slice along the sweep axis, writing patches as
                         they become certain; an INPUT not sorted along the axis is first
                         sorted out of core (zstd-compressed runs in --tmp-dir)
-)" + regime_flags_help() + slicing_flags_help() + R"(  --evict               free the vertices no pending decision can reach (less memory, more
-                        time; see README "Eviction")
+)" + regime_flags_help() + slicing_flags_help() + R"(  --evict               with --exact: free the vertices no pending decision can reach (less
+                        memory, more time; the bounded regime always does; README "Eviction")
   --quiet               no progress on stderr
   --help                this text
   --version             the version

@@ -128,13 +128,14 @@ std::string slicing_flags_help() {
 }
 
 std::string regime_flags_help() {
-  return R"(  --exact               exact regime (default): decisions wait as long as they must, and
-                        the output equals the in-core one triangle for triangle (memory as
-                        the geometry demands)
-  --max-lag N           bounded regime: a decision still waiting N slices (and at least 2% of
-                        the box's diagonal) after its region was loaded is forced, by
-                        refinement with scaffolding points or by sealing; memory follows the
-                        active band; counted in --stats (see README "Bounded regime")
+  return R"(  --max-lag N           bounded regime (default 2): a decision still waiting N slices (and
+                        at least 2% of the box's diagonal) after its region was loaded is
+                        forced, by refinement with scaffolding points or by sealing; memory
+                        follows the active band; counted in --stats (see README "Bounded
+                        regime")
+  --exact               exact regime: decisions wait as long as they must, and the output
+                        equals the in-core one triangle for triangle (memory as the geometry
+                        demands: a closed object stays until its end)
 )";
 }
 

@@ -29,9 +29,8 @@ struct SharedFlags {
   std::string tmp_dir;
   std::uint64_t memory_limit_mb = 1024;
   double min_spacing = 0;
-  /// The streaming regime: 0 exact (the default until the bounded one meets its targets, see
-  /// README "Bounded regime"), N > 0 bounded with a horizon of N slices.
-  unsigned max_lag = 0;
+  /// The streaming regime: N > 0 bounded with a horizon of N slices (the default), 0 exact.
+  unsigned max_lag = streaming::kDefaultMaxLag;
 };
 
 /// When args.current() is a shared flag, consumes it (and its value) into `f` and returns true.

@@ -53,7 +53,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   o.mode = p.raw() ? core::SurfaceMode::raw : core::SurfaceMode::surface;
   if (p.has_pocket_ratio()) o.pocket_ratio = p.pocket_ratio();
   o.pocket_k = p.pocket_k() == 0 ? 4 : static_cast<int>(p.pocket_k());
-  o.max_lag = p.max_lag();
+  if (p.has_max_lag()) o.max_lag = p.max_lag();
   if (p.has_bubble_cells()) o.bubble_cells = p.bubble_cells();
   if (p.open()) o.thin_parts = core::ThinParts::convect;
   return o;

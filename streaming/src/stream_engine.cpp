@@ -117,7 +117,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
 
   /// With the density rule on, the vertices that stay keep their distances to the evicted ones
   /// they may still need (StreamingDensity::keep_leaving_neighbours).
-  bool evicting() const { return options.evict; }
+  bool evicting() const { return options.evict || bounded(); }
   bool bounded() const { return options.max_lag > 0; }
   /// `--open`: thin facets are held until the end (held_sheets.hpp).
   bool holding() const {

@@ -306,7 +306,7 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
     EXPECT_EQ(r.accepted->parameters().raw(), k.raw);
     EXPECT_EQ(r.accepted->parameters().pocket_ratio(), k.pocket_ratio);
     EXPECT_EQ(r.accepted->parameters().pocket_k(), 4u);
-    EXPECT_EQ(r.accepted->parameters().max_lag(), 0u);  // exact
+    EXPECT_EQ(r.accepted->parameters().max_lag(), 2u);  // bounded by default
     EXPECT_EQ(r.accepted->parameters().bubble_cells(), core::kDefaultBubbleCells);
     EXPECT_GT(r.accepted->limits().max_frame_bytes(), 0u);
     EXPECT_EQ(r.accepted->compress(), k.compress);

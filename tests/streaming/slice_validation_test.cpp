@@ -16,6 +16,7 @@ streaming::StreamOptions unit_box_options() {
   o.bounds = {{-1, -1, -1}, {1, 1, 1}};
   o.axis = streaming::Axis::z;
   o.mode = core::SurfaceMode::raw;
+  o.max_lag = 0;  // exact: the streamed result is compared with the in-core one
   return o;
 }
 

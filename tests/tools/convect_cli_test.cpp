@@ -259,11 +259,11 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   EXPECT_NE(s.str().find("\"slices\": 11"), std::string::npos) << s.str();  // 1000 points by 100, and finish
 }
 
-TEST(ConvectCliStream, RegimeIsExactByDefaultAndReported) {
+TEST(ConvectCliStream, RegimeIsBoundedByDefaultAndReported) {
   TempDir dir;
   const std::string in = sorted_torus_xyz(dir);
   for (const auto& [flags, expected] : std::vector<std::pair<std::string, std::string>>{
-           {"", "\"regime\": \"exact\",\n  \"max_lag\": 0,"},
+           {"", "\"regime\": \"bounded\",\n  \"max_lag\": 2,"},
            {"--max-lag 5", "\"regime\": \"bounded\",\n  \"max_lag\": 5,"},
            {"--exact", "\"regime\": \"exact\",\n  \"max_lag\": 0,"}}) {
     const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --quiet --stream --slice-points 50 " + flags +

@@ -69,8 +69,9 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, con
 }
 
 void orient_sheets(std::vector<IdTriangle>& sheets) {
-  // In the order of sorted vertex ids, whatever order and rotation the facets come in, so that
-  // the result depends on the facets only (the streaming engine gathers them in another order).
+  // In the order of sorted vertex ids, whatever order, rotation and orientation the facets come
+  // in, so that the result depends on the facets' vertices only (the streaming engine gathers
+  // them in another order, and in the bounded regime from cells with scaffolding behind them).
   auto sorted = [](IdTriangle t) {
     std::sort(t.begin(), t.end());
     return t;
@@ -90,6 +91,7 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
   for (std::uint32_t root = 0; root < sheets.size(); ++root) {
     if (done[root]) continue;
     done[root] = true;
+    sheets[root] = sorted(sheets[root]);
     queue.assign(1, root);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const IdTriangle t = sheets[queue[q]];

@@ -82,12 +82,14 @@ TEST(ThinParts, SurvivorsAreTheDefinitionsFixpoint) {
 }
 
 TEST(ThinParts, SheetsAreOrientedConsistently) {
-  // Two triangles of a square traversing their shared edge the same way: one is flipped, the one
-  // with the smaller vertex id keeps its orientation.
-  std::vector<IdTriangle> square{{0, 1, 2}, {1, 2, 3}};
-  core::orient_sheets(square);
-  EXPECT_EQ(square[0], (IdTriangle{0, 1, 2}));
-  EXPECT_EQ(square[1], (IdTriangle{1, 3, 2}));
+  // Two triangles of a square traversing their shared edge the same way: one is flipped; the one
+  // with the smaller vertex ids takes them in increasing order, whatever way it came.
+  for (const IdTriangle first : {IdTriangle{0, 1, 2}, IdTriangle{2, 1, 0}}) {
+    std::vector<IdTriangle> square{{1, 2, 3}, first};
+    core::orient_sheets(square);
+    EXPECT_EQ(square[0], (IdTriangle{0, 1, 2}));
+    EXPECT_EQ(square[1], (IdTriangle{1, 3, 2}));
+  }
   // A random sheet's thin facets, written with arbitrary orientations by the raw result.
   const std::vector<Vec3> points = random_patch(800, 4, 0.01);
   std::vector<IdTriangle> thin, surface;

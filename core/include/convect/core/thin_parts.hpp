@@ -36,8 +36,9 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, con
 
 /// Sorts `sheets` by their sorted vertex ids and orients them consistently: across every edge
 /// exactly two of them share, the two traverse it in opposite directions where the sheet allows
-/// (a Moebius band does not). Each connected sheet keeps the orientation of its first facet in
-/// that order, so the result does not depend on the order or rotation the facets come in.
+/// (a Moebius band does not). Each connected sheet takes the orientation of its first facet in
+/// that order with its ids increasing, so the result does not depend on the order, rotation or
+/// orientation the facets come in.
 void orient_sheets(std::vector<IdTriangle>& sheets);
 
 }  // namespace convect::core

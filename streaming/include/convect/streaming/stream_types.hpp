@@ -21,6 +21,10 @@ struct Box {
 };
 
 /// Everything a stream is opened with.
+/// The default horizon of the bounded regime, in slices (chosen by measurement: README "Bounded
+/// regime").
+constexpr unsigned kDefaultMaxLag = 2;
+
 struct StreamOptions {
   /// No point of the stream lies outside this box.
   Box bounds;
@@ -34,13 +38,14 @@ struct StreamOptions {
   core::ThinParts thin_parts = core::ThinParts::drop;
   /// Surface mode: the largest bubble in cells (core/bubbles.hpp); 0 keeps bubbles.
   std::size_t bubble_cells = core::kDefaultBubbleCells;
-  /// Free the vertices and cells no pending decision can reach (see README "Eviction": it
-  /// saves memory at a cost in time that the exact regime does not repay yet, hence off).
+  /// Free the vertices and cells no pending decision can reach (see README "Eviction") in the
+  /// exact regime too: it saves memory at a cost in time that the exact regime, where a closed
+  /// object stays until its end, does not repay yet. The bounded regime always evicts.
   bool evict = false;
   /// 0: the exact regime, where a decision waits as long as it must. N > 0: the bounded regime,
   /// where a decision still waiting N slices after the region it lies in was loaded is forced by
-  /// refinement with scaffolding points (see README "Bounded regime").
-  unsigned max_lag = 0;
+  /// refinement with scaffolding points or by sealing (see README "Bounded regime").
+  unsigned max_lag = kDefaultMaxLag;
 };
 
 /// A vertex announced by a patch: its id is the index of its point in the stream (the first
