@@ -28,6 +28,7 @@ using core::Vertex_handle;
 constexpr std::uint16_t kSealed = Convection::kSealed;
 constexpr std::uint16_t kMark = 1u << 11;        // scratch: reachable in the sealing search
 constexpr std::uint16_t kHorizonMark = 1u << 13; // scratch: reachable only from beyond the horizon
+constexpr std::uint16_t kRefused = 1u << 15;     // refinement refused its points: not tried again
 
 // Vertex flags.
 constexpr std::uint8_t kAnnounced = 1;  // sent in some patch's new_vertices
@@ -284,7 +285,7 @@ void StreamEngine::State::refine() {
     ordered.clear();
     for (const core::HalfFacet& h : convection->pending_half_facets()) {
       Cell_handle t = h.hidden();
-      if (dt.is_infinite(t) || convection->final(t) || (t->info().bits & kMark)) continue;
+      if (dt.is_infinite(t) || convection->final(t) || (t->info().bits & (kMark | kRefused))) continue;
       std::array<core::Point, 4> key;
       for (int k = 0; k < 4; ++k) key[k] = t->vertex(k)->point();
       if (std::none_of(key.begin(), key.end(), [&](const core::Point& q) { return coord(q, options.axis) < target; }))
@@ -320,6 +321,9 @@ void StreamEngine::State::refine() {
       const double keep = std::max(clearance, 2 * spacing);
       if (!p || !acceptable(*p, t, keep)) p = inner_refinement_point(t, entered, scaffold_box);
       if (!p || !acceptable(*p, t, keep)) {
+        // What refused the points stays while t does: a swept or sealed cell in conflict stays
+        // (refinement never destroys one), and points only come closer.
+        t->info().bits |= kRefused;
         ++stats.refinement_refused;
         continue;
       }

@@ -34,7 +34,7 @@ struct VertexInfo {
 /// bit 8: swept; bit 9: final (no later point can conflict with the cell);
 /// bit 10: sealed (streaming): final, unswept and never to be swept, see Convection::kSealed;
 /// in-core, in_bubble() marks with it the cells of regions too large to be bubbles;
-/// bit 11 and bit 13: left to the streaming engine (scratch marks);
+/// bits 11, 13 and 15: left to the streaming engine (scratch marks, refinement refused);
 /// bit 14: in a bubble, an unswept region the default surface drops (Convection::kBubble);
 /// bit 12 (kFreshCell): set on construction, cleared by Convection's constructor and by the
 /// streaming engine when it first sees the cell, so that the cells made by an operation can be
