@@ -102,10 +102,9 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void spread_recent(std::size_t from, const std::optional<double>& horizon_at, std::vector<Cell_handle>& blocked);
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
-  bool retirable(Vertex_handle v);
+  bool retirable(Vertex_handle v, const std::vector<Cell_handle>& around) const;
   bool decided(Cell_handle c, int i) const;
   bool dead(Cell_handle c) const;
-  bool evictable(Vertex_handle v);
   void evict();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
   void touch(Vertex_handle v);
@@ -753,12 +752,10 @@ bool StreamEngine::State::decided(Cell_handle c, int i) const {
   return convection->swept(n) ? convection->rejected(n, n->index(c)) : (n->info().bits & kSealed) != 0;
 }
 
-bool StreamEngine::State::retirable(Vertex_handle v) {
+bool StreamEngine::State::retirable(Vertex_handle v, const std::vector<Cell_handle>& around) const {
   // No later triangle uses v when every cell around it is final and swept or sealed, and every
   // facet through it between a swept cell and another cell is decided.
-  scratch.clear();
-  dt.incident_cells(v, std::back_inserter(scratch));
-  for (Cell_handle c : scratch) {
+  for (Cell_handle c : around) {
     if (!convection->final(c)) return false;
     if (c->info().bits & kSealed) continue;
     if (!convection->swept(c)) return false;
@@ -784,12 +781,6 @@ bool StreamEngine::State::dead(Cell_handle c) const {
     if (!convection->swept(n) || !convection->rejected(n, n->index(c))) return false;
   }
   return true;
-}
-
-bool StreamEngine::State::evictable(Vertex_handle v) {
-  scratch.clear();
-  dt.incident_cells(v, std::back_inserter(scratch));
-  return std::all_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return dead(c); });
 }
 
 void StreamEngine::State::evict() {
@@ -900,8 +891,10 @@ void StreamEngine::State::retire() {
   for (Vertex_handle v : recheck) {
     std::uint8_t& f = v->info().flags;
     f &= ~kQueued;
+    scratch.clear();
+    dt.incident_cells(v, std::back_inserter(scratch));
     if (!v->info().scaffold && !(f & kRetired)) {
-      if (!retirable(v)) continue;
+      if (!retirable(v, scratch)) continue;
       f |= kRetired;
       ++stats.retired_vertices;
       if (f & kAnnounced) {
@@ -912,7 +905,9 @@ void StreamEngine::State::retire() {
         }
       }
     }
-    if (evicting() && !(f & kEvicting) && evictable(v)) {
+    // Evictable: every cell around v is dead.
+    if (evicting() && !(f & kEvicting) &&
+        std::all_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return dead(c); })) {
       f |= kEvicting;
       to_evict.push_back(v);
     }
