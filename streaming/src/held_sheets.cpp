@@ -2,7 +2,8 @@
 
 namespace convect::streaming {
 
-void HeldSheets::add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced) {
+void HeldSheets::add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
+                          std::uint32_t newest_arrival) {
   core::IdTriangle t;
   for (int k = 0; k < 3; ++k) {
     t[k] = static_cast<std::uint32_t>(vertices[k].id);
@@ -10,6 +11,7 @@ void HeldSheets::add_thin(const std::array<PatchVertex, 3>& vertices, const std:
     v.announced = v.announced || announced[k];
   }
   thin_.push_back(t);
+  arrival_.push_back(newest_arrival);
 }
 
 void HeldSheets::add_surface(const std::array<std::uint64_t, 3>& ids) {
@@ -17,12 +19,15 @@ void HeldSheets::add_surface(const std::array<std::uint64_t, 3>& ids) {
                       static_cast<std::uint32_t>(ids[2])});
 }
 
-std::uint64_t HeldSheets::finish(Patch& patch) {
+std::uint64_t HeldSheets::finish(Patch& patch, const std::function<void(std::uint32_t)>& on_kept) {
   const std::vector<bool> kept =
       core::surviving_thin_facets(thin_, surface_, [&](std::uint32_t id) { return vertices_.at(id).position; });
   std::vector<core::IdTriangle> sheets;
-  for (std::size_t i = 0; i < thin_.size(); ++i)
-    if (kept[i]) sheets.push_back(thin_[i]);
+  for (std::size_t i = 0; i < thin_.size(); ++i) {
+    if (!kept[i]) continue;
+    sheets.push_back(thin_[i]);
+    on_kept(arrival_[i]);
+  }
   core::orient_sheets(sheets);
   std::vector<std::uint64_t> announced_now;
   for (const core::IdTriangle& t : sheets) {

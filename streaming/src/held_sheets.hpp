@@ -6,6 +6,7 @@
 // share with thin facets), and the retirement of announced vertices that held facets use.
 // Memory: the thin sheets plus 12 bytes per surface triangle, not the triangulation.
 #include <cstdint>
+#include <functional>
 #include <unordered_map>
 #include <vector>
 
@@ -16,8 +17,10 @@ namespace convect::streaming {
 
 class HeldSheets {
  public:
-  /// A thin facet, its vertices as (id, position) and whether each was announced already.
-  void add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced);
+  /// A thin facet, its vertices as (id, position), whether each was announced already, and the
+  /// slice that brought the newest of them.
+  void add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
+                std::uint32_t newest_arrival);
   void add_surface(const std::array<std::uint64_t, 3>& ids);
   /// True when a held facet uses vertex `id`.
   bool holds(std::uint64_t id) const { return vertices_.count(id) != 0; }
@@ -26,8 +29,9 @@ class HeldSheets {
   /// Vertex `id`, held and announced, retires: after the held facets are decided.
   void defer_retirement(std::uint64_t id) { deferred_.push_back(id); }
   /// At the end of the stream: the surviving facets, oriented, into `patch` (announcing their
-  /// vertices), then the retirements held back. Returns the facets kept.
-  std::uint64_t finish(Patch& patch);
+  /// vertices), then the retirements held back; `kept` hears the newest arrival of each facet
+  /// kept. Returns the facets kept.
+  std::uint64_t finish(Patch& patch, const std::function<void(std::uint32_t)>& kept);
 
  private:
   struct Vertex {
@@ -35,6 +39,7 @@ class HeldSheets {
     bool announced;
   };
   std::vector<core::IdTriangle> thin_, surface_;
+  std::vector<std::uint32_t> arrival_;  // of thin_
   std::unordered_map<std::uint64_t, Vertex> vertices_;
   std::vector<std::uint64_t> deferred_;
 };

@@ -5,6 +5,7 @@
 #include <deque>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -107,6 +108,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   bool dead(Cell_handle c) const;
   void evict();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
+  /// Counts an emitted triangle whose newest vertex came with slice `newest_arrival`.
+  void count_lag(std::uint32_t newest_arrival);
   void touch(Vertex_handle v);
   void touch_cell(Cell_handle c);
   void touch_facet(const core::HalfFacet& h);
@@ -145,6 +148,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::vector<Cell_handle> scratch;
   std::vector<Cell_handle> region;  // the cells of one region classify_region searched
   HeldSheets held;
+  /// Emitted triangles by emission lag: lags[k] triangles came k slices after their newest vertex.
+  std::vector<std::uint64_t> lags;
   /// Final cells in the triangulation, those left by evictions included.
   std::size_t final_alive = 0;
   // Bounded regime.
@@ -722,7 +727,8 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
       vertices[k] = {triangle[k]->info().id, {p.x(), p.y(), p.z()}};
       announced[k] = (triangle[k]->info().flags & kAnnounced) != 0;
     }
-    held.add_thin(vertices, announced);
+    held.add_thin(vertices, announced,
+                  std::max({triangle[0]->info().slice, triangle[1]->info().slice, triangle[2]->info().slice}));
     return;
   }
   std::array<std::uint64_t, 3> ids;
@@ -736,7 +742,14 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
   }
   patch.triangles.push_back(ids);
   ++stats.triangles;
+  count_lag(std::max({triangle[0]->info().slice, triangle[1]->info().slice, triangle[2]->info().slice}));
   if (holding()) held.add_surface(ids);
+}
+
+void StreamEngine::State::count_lag(std::uint32_t newest_arrival) {
+  const std::uint64_t lag = stats.slices - newest_arrival;
+  if (lag >= lags.size()) lags.resize(lag + 1, 0);
+  ++lags[lag];
 }
 
 bool StreamEngine::State::decided(Cell_handle c, int i) const {
@@ -941,10 +954,13 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
   State& s = *state_;
   s.validate(points, next_lower_bound, ids);
   if (s.bounded()) s.remove_scaffold_above();
+  const std::size_t known = s.created.size();
   s.stats.duplicates_merged +=
       core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
   s.stats.points += points.size();
   ++s.stats.slices;
+  for (std::size_t i = known; i < s.created.size(); ++i)
+    s.created[i]->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(s.stats.slices, UINT32_MAX));
   if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing();
   s.bound = next_lower_bound;
   s.future.raise(next_lower_bound);
@@ -969,7 +985,7 @@ Patch StreamEngine::finish() {
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
                            std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()));
   if (s.holding()) {
-    const std::uint64_t kept = s.held.finish(s.patch);
+    const std::uint64_t kept = s.held.finish(s.patch, [&](std::uint32_t arrival) { s.count_lag(arrival); });
     s.stats.thin_kept += kept;
     s.stats.triangles += kept;
   }
@@ -984,6 +1000,16 @@ StreamStats StreamEngine::stats() const {
   out.forced_decisions = state_->convection ? state_->convection->counts().scaffold_tests : 0;
   out.pending_half_facets = state_->convection ? state_->convection->pending() : 0;
   out.unsealed_cells = state_->unsealed.size();
+  // The median and the largest emission lag.
+  const std::vector<std::uint64_t>& lags = state_->lags;
+  const std::uint64_t counted = std::accumulate(lags.begin(), lags.end(), std::uint64_t{0});
+  std::uint64_t below = 0;
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    if (lags[k] == 0) continue;
+    out.lag_max = k;
+    if (2 * below < counted && 2 * (below + lags[k]) >= counted) out.lag_median = k;
+    below += lags[k];
+  }
   const State& s = *state_;
   out.memory_bytes = s.dt.tds().cells().capacity() * sizeof(core::Delaunay::Cell) +
                      s.dt.tds().vertices().capacity() * sizeof(core::Delaunay::Vertex) +

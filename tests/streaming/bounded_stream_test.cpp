@@ -98,6 +98,11 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   EXPECT_EQ(exact.stats.forced_seals + exact.stats.forced_decisions + exact.stats.scaffold_inserted, 0u);
   expect_closed_manifold(bounded, 2);
   EXPECT_LE(differing(bounded.triangles, exact.triangles), exact.triangles.size() / 1000);
+  // Triangles come a few slices after their points (measured median 2, max 7 of 61 slices) where
+  // the exact regime holds most of them to the end (median 27).
+  EXPECT_LE(bounded.stats.lag_median, 3u);
+  EXPECT_LE(bounded.stats.lag_max, 10u);
+  EXPECT_GE(exact.stats.lag_median, 20u);
 }
 
 INSTANTIATE_TEST_SUITE_P(PocketRatios, BoundedStreamOnCapsule, ::testing::Values(0.0, core::kDefaultPocketRatio));

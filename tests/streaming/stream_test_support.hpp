@@ -61,6 +61,9 @@ struct PatchChecker {
   std::multiset<Triangle> triangles;
   std::size_t before_finish = 0;
   streaming::StreamStats last_slice, stats;  // after the last slice, after finish()
+  /// The slice (from 1) that brought each point, by id, when known; then `lags` collects, for
+  /// every triangle, the slices from its newest vertex's to its patch's.
+  std::vector<std::uint64_t> arrival, lags;
 
   void take(const streaming::Patch& p) {
     for (const auto& v : p.new_vertices) {
@@ -74,6 +77,8 @@ struct PatchChecker {
         EXPECT_EQ(retired.count(t[k]), 0u) << "triangle uses retired vertex " << t[k];
         c[k] = {it->second.x, it->second.y, it->second.z};
       }
+      if (!arrival.empty())
+        lags.push_back(p.slices - std::max({arrival.at(t[0]), arrival.at(t[1]), arrival.at(t[2])}));
       const Triangle key = canonical(c);
       EXPECT_EQ(triangles.count(key), 0u) << "triangle emitted twice";
       triangles.insert(key);
@@ -112,6 +117,8 @@ inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<st
   for (std::size_t size : sizes) {
     const std::size_t end = std::min(points.size(), at + size);
     std::vector<Vec3> slice(points.begin() + at, points.begin() + end);
+    checker.arrival.resize(end);
+    std::fill(checker.arrival.begin() + at, checker.arrival.end(), engine.stats().slices + 1);
     at = end;
     if (at < points.size()) bound = coord(points[at], axis);
     checker.take(engine.add_slice(slice, bound));
@@ -123,6 +130,12 @@ inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<st
   EXPECT_EQ(checker.retired.size(), checker.announced.size()) << "finish leaves vertices unretired";
   checker.stats = engine.stats();
   EXPECT_EQ(checker.stats.triangles, checker.triangles.size());
+  // The emission lag, by its definition: the median and the largest over the triangles.
+  std::sort(checker.lags.begin(), checker.lags.end());
+  if (!checker.lags.empty()) {
+    EXPECT_EQ(checker.stats.lag_median, checker.lags[(checker.lags.size() - 1) / 2]);
+    EXPECT_EQ(checker.stats.lag_max, checker.lags.back());
+  }
   return checker;
 }
 

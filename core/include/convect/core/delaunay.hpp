@@ -25,6 +25,8 @@ struct VertexInfo {
   /// A scaffolding point of the streaming engine's bounded regime (paper 001 section 3.2), not a
   /// sample: no output uses it, and the convection sees through it (see Convection::openable).
   bool scaffold = false;
+  /// Streaming: the slice that brought the point (1 for the first), for the emission lag.
+  std::uint32_t slice = 0;
   double squared_rho = std::numeric_limits<double>::quiet_NaN();
 };
 

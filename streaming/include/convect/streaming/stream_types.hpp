@@ -93,6 +93,10 @@ struct StreamStats {
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
   std::uint64_t memory_bytes = 0;        // estimated: the triangulation's storage and the queues
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
+  /// Emission lag of the triangles so far: the slices from the one that brought a triangle's
+  /// newest vertex to the one whose patch holds it (finish() counts as a slice), median and max.
+  std::uint64_t lag_median = 0;
+  std::uint64_t lag_max = 0;
   // Bounded regime.
   std::uint64_t scaffold_points = 0;     // in the triangulation now, the box corners included
   std::uint64_t scaffold_inserted = 0;   // refinement points inserted so far
