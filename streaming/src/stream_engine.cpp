@@ -529,16 +529,20 @@ void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std
 }
 
 bool StreamEngine::State::settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const {
-  // Final already at the bound of max_lag slices ago (the horizon): its decision has waited
-  // long enough.
-  return horizon_at && !dt.is_infinite(c) && future.final_threshold(dt, c) < *horizon_at;
+  // Loaded max_lag slices ago: every vertex lies behind the horizon, so the decision on the cell
+  // has been relevant that long.
+  if (!horizon_at || dt.is_infinite(c)) return false;
+  for (int k = 0; k < 4; ++k)
+    if (coord(c->vertex(k)->point(), options.axis) >= *horizon_at) return false;
+  return true;
 }
 
 void StreamEngine::State::spread_recent(std::size_t from, const std::optional<double>& horizon_at,
                                         std::vector<Cell_handle>& blocked) {
-  // As spread(), for the chains that start at a cell not final yet in front of the horizon: they
-  // mark only the cells made final since the horizon; a cell settled longer ago that such a chain
-  // reaches goes to `blocked` (the forced rule of seal()).
+  // As spread(), for the chains that start in front of the horizon (at a cell not final yet, or
+  // at a swept cell whose half-facet waits for a rho): they mark only the cells that reach in
+  // front of the horizon; a cell loaded longer ago that such a chain reaches goes to `blocked`
+  // (the forced rule of seal()).
   for (std::size_t q = from; q < scratch.size(); ++q) {
     Cell_handle t = scratch[q];
     for (int i = 0; i < 4; ++i) {
@@ -560,9 +564,10 @@ void StreamEngine::State::seal() {
   // cell whose half-facet waits. Search that reachable set; the rest is sealed.
   // The bounded regime's forced rule: a cell beyond the horizon (beyond_horizon) is taken as it
   // stands, so a chain counts through it only when it comes from the waiting front (or from
-  // scaffolding, which is empty space to be swept); and a cell final since before the horizon
-  // (settled_long_ago) counts only the chains from the waiting front, not those from the cells
-  // not final yet in front of the horizon. What the front cannot reach, the inside of a closed
+  // scaffolding, which is empty space to be swept); and a cell loaded before the horizon
+  // (settled_long_ago) counts only the chains from the waiting front's cells beyond the horizon,
+  // not those that start in front of it (at a cell not final yet, or at a swept cell whose
+  // half-facet toward a final cell waits for a rho, which is not final only near the bound). What the front cannot reach, the inside of a closed
   // object whose big cells would wait for the object's end, or whose facets the density rule
   // opens into one region reaching the newest slice, is sealed by force, and the cells sealed
   // so, which the exact rule would have kept waiting, are counted.
@@ -590,7 +595,7 @@ void StreamEngine::State::seal() {
       if (candidate(n) || (n->info().bits & kSealed) || certainly_closed(n, t)) continue;
       if (beyond_horizon(n, horizon_at)) {
         horizon = true;
-      } else if (convection->swept(n) || !horizon_at) {
+      } else if (!horizon_at) {
         reach(t);
       } else {
         recent = true;
