@@ -835,7 +835,13 @@ void StreamEngine::State::evict() {
     density.keep_leaving_neighbours([](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; });
   // The cells that lists name, to find again.
   std::unordered_map<Cell_handle, Cell_handle> moved;
-  auto old_of = [&](Vertex_handle w) { return next.is_infinite(w) ? dt.infinite_vertex() : old_vertex.at(w->point()); };
+  std::unordered_map<Vertex_handle, Vertex_handle> old_of_new;
+  old_of_new.reserve(kept + 1);
+  old_of_new.emplace(next.infinite_vertex(), dt.infinite_vertex());
+  for (auto v = next.finite_vertices_begin(); v != next.finite_vertices_end(); ++v)
+    old_of_new.emplace(v, old_vertex.at(v->point()));
+  old_vertex = {};
+  auto old_of = [&](Vertex_handle w) { return old_of_new.at(w); };
   // seal() may not have pruned the list since cells in it were swept (and may go now).
   unsealed.erase(std::remove_if(unsealed.begin(), unsealed.end(), [&](Cell_handle c) { return !candidate(c); }),
                  unsealed.end());
@@ -846,25 +852,13 @@ void StreamEngine::State::evict() {
   for (const core::HalfFacet& h : convection->pending_half_facets()) moved.emplace(h.cell, Cell_handle());
   waiting.clear();
   final_alive = 0;
-  for (auto c = next.all_cells_begin(); c != next.all_cells_end(); ++c) {
-    // is_cell walks the cells around its first vertex: start from the vertex of smallest expected
-    // degree, a sample, else a refinement point, else a corner, never the infinite vertex.
-    auto rank = [&](Vertex_handle w) {
-      return next.is_infinite(w) ? 3 : !w->info().scaffold ? 0 : (w->info().flags & kCorner) ? 2 : 1;
-    };
-    int first = 0;
-    for (int k = 1; k < 4; ++k)
-      if (rank(c->vertex(k)) < rank(c->vertex(first))) first = k;
-    Vertex_handle w[4];
-    int at[4] = {0, 0, 0, 0}, i[4];
-    for (int m = 0; m < 4; ++m) w[m] = old_of(c->vertex((first + m) & 3));
-    Cell_handle old;
-    const bool found = dt.tds().is_cell(w[0], w[1], w[2], w[3], old, at[0], at[1], at[2], at[3]);
-    for (int m = 0; m < 4; ++m) i[(first + m) & 3] = at[m];
-    if (!found) {
-      c->info().bits = core::Convection::kFinal | kSealed;  // a filler
+  // A new cell takes the state of the old cell with its vertices (i[k]: the old index of new
+  // vertex k); a cell with none is a filler.
+  auto adopt = [&](Cell_handle c, Cell_handle old, const int* i) {
+    if (old == Cell_handle()) {
+      c->info().bits = core::Convection::kFinal | kSealed;
       ++final_alive;
-      continue;
+      return;
     }
     // Facet bits follow their opposite vertex: new vertex k is old vertex i[k].
     const std::uint16_t b = old->info().bits;
@@ -881,6 +875,41 @@ void StreamEngine::State::evict() {
     }
     auto m = moved.find(old);
     if (m != moved.end()) m->second = c;
+  };
+  // Each new cell is looked for among the old cells around its *first* vertex, that of smallest
+  // expected degree (a sample, else a refinement point, else a corner, never the infinite
+  // vertex): one walk around each old vertex serves all the new cells it comes first in.
+  auto rank = [&](Vertex_handle w) {
+    return next.is_infinite(w) ? 3 : !w->info().scaffold ? 0 : (w->info().flags & kCorner) ? 2 : 1;
+  };
+  std::vector<Cell_handle> around_new, around_old;
+  for (auto v = next.finite_vertices_begin(); v != next.finite_vertices_end(); ++v) {
+    around_new.clear();
+    next.incident_cells(v, std::back_inserter(around_new));
+    bool walked = false;
+    for (Cell_handle c : around_new) {
+      int first = 0;
+      for (int k = 1; k < 4; ++k)
+        if (rank(c->vertex(k)) < rank(c->vertex(first))) first = k;
+      if (c->vertex(first) != Vertex_handle(v)) continue;
+      Vertex_handle w[4];
+      for (int m = 0; m < 4; ++m) w[m] = old_of(c->vertex((first + m) & 3));
+      if (!walked) {
+        around_old.clear();
+        dt.incident_cells(w[0], std::back_inserter(around_old));
+        walked = true;
+      }
+      Cell_handle old;
+      int i[4] = {0, 0, 0, 0};
+      for (Cell_handle o : around_old) {
+        int at[4] = {o->index(w[0]), 0, 0, 0};
+        if (!o->has_vertex(w[1], at[1]) || !o->has_vertex(w[2], at[2]) || !o->has_vertex(w[3], at[3])) continue;
+        old = o;
+        for (int m = 0; m < 4; ++m) i[(first + m) & 3] = at[m];
+        break;
+      }
+      adopt(c, old, i);
+    }
   }
   std::make_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
   for (Cell_handle& c : unsealed) c = moved.at(c);
