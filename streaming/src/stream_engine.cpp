@@ -1000,6 +1000,7 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
   s.future.raise(next_lower_bound);
   s.recent_bounds.push_back(next_lower_bound);
   if (s.recent_bounds.size() > s.options.max_lag + 1) s.recent_bounds.pop_front();
+  s.density.next_slice();
   s.advance();
   return s.take_patch();
 }
@@ -1011,6 +1012,7 @@ Patch StreamEngine::finish() {
   s.finished = true;
   ++s.stats.slices;
   s.future.close();
+  s.density.next_slice();
   s.advance();
   const std::uint64_t unretired =
       s.dt.number_of_vertices() - s.scaffold_alive + s.stats.evicted_vertices - s.stats.retired_vertices;

@@ -28,11 +28,15 @@ const std::vector<double>& StreamingDensity::nearest_distances(core::Vertex_hand
 std::optional<double> StreamingDensity::squared_rho(core::Vertex_handle v) {
   double& cached = v->info().squared_rho;
   if (!std::isnan(cached)) return cached;
+  if (v->info().rho_pending_at == slice_) return std::nullopt;
   const std::vector<double>& d = nearest_distances(v);
   const int found = static_cast<int>(d.size());
   const double r2 = d.empty() ? 0 : d.back();
   // With fewer than k other points loaded, a later point is the k-th nearest, wherever it falls.
-  if (found < k_ ? !future_.empty() : !future_.farther_than(v->point(), r2)) return std::nullopt;
+  if (found < k_ ? !future_.empty() : !future_.farther_than(v->point(), r2)) {
+    v->info().rho_pending_at = slice_;
+    return std::nullopt;
+  }
   cached = r2;
   evicted_.erase(v->info().id);
   return cached;

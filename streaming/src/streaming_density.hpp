@@ -18,6 +18,10 @@ class StreamingDensity : public core::DensitySource {
 
   /// rho(v)^2 once final (cached on the vertex), nullopt before.
   std::optional<double> squared_rho(core::Vertex_handle v) override;
+  /// A slice was loaded (or the stream finished): a rho found not final may be final now. Until
+  /// then the answer stands (scaffolding is looked through, and evictions keep the distances),
+  /// so it is not searched again.
+  void next_slice() { ++slice_; }
 
   /// Before the vertices for which leaving(v) leave the triangulation (eviction): each vertex that
   /// stays with a rho not final yet keeps its squared distances to those of its current k nearest
@@ -40,6 +44,7 @@ class StreamingDensity : public core::DensitySource {
   std::unordered_map<std::uint32_t, std::vector<double>> evicted_;
   std::vector<double> distances_;
   std::uint64_t kept_distances_ = 0;
+  std::uint32_t slice_ = 1;
 };
 
 }  // namespace convect::streaming

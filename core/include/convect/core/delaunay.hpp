@@ -27,6 +27,9 @@ struct VertexInfo {
   bool scaffold = false;
   /// Streaming: the slice that brought the point (1 for the first), for the emission lag.
   std::uint32_t slice = 0;
+  /// Streaming: the slice at which rho(v) was last found not final (it cannot become final
+  /// before the next slice).
+  std::uint32_t rho_pending_at = 0;
   double squared_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
