@@ -82,6 +82,8 @@ class Receiver {
       case proto::ServerMessage::kSummary:
         stats_.server_peak_vertices = m.summary().figures().peak_vertices();
         stats_.server_evicted_vertices = m.summary().figures().evicted_vertices();
+        stats_.server_lag_median = m.summary().figures().lag_median();
+        stats_.server_lag_max = m.summary().figures().lag_max();
         stats_.server_memory_bytes = m.summary().figures().memory_bytes();
         done_ = true;
         return;

@@ -32,6 +32,7 @@ struct ReplayStats {
   std::uint64_t points = 0, slices = 0, patches = 0, triangles = 0;
   std::uint64_t bytes_sent = 0, bytes_received = 0;
   std::uint64_t server_peak_vertices = 0, server_evicted_vertices = 0;
+  std::uint64_t server_lag_median = 0, server_lag_max = 0;  // emission lag in slices (StreamStats)
   std::uint64_t server_memory_bytes = 0;  // the session engine's estimated memory at the end
   /// From a slice sent to the server's report that it was processed (its patches came before).
   double lag_median_s = 0, lag_p99_s = 0, lag_max_s = 0;

@@ -104,6 +104,7 @@ void write_stats(const std::string& path, const tools::ReplayStats& s) {
     << ",\n  \"triangles\": " << s.triangles << ",\n  \"bytes_sent\": " << s.bytes_sent
     << ",\n  \"bytes_received\": " << s.bytes_received << ",\n  \"server_peak_vertices\": " << s.server_peak_vertices
     << ",\n  \"server_evicted_vertices\": " << s.server_evicted_vertices
+    << ",\n  \"server_lag_slices\": {\"median\": " << s.server_lag_median << ", \"max\": " << s.server_lag_max << "}"
     << ",\n  \"server_memory_bytes\": " << s.server_memory_bytes << ",\n  \"lag_seconds\": {\"median\": "
     << s.lag_median_s << ", \"p99\": " << s.lag_p99_s << ", \"max\": " << s.lag_max_s
     << "},\n  \"seconds\": {\"prepare\": " << s.prepare_seconds << ", \"stream\": " << s.stream_seconds

@@ -115,6 +115,9 @@ void to_message(const streaming::StreamStats& s, double seconds, StreamFigures& 
   out.set_evicted_vertices(s.evicted_vertices);
   out.set_forced_decisions(s.forced_decisions);
   out.set_scaffold_points(s.scaffold_points);
+  out.set_forced_seals(s.forced_seals);
+  out.set_lag_median(s.lag_median);
+  out.set_lag_max(s.lag_max);
   out.set_memory_bytes(s.memory_bytes);
   out.set_seconds(seconds);
 }

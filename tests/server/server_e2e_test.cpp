@@ -313,6 +313,9 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
     const std::uint64_t n = (points.size() + k.slice_points - 1) / k.slice_points;
     EXPECT_TRUE(r.summary->figures().slices() == n || r.summary->figures().slices() == n + 1)
         << "Summary.figures.slices = " << r.summary->figures().slices() << " for " << n << " slices";
+    // The emission lag: no triangle comes before its points or after the end.
+    EXPECT_LE(r.summary->figures().lag_median(), r.summary->figures().lag_max());
+    EXPECT_LT(r.summary->figures().lag_max(), r.summary->figures().slices());
   }
   // Parameters left out take the defaults of `convect`.
   const SortedInput in = sorted_input(dir_, "sorted_default.xyz", points, proto::AXIS_Z);
