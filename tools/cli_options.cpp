@@ -28,6 +28,8 @@ streaming (paper 001):
                         sorted out of core (zstd-compressed runs in --tmp-dir)
 )" + regime_flags_help() + slicing_flags_help() + R"(  --evict               with --exact: free the vertices no pending decision can reach (less
                         memory, more time; the bounded regime always does; README "Eviction")
+  --no-refinement       bounded regime without refinement by scaffolding points (forced
+                        sealing alone), to measure what refinement buys
   --quiet               no progress on stderr
   --help                this text
   --version             the version
@@ -57,6 +59,8 @@ CliOptions parse_cli(int argc, char** argv) {
       o.stream = true;
     } else if (arg == "--evict") {
       o.evict = true;
+    } else if (arg == "--no-refinement") {
+      o.refine = false;
     } else if (arg == "--nested") {
       o.nested = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
@@ -68,6 +72,8 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.help || o.version) return o;
   if (positional.size() != 2) throw UsageError("expected INPUT and OUTPUT (see --help)");
   if (o.min_spacing > 0 && !o.stream) throw UsageError("--min-spacing needs --stream");
+  if (!o.refine && (!o.stream || o.max_lag == 0))
+    throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");
   if (o.nested && o.stream) throw UsageError("--nested is in-core only for now (it cannot be used with --stream)");
   if (o.nested && o.mode == core::SurfaceMode::raw) throw UsageError("--nested applies to the default surface, not to --raw");
   if (o.open && o.mode == core::SurfaceMode::raw) throw UsageError("--open applies to the default surface, not to --raw (which keeps every thin facet)");

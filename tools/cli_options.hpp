@@ -14,6 +14,7 @@ struct CliOptions : SharedFlags {
   std::string stats_path;
   bool stream = false;
   bool evict = false;
+  bool refine = true;  // --no-refinement clears it (to measure what refinement buys)
   bool nested = false;
   bool quiet = false;
   bool help = false;

@@ -140,6 +140,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.output_format = format;
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
+  so.stream.refine = o.refine;
   const streaming::FileStreamStats s = streaming::stream_file(
       so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort
       [&](const streaming::SliceProgress& p) {

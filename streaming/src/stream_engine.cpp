@@ -277,7 +277,7 @@ void StreamEngine::State::refine() {
   // keeps `clearance` from every point: a circumcenter of a cell too big to be final near the
   // target has more, and the clearance bounds how many points one slice can add.
   const std::optional<double> horizon_at = horizon();
-  if (!horizon_at) return;
+  if (!horizon_at || !options.refine) return;
   const double target = *horizon_at;
   const double clearance = (bound - target) / 8;
   // The cells to refine, each keyed by its sorted points: they are refined in an order and from a

@@ -78,6 +78,20 @@ TEST(BoundedStream, ClosedTorusStaysClosedAndMatchesInCore) {
   }
 }
 
+TEST(BoundedStream, WithoutRefinementOnlySealingIsForced) {
+  // --no-refinement, to measure what refinement buys: no scaffolding beyond the box's corners,
+  // and the surface keeps its guarantees.
+  const auto points = sorted_along(random_on_torus(4000, 21, 1.0, 0.35, 0.002), Axis::x);
+  const auto slices = equal_slices(points.size(), 40);
+  const PatchChecker with = stream(points, slices, Axis::x, core::SurfaceMode::surface, 0, true, 2);
+  const PatchChecker without =
+      stream(points, slices, Axis::x, core::SurfaceMode::surface, 0, true, 2, core::ThinParts::drop, false);
+  EXPECT_GT(with.stats.scaffold_inserted, 0u);
+  EXPECT_EQ(without.stats.scaffold_inserted, 0u);
+  EXPECT_GT(without.stats.forced_seals, 0u);
+  expect_closed_manifold(without, 0);
+}
+
 class BoundedStreamOnCapsule : public ::testing::TestWithParam<double> {};
 
 TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {

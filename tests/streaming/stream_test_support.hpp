@@ -101,8 +101,9 @@ inline std::vector<Vec3> sorted_along(std::vector<Vec3> points, Axis axis) {
 /// in the exact regime unless max_lag > 0.
 inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size_t>& sizes, Axis axis,
                     core::SurfaceMode mode, double ratio, bool evict = true, unsigned max_lag = 0,
-                    core::ThinParts thin_parts = core::ThinParts::drop) {
+                    core::ThinParts thin_parts = core::ThinParts::drop, bool refine = true) {
   streaming::StreamOptions o;
+  o.refine = refine;
   o.thin_parts = thin_parts;
   o.evict = evict;
   o.max_lag = max_lag;

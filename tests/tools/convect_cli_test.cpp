@@ -65,7 +65,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit", "--evict", "--exact", "--max-lag", "--min-spacing", "--bubble-cells", "--nested", "--open"})
+                           "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--exact", "--max-lag", "--min-spacing", "--bubble-cells", "--nested", "--open"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -351,6 +351,7 @@ TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
   TempDir dir;
   for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
                            "a b --stream --max-lag 0", "a b --stream --max-lag 1.5", "a b --min-spacing 0.1",
+                           "a b --no-refinement", "a b --stream --exact --no-refinement",
                            "a b --stream --min-spacing -1",
                            "a b --bbox 1,1,1,0,0,0"})
     EXPECT_EQ(run_convect(args, dir).exit_code, 2) << args;

@@ -46,6 +46,9 @@ struct StreamOptions {
   /// where a decision still waiting N slices after the region it lies in was loaded is forced by
   /// refinement with scaffolding points or by sealing (see README "Bounded regime").
   unsigned max_lag = kDefaultMaxLag;
+  /// Bounded regime: refine with scaffolding points; false leaves forced sealing alone (to
+  /// measure what refinement buys, README "Bounded regime").
+  bool refine = true;
 };
 
 /// A vertex announced by a patch: its id is the index of its point in the stream (the first
