@@ -567,10 +567,11 @@ void StreamEngine::State::seal() {
   // scaffolding, which is empty space to be swept); and a cell loaded before the horizon
   // (settled_long_ago) counts only the chains from the waiting front's cells beyond the horizon,
   // not those that start in front of it (at a cell not final yet, or at a swept cell whose
-  // half-facet toward a final cell waits for a rho, which is not final only near the bound). What the front cannot reach, the inside of a closed
-  // object whose big cells would wait for the object's end, or whose facets the density rule
-  // opens into one region reaching the newest slice, is sealed by force, and the cells sealed
-  // so, which the exact rule would have kept waiting, are counted.
+  // half-facet toward a final cell waits for a rho, which is not final only near the bound).
+  // What the front cannot reach, the inside of a closed object whose big cells would wait for
+  // the object's end, or whose facets the density rule opens into one region reaching the newest
+  // slice, is sealed by force, and the cells sealed so, which the exact rule would have kept
+  // waiting, are counted.
   // In the exact regime the search, which costs the whole unsealed list, runs again only once the
   // cells made final since its last run number at least half that list (and at the end): what it
   // seals only comes later, and the cost stays linear in the stream where a closed object's
