@@ -139,8 +139,12 @@ std::string regime_flags_help() {
 )";
 }
 
-core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {
-  core::ReconstructionOptions o;
+namespace {
+
+/// The surface flags, which in-core and streamed options share by name.
+template <class Options>
+Options surface_options(const SharedFlags& f) {
+  Options o;
   o.mode = f.mode;
   o.pocket_ratio = f.pocket_ratio;
   o.pocket_k = f.pocket_k;
@@ -149,14 +153,15 @@ core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {
   return o;
 }
 
+}  // namespace
+
+core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {
+  return surface_options<core::ReconstructionOptions>(f);
+}
+
 streaming::StreamOptions stream_options(const SharedFlags& f) {
-  streaming::StreamOptions o;
+  streaming::StreamOptions o = surface_options<streaming::StreamOptions>(f);
   o.axis = f.axis;
-  o.mode = f.mode;
-  o.pocket_ratio = f.pocket_ratio;
-  o.pocket_k = f.pocket_k;
-  o.bubble_cells = f.bubble_cells;
-  if (f.open) o.thin_parts = core::ThinParts::convect;
   o.max_lag = f.max_lag;
   return o;
 }

@@ -724,6 +724,7 @@ void StreamEngine::State::after_reject(const core::HalfFacet& h) {
 
 void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, bool thin) {
   if (thin) ++stats.thin_facets;
+  const std::uint32_t newest = std::max({triangle[0]->info().slice, triangle[1]->info().slice, triangle[2]->info().slice});
   if (thin && options.mode != core::SurfaceMode::raw) {
     if (!holding()) return;
     std::array<PatchVertex, 3> vertices;
@@ -733,8 +734,7 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
       vertices[k] = {triangle[k]->info().id, {p.x(), p.y(), p.z()}};
       announced[k] = (triangle[k]->info().flags & kAnnounced) != 0;
     }
-    held.add_thin(vertices, announced,
-                  std::max({triangle[0]->info().slice, triangle[1]->info().slice, triangle[2]->info().slice}));
+    held.add_thin(vertices, announced, newest);
     return;
   }
   std::array<std::uint64_t, 3> ids;
@@ -748,7 +748,7 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
   }
   patch.triangles.push_back(ids);
   ++stats.triangles;
-  count_lag(std::max({triangle[0]->info().slice, triangle[1]->info().slice, triangle[2]->info().slice}));
+  count_lag(newest);
   if (holding()) held.add_surface(ids);
 }
 

@@ -20,11 +20,11 @@ struct Box {
   core::Vec3 min, max;
 };
 
-/// Everything a stream is opened with.
 /// The default horizon of the bounded regime, in slices (chosen by measurement: README "Bounded
 /// regime").
 constexpr unsigned kDefaultMaxLag = 2;
 
+/// Everything a stream is opened with.
 struct StreamOptions {
   /// No point of the stream lies outside this box.
   Box bounds;
