@@ -1,5 +1,6 @@
 # convect_streaming: the streaming engine (paper 001 section 3.2) over core's convection.
 add_library(convect_streaming STATIC
+  src/cell_archive.cpp
   src/future_region.cpp
   src/scaffolding.cpp
   src/streaming_density.cpp

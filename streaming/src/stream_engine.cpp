@@ -1,5 +1,9 @@
 #include "convect/streaming/stream_engine.hpp"
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -8,11 +12,11 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "convect/core/bubbles.hpp"
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
+#include "cell_archive.hpp"
 #include "future_region.hpp"
 #include "held_sheets.hpp"
 #include "scaffolding.hpp"
@@ -60,14 +64,6 @@ bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.
 
 double coord(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == Axis::y ? p.y() : p.z(); }
 
-/// Points by their exact coordinates (a triangulation holds each point once).
-struct PointHash {
-  std::size_t operator()(const core::Point& p) const {
-    const std::hash<double> h;
-    return h(p.x()) ^ (h(p.y()) * 0x9e3779b97f4a7c15ull) ^ (h(p.z()) * 0xc2b2ae3d27d4eb4full);
-  }
-};
-
 }  // namespace
 
 /// The state of one stream. Invariants between calls: every swept cell is final; every cell that
@@ -106,7 +102,9 @@ struct StreamEngine::State final : core::ConvectionObserver {
   bool retirable(Vertex_handle v, const std::vector<Cell_handle>& around) const;
   bool decided(Cell_handle c, int i) const;
   bool dead(Cell_handle c) const;
+  /// Frees the vertices in `to_evict` once they are many enough (rebuild_without_evicted).
   void evict();
+  void rebuild_without_evicted();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
   /// Counts an emitted triangle whose newest vertex came with slice `newest_arrival`.
   void count_lag(std::uint32_t newest_arrival);
@@ -809,117 +807,43 @@ void StreamEngine::State::evict() {
   // evicted vertices (a Delaunay cell stays Delaunay in a subset), and fills the region of their
   // cells with "fillers" that no later point conflicts with either: later points lie outside
   // that region, and the fillers of a larger set are those of the smaller one. The cells found
-  // in the current triangulation keep their state; fillers are marked final and sealed: inert,
-  // like the cells they stand for, whose facets are all decided. Rebuilding costs a Delaunay
-  // construction of the kept vertices and holds both triangulations for a moment, so it waits
-  // until at least half the vertices can go.
+  // in the current triangulation keep their state (cell_archive.hpp); fillers are marked final
+  // and sealed: inert, like the cells they stand for, whose facets are all decided. Rebuilding
+  // costs a Delaunay construction of the kept vertices, so it waits until the vertices that can
+  // go number half of those that stay: the triangulation then peaks at 1.5 times what it keeps.
+  // (Triceratops 1M, 50k slices: waiting for as many as stay, 298 MB and 31.7 s; half, 272 MB
+  // and 35.3 s; a quarter, 263 MB and 40.6 s.)
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
-  if (to_evict.size() < 64 || to_evict.size() < kept) return;
-  std::vector<std::pair<core::Point, core::VertexInfo>> points;
-  points.reserve(kept);
-  std::unordered_map<core::Point, Vertex_handle, PointHash> old_vertex;
-  old_vertex.reserve(kept);
-  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
-    if (v->info().flags & kEvicting) continue;
-    points.emplace_back(v->point(), v->info());
-    old_vertex.emplace(v->point(), v);
-  }
-  core::Delaunay next;
-  next.insert(points.begin(), points.end());
-  points = {};
-  if (next.dimension() < 3) {  // keep them: the others alone do not span three dimensions
+  if (to_evict.size() < 64 || 2 * to_evict.size() < kept) return;
+  rebuild_without_evicted();
+#ifdef __GLIBC__
+  malloc_trim(0);  // the old triangulation's memory goes back to the system, not to a later peak
+#endif
+}
+
+void StreamEngine::State::rebuild_without_evicted() {
+  constexpr std::uint16_t kFiller = core::Convection::kFinal | kSealed;
+  CellArchive archive(dt, [](Vertex_handle v) { return !(v->info().flags & kEvicting); }, kFiller);
+  if (!archive.spans_three_dimensions()) {  // keep them: the others alone do not span three dimensions
     for (Vertex_handle v : to_evict) v->info().flags &= ~kEvicting;
     to_evict.clear();
     return;
   }
   if (options.pocket_ratio > 0)
     density.keep_leaving_neighbours([](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; });
-  // The cells that lists name, to find again.
-  std::unordered_map<Cell_handle, Cell_handle> moved;
-  std::unordered_map<Vertex_handle, Vertex_handle> old_of_new;
-  old_of_new.reserve(kept + 1);
-  old_of_new.emplace(next.infinite_vertex(), dt.infinite_vertex());
-  for (auto v = next.finite_vertices_begin(); v != next.finite_vertices_end(); ++v)
-    old_of_new.emplace(v, old_vertex.at(v->point()));
-  old_vertex = {};
-  auto old_of = [&](Vertex_handle w) { return old_of_new.at(w); };
-  // seal() may not have pruned the list since cells in it were swept (and may go now).
+  // The cells that lists name, by ticket, to find again. seal() may not have pruned `unsealed`
+  // since cells in it were swept (and may go now). A half-facet waiting for a rho may have
+  // opened from its other side since (a collapse): its cell may be dead now, and shrink() would
+  // skip it anyway.
   unsealed.erase(std::remove_if(unsealed.begin(), unsealed.end(), [&](Cell_handle c) { return !candidate(c); }),
                  unsealed.end());
-  for (Cell_handle c : unsealed) moved.emplace(c, Cell_handle());
-  // A half-facet waiting for a rho may have opened from its other side since (a collapse): its
-  // cell may be dead now, and shrink() would skip it anyway.
   convection->erase_pending_if([&](const core::HalfFacet& h) { return convection->open(h.cell, h.index); });
-  for (const core::HalfFacet& h : convection->pending_half_facets()) moved.emplace(h.cell, Cell_handle());
-  waiting.clear();
-  final_alive = 0;
-  // A new cell takes the state of the old cell with its vertices (i[k]: the old index of new
-  // vertex k); a cell with none is a filler.
-  auto adopt = [&](Cell_handle c, Cell_handle old, const int* i) {
-    if (old == Cell_handle()) {
-      c->info().bits = core::Convection::kFinal | kSealed;
-      ++final_alive;
-      return;
-    }
-    // Facet bits follow their opposite vertex: new vertex k is old vertex i[k].
-    const std::uint16_t b = old->info().bits;
-    std::uint16_t bits = b & ~std::uint16_t(0xff);
-    for (int k = 0; k < 4; ++k) {
-      if (b & (1u << i[k])) bits |= std::uint16_t(1u << k);
-      if (b & (1u << (4 + i[k]))) bits |= std::uint16_t(1u << (4 + k));
-    }
-    c->info().bits = bits;
-    if (convection->final(c)) {
-      ++final_alive;
-    } else {
-      waiting.push_back({future.final_threshold(next, c), c});
-    }
-    auto m = moved.find(old);
-    if (m != moved.end()) m->second = c;
-  };
-  // Each new cell is looked for among the old cells around its *first* vertex, that of smallest
-  // expected degree (a sample, else a refinement point, else a corner, never the infinite
-  // vertex): one walk around each old vertex serves all the new cells it comes first in.
-  auto rank = [&](Vertex_handle w) {
-    return next.is_infinite(w) ? 3 : !w->info().scaffold ? 0 : (w->info().flags & kCorner) ? 2 : 1;
-  };
-  std::vector<Cell_handle> around_new, around_old;
-  for (auto v = next.finite_vertices_begin(); v != next.finite_vertices_end(); ++v) {
-    around_new.clear();
-    next.incident_cells(v, std::back_inserter(around_new));
-    bool walked = false;
-    for (Cell_handle c : around_new) {
-      int first = 0;
-      for (int k = 1; k < 4; ++k)
-        if (rank(c->vertex(k)) < rank(c->vertex(first))) first = k;
-      if (c->vertex(first) != Vertex_handle(v)) continue;
-      Vertex_handle w[4];
-      for (int m = 0; m < 4; ++m) w[m] = old_of(c->vertex((first + m) & 3));
-      if (!walked) {
-        around_old.clear();
-        dt.incident_cells(w[0], std::back_inserter(around_old));
-        walked = true;
-      }
-      Cell_handle old;
-      int i[4] = {0, 0, 0, 0};
-      for (Cell_handle o : around_old) {
-        int at[4] = {o->index(w[0]), 0, 0, 0};
-        if (!o->has_vertex(w[1], at[1]) || !o->has_vertex(w[2], at[2]) || !o->has_vertex(w[3], at[3])) continue;
-        old = o;
-        for (int m = 0; m < 4; ++m) i[(first + m) & 3] = at[m];
-        break;
-      }
-      adopt(c, old, i);
-    }
-  }
-  std::make_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
-  for (Cell_handle& c : unsealed) c = moved.at(c);
-  convection->remap_pending([&](const core::HalfFacet& h) {
-    Cell_handle c = moved.at(h.cell);
-    int k = 0;
-    while (old_of(c->vertex(k)) != h.cell->vertex(h.index)) ++k;
-    return core::HalfFacet{c, k};
-  });
+  std::vector<std::uint32_t> unsealed_tickets;
+  unsealed_tickets.reserve(unsealed.size());
+  for (Cell_handle c : unsealed) unsealed_tickets.push_back(archive.name(c));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pending_tickets;  // cell, opposite vertex
+  for (const core::HalfFacet& h : convection->pending_half_facets())
+    pending_tickets.emplace_back(archive.name(h.cell), archive.number(h.cell->vertex(h.index)));
   for (Vertex_handle v : to_evict) {
     if (v->info().scaffold) {
       --scaffold_alive;
@@ -928,11 +852,29 @@ void StreamEngine::State::evict() {
     }
   }
   to_evict.clear();
-  dt.swap(next);
+  waiting.clear();
   refinement.clear();
+  archive.rebuild(dt);
+
+  final_alive = 0;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    c->info().bits = archive.adopt(c);
+    if (convection->final(c)) {
+      ++final_alive;
+    } else {
+      waiting.push_back({future.final_threshold(dt, c), c});
+    }
+  }
+  std::make_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
+  for (std::size_t n = 0; n < unsealed.size(); ++n) unsealed[n] = archive.named(unsealed_tickets[n]);
+  std::size_t next_pending = 0;
+  convection->remap_pending([&](const core::HalfFacet&) {  // in the order listed above
+    const auto& [ticket, opposite] = pending_tickets[next_pending++];
+    Cell_handle c = archive.named(ticket);
+    return core::HalfFacet{c, c->index(archive.vertex(opposite))};
+  });
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
     if (v->info().scaffold && !(v->info().flags & kCorner)) refinement.push_back(v);
-
 }
 
 void StreamEngine::State::retire() {
