@@ -7,7 +7,6 @@
 #include <tuple>
 #include <vector>
 
-#include "convect/core/mesh_topology.hpp"
 
 namespace convect::core {
 namespace {
@@ -62,15 +61,25 @@ std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a,
 
 SplitCounts split_non_manifold(Mesh& m) {
   SplitCounts counts;
-  std::vector<EdgeUse> uses;
-  uses.reserve(3 * m.triangles.size());
+  // The edge uses grouped by edge: bucketed by their lower vertex, each bucket sorted by the
+  // higher one (a few uses per vertex, where sorting them all would cost n log n).
+  std::vector<std::uint32_t> start(m.vertices.size() + 1, 0);
+  for (const Triangle& t : m.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (t[k] != t[(k + 1) % 3]) ++start[std::min(t[k], t[(k + 1) % 3]) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<EdgeUse> uses(start.back());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (std::uint32_t i = 0; i < m.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = m.triangles[i][k], b = m.triangles[i][(k + 1) % 3];
-      if (a != b) uses.push_back({std::min(a, b), std::max(a, b), i, a < b});
+      if (a != b) uses[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), i, a < b};
     }
-  std::sort(uses.begin(), uses.end(),
-            [](const EdgeUse& x, const EdgeUse& y) { return std::tie(x.lo, x.hi) < std::tie(y.lo, y.hi); });
+  fill = {};
+  for (std::size_t v = 0; v + 1 < start.size(); ++v)
+    std::sort(uses.begin() + start[v], uses.begin() + start[v + 1],
+              [](const EdgeUse& x, const EdgeUse& y) { return x.hi < y.hi; });
+  start = {};
 
   // Corners (3 * triangle + k) joined across the edges where two triangles continue each other.
   std::vector<std::uint32_t> parent(3 * m.triangles.size());
@@ -87,13 +96,17 @@ SplitCounts split_non_manifold(Mesh& m) {
     for (std::uint32_t v : {x.lo, x.hi}) parent[find(corner(x.triangle, v))] = find(corner(y.triangle, v));
   };
   std::vector<EdgeTriangle> around;
+  std::vector<std::size_t> shared;  // the first use of each edge of three or more triangles
   for (std::size_t i = 0; i < uses.size();) {
     std::size_t j = i;
     while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
     around.clear();
     for (std::size_t k = i; k < j; ++k)
       around.push_back({uses[k].forward, m.vertices[third_vertex(m.triangles[uses[k].triangle], uses[k].lo, uses[k].hi)]});
-    counts.paired_edges += j - i > 2;
+    if (j - i > 2) {
+      ++counts.paired_edges;
+      shared.push_back(i);
+    }
     for (const auto& [x, y] : continuing_pairs(m.vertices[uses[i].lo], m.vertices[uses[i].hi], around))
       join(uses[i + x], uses[i + y]);
     i = j;
@@ -120,9 +133,26 @@ SplitCounts split_non_manifold(Mesh& m) {
         }
       }
     }
+  // Only an edge of three or more triangles can still be one: the split gives the uses of every
+  // other edge the same two ends.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;
+  for (std::size_t i : shared) {
+    ends.clear();
+    for (std::size_t k = i; k < uses.size() && uses[k].lo == uses[i].lo && uses[k].hi == uses[i].hi; ++k) {
+      const std::uint32_t lo = group_vertex[find(corner(uses[k].triangle, uses[k].lo))];
+      const std::uint32_t hi = group_vertex[find(corner(uses[k].triangle, uses[k].hi))];
+      ends.emplace_back(std::minmax(lo, hi));
+    }
+    std::sort(ends.begin(), ends.end());
+    for (std::size_t a = 0; a < ends.size();) {
+      std::size_t b = a;
+      while (b < ends.size() && ends[b] == ends[a]) ++b;
+      counts.remaining_non_manifold_edges += b - a > 2;
+      a = b;
+    }
+  }
   for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
     for (std::uint32_t k = 0; k < 3; ++k) m.triangles[t][k] = group_vertex[find(3 * t + k)];
-  counts.remaining_non_manifold_edges = count_edges(m).non_manifold;
   return counts;
 }
 
