@@ -42,7 +42,8 @@ set(CONVECT_CORE_ENGINE_SOURCES
 add_library(convect_core STATIC ${CONVECT_CORE_IO_SOURCES} ${CONVECT_CORE_MESH_SOURCES}
   ${CONVECT_CORE_ENGINE_SOURCES})
 target_include_directories(convect_core PUBLIC include PRIVATE src)
-target_link_libraries(convect_core PUBLIC CGAL::CGAL)
+find_package(Threads REQUIRED)
+target_link_libraries(convect_core PUBLIC CGAL::CGAL Threads::Threads)
 # CGAL's triangulation headers dominate build time: precompile them once; the tests and tools
 # that use the engine reuse this header (target_precompile_headers REUSE_FROM convect_core).
 target_precompile_headers(convect_core PRIVATE include/convect/core/delaunay.hpp)

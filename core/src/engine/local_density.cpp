@@ -1,6 +1,7 @@
 #include "convect/core/local_density.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 namespace convect::core {
 namespace {
@@ -70,6 +71,23 @@ double KNearest::kth_other_squared_distance(const Coords& q, int k) const {
   Best best(std::min<int>(k + 1, static_cast<int>(points_.size())));
   search(q, 0, points_.size(), best);
   return best.worst();
+}
+
+std::vector<double> squared_rho_of_points(const std::vector<Vec3>& points, int k) {
+  // Copies of a point are adjacent in lexicographic order: the tree gets each point once.
+  auto coords = [&](std::uint32_t i) { return KNearest::Coords{points[i].x, points[i].y, points[i].z}; };
+  std::vector<std::uint32_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return coords(a) < coords(b); });
+  std::vector<KNearest::Coords> distinct;
+  for (std::size_t n = 0; n < order.size(); ++n)
+    if (n == 0 || coords(order[n]) != coords(order[n - 1])) distinct.push_back(coords(order[n]));
+  const KNearest tree(distinct);
+  std::vector<double> rho(points.size());
+  for (std::size_t n = 0; n < order.size(); ++n)
+    rho[order[n]] = n > 0 && coords(order[n]) == coords(order[n - 1]) ? rho[order[n - 1]]
+                                                                      : tree.kth_other_squared_distance(coords(order[n]), k);
+  return rho;
 }
 
 }  // namespace convect::core

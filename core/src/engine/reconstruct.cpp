@@ -4,12 +4,14 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <numeric>
 #include <string>
 
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/error.hpp"
+#include "convect/core/local_density.hpp"
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/nested_passes.hpp"
 #include "convect/core/surface_normals.hpp"
@@ -23,6 +25,12 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+/// rho already on every vertex (squared_rho_of_points).
+class CachedDensity : public DensitySource {
+ public:
+  std::optional<double> squared_rho(Vertex_handle v) override { return v->info().squared_rho; }
+};
 
 void check_points(const std::vector<Vec3>& points) {
   if (points.size() >= std::numeric_limits<std::uint32_t>::max())
@@ -74,6 +82,10 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   stats.input_points = points.size();
 
   auto t0 = Clock::now();
+  // The density rule's rho needs the points alone: computed on another thread meanwhile.
+  std::future<std::vector<double>> rho;
+  if (options.pocket_ratio > 0)
+    rho = std::async(std::launch::async, squared_rho_of_points, std::cref(points), options.pocket_k);
   Delaunay dt;
   stats.duplicates_merged = insert_points(dt, points, nullptr, 0, nullptr, options.progress);
   stats.vertices = dt.number_of_vertices();
@@ -82,7 +94,15 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   stats.delaunay_seconds = seconds_since(t0);
 
   t0 = Clock::now();
-  Convection convection(dt, {options.pocket_ratio, options.pocket_k});
+  CachedDensity cached;
+  const bool density_rule = rho.valid();
+  if (density_rule) {
+    const std::vector<double> squared_rho = rho.get();
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+      v->info().squared_rho = squared_rho[v->info().id];
+  }
+  Convection convection(dt, {options.pocket_ratio, options.pocket_k}, Convection::Regime::in_core,
+                        density_rule ? &cached : nullptr);
   convection.shrink(nullptr, options.progress);
   stats.swept_cells = convection.counts().swept_cells;
   stats.collapses = convection.counts().collapses;
