@@ -37,5 +37,28 @@ TEST(LocalDensity, FewerPointsThanKGivesTheFarthest) {
   expect_exact_kth_neighbor({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}}, 10);
 }
 
+TEST(LocalDensity, RhoOfPointsCountsCopiesOnce) {
+  // Points with copies (in scattered positions): each gets the k-th distance to the other
+  // distinct points, by an all-pairs scan.
+  std::vector<Vec3> points = random_in_cube(300, 8);
+  for (std::size_t i = 0; i < 60; ++i) points.push_back(points[(i * 37) % 300]);
+  std::swap(points[5], points[320]);
+  const int k = 5;
+  const std::vector<double> rho = core::squared_rho_of_points(points, k);
+  ASSERT_EQ(rho.size(), points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const core::KNearest::Coords q{points[i].x, points[i].y, points[i].z};
+    std::vector<core::KNearest::Coords> others;
+    for (const Vec3& p : points) {
+      const core::KNearest::Coords w{p.x, p.y, p.z};
+      if (w != q && std::find(others.begin(), others.end(), w) == others.end()) others.push_back(w);
+    }
+    std::vector<double> d;
+    for (const auto& w : others) d.push_back(core::squared_distance(q, w));
+    std::sort(d.begin(), d.end());
+    ASSERT_EQ(rho[i], d[k - 1]) << "point " << i;
+  }
+}
+
 }  // namespace
 }  // namespace convect::test
