@@ -354,6 +354,19 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
   int li = 0, lj = 0;
   Cell_handle c = dt.locate(p, type, li, lj, near);
   if (type == core::Delaunay::VERTEX) return false;
+  auto forbidden = [&](Cell_handle t) {
+    return (convection->swept(t) && !dt.is_infinite(t)) || (t->info().bits & kSealed);
+  };
+  // Nearly every refusal is for a swept cell around `near`'s vertices (1M triceratops: 99%):
+  // looked at first, it spares the search below a walk through the whole conflict region, which
+  // is connected and would find that cell too (often after thousands of cells).
+  for (int k = 0; k < 4; ++k) {
+    if (dt.is_infinite(near->vertex(k))) continue;
+    scratch.clear();
+    dt.incident_cells(near->vertex(k), std::back_inserter(scratch));
+    for (Cell_handle t : scratch)
+      if (forbidden(t) && dt.side_of_sphere(t, p, true) == CGAL::ON_BOUNDED_SIDE) return false;
+  }
   // The cells in conflict with p (with the symbolic perturbation insertion uses) are connected
   // and include c; p's nearest point is a vertex of one of them (it becomes p's neighbour).
   scratch.assign(1, c);
@@ -362,10 +375,9 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
   std::size_t destroyed_final = 0, destroyed_unsealed = 0;
   for (std::size_t q = 0; q < scratch.size() && ok; ++q) {
     Cell_handle t = scratch[q];
-    const bool infinite = dt.is_infinite(t);
-    if ((convection->swept(t) && !infinite) || (t->info().bits & kSealed)) ok = false;
+    if (forbidden(t)) ok = false;
     destroyed_final += convection->final(t);
-    destroyed_unsealed += convection->final(t) && !infinite;
+    destroyed_unsealed += convection->final(t) && !dt.is_infinite(t);
     for (int k = 0; k < 4; ++k)
       if (!dt.is_infinite(t->vertex(k)) && CGAL::squared_distance(p, t->vertex(k)->point()) < clearance * clearance)
         ok = false;
