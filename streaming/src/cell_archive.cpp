@@ -6,11 +6,27 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 
 namespace convect::streaming {
 
 using core::Cell_handle;
 using core::Vertex_handle;
+
+namespace {
+
+/// Facet bits (0-3 open, 4-7 rejected, see core/delaunay.hpp) re-indexed: those of facet i go to
+/// facet where[i]; the other bits stay.
+std::uint16_t reindex(std::uint16_t bits, const std::array<int, 4>& where) {
+  std::uint16_t out = bits & ~std::uint16_t(0xff);
+  for (int i = 0; i < 4; ++i) {
+    if (bits & (1u << i)) out |= std::uint16_t(1u << where[i]);
+    if (bits & (1u << (4 + i))) out |= std::uint16_t(1u << (4 + where[i]));
+  }
+  return out;
+}
+
+}  // namespace
 
 CellArchive::CellArchive(const core::Delaunay& dt, const std::function<bool(Vertex_handle)>& keep,
                          std::uint16_t filler)
@@ -36,12 +52,8 @@ CellArchive::CellArchive(const core::Delaunay& dt, const std::function<bool(Vert
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     if (!archived(c)) continue;
     std::array<int, 4> position;
-    Entry e{sorted(c, position), std::uint16_t(c->info().bits & ~std::uint16_t(0xff)), kNoTicket};
-    for (int i = 0; i < 4; ++i) {
-      if (c->info().bits & (1u << i)) e.bits |= std::uint16_t(1u << position[i]);
-      if (c->info().bits & (1u << (4 + i))) e.bits |= std::uint16_t(1u << (4 + position[i]));
-    }
-    entries_.push_back(e);
+    const Key key = sorted(c, position);
+    entries_.push_back({key, reindex(c->info().bits, position), kNoTicket});
   }
   std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
 }
@@ -66,6 +78,7 @@ std::vector<CellArchive::Entry>::iterator CellArchive::find(const Key& k) {
 std::uint32_t CellArchive::name(Cell_handle c) {
   std::array<int, 4> position;
   auto e = find(sorted(c, position));
+  if (e == entries_.end()) throw std::logic_error("CellArchive::name: the cell was not archived");
   if (e->ticket == kNoTicket) {
     e->ticket = static_cast<std::uint32_t>(named_.size());
     named_.emplace_back();
@@ -114,12 +127,9 @@ std::uint16_t CellArchive::adopt(Cell_handle c) {
   auto e = find(sorted(c, position));
   if (e == entries_.end()) return filler_;
   if (e->ticket != kNoTicket) named_[e->ticket] = c;
-  std::uint16_t bits = e->bits & ~std::uint16_t(0xff);
-  for (int i = 0; i < 4; ++i) {
-    if (e->bits & (1u << position[i])) bits |= std::uint16_t(1u << i);
-    if (e->bits & (1u << (4 + position[i]))) bits |= std::uint16_t(1u << (4 + i));
-  }
-  return bits;
+  std::array<int, 4> index;  // of the vertex at each key position
+  for (int i = 0; i < 4; ++i) index[position[i]] = i;
+  return reindex(e->bits, index);
 }
 
 }  // namespace convect::streaming

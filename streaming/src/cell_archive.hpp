@@ -25,8 +25,9 @@ class CellArchive {
   /// `dt` is not changed.
   CellArchive(const core::Delaunay& dt, const std::function<bool(core::Vertex_handle)>& keep, std::uint16_t filler);
 
-  /// Before rebuild(): a ticket for archived cell `c`, to find its successor with after rebuild()
-  /// (the same cell named twice gets the same ticket).
+  /// Before rebuild(): a ticket for archived cell `c` (made of kept vertices, not in the filler's
+  /// state), to find its successor with after rebuild(); the same cell named twice gets the same
+  /// ticket.
   std::uint32_t name(core::Cell_handle c);
   /// The number of a kept vertex, in either triangulation.
   std::uint32_t number(core::Vertex_handle v) const { return number_.at(v); }
