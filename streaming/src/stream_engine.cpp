@@ -796,7 +796,8 @@ bool StreamEngine::State::retirable(Vertex_handle v, const std::vector<Cell_hand
 
 bool StreamEngine::State::dead(Cell_handle c) const {
   // A final cell no later step reads: swept with its four facets decided, or sealed with every
-  // swept neighbour's half-facet toward it rejected (and no neighbour that may still be swept).
+  // neighbour sealed or swept with its facet toward it decided: rejected, or open, which a filler
+  // of an eviction (sealed) has toward the swept cells of the region it fills.
   if (!convection->final(c)) return false;
   if (convection->swept(c)) {
     for (int i = 0; i < 4; ++i)
@@ -807,7 +808,7 @@ bool StreamEngine::State::dead(Cell_handle c) const {
   for (int i = 0; i < 4; ++i) {
     Cell_handle n = c->neighbor(i);
     if (n->info().bits & kSealed) continue;
-    if (!convection->swept(n) || !convection->rejected(n, n->index(c))) return false;
+    if (!convection->swept(n) || !decided(n, n->index(c))) return false;
   }
   return true;
 }

@@ -108,7 +108,9 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   EXPECT_GT(bounded.before_finish, bounded.triangles.size() * 8 / 10);
   EXPECT_GT(bounded.last_slice.forced_seals, 0u);
   EXPECT_GT(exact.stats.peak_vertices, points.size() * 9 / 10);
-  EXPECT_LT(bounded.stats.peak_vertices, points.size() / 3);
+  // Measured 740 of 6,000 held at the peak; 1,657 while an eviction's fillers next to swept
+  // cells kept their vertices from going.
+  EXPECT_LT(bounded.stats.peak_vertices, points.size() / 5);
   EXPECT_EQ(exact.stats.forced_seals + exact.stats.forced_decisions + exact.stats.scaffold_inserted, 0u);
   expect_closed_manifold(bounded, 2);
   EXPECT_LE(differing(bounded.triangles, exact.triangles), exact.triangles.size() / 1000);
