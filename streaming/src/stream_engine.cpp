@@ -796,8 +796,11 @@ bool StreamEngine::State::retirable(Vertex_handle v, const std::vector<Cell_hand
 
 bool StreamEngine::State::dead(Cell_handle c) const {
   // A final cell no later step reads: swept with its four facets decided, or sealed with every
-  // neighbour sealed or swept with its facet toward it decided: rejected, or open, which a filler
-  // of an eviction (sealed) has toward the swept cells of the region it fills.
+  // swept neighbour's facet toward it decided (rejected, or open: a filler of an eviction has
+  // that toward the swept cells of the region it fills). A sealed cell's neighbour that may still
+  // be swept reads only that the cell is sealed, which the filler standing for it after a rebuild
+  // is too (and not a bubble: a bubble's neighbours are all swept); the facet between them stays,
+  // its vertices being that neighbour's.
   if (!convection->final(c)) return false;
   if (convection->swept(c)) {
     for (int i = 0; i < 4; ++i)
@@ -807,8 +810,7 @@ bool StreamEngine::State::dead(Cell_handle c) const {
   if (!(c->info().bits & kSealed)) return false;
   for (int i = 0; i < 4; ++i) {
     Cell_handle n = c->neighbor(i);
-    if (n->info().bits & kSealed) continue;
-    if (!convection->swept(n) || !decided(n, n->index(c))) return false;
+    if (convection->swept(n) && !decided(n, n->index(c))) return false;
   }
   return true;
 }
