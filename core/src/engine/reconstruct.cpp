@@ -137,11 +137,19 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   }
   for (const IdTriangle& t : triangles) result.mesh.triangles.push_back({slot[t[0]], slot[t[1]], slot[t[2]]});
   if (options.mode == SurfaceMode::surface) {
+    // The split changes only the fans of the vertices it copies: the normals are computed on the
+    // mesh before it meanwhile, on another thread, and those of the copied vertices again after.
+    std::future<std::vector<Vec3>> normals =
+        std::async(std::launch::async, [unsplit = result.mesh] { return vertex_normals(unsplit); });
+    const std::uint32_t unsplit_vertices = static_cast<std::uint32_t>(result.mesh.vertices.size());
     const SplitCounts split = split_non_manifold(result.mesh);
     for (std::uint32_t v : split.copies_of) result.input_index.push_back(result.input_index[v]);
     stats.split_vertices = split.added_vertices;
     stats.paired_edges = split.paired_edges;
-    result.mesh.normals = vertex_normals(result.mesh);
+    std::vector<std::uint32_t> changed(split.copies_of);
+    for (std::uint32_t k = 0; k < split.copies_of.size(); ++k) changed.push_back(unsplit_vertices + k);
+    result.mesh.normals = normals.get();
+    update_vertex_normals(result.mesh, changed, result.mesh.normals);
   }
   stats.triangles = result.mesh.triangles.size();
   stats.extraction_seconds = seconds_since(t0);

@@ -98,15 +98,17 @@ SplitCounts split_non_manifold(Mesh& m) {
   for (std::size_t i = 0; i < uses.size();) {
     std::size_t j = i;
     while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
-    around.clear();
-    for (std::size_t k = i; k < j; ++k)
-      around.push_back({uses[k].forward, m.vertices[third_vertex(m.triangles[uses[k].triangle], uses[k].lo, uses[k].hi)]});
-    if (j - i > 2) {
+    if (j - i == 2) {  // nearly every edge: continuing_pairs' answer without its geometry
+      if (uses[i].forward != uses[i + 1].forward) join(uses[i], uses[i + 1]);
+    } else if (j - i > 2) {
       ++counts.paired_edges;
       shared.push_back(i);
+      around.clear();
+      for (std::size_t k = i; k < j; ++k)
+        around.push_back({uses[k].forward, m.vertices[third_vertex(m.triangles[uses[k].triangle], uses[k].lo, uses[k].hi)]});
+      for (const auto& [x, y] : continuing_pairs(m.vertices[uses[i].lo], m.vertices[uses[i].hi], around))
+        join(uses[i + x], uses[i + y]);
     }
-    for (const auto& [x, y] : continuing_pairs(m.vertices[uses[i].lo], m.vertices[uses[i].hi], around))
-      join(uses[i + x], uses[i + y]);
     i = j;
   }
 

@@ -26,20 +26,26 @@ Vec3 fan_normal(std::vector<std::array<Vec3, 3>>& triangles) {
   return {n.x / length, n.y / length, n.z / length};
 }
 
-std::vector<Vec3> vertex_normals(const Mesh& mesh) {
-  // The triangles of each vertex in one flat array (counting sort by vertex), then one fan at a
-  // time through a reused buffer.
+namespace {
+
+/// Writes the normal of every vertex `wanted` marks (every vertex when it is empty) into
+/// `normals`: the triangles of those vertices in one flat array (counting sort by vertex), then
+/// one fan at a time through a reused buffer.
+void fan_normals(const Mesh& mesh, const std::vector<bool>& wanted, std::vector<Vec3>& normals) {
   const std::size_t n = mesh.vertices.size();
+  auto asked = [&](std::uint32_t v) { return wanted.empty() || wanted[v]; };
   std::vector<std::uint32_t> start(n + 1, 0);
   for (const Triangle& t : mesh.triangles)
-    for (std::uint32_t v : t) ++start[v + 1];
+    for (std::uint32_t v : t) start[v + 1] += asked(v);
   for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
   std::vector<std::uint32_t> incident(start[n]), fill(start.begin(), start.end() - 1);
   for (std::uint32_t i = 0; i < mesh.triangles.size(); ++i)
-    for (std::uint32_t v : mesh.triangles[i]) incident[fill[v]++] = i;
-  std::vector<Vec3> normals(n, Vec3{0, 0, 0});
+    for (std::uint32_t v : mesh.triangles[i])
+      if (asked(v)) incident[fill[v]++] = i;
   std::vector<std::array<Vec3, 3>> fan;
-  for (std::size_t v = 0; v < n; ++v) {
+  for (std::uint32_t v = 0; v < n; ++v) {
+    if (!asked(v)) continue;
+    normals[v] = Vec3{0, 0, 0};
     if (start[v] == start[v + 1]) continue;
     fan.clear();
     for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) {
@@ -48,7 +54,22 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
     }
     normals[v] = fan_normal(fan);
   }
+}
+
+}  // namespace
+
+std::vector<Vec3> vertex_normals(const Mesh& mesh) {
+  std::vector<Vec3> normals(mesh.vertices.size());
+  fan_normals(mesh, {}, normals);
   return normals;
+}
+
+void update_vertex_normals(const Mesh& mesh, const std::vector<std::uint32_t>& changed, std::vector<Vec3>& normals) {
+  normals.resize(mesh.vertices.size(), Vec3{0, 0, 0});
+  if (changed.empty()) return;
+  std::vector<bool> wanted(mesh.vertices.size(), false);
+  for (std::uint32_t v : changed) wanted[v] = true;
+  fan_normals(mesh, wanted, normals);
 }
 
 }  // namespace convect::core

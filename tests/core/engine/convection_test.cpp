@@ -7,6 +7,7 @@
 #include "convect/core/error.hpp"
 #include "convect/core/predicates.hpp"
 #include "convect/core/reconstruct.hpp"
+#include "convect/core/surface_normals.hpp"
 #include "test_points.hpp"
 
 namespace convect::test {
@@ -134,6 +135,21 @@ TEST(RawConvection, OutputVerticesAreUsedInputPointsInInputOrder) {
 // opens, and a sample facet opens exactly when a sample lies strictly inside its half-ball on the
 // hidden side, whatever scaffolding lies there too. Checked on every half-facet against a scan of
 // all samples.
+TEST(DefaultSurface, NormalsAreThoseOfTheSplitMeshFans) {
+  // reconstruct() computes the normals before the manifold split, on another thread, and again
+  // for the vertices the split copies: the result is vertex_normals of the final mesh, bit for bit.
+  core::ReconstructionOptions o;
+  const core::Reconstruction r = core::reconstruct(dataset("knot2.off"), o);
+  ASSERT_GT(r.stats.split_vertices, 0u);  // measured 130
+  const std::vector<core::Vec3> expected = core::vertex_normals(r.mesh);
+  ASSERT_EQ(r.mesh.normals.size(), expected.size());
+  for (std::size_t v = 0; v < expected.size(); ++v) {
+    ASSERT_EQ(r.mesh.normals[v].x, expected[v].x) << v;
+    ASSERT_EQ(r.mesh.normals[v].y, expected[v].y) << v;
+    ASSERT_EQ(r.mesh.normals[v].z, expected[v].z) << v;
+  }
+}
+
 TEST(ScaffoldConvection, OpensByTheSamplesAlone) {
   std::vector<Vec3> points = random_in_cube(300, 11);
   core::Delaunay dt;

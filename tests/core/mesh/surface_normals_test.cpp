@@ -70,5 +70,32 @@ TEST(SurfaceNormals, CancellingFanAndUnusedVertexGiveZero) {
   EXPECT_EQ(normals[0].z, 1);
 }
 
+TEST(SurfaceNormals, UpdateComputesTheChangedFansAloneAndAsFromScratch) {
+  Mesh m = tetrahedron();
+  std::vector<Vec3> normals = vertex_normals(m);
+  // Vertex 0 gets a copy (4) that takes one of its triangles: the fans of 0 and 4 change.
+  const std::uint32_t copy = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.push_back(m.vertices[0]);
+  for (Triangle& t : m.triangles) {
+    auto corner = std::find(t.begin(), t.end(), 0u);
+    if (corner == t.end()) continue;
+    *corner = copy;
+    break;
+  }
+  const Vec3 untouched{7, 7, 7};
+  normals[1] = untouched;  // an unchanged fan is not computed again
+  update_vertex_normals(m, {0, copy}, normals);
+  const std::vector<Vec3> scratch = vertex_normals(m);
+  ASSERT_EQ(normals.size(), m.vertices.size());
+  for (std::uint32_t v : {0u, 2u, 3u, copy}) {
+    EXPECT_EQ(normals[v].x, scratch[v].x) << v;
+    EXPECT_EQ(normals[v].y, scratch[v].y) << v;
+    EXPECT_EQ(normals[v].z, scratch[v].z) << v;
+  }
+  EXPECT_EQ(normals[1].x, untouched.x);
+  // The copy's fan is one triangle, vertex 0's the other two: their normals differ.
+  EXPECT_NE(normals[0].x * normals[copy].x + normals[0].y * normals[copy].y + normals[0].z * normals[copy].z, 1.0);
+}
+
 }  // namespace
 }  // namespace convect::core

@@ -4,6 +4,7 @@
 // the in-core mesh and the streamed one (whose vertices are written one fan at a time) get the
 // same bits.
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "convect/core/geometry_types.hpp"
@@ -17,5 +18,11 @@ Vec3 fan_normal(std::vector<std::array<Vec3, 3>>& triangles);
 /// The normal of every vertex of `mesh`, each vertex's triangles taken as one fan (as after
 /// split_non_manifold); (0,0,0) for a vertex no triangle uses.
 std::vector<Vec3> vertex_normals(const Mesh& mesh);
+
+/// Brings `normals`, computed on an earlier state of `mesh`, up to date: sized to the mesh's
+/// vertices (new ones start at (0,0,0)), with the normals of the vertices in `changed`, those
+/// whose fans differ from that state, computed again. The others keep their bits, which are
+/// those vertex_normals gives for an unchanged fan.
+void update_vertex_normals(const Mesh& mesh, const std::vector<std::uint32_t>& changed, std::vector<Vec3>& normals);
 
 }  // namespace convect::core
