@@ -9,11 +9,12 @@
 namespace convect::core {
 namespace {
 
-/// A triangle's use of an undirected edge lo < hi.
-struct EdgeUse {
-  std::uint32_t lo, hi, triangle;
-  bool forward;  // traverses lo -> hi
-};
+/// A triangle's use of an undirected edge lo < hi, in the bucket of lo: hi in the high 32 bits,
+/// then the triangle and whether it traverses lo -> hi (so that a bucket sorts by hi as integers).
+using EdgeUse = std::uint64_t;
+std::uint32_t high_end(EdgeUse u) { return static_cast<std::uint32_t>(u >> 32); }
+std::uint32_t triangle_of(EdgeUse u) { return static_cast<std::uint32_t>(u) >> 1; }
+bool forward(EdgeUse u) { return (u & 1) != 0; }
 
 std::uint32_t third_vertex(const Triangle& t, std::uint32_t lo, std::uint32_t hi) {
   for (std::uint32_t v : t)
@@ -61,23 +62,28 @@ SplitCounts split_non_manifold(Mesh& m) {
   SplitCounts counts;
   // The edge uses grouped by edge: bucketed by their lower vertex, each bucket sorted by the
   // higher one (a few uses per vertex, where sorting them all would cost n log n).
-  std::vector<std::uint32_t> start(m.vertices.size() + 1, 0);
+  const std::uint32_t n = static_cast<std::uint32_t>(m.vertices.size());
+  std::vector<std::uint32_t> start(n + 1, 0);
   for (const Triangle& t : m.triangles)
     for (int k = 0; k < 3; ++k)
       if (t[k] != t[(k + 1) % 3]) ++start[std::min(t[k], t[(k + 1) % 3]) + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<EdgeUse> uses(start.back());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t i = 0; i < m.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = m.triangles[i][k], b = m.triangles[i][(k + 1) % 3];
-      if (a != b) uses[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), i, a < b};
-    }
-  fill = {};
-  for (std::size_t v = 0; v + 1 < start.size(); ++v)
-    std::sort(uses.begin() + start[v], uses.begin() + start[v + 1],
-              [](const EdgeUse& x, const EdgeUse& y) { return x.hi < y.hi; });
-  start = {};
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t i = 0; i < m.triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = m.triangles[i][k], b = m.triangles[i][(k + 1) % 3];
+        if (a != b) uses[fill[std::min(a, b)]++] = (EdgeUse(std::max(a, b)) << 32) | (EdgeUse(i) << 1) | (a < b);
+      }
+  }
+  for (std::uint32_t v = 0; v < n; ++v) std::sort(uses.begin() + start[v], uses.begin() + start[v + 1]);
+  // The uses of edge (lo, uses[i]'s high end): uses[i, end).
+  auto edge_end = [&](std::uint32_t lo, std::size_t i) {
+    std::size_t j = i;
+    while (j < start[lo + 1] && high_end(uses[j]) == high_end(uses[i])) ++j;
+    return j;
+  };
 
   // Corners (3 * triangle + k) joined across the edges where two triangles continue each other.
   std::vector<std::uint32_t> parent(3 * m.triangles.size());
@@ -90,27 +96,27 @@ SplitCounts split_non_manifold(Mesh& m) {
     const Triangle& tri = m.triangles[t];
     return 3 * t + (tri[0] == v ? 0u : tri[1] == v ? 1u : 2u);
   };
-  auto join = [&](const EdgeUse& x, const EdgeUse& y) {
-    for (std::uint32_t v : {x.lo, x.hi}) parent[find(corner(x.triangle, v))] = find(corner(y.triangle, v));
+  auto join = [&](std::uint32_t lo, EdgeUse x, EdgeUse y) {
+    for (std::uint32_t v : {lo, high_end(x)}) parent[find(corner(triangle_of(x), v))] = find(corner(triangle_of(y), v));
   };
   std::vector<EdgeTriangle> around;
-  std::vector<std::size_t> shared;  // the first use of each edge of three or more triangles
-  for (std::size_t i = 0; i < uses.size();) {
-    std::size_t j = i;
-    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
-    if (j - i == 2) {  // nearly every edge: continuing_pairs' answer without its geometry
-      if (uses[i].forward != uses[i + 1].forward) join(uses[i], uses[i + 1]);
-    } else if (j - i > 2) {
-      ++counts.paired_edges;
-      shared.push_back(i);
-      around.clear();
-      for (std::size_t k = i; k < j; ++k)
-        around.push_back({uses[k].forward, m.vertices[third_vertex(m.triangles[uses[k].triangle], uses[k].lo, uses[k].hi)]});
-      for (const auto& [x, y] : continuing_pairs(m.vertices[uses[i].lo], m.vertices[uses[i].hi], around))
-        join(uses[i + x], uses[i + y]);
+  std::vector<std::pair<std::uint32_t, std::size_t>> shared;  // lo and first use of each edge of 3+ triangles
+  for (std::uint32_t lo = 0; lo < n; ++lo)
+    for (std::size_t i = start[lo], j; i < start[lo + 1]; i = j) {
+      j = edge_end(lo, i);
+      const std::uint32_t hi = high_end(uses[i]);
+      if (j - i == 2) {  // nearly every edge: continuing_pairs' answer without its geometry
+        if (forward(uses[i]) != forward(uses[i + 1])) join(lo, uses[i], uses[i + 1]);
+      } else if (j - i > 2) {
+        ++counts.paired_edges;
+        shared.emplace_back(lo, i);
+        around.clear();
+        for (std::size_t k = i; k < j; ++k)
+          around.push_back({forward(uses[k]), m.vertices[third_vertex(m.triangles[triangle_of(uses[k])], lo, hi)]});
+        for (const auto& [x, y] : continuing_pairs(m.vertices[lo], m.vertices[hi], around))
+          join(lo, uses[i + x], uses[i + y]);
+      }
     }
-    i = j;
-  }
 
   // One vertex per group of corners: the first group of a vertex keeps it, the others get copies.
   const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
@@ -136,12 +142,11 @@ SplitCounts split_non_manifold(Mesh& m) {
   // Only an edge of three or more triangles can still be one: the split gives the uses of every
   // other edge the same two ends.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;
-  for (std::size_t i : shared) {
+  for (const auto& [lo, i] : shared) {
     ends.clear();
-    for (std::size_t k = i; k < uses.size() && uses[k].lo == uses[i].lo && uses[k].hi == uses[i].hi; ++k) {
-      const std::uint32_t lo = group_vertex[find(corner(uses[k].triangle, uses[k].lo))];
-      const std::uint32_t hi = group_vertex[find(corner(uses[k].triangle, uses[k].hi))];
-      ends.emplace_back(std::minmax(lo, hi));
+    for (std::size_t k = i, j = edge_end(lo, i); k < j; ++k) {
+      const std::uint32_t t = triangle_of(uses[k]);
+      ends.emplace_back(std::minmax(group_vertex[find(corner(t, lo))], group_vertex[find(corner(t, high_end(uses[k])))]));
     }
     std::sort(ends.begin(), ends.end());
     for (std::size_t a = 0; a < ends.size();) {
