@@ -217,11 +217,9 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
   if (progress) progress({"convection", cells, cells});
 }
 
-std::vector<RawTriangle> Convection::raw_surface() const {
+void Convection::raw_surface(const std::function<void(const RawTriangle&)>& visit) const {
   // Every facet of the result was tested from a swept side and rejected: scanning the rejected
   // half-facets finds them all without visiting the whole triangulation.
-  std::vector<RawTriangle> out;
-  out.reserve(rejected_.size());
   auto id = [&](Vertex_handle v) {
     return dt_.is_infinite(v) ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(v->info().id);
   };
@@ -230,14 +228,13 @@ std::vector<RawTriangle> Convection::raw_surface() const {
     const int back = hidden->index(h.cell);
     if (!swept(hidden)) {
       // Oriented away from the unswept side: as facet `back` of the unswept cell, outward.
-      out.push_back({outward_facet(hidden, back), false, hidden});
+      visit({outward_facet(hidden, back), false, hidden});
     } else if (!open(h.cell, h.index) && id(h.cell->vertex(h.index)) < id(hidden->vertex(back))) {
       // Thin facet, rejected from both sides: written once, from the side whose opposite vertex
       // has the smaller id (away from that vertex).
-      out.push_back({outward_facet(h.cell, h.index), true, Cell_handle()});
+      visit({outward_facet(h.cell, h.index), true, Cell_handle()});
     }
   }
-  return out;
 }
 
 }  // namespace convect::core

@@ -49,16 +49,16 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
                     bool flip, std::vector<IdTriangle>& out, ReconstructionStats& stats) {
   std::vector<Cell_handle> scratch;
   std::vector<IdTriangle> surface, thin;
-  for (const RawTriangle& t : convection.raw_surface()) {
+  convection.raw_surface([&](const RawTriangle& t) {
     stats.thin_facets += t.thin;
     if (options.mode == SurfaceMode::surface && !t.thin && in_bubble(t.inside, convection, options.bubble_cells, scratch)) {
       ++stats.bubble_triangles;
-      continue;
+      return;
     }
     IdTriangle ids{t.vertices[0]->info().id, t.vertices[1]->info().id, t.vertices[2]->info().id};
     if (flip) std::swap(ids[1], ids[2]);
     (t.thin ? thin : surface).push_back(ids);
-  }
+  });
   out.insert(out.end(), surface.begin(), surface.end());
   if (options.mode == SurfaceMode::raw) {
     out.insert(out.end(), thin.begin(), thin.end());

@@ -60,8 +60,9 @@ void raw_facets(const std::vector<Vec3>& points, double ratio, std::vector<IdTri
   core::insert_points(dt, points, nullptr, 0, nullptr, {});
   core::Convection c(dt, {ratio, 4});
   c.shrink();
-  for (const core::RawTriangle& t : c.raw_surface())
+  c.raw_surface([&](const core::RawTriangle& t) {
     (t.thin ? thin : surface).push_back({t.vertices[0]->info().id, t.vertices[1]->info().id, t.vertices[2]->info().id});
+  });
 }
 
 TEST(ThinParts, SurvivorsAreTheDefinitionsFixpoint) {

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -142,9 +143,10 @@ class Convection {
   /// all finite cells (an upper bound: most runs end below 100% of it).
   void shrink(ConvectionObserver* observer = nullptr, const ProgressCallback& progress = {});
 
-  /// The raw result (in-core regime): every facet between a swept and an unswept cell, plus every
-  /// facet between two swept cells openable from neither side (a thin part), each written once.
-  std::vector<RawTriangle> raw_surface() const;
+  /// The raw result (in-core regime), triangle by triangle to `visit`: every facet between a
+  /// swept and an unswept cell, plus every facet between two swept cells openable from neither
+  /// side (a thin part), each once.
+  void raw_surface(const std::function<void(const RawTriangle&)>& visit) const;
 
   bool swept(Cell_handle c) const { return (c->info().bits & kSwept) != 0; }
   bool final(Cell_handle c) const { return (c->info().bits & kFinal) != 0; }
