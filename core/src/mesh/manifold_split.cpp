@@ -4,7 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string>
 #include <vector>
+
+#include "convect/core/error.hpp"
 
 namespace convect::core {
 namespace {
@@ -60,6 +63,8 @@ std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a,
 
 SplitCounts split_non_manifold(Mesh& m) {
   SplitCounts counts;
+  if (m.triangles.size() >= (std::size_t(1) << 31))  // an edge use packs 2 * triangle + 1 in 32 bits
+    throw InvalidInput("the manifold split takes at most 2^31 - 1 triangles, not " + std::to_string(m.triangles.size()));
   // The edge uses grouped by edge: bucketed by their lower vertex, each bucket sorted by the
   // higher one (a few uses per vertex, where sorting them all would cost n log n).
   const std::uint32_t n = static_cast<std::uint32_t>(m.vertices.size());

@@ -25,6 +25,7 @@ struct SplitCounts {
 /// solid); a two-triangle edge joins its triangles when they traverse it in opposite directions.
 /// A vertex gets one copy per group of its triangles joined across its edges. Triangles keep
 /// their order and orientation; normals, when present, are copied with their vertex.
+/// Throws InvalidInput for a mesh of 2^31 triangles or more.
 SplitCounts split_non_manifold(Mesh& mesh);
 
 /// A triangle around an edge (a, b): whether it traverses the edge a -> b, and its third corner.
