@@ -131,10 +131,6 @@ TEST(RawConvection, OutputVerticesAreUsedInputPointsInInputOrder) {
   EXPECT_EQ(std::count(used.begin(), used.end(), false), 0);
 }
 
-// Scaffolding points (streaming, bounded regime) are not samples: a facet through one always
-// opens, and a sample facet opens exactly when a sample lies strictly inside its half-ball on the
-// hidden side, whatever scaffolding lies there too. Checked on every half-facet against a scan of
-// all samples.
 TEST(DefaultSurface, NormalsAreThoseOfTheSplitMeshFans) {
   // reconstruct() computes the normals before the manifold split, on another thread, and again
   // for the vertices the split copies: the result is vertex_normals of the final mesh, bit for bit.
@@ -150,6 +146,10 @@ TEST(DefaultSurface, NormalsAreThoseOfTheSplitMeshFans) {
   }
 }
 
+// Scaffolding points (streaming, bounded regime) are not samples: a facet through one always
+// opens, and a sample facet opens exactly when a sample lies strictly inside its half-ball on the
+// hidden side, whatever scaffolding lies there too. Checked on every half-facet against a scan of
+// all samples.
 TEST(ScaffoldConvection, OpensByTheSamplesAlone) {
   std::vector<Vec3> points = random_in_cube(300, 11);
   core::Delaunay dt;
