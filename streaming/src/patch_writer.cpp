@@ -19,7 +19,7 @@ void PatchWriter::take(const Patch& p) {
   ++patches_;
   const std::string where = "patch " + std::to_string(patches_) + ": ";
   for (const PatchVertex& v : p.new_vertices) {
-    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}}).second
+    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0}).second
                               : index_.emplace(v.id, writer_.add_vertex(v.position)).second;
     if (!fresh) throw core::InvalidInput(where + "vertex " + std::to_string(v.id) + " announced twice");
   }
@@ -68,16 +68,13 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
   for (Open* o : ends) o->star.push_back(slot);
 }
 
-void PatchWriter::retire(std::uint64_t id) {
-  auto it = open_.find(id);
-  if (it == open_.end()) return;
-  const Open& v = it->second;
+std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v,
+                                             std::vector<std::uint64_t>* candidates) const {
   const std::vector<std::uint32_t>& star = v.star;
   auto corner = [&](std::uint32_t slot) {
     const auto& ids = waiting_[slot].ids;
     return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;
   };
-  // The fans of `id`: its triangles joined across its edges by core::continuing_pairs.
   std::vector<std::uint32_t> parent(star.size());
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](std::uint32_t i) {
@@ -99,24 +96,86 @@ void PatchWriter::retire(std::uint64_t id) {
     uses.push_back({w.ids[prev], i, false, w.positions[prev], w.positions[next]});
   }
   std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) { return a.other < b.other; });
+  // The edges of three or four triangles, with their pairs, for the candidates.
+  struct Shared {
+    std::size_t first;
+    std::vector<core::EdgeTriangle> around;
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  };
+  std::vector<Shared> shared;
   std::vector<core::EdgeTriangle> around;
   for (std::size_t i = 0; i < uses.size();) {
     std::size_t j = i;
     while (j < uses.size() && uses[j].other == uses[i].other) ++j;
     around.clear();
     for (std::size_t k = i; k < j; ++k) around.push_back({uses[k].forward, uses[k].apex});
-    for (const auto& [x, y] : core::continuing_pairs(v.position, uses[i].other_position, around))
-      parent[find(uses[i + x].local)] = find(uses[i + y].local);
+    auto pairs = core::continuing_pairs(v.position, uses[i].other_position, around);
+    if (pinched_.count(std::minmax(id, uses[i].other))) pairs = core::pinch_pairs(around, pairs);
+    for (const auto& [x, y] : pairs) parent[find(uses[i + x].local)] = find(uses[i + y].local);
+    if (candidates && (j - i == 3 || j - i == 4)) shared.push_back({i, around, std::move(pairs)});
     i = j;
   }
-  std::vector<std::vector<std::array<core::Vec3, 3>>> fans(star.size());
-  for (std::uint32_t i = 0; i < star.size(); ++i) fans[find(i)].push_back(waiting_[star[i]].positions);
+  for (const Shared& e : shared) {
+    bool one_fan = true;
+    for (std::size_t k = 1; k < e.around.size(); ++k)
+      one_fan = one_fan && find(uses[e.first + k].local) == find(uses[e.first].local);
+    if (one_fan && core::pinch_pairs(e.around, e.pairs) != e.pairs) candidates->push_back(uses[e.first].other);
+  }
+  std::vector<std::uint32_t> fan(star.size());
+  for (std::uint32_t i = 0; i < star.size(); ++i) fan[i] = find(i);
+  return fan;
+}
+
+void PatchWriter::retire(std::uint64_t id) {
+  auto it = open_.find(id);
+  if (it == open_.end()) return;
+  Open& v = it->second;
+  v.retired = true;
+  // A pinched edge (core::split_non_manifold) needs both ends' fans: each end lists the edge as
+  // a candidate when its own fan holds all the edge's triangles, and the edge is pinched when
+  // both do. A vertex with a candidate whose other end has not retired waits for it.
+  std::vector<std::uint64_t> candidates;
+  fans(id, v, &candidates);
+  std::vector<std::uint64_t> ready;
+  for (std::uint32_t slot : v.star)
+    for (std::uint64_t other : waiting_[slot].ids) {
+      auto o = open_.find(other);
+      if (other == id || o == open_.end() || !o->second.retired) continue;
+      std::vector<std::uint64_t>& theirs = o->second.candidates;
+      auto listed = std::find(theirs.begin(), theirs.end(), id);
+      if (listed == theirs.end()) continue;
+      theirs.erase(listed);  // answered: listed once, however many triangles the two share
+      if (std::find(candidates.begin(), candidates.end(), other) != candidates.end())
+        pinched_.insert(std::minmax(id, other));
+      if (--o->second.unanswered == 0) ready.push_back(other);
+    }
+  v.candidates.clear();
+  for (std::uint64_t c : candidates) {
+    auto o = open_.find(c);
+    if (o != open_.end() && !o->second.retired) v.candidates.push_back(c);
+  }
+  v.unanswered = v.candidates.size();
+  if (v.unanswered == 0) write_fans(id);
+  for (std::uint64_t r : ready) write_fans(r);
+}
+
+void PatchWriter::write_fans(std::uint64_t id) {
+  auto it = open_.find(id);
+  const Open& v = it->second;
+  const std::vector<std::uint32_t>& star = v.star;
+  const std::vector<std::uint32_t> fan = fans(id, v, nullptr);
+  auto corner = [&](std::uint32_t slot) {
+    const auto& ids = waiting_[slot].ids;
+    return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;
+  };
+  std::vector<std::vector<std::array<core::Vec3, 3>>> triangles(star.size());
+  for (std::uint32_t i = 0; i < star.size(); ++i) triangles[fan[i]].push_back(waiting_[star[i]].positions);
   std::vector<std::uint32_t> fan_vertex(star.size(), kUnset);
   bool first = true;
   for (std::uint32_t i = 0; i < star.size(); ++i) {
-    std::uint32_t& out = fan_vertex[find(i)];
+    std::uint32_t& out = fan_vertex[fan[i]];
     if (out == kUnset) {
-      const core::Vec3 normal = core::fan_normal(fans[find(i)]);
+      const core::Vec3 normal = core::fan_normal(triangles[fan[i]]);
       out = writer_.add_vertex(v.position, &normal);
       added_vertices_ += !first;
       first = false;

@@ -87,6 +87,27 @@ TEST(PatchWriter, SplitEqualsTheWholeMeshSplitInEveryRetirementOrder) {
   }
 }
 
+TEST(PatchWriter, SqueezedTubesOpenAsInCoreInEveryRetirementOrder) {
+  // A pinched edge needs the fans of both its ends: whichever retires first waits for the other.
+  for (bool torn : {false, true}) {
+    const Mesh input = core::pinched_torus(torn);
+    Mesh expected = input;
+    ASSERT_EQ(core::split_non_manifold(expected).pinched_edges, 1u);
+    std::vector<std::uint64_t> order(input.vertices.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937 rng(7);
+    core::test::TempDir dir;
+    for (int round = 0; round < 8; ++round) {
+      std::shuffle(order.begin(), order.end(), rng);
+      const Mesh got = written(input, order, true, dir);
+      EXPECT_TRUE(triangle_set(got) == triangle_set(expected)) << "torn " << torn << ", round " << round;
+      const core::MeshQuality q = core::evaluate_mesh(got);
+      EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u);
+      EXPECT_EQ(q.boundary_edges, torn ? 3u : 0u);
+    }
+  }
+}
+
 TEST(PatchWriter, SplitWritesTheInCoreNormals) {
   // The streamed vertices, each with its normal, are those of the whole mesh split and given
   // core::vertex_normals (same bits: the PLY file stores both as floats).

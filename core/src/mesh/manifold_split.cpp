@@ -61,6 +61,22 @@ std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a,
   return pairs;
 }
 
+std::vector<std::pair<std::size_t, std::size_t>> pinch_pairs(const std::vector<EdgeTriangle>& around,
+                                                            const std::vector<std::pair<std::size_t, std::size_t>>& pairs) {
+  // continuing_pairs gives (backward, forward) pairs. Joining each backward use with the other
+  // forward one cuts the fan that passed the edge twice into two fans, each passing it once; a
+  // use left alone (the edge on the rim of one sheet) is joined with the one of the pair that it
+  // can continue, the other left alone instead.
+  if (around.size() == 4 && pairs.size() == 2)
+    return {{pairs[0].first, pairs[1].second}, {pairs[1].first, pairs[0].second}};
+  if (around.size() == 3 && pairs.size() == 1) {
+    const std::size_t alone = 3 - pairs[0].first - pairs[0].second;
+    if (around[alone].forward) return {{pairs[0].first, alone}};
+    return {{alone, pairs[0].second}};
+  }
+  return pairs;
+}
+
 SplitCounts split_non_manifold(Mesh& m) {
   SplitCounts counts;
   if (m.triangles.size() >= (std::size_t(1) << 31))  // an edge use packs 2 * triangle + 1 in 32 bits
@@ -92,7 +108,6 @@ SplitCounts split_non_manifold(Mesh& m) {
 
   // Corners (3 * triangle + k) joined across the edges where two triangles continue each other.
   std::vector<std::uint32_t> parent(3 * m.triangles.size());
-  std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](std::uint32_t c) {
     while (parent[c] != c) c = parent[c] = parent[parent[c]];
     return c;
@@ -104,24 +119,51 @@ SplitCounts split_non_manifold(Mesh& m) {
   auto join = [&](std::uint32_t lo, EdgeUse x, EdgeUse y) {
     for (std::uint32_t v : {lo, high_end(x)}) parent[find(corner(triangle_of(x), v))] = find(corner(triangle_of(y), v));
   };
-  std::vector<EdgeTriangle> around;
-  std::vector<std::pair<std::uint32_t, std::size_t>> shared;  // lo and first use of each edge of 3+ triangles
-  for (std::uint32_t lo = 0; lo < n; ++lo)
-    for (std::size_t i = start[lo], j; i < start[lo + 1]; i = j) {
-      j = edge_end(lo, i);
-      const std::uint32_t hi = high_end(uses[i]);
-      if (j - i == 2) {  // nearly every edge: continuing_pairs' answer without its geometry
-        if (forward(uses[i]) != forward(uses[i + 1])) join(lo, uses[i], uses[i + 1]);
-      } else if (j - i > 2) {
-        ++counts.paired_edges;
-        shared.emplace_back(lo, i);
-        around.clear();
+  // The edges of three or more triangles: lo, the first use, and continuing_pairs' answer.
+  struct Shared {
+    std::uint32_t lo;
+    std::size_t first;
+    std::vector<EdgeTriangle> around;
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  };
+  std::vector<Shared> shared;
+  // Joins across every edge; the first time, also finds the edges of three or more triangles.
+  auto join_all = [&](bool first_time) {
+    std::iota(parent.begin(), parent.end(), 0u);
+    for (std::uint32_t lo = 0; lo < n; ++lo)
+      for (std::size_t i = start[lo], j; i < start[lo + 1]; i = j) {
+        j = edge_end(lo, i);
+        // Nearly every edge: continuing_pairs' answer without its geometry.
+        if (j - i == 2 && forward(uses[i]) != forward(uses[i + 1])) join(lo, uses[i], uses[i + 1]);
+        if (j - i <= 2 || !first_time) continue;
+        const std::uint32_t hi = high_end(uses[i]);
+        Shared e{lo, i, {}, {}};
         for (std::size_t k = i; k < j; ++k)
-          around.push_back({forward(uses[k]), m.vertices[third_vertex(m.triangles[triangle_of(uses[k])], lo, hi)]});
-        for (const auto& [x, y] : continuing_pairs(m.vertices[lo], m.vertices[hi], around))
-          join(lo, uses[i + x], uses[i + y]);
+          e.around.push_back({forward(uses[k]), m.vertices[third_vertex(m.triangles[triangle_of(uses[k])], lo, hi)]});
+        e.pairs = continuing_pairs(m.vertices[lo], m.vertices[hi], e.around);
+        shared.push_back(std::move(e));
       }
-    }
+    for (const Shared& e : shared)
+      for (const auto& [x, y] : e.pairs) join(e.lo, uses[e.first + x], uses[e.first + y]);
+  };
+  join_all(true);
+  counts.paired_edges = shared.size();
+  // A pinched edge: one fan at each end holds all its triangles (a tube squeezed to the edge);
+  // pinch_pairs cuts those fans, and the corners are joined again.
+  auto one_fan = [&](const Shared& e, std::uint32_t v) {
+    const std::uint32_t g = find(corner(triangle_of(uses[e.first]), v));
+    for (std::size_t k = 1; k < e.around.size(); ++k)
+      if (find(corner(triangle_of(uses[e.first + k]), v)) != g) return false;
+    return true;
+  };
+  for (Shared& e : shared) {
+    if (!one_fan(e, e.lo) || !one_fan(e, high_end(uses[e.first]))) continue;
+    auto pinched = pinch_pairs(e.around, e.pairs);
+    if (pinched == e.pairs) continue;
+    e.pairs = std::move(pinched);
+    ++counts.pinched_edges;
+  }
+  if (counts.pinched_edges > 0) join_all(false);
 
   // One vertex per group of corners: the first group of a vertex keeps it, the others get copies.
   const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
@@ -147,9 +189,10 @@ SplitCounts split_non_manifold(Mesh& m) {
   // Only an edge of three or more triangles can still be one: the split gives the uses of every
   // other edge the same two ends.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;
-  for (const auto& [lo, i] : shared) {
+  for (const Shared& e : shared) {
+    const std::uint32_t lo = e.lo;
     ends.clear();
-    for (std::size_t k = i, j = edge_end(lo, i); k < j; ++k) {
+    for (std::size_t k = e.first, j = edge_end(lo, e.first); k < j; ++k) {
       const std::uint32_t t = triangle_of(uses[k]);
       ends.emplace_back(std::minmax(group_vertex[find(corner(t, lo))], group_vertex[find(corner(t, high_end(uses[k])))]));
     }

@@ -59,6 +59,38 @@ TEST(ManifoldSplit, FourSolidsAroundOneEdge) {
   EXPECT_EQ(evaluate_mesh(m).euler_characteristic, 8);
 }
 
+TEST(ManifoldSplit, ATubeSqueezedToAnEdgeOpensAgain) {
+  // One fan at each end of the edge holds its four triangles: copying vertices per fan cannot
+  // part them; pairing the triangles the other way gives back the torus.
+  Mesh m = pinched_torus(false);
+  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.paired_edges, 1u);
+  EXPECT_EQ(c.pinched_edges, 1u);
+  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
+  EXPECT_EQ(c.added_vertices, 2u);
+  expect_manifold(m);
+  const MeshQuality q = evaluate_mesh(m);
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.components, 1u);
+  EXPECT_EQ(q.euler_characteristic, 0);
+}
+
+TEST(ManifoldSplit, ASheetRimOnASqueezedTubeComesOff) {
+  // Three triangles on the edge, one fan at each end: the lone one is paired with the one it
+  // continues, and the third becomes the rim of a hole.
+  Mesh m = pinched_torus(true);
+  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.pinched_edges, 1u);
+  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
+  expect_manifold(m);
+  const MeshQuality q = evaluate_mesh(m);
+  EXPECT_EQ(q.boundary_edges, 3u);
+  EXPECT_EQ(q.components, 1u);
+  EXPECT_EQ(q.euler_characteristic, -1);
+}
+
 TEST(ManifoldSplit, SolidsSharingAVertexComeApart) {
   Mesh m = join(tetrahedron(), tetrahedron({-1, -1, -1}));
   for (Triangle& t : m.triangles)

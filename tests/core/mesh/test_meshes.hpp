@@ -32,6 +32,31 @@ inline Mesh grid_torus(int n, int m) {
   return t;
 }
 
+/// grid_torus(8, 6) with its tube squeezed to an edge: in rings 0 and 1 the outer vertex (j = 0)
+/// moves to the tube's center and the inner one (j = 3) is glued to it, so that four triangles
+/// share the edge between the two centers and one fan at each center holds them all. With
+/// `torn`, one of the four goes (a triangular hole). Vertices 3 and 9 are left unused.
+inline Mesh pinched_torus(bool torn) {
+  Mesh t = grid_torus(8, 6);
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    const double a = 2 * M_PI * i / 8;
+    t.vertices[6 * i] = {std::cos(a), std::sin(a), 0};
+    for (Triangle& tri : t.triangles)
+      for (std::uint32_t& v : tri)
+        if (v == 6 * i + 3) v = 6 * i;
+  }
+  if (torn)  // the triangle of the two centers and ring 1's vertex j = 4
+    for (std::size_t k = 0; k < t.triangles.size(); ++k) {
+      const Triangle& tri = t.triangles[k];
+      auto has = [&](std::uint32_t v) { return tri[0] == v || tri[1] == v || tri[2] == v; };
+      if (has(0) && has(6) && has(10)) {
+        t.triangles.erase(t.triangles.begin() + static_cast<std::ptrdiff_t>(k));
+        break;
+      }
+    }
+  return t;
+}
+
 /// The unit square at height z, two triangles facing +z.
 inline Mesh square(double z) {
   Mesh m;

@@ -14,6 +14,7 @@ namespace convect::core {
 struct SplitCounts {
   std::uint64_t paired_edges = 0;     // edges of three or more triangles whose sheets were paired
   std::uint64_t added_vertices = 0;   // copies made for the second and later fans of a vertex
+  std::uint64_t pinched_edges = 0;    // of those, edges whose pairs pinch_pairs changed
   std::uint64_t remaining_non_manifold_edges = 0;  // pairs that still share both end vertices
   /// For each added vertex, in order (they are appended), the vertex it copies.
   std::vector<std::uint32_t> copies_of;
@@ -23,7 +24,9 @@ struct SplitCounts {
 /// consecutive triangles continue each other when they traverse the edge in opposite directions
 /// and their normals face away from the wedge between them (they bound the inside of the same
 /// solid); a two-triangle edge joins its triangles when they traverse it in opposite directions.
-/// A vertex gets one copy per group of its triangles joined across its edges. Triangles keep
+/// Where one fan at each end of an edge holds all its triangles (a tube squeezed to the edge),
+/// the edge's pairs are those of pinch_pairs instead. A vertex gets one copy per group of its
+/// triangles joined across its edges. Triangles keep
 /// their order and orientation; normals, when present, are copied with their vertex.
 /// Throws InvalidInput for a mesh of 2^31 triangles or more.
 SplitCounts split_non_manifold(Mesh& mesh);
@@ -40,5 +43,14 @@ struct EdgeTriangle {
 /// which end is called `a`.
 std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a, const Vec3& b,
                                                                   const std::vector<EdgeTriangle>& around);
+
+/// The pairs for an edge of three or four triangles that continuing_pairs paired into `pairs`
+/// and whose every triangle lies in one fan at each end of the edge, so that the vertices cannot
+/// come apart: four triangles in two pairs are paired the other way, each backward one with the
+/// other forward one; three, a pair and one left alone, get the lone one paired with the one of
+/// the pair it can continue. Either way the fans at both ends pass the edge once each. Other
+/// edges keep `pairs`.
+std::vector<std::pair<std::size_t, std::size_t>> pinch_pairs(const std::vector<EdgeTriangle>& around,
+                                                            const std::vector<std::pair<std::size_t, std::size_t>>& pairs);
 
 }  // namespace convect::core

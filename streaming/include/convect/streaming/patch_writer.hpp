@@ -9,6 +9,7 @@
 // vertices have retired. Each fan vertex gets the normal of its fan (core/surface_normals.hpp).
 #include <array>
 #include <cstdint>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -51,15 +52,26 @@ class PatchWriter {
   struct Open {
     core::Vec3 position;
     std::vector<std::uint32_t> star;  // slots in waiting_ of its triangles
+    /// Retired, its fans not written yet: it waits for the other ends of its candidate edges.
+    bool retired = false;
+    std::vector<std::uint64_t> candidates;  // other ends, not retired yet, of its candidate edges
+    std::size_t unanswered = 0;
   };
   void take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where);
   void retire(std::uint64_t id);
+  /// The fan of each triangle of v's star (an index into it), as core::split_non_manifold joins
+  /// them, the pinched edges known so far (pinched_) included; lists in `candidates` the other
+  /// ends of the edges whose three or four triangles lie in one fan, which pinch_pairs would
+  /// pair otherwise.
+  std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v, std::vector<std::uint64_t>* candidates) const;
+  void write_fans(std::uint64_t id);
 
   core::MeshStreamWriter writer_;
   bool split_;
   std::unordered_map<std::uint64_t, std::uint32_t> index_;  // plain: id -> output vertex
   std::unordered_map<std::uint64_t, Open> open_;            // split
   std::vector<Waiting> waiting_;
+  std::set<std::pair<std::uint64_t, std::uint64_t>> pinched_;  // edges (lower id first)
   std::vector<std::uint32_t> free_slots_;
   std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0;
 };
