@@ -135,7 +135,8 @@ void PatchWriter::retire(std::uint64_t id) {
   // a candidate when its own fan holds all the edge's triangles, and the edge is pinched when
   // both do. A vertex with a candidate whose other end has not retired waits for it.
   std::vector<std::uint64_t> candidates;
-  fans(id, v, &candidates);
+  std::vector<std::uint32_t> fan = fans(id, v, &candidates);
+  bool pinched = false;
   std::vector<std::uint64_t> ready;
   for (std::uint32_t slot : v.star)
     for (std::uint64_t other : waiting_[slot].ids) {
@@ -145,8 +146,10 @@ void PatchWriter::retire(std::uint64_t id) {
       auto listed = std::find(theirs.begin(), theirs.end(), id);
       if (listed == theirs.end()) continue;
       theirs.erase(listed);  // answered: listed once, however many triangles the two share
-      if (std::find(candidates.begin(), candidates.end(), other) != candidates.end())
+      if (std::find(candidates.begin(), candidates.end(), other) != candidates.end()) {
         pinched_.insert(std::minmax(id, other));
+        pinched = true;
+      }
       if (--o->second.unanswered == 0) ready.push_back(other);
     }
   v.candidates.clear();
@@ -155,15 +158,14 @@ void PatchWriter::retire(std::uint64_t id) {
     if (o != open_.end() && !o->second.retired) v.candidates.push_back(c);
   }
   v.unanswered = v.candidates.size();
-  if (v.unanswered == 0) write_fans(id);
-  for (std::uint64_t r : ready) write_fans(r);
+  if (v.unanswered == 0) write_fans(id, pinched ? fans(id, v, nullptr) : fan);
+  for (std::uint64_t r : ready) write_fans(r, fans(r, open_.at(r), nullptr));
 }
 
-void PatchWriter::write_fans(std::uint64_t id) {
+void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan) {
   auto it = open_.find(id);
   const Open& v = it->second;
   const std::vector<std::uint32_t>& star = v.star;
-  const std::vector<std::uint32_t> fan = fans(id, v, nullptr);
   auto corner = [&](std::uint32_t slot) {
     const auto& ids = waiting_[slot].ids;
     return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;

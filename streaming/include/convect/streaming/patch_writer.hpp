@@ -64,7 +64,8 @@ class PatchWriter {
   /// ends of the edges whose three or four triangles lie in one fan, which pinch_pairs would
   /// pair otherwise.
   std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v, std::vector<std::uint64_t>* candidates) const;
-  void write_fans(std::uint64_t id);
+  /// Writes vertex id once per fan (`fan`, from fans()) and the triangles this completes.
+  void write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan);
 
   core::MeshStreamWriter writer_;
   bool split_;
