@@ -76,7 +76,9 @@ CliOptions parse_cli(int argc, char** argv) {
     throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");
   if (o.nested && o.stream) throw UsageError("--nested is in-core only for now (it cannot be used with --stream)");
   if (o.nested && o.mode == core::SurfaceMode::raw) throw UsageError("--nested applies to the default surface, not to --raw");
-  if (o.open && o.mode == core::SurfaceMode::raw) throw UsageError("--open applies to the default surface, not to --raw (which keeps every thin facet)");
+  if ((o.open || o.closed) && o.mode == core::SurfaceMode::raw)
+    throw UsageError(std::string(o.open ? "--open" : "--closed") +
+                     " applies to the default surface, not to --raw (which keeps every thin facet)");
   o.input = positional[0];
   o.output = positional[1];
   return o;

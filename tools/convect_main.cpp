@@ -122,7 +122,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
 }
 
 /// Says so when the dropped thin facets outnumber the kept triangles: the input is most likely a
-/// surface with boundaries, which only --open (in-core) keeps.
+/// surface with boundaries, torn into small sheets (noise) or dropped whole (--closed).
 void warn_if_open(const tools::CliOptions& o, std::uint64_t thin_dropped, std::uint64_t triangles) {
   if (o.open || o.mode == core::SurfaceMode::raw || thin_dropped <= triangles) return;
   std::fprintf(stderr,

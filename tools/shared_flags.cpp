@@ -44,8 +44,9 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     const double n = parse_number(arg, args.value());
     if (n < 0 || n > 100 || n != std::floor(n)) throw UsageError("--bubble-cells must be an integer in [0, 100]");
     f.bubble_cells = static_cast<std::size_t>(n);
-  } else if (arg == "--open") {
-    f.open = true;
+  } else if (arg == "--open" || arg == "--closed") {
+    (arg == "--open" ? f.open : f.closed) = true;
+    if (f.open && f.closed) throw UsageError("--open and --closed exclude each other");
   } else if (arg == "--format") {
     const std::string name = args.value();
     f.output_format = core::parse_mesh_format(name);
@@ -100,11 +101,13 @@ std::string reconstruction_flags_help() {
   --bubble-cells K      default surface: drop the small closed components the convection leaves
                         beside the surface, unswept regions of at most K Delaunay cells
                         (default 8, at most 100; 0 keeps them; see README "Default mode")
-  --open                default surface: the input samples surfaces with boundaries; keep the
-                        thin sheets the convection on thin parts leaves (paper section 3.2),
-                        oriented sheet by sheet; without it thin facets are dropped, as for
-                        volumes (see README "Open surfaces"; with --stream the sheets are
-                        written at the end of the stream)
+  --open                default surface: the input samples surfaces with boundaries; keep every
+                        thin sheet the convection on thin parts leaves (paper section 3.2),
+                        oriented sheet by sheet (see README "Open surfaces"; with --stream the
+                        sheets are written at the end of the stream)
+  --closed              default surface: the input samples closed surfaces; drop every thin
+                        facet, as for volumes. Without --open or --closed the sheets of at
+                        least 100 facets are kept, the smaller ones (a volume's slivers) dropped
   --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
                         extension)
   --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
@@ -150,6 +153,7 @@ Options surface_options(const SharedFlags& f) {
   o.pocket_k = f.pocket_k;
   o.bubble_cells = f.bubble_cells;
   if (f.open) o.thin_parts = core::ThinParts::convect;
+  if (f.closed) o.thin_parts = core::ThinParts::drop;
   return o;
 }
 

@@ -20,8 +20,10 @@ struct SharedFlags {
   double pocket_ratio = core::kDefaultPocketRatio;
   int pocket_k = 4;
   std::size_t bubble_cells = core::kDefaultBubbleCells;
-  /// `--open`: keep the thin sheets the convection on thin parts leaves.
+  /// `--open`: keep every thin sheet the convection on thin parts leaves; `--closed`: keep none;
+  /// neither: keep the large ones (core::ThinParts::automatic).
   bool open = false;
+  bool closed = false;
   std::uint64_t slice_points = 50000;
   double slice_thickness = 0;
   streaming::Axis axis = streaming::Axis::z;

@@ -47,6 +47,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (p.max_lag() > 1000000) throw ProtocolError(BAD_PARAMETERS, "max_lag must be in [0, 1000000] (0: exact)");
   if (open.client_name().size() > 256) throw ProtocolError(BAD_PARAMETERS, "client_name is longer than 256 bytes");
   if (!Axis_IsValid(open.axis())) throw ProtocolError(BAD_PARAMETERS, "unknown axis");
+  if (p.open() && p.closed()) throw ProtocolError(BAD_PARAMETERS, "open and closed exclude each other");
   streaming::StreamOptions o;
   o.bounds = {vec(b.min()), vec(b.max())};
   o.axis = static_cast<streaming::Axis>(open.axis());
@@ -56,6 +57,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (p.has_max_lag()) o.max_lag = p.max_lag();
   if (p.has_bubble_cells()) o.bubble_cells = p.bubble_cells();
   if (p.open()) o.thin_parts = core::ThinParts::convect;
+  if (p.closed()) o.thin_parts = core::ThinParts::drop;
   return o;
 }
 
@@ -67,6 +69,7 @@ Parameters effective_parameters(const streaming::StreamOptions& o) {
   p.set_max_lag(o.max_lag);
   p.set_bubble_cells(static_cast<std::uint32_t>(o.bubble_cells));
   p.set_open(o.thin_parts == core::ThinParts::convect);
+  p.set_closed(o.thin_parts == core::ThinParts::drop);
   return p;
 }
 

@@ -12,16 +12,44 @@ void HeldSheets::add_thin(const std::array<PatchVertex, 3>& vertices, const std:
   }
   thin_.push_back(t);
   arrival_.push_back(newest_arrival);
+  for (int k = 0; k < 3; ++k) {
+    const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
+    auto [edge, fresh] = thin_edges_.emplace(key, 0);
+    if (!fresh) continue;
+    auto surface = surface_edges_.find(key);
+    if (surface == surface_edges_.end()) continue;
+    edge->second = surface->second;
+    surface_edges_.erase(surface);
+  }
 }
 
 void HeldSheets::add_surface(const std::array<std::uint64_t, 3>& ids) {
-  surface_.push_back({static_cast<std::uint32_t>(ids[0]), static_cast<std::uint32_t>(ids[1]),
-                      static_cast<std::uint32_t>(ids[2])});
+  for (int k = 0; k < 3; ++k) {
+    const auto a = static_cast<std::uint32_t>(ids[k]), b = static_cast<std::uint32_t>(ids[(k + 1) % 3]);
+    const std::uint64_t key = core::edge_key(a, b);
+    auto thin = thin_edges_.find(key);
+    if (thin != thin_edges_.end()) {
+      ++thin->second;
+      continue;
+    }
+    if (surface_edges_[key]++ > 0) continue;
+    edges_of_[a].push_back(key);
+    edges_of_[b].push_back(key);
+  }
 }
 
-std::uint64_t HeldSheets::finish(Patch& patch, const std::function<void(std::uint32_t)>& on_kept) {
-  const std::vector<bool> kept =
-      core::surviving_thin_facets(thin_, surface_, [&](std::uint32_t id) { return vertices_.at(id).position; });
+void HeldSheets::retired(std::uint64_t id) {
+  auto edges = edges_of_.find(id);
+  if (edges == edges_of_.end()) return;
+  for (std::uint64_t key : edges->second) surface_edges_.erase(key);
+  edges_of_.erase(edges);
+}
+
+std::uint64_t HeldSheets::finish(Patch& patch, std::size_t min_sheet, const std::function<void(std::uint32_t)>& on_kept) {
+  std::vector<bool> kept = core::surviving_thin_facets(
+      thin_, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
+      [&](std::uint32_t id) { return vertices_.at(id).position; });
+  core::keep_large_sheets(thin_, kept, min_sheet);
   std::vector<core::IdTriangle> sheets;
   for (std::size_t i = 0; i < thin_.size(); ++i) {
     if (!kept[i]) continue;

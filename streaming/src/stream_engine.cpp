@@ -16,6 +16,7 @@
 #include "convect/core/bubbles.hpp"
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
+#include "convect/core/thin_parts.hpp"
 #include "cell_archive.hpp"
 #include "future_region.hpp"
 #include "held_sheets.hpp"
@@ -120,9 +121,9 @@ struct StreamEngine::State final : core::ConvectionObserver {
   /// they may still need (StreamingDensity::keep_leaving_neighbours).
   bool evicting() const { return options.evict || bounded(); }
   bool bounded() const { return options.max_lag > 0; }
-  /// `--open`: thin facets are held until the end (held_sheets.hpp).
+  /// The default surface and `--open`: thin facets are held until the end (held_sheets.hpp).
   bool holding() const {
-    return options.mode == core::SurfaceMode::surface && options.thin_parts == core::ThinParts::convect;
+    return options.mode == core::SurfaceMode::surface && options.thin_parts != core::ThinParts::drop;
   }
 
   bool candidate(Cell_handle c) const {
@@ -902,6 +903,7 @@ void StreamEngine::State::retire() {
       if (!retirable(v, scratch)) continue;
       f |= kRetired;
       ++stats.retired_vertices;
+      if (holding()) held.retired(v->info().id);
       if (f & kAnnounced) {
         if (holding() && held.holds(v->info().id)) {
           held.defer_retirement(v->info().id);
@@ -979,7 +981,9 @@ Patch StreamEngine::finish() {
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
                            std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()));
   if (s.holding()) {
-    const std::uint64_t kept = s.held.finish(s.patch, [&](std::uint32_t arrival) { s.count_lag(arrival); });
+    const std::size_t min_sheet = s.options.thin_parts == core::ThinParts::automatic ? core::kMinSheetTriangles : 0;
+    const std::uint64_t kept =
+        s.held.finish(s.patch, min_sheet, [&](std::uint32_t arrival) { s.count_lag(arrival); });
     s.stats.thin_kept += kept;
     s.stats.triangles += kept;
   }

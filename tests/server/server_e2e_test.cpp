@@ -644,6 +644,12 @@ TEST_F(Convectd, ParametersOutOfRangeAreBadParameters) {
     open.mutable_open()->mutable_parameters()->set_bubble_cells(101);
     EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
   }
+  {  // Thin sheets both all kept and all dropped.
+    proto::ClientMessage open = open_message(kBox);
+    open.mutable_open()->mutable_parameters()->set_open(true);
+    open.mutable_open()->mutable_parameters()->set_closed(true);
+    EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
+  }
   {  // A client name over 256 bytes.
     proto::ClientMessage open = open_message(kBox);
     open.mutable_open()->set_client_name(std::string(300, 'n'));

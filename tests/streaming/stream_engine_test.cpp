@@ -83,19 +83,21 @@ TEST(ExactStream, EvictsWhatNoDecisionCanReach) {
   EXPECT_EQ(got.stats.vertices + got.stats.evicted_vertices, points.size() - got.stats.duplicates_merged);
 }
 
-TEST(ExactStream, OpenSheetsEqualInCore) {
-  // --open: the thin sheets are decided at the end of the stream as in-core (held_sheets.hpp).
+TEST(ExactStream, SheetsEqualInCore) {
+  // --open and the default: the thin sheets are decided at the end of the stream as in-core
+  // (held_sheets.hpp), from the surface edges held while their vertices had not retired.
   for (const auto& [input, ratio] : {std::pair{random_patch(1500, 9, 0.0001), 8.0},
                                       std::pair{random_patch(1200, 10, 0.01), 0.0},
-                                      std::pair{dataset("mech-holes-shark.off"), 8.0}}) {
+                                      std::pair{dataset("mech-holes-shark.off"), 8.0},
+                                      std::pair{dataset("sphere_20k.xyz"), 8.0}}) {
     const std::vector<Vec3> points = sorted_along(input, Axis::x);
-    const std::multiset<Triangle> expected =
-        in_core(points, core::SurfaceMode::surface, ratio, nullptr, core::ThinParts::convect);
-    for (const auto& sizes : {equal_slices(points.size(), 10), random_slices(points.size(), 3)}) {
-      const PatchChecker got = stream(points, sizes, Axis::x, core::SurfaceMode::surface, ratio, true, 0,
-                                      core::ThinParts::convect);
-      EXPECT_GT(got.stats.thin_kept, 100u);
-      EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
+    for (core::ThinParts thin : {core::ThinParts::convect, core::ThinParts::automatic}) {
+      const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, ratio, nullptr, thin);
+      for (const auto& sizes : {equal_slices(points.size(), 10), random_slices(points.size(), 3)}) {
+        const PatchChecker got = stream(points, sizes, Axis::x, core::SurfaceMode::surface, ratio, true, 0, thin);
+        EXPECT_GT(got.stats.thin_facets, 100u);
+        EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
+      }
     }
   }
 }

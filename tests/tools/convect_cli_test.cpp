@@ -90,7 +90,7 @@ TEST(ConvectCli, OutputEqualsInCoreReconstruction) {
   }
 }
 
-TEST(ConvectCli, OpenSheetIsKeptWithOpenAndWarnedOfWithout) {
+TEST(ConvectCli, OpenSheetIsKeptByDefaultAndWithOpenAndWarnedOfWithClosed) {
   TempDir dir;
   std::ostringstream text;
   text.precision(17);
@@ -102,10 +102,13 @@ TEST(ConvectCli, OpenSheetIsKeptWithOpenAndWarnedOfWithout) {
       text << points.back().x << ' ' << points.back().y << ' ' << points.back().z << '\n';
     }
   const std::string in = dir.write("sheet.xyz", text.str());
-  const RunResult closed = run_convect(in + " " + dir.file("closed.ply"), dir);
+  const RunResult closed = run_convect(in + " " + dir.file("closed.ply") + " --closed", dir);
   ASSERT_EQ(closed.exit_code, 0) << closed.err;
   EXPECT_NE(closed.err.find("warning: "), std::string::npos) << closed.err;
   EXPECT_NE(closed.err.find("--open"), std::string::npos) << closed.err;
+  EXPECT_NE(run_convect(in + " " + dir.file("both.ply") + " --closed --open", dir).exit_code, 0);
+  const RunResult automatic = run_convect(in + " " + dir.file("auto.ply") + " --quiet", dir);
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
   const RunResult open = run_convect(in + " " + dir.file("open.ply") + " --open --quiet", dir);
   ASSERT_EQ(open.exit_code, 0) << open.err;
   EXPECT_TRUE(open.err.empty()) << open.err;
@@ -115,6 +118,7 @@ TEST(ConvectCli, OpenSheetIsKeptWithOpenAndWarnedOfWithout) {
   const core::Mesh written = core::read_mesh(dir.file("open.ply"));
   EXPECT_EQ(written.triangles, expected.mesh.triangles);
   EXPECT_GT(written.triangles.size(), 1000u);
+  EXPECT_EQ(core::read_mesh(dir.file("auto.ply")).triangles, written.triangles);  // one large sheet
   // Streamed, the sheet is written at the end of the stream: the same triangles.
   const RunResult streamed = run_convect(in + " " + dir.file("stream.ply") + " --open --stream --axis x --slice-points 100 --quiet", dir);
   ASSERT_EQ(streamed.exit_code, 0) << streamed.err;

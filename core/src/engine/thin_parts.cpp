@@ -1,25 +1,33 @@
 #include "convect/core/thin_parts.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <unordered_map>
 
 #include "convect/core/delaunay.hpp"
 
 namespace convect::core {
-namespace {
-
-std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
-  return a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
-}
-
-}  // namespace
-
 bool opens_across(const std::array<Vec3, 3>& t, int k) {
   auto point = [](const Vec3& p) { return Point(p.x, p.y, p.z); };
   return CGAL::angle(point(t[k]), point(t[(k + 2) % 3]), point(t[(k + 1) % 3])) == CGAL::OBTUSE;
 }
 
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
+                                        const std::function<Vec3(std::uint32_t)>& position) {
+  std::unordered_map<std::uint64_t, std::uint32_t> on_thin_edges;
+  for (const IdTriangle& t : thin)
+    for (int k = 0; k < 3; ++k) on_thin_edges.emplace(edge_key(t[k], t[(k + 1) % 3]), 0);
+  for (const IdTriangle& t : surface)
+    for (int k = 0; k < 3; ++k) {
+      auto e = on_thin_edges.find(edge_key(t[k], t[(k + 1) % 3]));
+      if (e != on_thin_edges.end()) ++e->second;
+    }
+  return surviving_thin_facets(
+      thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(edge_key(a, b)); }, position);
+}
+
+std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
+                                        const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
                                         const std::function<Vec3(std::uint32_t)>& position) {
   // The facets on each edge of a thin facet: how many are left, and which thin ones.
   struct Edge {
@@ -34,11 +42,7 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, con
       ++e.left;
       e.thin.push_back(i);
     }
-  for (const IdTriangle& t : surface)
-    for (int k = 0; k < 3; ++k) {
-      auto e = edges.find(edge_key(t[k], t[(k + 1) % 3]));
-      if (e != edges.end()) ++e->second.left;
-    }
+  for (auto& [key, e] : edges) e.left += surface_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
   std::vector<bool> kept(thin.size(), true);
   auto corners = [&](std::uint32_t i) {
     return std::array<Vec3, 3>{position(thin[i][0]), position(thin[i][1]), position(thin[i][2])};
@@ -66,6 +70,24 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, con
     }
   }
   return kept;
+}
+
+void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles) {
+  std::vector<std::uint32_t> parent(thin.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::unordered_map<std::uint64_t, std::uint32_t> first_on;
+  for (std::uint32_t i = 0; i < thin.size(); ++i)
+    for (int k = 0; k < 3 && kept[i]; ++k) {
+      const auto [e, fresh] = first_on.emplace(edge_key(thin[i][k], thin[i][(k + 1) % 3]), i);
+      if (!fresh) parent[find(i)] = find(e->second);
+    }
+  std::vector<std::size_t> size(thin.size(), 0);
+  for (std::uint32_t i = 0; i < thin.size(); ++i) size[find(i)] += kept[i];
+  for (std::uint32_t i = 0; i < thin.size(); ++i) kept[i] = kept[i] && size[find(i)] >= min_triangles;
 }
 
 void orient_sheets(std::vector<IdTriangle>& sheets) {

@@ -27,8 +27,9 @@ std::multiset<CoordTriangle> canonical_triangles(const core::Mesh& mesh) {
   return out;
 }
 
-/// Checks the raw result against the definition, and the default surface (before its manifold
-/// split, which keeps coordinates) against the raw one without its thin facets and bubbles.
+/// Checks the raw result against the definition, and the closed surface (`--closed`, before its
+/// manifold split, which keeps coordinates) against the raw one without its thin facets and
+/// bubbles.
 /// Returns the definition's result.
 RawResult expect_matches_definition(const std::vector<Vec3>& points, double pocket_ratio, int k = 4) {
   const RawResult expected = brute_force_raw(points, pocket_ratio, k, core::kDefaultBubbleCells);
@@ -44,6 +45,7 @@ RawResult expect_matches_definition(const std::vector<Vec3>& points, double pock
   EXPECT_EQ(got.size(), all.size());
   EXPECT_TRUE(got == all) << "engine and definition differ (" << got.size() << " vs " << all.size() << " triangles)";
   o.mode = core::SurfaceMode::surface;
+  o.thin_parts = core::ThinParts::drop;
   const core::Reconstruction s = core::reconstruct(points, o);
   std::multiset<CoordTriangle> kept = expected.surface;
   for (const CoordTriangle& t : expected.bubble) kept.erase(kept.find(t));

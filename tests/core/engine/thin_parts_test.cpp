@@ -102,13 +102,17 @@ TEST(ThinParts, SheetsAreOrientedConsistently) {
   EXPECT_EQ(evaluate_mesh(mesh).inconsistent_edges, 0u);
 }
 
-TEST(ThinParts, OpenPatchGivesADisc) {
+TEST(ThinParts, OpenPatchGivesADiscUnlessClosed) {
   // A nearly flat patch: the convection sweeps both sides, so the result is all thin facets.
   const std::vector<Vec3> points = random_patch(2000, 5, 0.0001);
   core::ReconstructionOptions o;
+  o.thin_parts = core::ThinParts::drop;
   EXPECT_EQ(core::reconstruct(points, o).mesh.triangles.size(), 0u);  // dropped, as for volumes
+  o.thin_parts = core::ThinParts::automatic;  // the default: one sheet, far above the threshold
+  const core::Mesh automatic = core::reconstruct(points, o).mesh;
   o.thin_parts = core::ThinParts::convect;
   const core::Reconstruction r = core::reconstruct(points, o);
+  EXPECT_EQ(automatic.triangles, r.mesh.triangles);
   const core::MeshQuality q = evaluate_mesh(r.mesh);
   EXPECT_GT(q.triangles, 3000u);
   EXPECT_EQ(q.components, 1u);
@@ -118,6 +122,45 @@ TEST(ThinParts, OpenPatchGivesADisc) {
   EXPECT_EQ(q.non_manifold_vertices, 0u);
   EXPECT_EQ(q.inconsistent_edges, 0u);
   EXPECT_EQ(r.stats.thin_kept, q.triangles);
+}
+
+TEST(ThinParts, SmallSheetsAreTheOnesDropped) {
+  // Two separate triangles and a 10 by 10 grid of squares (200 facets): only the grid is a sheet
+  // of 100 facets or more; a facet that did not survive counts for nothing.
+  std::vector<core::IdTriangle> thin = {{0, 1, 2}, {3, 4, 5}};
+  auto id = [](std::uint32_t i, std::uint32_t j) { return 10 + 11 * i + j; };
+  for (std::uint32_t i = 0; i < 10; ++i)
+    for (std::uint32_t j = 0; j < 10; ++j) {
+      thin.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      thin.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  std::vector<bool> kept(thin.size(), true);
+  core::keep_large_sheets(thin, kept, 100);
+  EXPECT_FALSE(kept[0]);
+  EXPECT_FALSE(kept[1]);
+  EXPECT_EQ(std::count(kept.begin(), kept.end(), true), 200);
+  // With 101 of the grid's facets not surviving, the rest is a sheet of 99: dropped.
+  std::vector<bool> fewer(thin.size(), true);
+  for (std::size_t i = 2; i < 2 + 101; ++i) fewer[i] = false;
+  core::keep_large_sheets(thin, fewer, 100);
+  EXPECT_EQ(std::count(fewer.begin(), fewer.end(), true), 0);
+}
+
+TEST(ThinParts, ANoisyClosedSurfaceLosesItsSliversByDefault) {
+  // sphere_20k: a sphere with noise of 5% of its radius. The convection on thin parts leaves
+  // small slivers (kept by --open); the default drops them, as --closed does.
+  const std::vector<Vec3> points = dataset("sphere_20k.xyz");
+  core::ReconstructionOptions o;
+  o.thin_parts = core::ThinParts::convect;
+  const core::Reconstruction open = core::reconstruct(points, o);
+  ASSERT_GT(open.stats.thin_kept, 0u);
+  o.thin_parts = core::ThinParts::drop;
+  const core::Reconstruction closed = core::reconstruct(points, o);
+  o.thin_parts = core::ThinParts::automatic;
+  const core::Reconstruction automatic = core::reconstruct(points, o);
+  EXPECT_EQ(automatic.stats.thin_kept, 0u);
+  EXPECT_EQ(automatic.mesh.triangles, closed.mesh.triangles);
+  EXPECT_EQ(evaluate_mesh(automatic.mesh).boundary_edges, 0u);
 }
 
 }  // namespace

@@ -30,12 +30,16 @@ enum class SurfaceMode {
 
 /// What the default surface does with thin facets (thin_parts.hpp).
 enum class ThinParts {
-  /// Drops them all: the input samples closed surfaces (the paper's SHRINK with removal of thin
-  /// parts, for volumes).
+  /// `--closed`: drops them all: the input samples closed surfaces (the paper's SHRINK with
+  /// removal of thin parts, for volumes).
   drop,
   /// `--open`: runs the convection on thin parts and keeps what survives, oriented consistently
   /// sheet by sheet: surfaces with boundaries.
   convect,
+  /// The default: as convect, then keeps only the sheets of at least kMinSheetTriangles facets
+  /// (drop_small_sheets in thin_parts.hpp): a volume's slivers go, a surface with boundaries
+  /// stays.
+  automatic,
 };
 
 struct ReconstructionOptions {
@@ -50,7 +54,7 @@ struct ReconstructionOptions {
   /// Surface mode: repeat SHRINK on the points each pass leaves unreached (nested_passes.hpp).
   /// Off by default: on inputs with pockets it finds their insides as cavities.
   bool nested = false;
-  ThinParts thin_parts = ThinParts::drop;
+  ThinParts thin_parts = ThinParts::automatic;
   ProgressCallback progress;
 };
 

@@ -28,11 +28,32 @@ using IdTriangle = std::array<std::uint32_t, 3>;
 /// inside the circle of diameter that edge (exact predicate).
 bool opens_across(const std::array<Vec3, 3>& t, int k);
 
-/// Which of the thin facets survive the convection on thin parts, `surface` being the other
-/// facets of the result (never opened, they hold the edges they share); position(id) gives a
-/// vertex's coordinates.
+/// The key of the undirected edge (a, b).
+inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  return a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
+}
+
+/// Which of the thin facets survive the convection on thin parts, surface_on(a, b) giving how
+/// many other facets of the result have edge (a, b) (never opened, they hold the edges they
+/// share); position(id) gives a vertex's coordinates.
+std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
+                                        const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
+                                        const std::function<Vec3(std::uint32_t)>& position);
+/// The same, `surface` being the other facets of the result.
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
                                         const std::function<Vec3(std::uint32_t)>& position);
+
+/// The smallest sheet the default surface keeps (core::ThinParts::automatic).
+inline constexpr std::size_t kMinSheetTriangles = 100;
+
+/// The default surface's test for a wanted thin part (issue 3: told apart from a volume's
+/// slivers automatically): a sheet, the surviving facets joined across their edges, of at least
+/// `min_triangles` facets is a surface with boundaries; a smaller one is a sliver of a volume that
+/// the convection on thin parts could not open away. Measured on noisy scans of closed models
+/// (100k and 1M points, noise 0.05% and 0.2% of the diagonal) the largest such sliver had 30
+/// facets, against 182,214 for the sheet of the 100k shark scan. `kept` says which of `thin`
+/// survived (surviving_thin_facets); those in smaller sheets are cleared.
+void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles);
 
 /// Sorts `sheets` by their sorted vertex ids and orients them consistently: across every edge
 /// exactly two of them share, the two traverse it in opposite directions where the sheet allows
