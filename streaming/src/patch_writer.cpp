@@ -68,8 +68,7 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
   for (Open* o : ends) o->star.push_back(slot);
 }
 
-std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v,
-                                             std::vector<std::uint64_t>* candidates) const {
+std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, std::vector<Candidate>* candidates) const {
   const std::vector<std::uint32_t>& star = v.star;
   auto corner = [&](std::uint32_t slot) {
     const auto& ids = waiting_[slot].ids;
@@ -96,7 +95,7 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v,
     uses.push_back({w.ids[prev], i, false, w.positions[prev], w.positions[next]});
   }
   std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) { return a.other < b.other; });
-  // The edges of three or four triangles, with their pairs, for the candidates.
+  // The edges of three or more triangles, with their pairs, for the candidates.
   struct Shared {
     std::size_t first;
     std::vector<core::EdgeTriangle> around;
@@ -110,16 +109,30 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v,
     around.clear();
     for (std::size_t k = i; k < j; ++k) around.push_back({uses[k].forward, uses[k].apex});
     auto pairs = core::continuing_pairs(v.position, uses[i].other_position, around);
-    if (pinched_.count(std::minmax(id, uses[i].other))) pairs = core::pinch_pairs(around, pairs);
+    auto pinched = pinched_.find(std::minmax(id, uses[i].other));
+    if (pinched != pinched_.end()) {  // its groups, from triangles to positions in `around`
+      std::vector<std::vector<std::size_t>> groups;
+      for (const std::vector<std::uint32_t>& slots : pinched->second) {
+        groups.emplace_back();
+        for (std::size_t k = i; k < j; ++k)
+          if (std::binary_search(slots.begin(), slots.end(), star[uses[k].local])) groups.back().push_back(k - i);
+      }
+      pairs = core::pinched_pairs(around, pairs, groups);
+    }
     for (const auto& [x, y] : pairs) parent[find(uses[i + x].local)] = find(uses[i + y].local);
-    if (candidates && (j - i == 3 || j - i == 4)) shared.push_back({i, around, std::move(pairs)});
+    if (candidates && j - i >= 3) shared.push_back({i, around, std::move(pairs)});
     i = j;
   }
   for (const Shared& e : shared) {
-    bool one_fan = true;
-    for (std::size_t k = 1; k < e.around.size(); ++k)
-      one_fan = one_fan && find(uses[e.first + k].local) == find(uses[e.first].local);
-    if (one_fan && core::pinch_pairs(e.around, e.pairs) != e.pairs) candidates->push_back(uses[e.first].other);
+    if (!candidates) break;
+    std::vector<std::uint32_t> fan;
+    for (std::size_t k = 0; k < e.around.size(); ++k) fan.push_back(find(uses[e.first + k].local));
+    for (const std::vector<std::size_t>& group : core::pinch_candidates(e.around, e.pairs, fan)) {
+      Candidate c{uses[e.first].other, {}};
+      for (std::size_t k : group) c.slots.push_back(star[uses[e.first + k].local]);
+      std::sort(c.slots.begin(), c.slots.end());
+      candidates->push_back(std::move(c));
+    }
   }
   std::vector<std::uint32_t> fan(star.size());
   for (std::uint32_t i = 0; i < star.size(); ++i) fan[i] = find(i);
@@ -131,33 +144,45 @@ void PatchWriter::retire(std::uint64_t id) {
   if (it == open_.end()) return;
   Open& v = it->second;
   v.retired = true;
-  // A pinched edge (core::split_non_manifold) needs both ends' fans: each end lists the edge as
-  // a candidate when its own fan holds all the edge's triangles, and the edge is pinched when
-  // both do. A vertex with a candidate whose other end has not retired waits for it.
-  std::vector<std::uint64_t> candidates;
-  std::vector<std::uint32_t> fan = fans(id, v, &candidates);
+  // A pinched edge (core::split_non_manifold) needs both ends' fans: each end lists as candidates
+  // the groups of the edge's triangles that are all of one of its fans (by triangle), and a group
+  // both list is pinched. A vertex with a candidate whose other end has not retired waits for it.
+  std::vector<Candidate> candidates;
+  const std::vector<std::uint32_t> fan = fans(id, v, &candidates);
   bool pinched = false;
   std::vector<std::uint64_t> ready;
+  std::vector<std::uint64_t> neighbours;
   for (std::uint32_t slot : v.star)
-    for (std::uint64_t other : waiting_[slot].ids) {
-      auto o = open_.find(other);
-      if (other == id || o == open_.end() || !o->second.retired) continue;
-      std::vector<std::uint64_t>& theirs = o->second.candidates;
-      auto listed = std::find(theirs.begin(), theirs.end(), id);
-      if (listed == theirs.end()) continue;
-      theirs.erase(listed);  // answered: listed once, however many triangles the two share
-      if (std::find(candidates.begin(), candidates.end(), other) != candidates.end()) {
-        pinched_.insert(std::minmax(id, other));
-        pinched = true;
-      }
-      if (--o->second.unanswered == 0) ready.push_back(other);
+    for (std::uint64_t other : waiting_[slot].ids)
+      if (other != id) neighbours.push_back(other);
+  std::sort(neighbours.begin(), neighbours.end());
+  neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+  for (std::uint64_t other : neighbours) {
+    auto o = open_.find(other);
+    if (o == open_.end() || !o->second.retired) continue;
+    std::vector<Candidate>& theirs = o->second.candidates;
+    const auto answered = std::stable_partition(theirs.begin(), theirs.end(), [&](const Candidate& c) { return c.other != id; });
+    if (answered == theirs.end()) continue;
+    for (auto c = answered; c != theirs.end(); ++c) {
+      const bool mine = std::any_of(candidates.begin(), candidates.end(),
+                                    [&](const Candidate& m) { return m.other == other && m.slots == c->slots; });
+      if (!mine) continue;
+      pinched_[std::minmax(id, other)].push_back(c->slots);
+      pinched = true;
     }
-  v.candidates.clear();
-  for (std::uint64_t c : candidates) {
-    auto o = open_.find(c);
-    if (o != open_.end() && !o->second.retired) v.candidates.push_back(c);
+    theirs.erase(answered, theirs.end());
+    if (--o->second.unanswered == 0) ready.push_back(other);
   }
-  v.unanswered = v.candidates.size();
+  v.candidates.clear();
+  std::vector<std::uint64_t> waited;
+  for (Candidate& c : candidates) {
+    auto o = open_.find(c.other);
+    if (o == open_.end() || o->second.retired) continue;
+    waited.push_back(c.other);
+    v.candidates.push_back(std::move(c));
+  }
+  std::sort(waited.begin(), waited.end());
+  v.unanswered = static_cast<std::size_t>(std::unique(waited.begin(), waited.end()) - waited.begin());
   if (v.unanswered == 0) write_fans(id, pinched ? fans(id, v, nullptr) : fan);
   for (std::uint64_t r : ready) write_fans(r, fans(r, open_.at(r), nullptr));
 }

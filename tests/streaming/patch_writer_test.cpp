@@ -89,8 +89,9 @@ TEST(PatchWriter, SplitEqualsTheWholeMeshSplitInEveryRetirementOrder) {
 
 TEST(PatchWriter, SqueezedTubesOpenAsInCoreInEveryRetirementOrder) {
   // A pinched edge needs the fans of both its ends: whichever retires first waits for the other.
-  for (bool torn : {false, true}) {
-    const Mesh input = core::pinched_torus(torn);
+  for (int kind : {0, 1, 2}) {
+    const bool torn = kind == 1;
+    const Mesh input = kind == 2 ? core::pinched_torus_and_tetrahedron() : core::pinched_torus(torn);
     Mesh expected = input;
     ASSERT_EQ(core::split_non_manifold(expected).pinched_edges, 1u);
     std::vector<std::uint64_t> order(input.vertices.size());
@@ -100,7 +101,7 @@ TEST(PatchWriter, SqueezedTubesOpenAsInCoreInEveryRetirementOrder) {
     for (int round = 0; round < 8; ++round) {
       std::shuffle(order.begin(), order.end(), rng);
       const Mesh got = written(input, order, true, dir);
-      EXPECT_TRUE(triangle_set(got) == triangle_set(expected)) << "torn " << torn << ", round " << round;
+      EXPECT_TRUE(triangle_set(got) == triangle_set(expected)) << "mesh " << kind << ", round " << round;
       const core::MeshQuality q = core::evaluate_mesh(got);
       EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u);
       EXPECT_EQ(q.boundary_edges, torn ? 3u : 0u);

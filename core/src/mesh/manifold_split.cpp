@@ -27,6 +27,30 @@ std::uint32_t third_vertex(const Triangle& t, std::uint32_t lo, std::uint32_t hi
 
 }  // namespace
 
+std::vector<std::pair<std::size_t, std::size_t>> pinch_pairs(const std::vector<EdgeTriangle>& around,
+                                                            const std::vector<std::pair<std::size_t, std::size_t>>& pairs);
+
+namespace {
+
+/// pinch_pairs on the uses `group` of an edge (its pairs stay inside it: a pair joins two uses of
+/// one fan): whether it changes them, and the group's new pairs, as indices into `around`.
+std::pair<bool, std::vector<std::pair<std::size_t, std::size_t>>> restricted_pinch(
+    const std::vector<EdgeTriangle>& around, const std::vector<std::pair<std::size_t, std::size_t>>& pairs,
+    const std::vector<std::size_t>& group) {
+  std::vector<EdgeTriangle> sub;
+  for (std::size_t k : group) sub.push_back(around[k]);
+  auto local = [&](std::size_t k) { return static_cast<std::size_t>(std::find(group.begin(), group.end(), k) - group.begin()); };
+  std::vector<std::pair<std::size_t, std::size_t>> sub_pairs;
+  for (const auto& [x, y] : pairs)
+    if (local(x) < group.size() && local(y) < group.size()) sub_pairs.emplace_back(local(x), local(y));
+  const auto repaired = pinch_pairs(sub, sub_pairs);
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  for (const auto& [x, y] : repaired) out.emplace_back(group[x], group[y]);
+  return {repaired != sub_pairs, out};
+}
+
+}  // namespace
+
 std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a, const Vec3& b,
                                                                   const std::vector<EdgeTriangle>& around) {
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
@@ -75,6 +99,37 @@ std::vector<std::pair<std::size_t, std::size_t>> pinch_pairs(const std::vector<E
     return {{alone, pairs[0].second}};
   }
   return pairs;
+}
+
+std::vector<std::vector<std::size_t>> pinch_candidates(const std::vector<EdgeTriangle>& around,
+                                                       const std::vector<std::pair<std::size_t, std::size_t>>& pairs,
+                                                       const std::vector<std::uint32_t>& fan) {
+  std::vector<std::vector<std::size_t>> out;
+  std::vector<bool> done(around.size(), false);
+  for (std::size_t k = 0; k < around.size(); ++k) {
+    if (done[k]) continue;
+    std::vector<std::size_t> group;
+    for (std::size_t j = k; j < around.size(); ++j)
+      if (fan[j] == fan[k]) group.push_back(j), done[j] = true;
+    if (group.size() != 3 && group.size() != 4) continue;
+    if (restricted_pinch(around, pairs, group).first) out.push_back(group);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> pinched_pairs(const std::vector<EdgeTriangle>& around,
+                                                              const std::vector<std::pair<std::size_t, std::size_t>>& pairs,
+                                                              const std::vector<std::vector<std::size_t>>& pinched) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  std::vector<bool> in_pinched(around.size(), false);
+  for (const auto& group : pinched) {
+    for (std::size_t k : group) in_pinched[k] = true;
+    const auto [changed, repaired] = restricted_pinch(around, pairs, group);
+    out.insert(out.end(), repaired.begin(), repaired.end());
+  }
+  for (const auto& p : pairs)
+    if (!in_pinched[p.first]) out.push_back(p);
+  return out;
 }
 
 SplitCounts split_non_manifold(Mesh& m) {
@@ -148,20 +203,23 @@ SplitCounts split_non_manifold(Mesh& m) {
   };
   join_all(true);
   counts.paired_edges = shared.size();
-  // A pinched edge: one fan at each end holds all its triangles (a tube squeezed to the edge);
-  // pinch_pairs cuts those fans, and the corners are joined again.
-  auto one_fan = [&](const Shared& e, std::uint32_t v) {
-    const std::uint32_t g = find(corner(triangle_of(uses[e.first]), v));
-    for (std::size_t k = 1; k < e.around.size(); ++k)
-      if (find(corner(triangle_of(uses[e.first + k]), v)) != g) return false;
-    return true;
+  // A pinched edge: the triangles of one fan at each end are the same 3 or 4 (a tube squeezed to
+  // the edge); pinch_pairs cuts those fans, and the corners are joined again.
+  auto fans_at = [&](const Shared& e, std::uint32_t v) {
+    std::vector<std::uint32_t> fan;
+    for (std::size_t k = 0; k < e.around.size(); ++k) fan.push_back(find(corner(triangle_of(uses[e.first + k]), v)));
+    return fan;
   };
   for (Shared& e : shared) {
-    if (!one_fan(e, e.lo) || !one_fan(e, high_end(uses[e.first]))) continue;
-    auto pinched = pinch_pairs(e.around, e.pairs);
-    if (pinched == e.pairs) continue;
-    e.pairs = std::move(pinched);
-    ++counts.pinched_edges;
+    const auto at_lo = pinch_candidates(e.around, e.pairs, fans_at(e, e.lo));
+    if (at_lo.empty()) continue;
+    const auto at_hi = pinch_candidates(e.around, e.pairs, fans_at(e, high_end(uses[e.first])));
+    std::vector<std::vector<std::size_t>> both;
+    for (const auto& group : at_lo)
+      if (std::find(at_hi.begin(), at_hi.end(), group) != at_hi.end()) both.push_back(group);
+    if (both.empty()) continue;
+    e.pairs = pinched_pairs(e.around, e.pairs, both);
+    counts.pinched_edges += both.size();
   }
   if (counts.pinched_edges > 0) join_all(false);
 

@@ -91,6 +91,21 @@ TEST(ManifoldSplit, ASheetRimOnASqueezedTubeComesOff) {
   EXPECT_EQ(q.euler_characteristic, -1);
 }
 
+TEST(ManifoldSplit, ASqueezedTubeOpensBesideAnotherSolidOnTheEdge) {
+  // Six triangles on the edge: the tetrahedron's two have fans of their own, the tube's four are
+  // one fan at each end, and only they are paired the other way.
+  Mesh m = pinched_torus_and_tetrahedron();
+  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.pinched_edges, 1u);
+  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
+  expect_manifold(m);
+  const MeshQuality q = evaluate_mesh(m);
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.components, 2u);
+  EXPECT_EQ(q.euler_characteristic, 2);  // a torus and a sphere
+}
+
 TEST(ManifoldSplit, SolidsSharingAVertexComeApart) {
   Mesh m = join(tetrahedron(), tetrahedron({-1, -1, -1}));
   for (Triangle& t : m.triangles)

@@ -90,4 +90,16 @@ inline Mesh tetrahedron(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Ve
   return m;
 }
 
+/// pinched_torus(false) with a small tetrahedron on the squeezed edge, outside the tube: the edge
+/// has six triangles, four of them the pinched tube's, held by one fan at each end.
+inline Mesh pinched_torus_and_tetrahedron() {
+  const Vec3 p0 = {1, 0, 0}, p1 = {std::cos(M_PI / 4), std::sin(M_PI / 4), 0};
+  const Vec3 out = {1.1 * std::cos(M_PI / 8), 1.1 * std::sin(M_PI / 8), 0};
+  Mesh m = join(pinched_torus(false), tetrahedron(p0, p1, {out.x, out.y, 0.04}, {out.x, out.y, -0.04}));
+  const std::uint32_t first = 48;  // the tetrahedron's p0 and p1 are the torus's vertices 0 and 6
+  for (Triangle& t : m.triangles)
+    for (std::uint32_t& v : t) v = v == first ? 0 : v == first + 1 ? 6 : v;
+  return m;
+}
+
 }  // namespace convect::core

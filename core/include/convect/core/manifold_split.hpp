@@ -24,8 +24,8 @@ struct SplitCounts {
 /// consecutive triangles continue each other when they traverse the edge in opposite directions
 /// and their normals face away from the wedge between them (they bound the inside of the same
 /// solid); a two-triangle edge joins its triangles when they traverse it in opposite directions.
-/// Where one fan at each end of an edge holds all its triangles (a tube squeezed to the edge),
-/// the edge's pairs are those of pinch_pairs instead. A vertex gets one copy per group of its
+/// Where one fan at each end of an edge holds the same 3 or 4 of its triangles and no other (a
+/// tube squeezed to the edge), their pairs are those of pinch_pairs instead. A vertex gets one copy per group of its
 /// triangles joined across its edges. Triangles keep
 /// their order and orientation; normals, when present, are copied with their vertex.
 /// Throws InvalidInput for a mesh of 2^31 triangles or more.
@@ -43,6 +43,18 @@ struct EdgeTriangle {
 /// which end is called `a`.
 std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a, const Vec3& b,
                                                                   const std::vector<EdgeTriangle>& around);
+
+/// The groups of an edge's triangles (`around`, paired into `pairs` by continuing_pairs) that are
+/// all the triangles of one fan at one end (fan[k]: the fan of triangle k there), 3 or 4 of them,
+/// which pinch_pairs would pair otherwise. Indices ascending. A group that is a candidate at both
+/// ends is pinched.
+std::vector<std::vector<std::size_t>> pinch_candidates(const std::vector<EdgeTriangle>& around,
+                                                       const std::vector<std::pair<std::size_t, std::size_t>>& pairs,
+                                                       const std::vector<std::uint32_t>& fan);
+/// `pairs` with those inside each group of `pinched` replaced by pinch_pairs' answer for it.
+std::vector<std::pair<std::size_t, std::size_t>> pinched_pairs(const std::vector<EdgeTriangle>& around,
+                                                              const std::vector<std::pair<std::size_t, std::size_t>>& pairs,
+                                                              const std::vector<std::vector<std::size_t>>& pinched);
 
 /// The pairs for an edge of three or four triangles that continuing_pairs paired into `pairs`
 /// and whose every triangle lies in one fan at each end of the edge, so that the vertices cannot

@@ -9,7 +9,7 @@
 // vertices have retired. Each fan vertex gets the normal of its fan (core/surface_normals.hpp).
 #include <array>
 #include <cstdint>
-#include <set>
+#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -49,21 +49,25 @@ class PatchWriter {
     std::array<core::Vec3, 3> positions;
     std::array<std::uint32_t, 3> out;  // output vertex of each corner, once its vertex retired
   };
+  /// A group of an edge's triangles (slots, ascending) that are all of one fan at this end.
+  struct Candidate {
+    std::uint64_t other;  // the edge's other end
+    std::vector<std::uint32_t> slots;
+  };
   struct Open {
     core::Vec3 position;
     std::vector<std::uint32_t> star;  // slots in waiting_ of its triangles
     /// Retired, its fans not written yet: it waits for the other ends of its candidate edges.
     bool retired = false;
-    std::vector<std::uint64_t> candidates;  // other ends, not retired yet, of its candidate edges
-    std::size_t unanswered = 0;
+    std::vector<Candidate> candidates;  // those whose other end has not retired yet
+    std::size_t unanswered = 0;         // the distinct other ends among them
   };
   void take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where);
   void retire(std::uint64_t id);
   /// The fan of each triangle of v's star (an index into it), as core::split_non_manifold joins
-  /// them, the pinched edges known so far (pinched_) included; lists in `candidates` the other
-  /// ends of the edges whose three or four triangles lie in one fan, which pinch_pairs would
-  /// pair otherwise.
-  std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v, std::vector<std::uint64_t>* candidates) const;
+  /// them, the pinched groups known so far (pinched_) included; lists in `candidates` the groups
+  /// core::pinch_candidates finds at this end.
+  std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v, std::vector<Candidate>* candidates) const;
   /// Writes vertex id once per fan (`fan`, from fans()) and the triangles this completes.
   void write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan);
 
@@ -72,7 +76,8 @@ class PatchWriter {
   std::unordered_map<std::uint64_t, std::uint32_t> index_;  // plain: id -> output vertex
   std::unordered_map<std::uint64_t, Open> open_;            // split
   std::vector<Waiting> waiting_;
-  std::set<std::pair<std::uint64_t, std::uint64_t>> pinched_;  // edges (lower id first)
+  /// Pinched groups (slots, ascending) by edge (lower id first).
+  std::map<std::pair<std::uint64_t, std::uint64_t>, std::vector<std::vector<std::uint32_t>>> pinched_;
   std::vector<std::uint32_t> free_slots_;
   std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0;
 };
