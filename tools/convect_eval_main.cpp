@@ -22,8 +22,8 @@ boundary and non-manifold edges, non-manifold vertices (more than one fan), comp
 characteristic, orientation consistency (two-triangle edges traversed in the same direction by
 both), signed volume (positive: a closed mesh oriented outward). With REFERENCE (a mesh: .ply
 with faces, .off, .obj; or a point set: .xyz, or a .ply without faces), also the one-sided
-distances, mean / 95th percentile / max, from OUTPUT to REFERENCE and from REFERENCE to OUTPUT,
-relative to the diagonal of REFERENCE's bounding box. A mesh is measured at its vertices and at
+distances, mean / 95th percentile / max (and the sample point where the max is), from OUTPUT to
+REFERENCE and from REFERENCE to OUTPUT, relative to the diagonal of REFERENCE's bounding box. A mesh is measured at its vertices and at
 --samples area-weighted random points; a point set at its points. With a mesh REFERENCE, also
 the triangles that differ (by exact vertex coordinates, orientation included): how far a
 streamed result is from the in-core one.
@@ -122,12 +122,15 @@ int main(int argc, char** argv) {
                                                        : core::distances_to_points(from_output, ref.mesh.vertices);
       const core::DistanceStats to_out = core::distances_to_mesh(from_reference, mesh);
       auto line = [&](const char* name, const core::DistanceStats& d) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "%-23s mean %.3g  p95 %.3g  max %.3g  (of the diagonal, %llu samples)\n", name,
-                      d.mean / diag, d.p95 / diag, d.max / diag, static_cast<unsigned long long>(d.samples));
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "%-23s mean %.3g  p95 %.3g  max %.3g at (%.6g, %.6g, %.6g)  (of the diagonal, %llu samples)\n", name,
+                      d.mean / diag, d.p95 / diag, d.max / diag, d.farthest.x, d.farthest.y, d.farthest.z,
+                      static_cast<unsigned long long>(d.samples));
         text << buf;
         json << ",\n  \"" << name << "\": {\"mean\": " << d.mean / diag << ", \"p95\": " << d.p95 / diag
-             << ", \"max\": " << d.max / diag << ", \"samples\": " << d.samples << "}";
+             << ", \"max\": " << d.max / diag << ", \"farthest\": [" << d.farthest.x << ", " << d.farthest.y << ", "
+             << d.farthest.z << "], \"samples\": " << d.samples << "}";
       };
       text << "reference diagonal      " << diag << (ref.is_mesh() ? " (a mesh)" : " (a point set)") << '\n';
       line("output_to_reference", to_ref);

@@ -24,10 +24,11 @@ using Search = CGAL::Orthogonal_k_neighbor_search<CGAL::Search_traits_3<K>>;
 
 K::Point_3 point(const Vec3& v) { return {v.x, v.y, v.z}; }
 
-DistanceStats summarize(std::vector<double> d) {
+DistanceStats summarize(std::vector<double> d, const std::vector<Vec3>& points) {
   DistanceStats s;
   s.samples = d.size();
   if (d.empty()) return s;
+  s.farthest = points[static_cast<std::size_t>(std::max_element(d.begin(), d.end()) - d.begin())];
   double sum = 0;
   for (double x : d) sum += x;
   s.mean = sum / static_cast<double>(d.size());
@@ -82,7 +83,7 @@ DistanceStats distances_to_mesh(const std::vector<Vec3>& points, const Mesh& mes
   std::vector<double> d;
   d.reserve(points.size());
   for (const Vec3& p : points) d.push_back(std::sqrt(tree.squared_distance(point(p))));
-  return summarize(std::move(d));
+  return summarize(std::move(d), points);
 }
 
 DistanceStats distances_to_points(const std::vector<Vec3>& points, const std::vector<Vec3>& targets) {
@@ -97,7 +98,7 @@ DistanceStats distances_to_points(const std::vector<Vec3>& points, const std::ve
     Search search(tree, point(p), 1);
     d.push_back(std::sqrt(search.begin()->second));
   }
-  return summarize(std::move(d));
+  return summarize(std::move(d), points);
 }
 
 }  // namespace convect::core

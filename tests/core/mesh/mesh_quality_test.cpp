@@ -140,6 +140,9 @@ TEST(SurfaceDistance, ToPointsIsTheNearestPoint) {
   const DistanceStats d = distances_to_points({{1, 0, 0}, {7, 0, 0}, {0, 3, 4}}, targets);
   EXPECT_DOUBLE_EQ(d.max, 5);
   EXPECT_DOUBLE_EQ(d.mean, (1 + 3 + 5) / 3.0);
+  EXPECT_EQ(d.farthest.x, 0);  // where the max is: (0, 3, 4)
+  EXPECT_EQ(d.farthest.y, 3);
+  EXPECT_EQ(d.farthest.z, 4);
   EXPECT_THROW(distances_to_points({{0, 0, 0}}, {}), InvalidInput);
   EXPECT_THROW(distances_to_mesh({{0, 0, 0}}, Mesh{}), InvalidInput);
 }

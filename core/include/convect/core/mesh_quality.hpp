@@ -29,10 +29,11 @@ struct MeshQuality {
 
 MeshQuality evaluate_mesh(const Mesh& mesh);
 
-/// Mean, 95th percentile and maximum of a set of distances.
+/// Mean, 95th percentile and maximum of a set of distances, and the point farthest away.
 struct DistanceStats {
   std::uint64_t samples = 0;
   double mean = 0, p95 = 0, max = 0;
+  Vec3 farthest{0, 0, 0};
 };
 
 /// Points on `mesh`: its vertices used by a triangle, plus `count` area-weighted random points on
