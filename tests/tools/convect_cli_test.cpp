@@ -127,6 +127,27 @@ TEST(ConvectCli, OpenSheetIsKeptByDefaultAndWithOpenAndWarnedOfWithClosed) {
   EXPECT_EQ(core::triangles_not_in(stream_mesh, written), 0u);
 }
 
+TEST(ConvectCli, ANoisyOpenScanStreamsAsInCore) {
+  // The 100k shark scan with noise of 0.05% of the diagonal: its torn sheets hold parts that
+  // cannot be oriented, whose orientation must not depend on the order the stream brings their
+  // facets in (core::orient_sheets). Exact stream and in-core: the same triangles, oriented alike.
+  TempDir dir;
+  const std::string scan = dir.file("scan.ply");
+  ASSERT_EQ(run_tool("convect-sample", std::string(CONVECT_DATASETS_DIR) + "/mech-holes-shark.off " + scan +
+                                           " --points 100000 --noise 0.0005 --rotate --seed 3",
+                     dir)
+                .exit_code,
+            0);
+  ASSERT_EQ(run_convect(scan + " " + dir.file("in.ply") + " --open --quiet", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(scan + " " + dir.file("st.ply") + " --open --stream --exact --slice-points 5000 --quiet", dir)
+                .exit_code,
+            0);
+  const core::Mesh in_core = core::read_mesh(dir.file("in.ply")), streamed = core::read_mesh(dir.file("st.ply"));
+  EXPECT_GT(in_core.triangles.size(), 150000u);
+  EXPECT_EQ(core::triangles_not_in(streamed, in_core), 0u);
+  EXPECT_EQ(core::triangles_not_in(in_core, streamed), 0u);
+}
+
 TEST(ConvectCli, FormatFlagChoosesTheOutputFormat) {
   TempDir dir;
   const std::string in = torus_xyz(dir);

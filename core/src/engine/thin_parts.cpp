@@ -123,8 +123,11 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
         const std::uint32_t n = on[0] == queue[q] ? on[1] : on[0];
         if (done[n]) continue;
         done[n] = true;
-        // t traverses (t[k], t[k+1]); its neighbour must traverse it backward.
+        // t traverses (t[k], t[k+1]); its neighbour must traverse it backward. Rotated to start
+        // at its smallest id, so that the order its edges are visited in, which decides between
+        // two paths of a sheet that cannot be oriented, does not depend on the input's rotation.
         if (traverses(sheets[n], t[k], t[(k + 1) % 3])) std::swap(sheets[n][1], sheets[n][2]);
+        std::rotate(sheets[n].begin(), std::min_element(sheets[n].begin(), sheets[n].end()), sheets[n].end());
         queue.push_back(n);
       }
     }

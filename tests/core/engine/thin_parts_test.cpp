@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <random>
 
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
@@ -100,6 +101,41 @@ TEST(ThinParts, SheetsAreOrientedConsistently) {
   ASSERT_GT(evaluate_mesh(mesh).inconsistent_edges, 0u);
   core::orient_sheets(mesh.triangles);
   EXPECT_EQ(evaluate_mesh(mesh).inconsistent_edges, 0u);
+}
+
+TEST(ThinParts, AMoebiusBandIsOrientedTheSameWhateverItsInput) {
+  // No orientation is consistent across every edge: where the two paths around the band meet is
+  // decided by the order of the walk, which must not depend on the order, rotation or
+  // orientation the facets come in (the streamed sheets come in others than in-core).
+  auto canonical = [](std::vector<IdTriangle> sheets) {
+    for (IdTriangle& t : sheets) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    std::sort(sheets.begin(), sheets.end());
+    return sheets;
+  };
+  std::mt19937 rng(11);
+  for (std::uint32_t n = 5; n <= 9; ++n)
+    for (std::uint32_t w = 3; w <= 5; ++w) {
+      // A band n quads long and w - 1 wide, its ends glued with a half twist.
+      auto v = [&](std::uint32_t i, std::uint32_t r) { return i == n ? w - 1 - r : i * w + r; };
+      std::vector<IdTriangle> band;
+      for (std::uint32_t i = 0; i < n; ++i)
+        for (std::uint32_t r = 0; r + 1 < w; ++r) {
+          band.push_back({v(i, r), v(i + 1, r), v(i + 1, r + 1)});
+          band.push_back({v(i, r), v(i + 1, r + 1), v(i, r + 1)});
+        }
+      std::vector<IdTriangle> expected = band;
+      core::orient_sheets(expected);
+      for (int round = 0; round < 20; ++round) {
+        std::vector<IdTriangle> input = band;
+        std::shuffle(input.begin(), input.end(), rng);
+        for (IdTriangle& t : input) {
+          std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
+          if (rng() % 2) std::swap(t[1], t[2]);
+        }
+        core::orient_sheets(input);
+        EXPECT_EQ(canonical(input), canonical(expected)) << n << " by " << w << ", round " << round;
+      }
+    }
 }
 
 TEST(ThinParts, OpenPatchGivesADiscUnlessClosed) {
