@@ -1,26 +1,59 @@
 #include "held_sheets.hpp"
 
+#include <algorithm>
+
 namespace convect::streaming {
 
 void HeldSheets::add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
                           std::uint32_t newest_arrival) {
   core::IdTriangle t;
-  for (int k = 0; k < 3; ++k) {
-    t[k] = static_cast<std::uint32_t>(vertices[k].id);
-    Vertex& v = vertices_.try_emplace(vertices[k].id, Vertex{vertices[k].position, false}).first->second;
-    v.announced = v.announced || announced[k];
+  for (int k = 0; k < 3; ++k) t[k] = static_cast<std::uint32_t>(vertices[k].id);
+  std::uint32_t slot;
+  if (free_slots_.empty()) {
+    slot = static_cast<std::uint32_t>(facets_.size());
+    facets_.push_back({t, newest_arrival});
+    parent_.push_back(slot);
+  } else {
+    slot = free_slots_.back();
+    free_slots_.pop_back();
+    facets_[slot] = {t, newest_arrival};
+    parent_[slot] = slot;
   }
-  thin_.push_back(t);
-  arrival_.push_back(newest_arrival);
+  members_[slot] = {slot};
+  open_corners_[slot] = 3;  // a facet arrives before its vertices retire
+  for (int k = 0; k < 3; ++k) {
+    Vertex& v = vertices_.try_emplace(vertices[k].id, Vertex{vertices[k].position, false, {}}).first->second;
+    v.announced = v.announced || announced[k];
+    v.facets.push_back(slot);
+  }
   for (int k = 0; k < 3; ++k) {
     const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
-    auto [edge, fresh] = thin_edges_.emplace(key, 0);
-    if (!fresh) continue;
+    const auto [first, fresh] = first_on_edge_.emplace(key, slot);
+    if (!fresh) {
+      // Join the two sheets: the smaller's slots go to the larger.
+      std::uint32_t a = root(slot), b = root(first->second);
+      if (a == b) continue;
+      if (members_[a].size() < members_[b].size()) std::swap(a, b);
+      std::vector<std::uint32_t>& into = members_[a];
+      into.insert(into.end(), members_[b].begin(), members_[b].end());
+      open_corners_[a] += open_corners_[b];
+      members_.erase(b);
+      open_corners_.erase(b);
+      parent_[b] = a;
+      continue;
+    }
+    auto [edge, new_edge] = thin_edges_.emplace(key, 0);
+    if (!new_edge) continue;
     auto surface = surface_edges_.find(key);
     if (surface == surface_edges_.end()) continue;
     edge->second = surface->second;
     surface_edges_.erase(surface);
   }
+}
+
+std::uint32_t HeldSheets::root(std::uint32_t slot) {
+  while (parent_[slot] != slot) slot = parent_[slot] = parent_[parent_[slot]];
+  return slot;
 }
 
 void HeldSheets::add_surface(const std::array<std::uint64_t, 3>& ids) {
@@ -40,39 +73,82 @@ void HeldSheets::add_surface(const std::array<std::uint64_t, 3>& ids) {
 
 void HeldSheets::retired(std::uint64_t id) {
   auto edges = edges_of_.find(id);
-  if (edges == edges_of_.end()) return;
-  for (std::uint64_t key : edges->second) surface_edges_.erase(key);
-  edges_of_.erase(edges);
+  if (edges != edges_of_.end()) {
+    for (std::uint64_t key : edges->second) surface_edges_.erase(key);
+    edges_of_.erase(edges);
+  }
+  auto v = vertices_.find(id);
+  if (v == vertices_.end()) return;
+  for (std::uint32_t slot : v->second.facets) {
+    const std::uint32_t r = root(slot);
+    if (--open_corners_.at(r) == 0) complete_.push_back(r);
+  }
 }
 
-std::uint64_t HeldSheets::finish(Patch& patch, std::size_t min_sheet, const std::function<void(std::uint32_t)>& on_kept) {
-  std::vector<bool> kept = core::surviving_thin_facets(
-      thin_, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
+std::uint64_t HeldSheets::take_complete(Patch& patch, std::size_t min_sheet, bool all,
+                                        const std::function<void(std::uint32_t)>& kept) {
+  std::vector<std::uint32_t> roots;
+  if (all) {
+    for (const auto& [r, slots] : members_) roots.push_back(r);
+    std::sort(roots.begin(), roots.end());
+  } else {
+    roots.swap(complete_);
+  }
+  complete_.clear();
+  std::uint64_t count = 0;
+  for (std::uint32_t r : roots) {
+    auto sheet = members_.find(r);
+    if (sheet == members_.end()) continue;
+    const std::vector<std::uint32_t> slots = std::move(sheet->second);
+    members_.erase(sheet);
+    open_corners_.erase(r);
+    decide(slots, patch, min_sheet, kept, count);
+  }
+  return count;
+}
+
+void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, std::size_t min_sheet,
+                        const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count) {
+  std::vector<core::IdTriangle> thin;
+  for (std::uint32_t s : slots) thin.push_back(facets_[s].ids);
+  std::vector<bool> survives = core::surviving_thin_facets(
+      thin, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
       [&](std::uint32_t id) { return vertices_.at(id).position; });
-  core::keep_large_sheets(thin_, kept, min_sheet);
+  core::keep_large_sheets(thin, survives, min_sheet);
   std::vector<core::IdTriangle> sheets;
-  for (std::size_t i = 0; i < thin_.size(); ++i) {
-    if (!kept[i]) continue;
-    sheets.push_back(thin_[i]);
-    on_kept(arrival_[i]);
+  for (std::size_t i = 0; i < thin.size(); ++i) {
+    if (!survives[i]) continue;
+    sheets.push_back(thin[i]);
+    kept(facets_[slots[i]].arrival);
   }
   core::orient_sheets(sheets);
-  std::vector<std::uint64_t> announced_now;
   for (const core::IdTriangle& t : sheets) {
     for (std::uint32_t id : t) {
       Vertex& v = vertices_.at(id);
       if (v.announced) continue;
       v.announced = true;
-      announced_now.push_back(id);
       patch.new_vertices.push_back({id, v.position});
     }
     patch.triangles.push_back({t[0], t[1], t[2]});
   }
-  // Every vertex is retired by now: those announced before waited here, those announced just now
-  // retire at once.
-  patch.retired.insert(patch.retired.end(), deferred_.begin(), deferred_.end());
-  for (std::uint64_t id : announced_now) patch.retired.push_back(id);
-  return sheets.size();
+  kept_count += sheets.size();
+  // The sheet's vertices have all retired: one that no other held facet uses leaves, and its
+  // retirement, held back, is sent if it was announced.
+  for (std::uint32_t s : slots) {
+    const core::IdTriangle& t = facets_[s].ids;
+    for (int k = 0; k < 3; ++k) {
+      first_on_edge_.erase(core::edge_key(t[k], t[(k + 1) % 3]));
+      thin_edges_.erase(core::edge_key(t[k], t[(k + 1) % 3]));
+      auto v = vertices_.find(t[k]);
+      if (v == vertices_.end()) continue;
+      std::vector<std::uint32_t>& on = v->second.facets;
+      on.erase(std::remove(on.begin(), on.end(), s), on.end());
+      if (!on.empty()) continue;
+      if (v->second.announced) patch.retired.push_back(v->first);
+      vertices_.erase(v);
+    }
+    free_slots_.push_back(s);
+  }
 }
 
 }  // namespace convect::streaming

@@ -107,6 +107,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void evict();
   void rebuild_without_evicted();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
+  /// The held sheets complete now (all of them with `all`), decided into the patch.
+  void take_sheets(bool all);
   /// Counts an emitted triangle whose newest vertex came with slice `newest_arrival`.
   void count_lag(std::uint32_t newest_arrival);
   void touch(Vertex_handle v);
@@ -763,6 +765,14 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
   if (holding()) held.add_surface(ids);
 }
 
+void StreamEngine::State::take_sheets(bool all) {
+  const std::size_t min_sheet = options.thin_parts == core::ThinParts::automatic ? core::kMinSheetTriangles : 0;
+  const std::uint64_t kept =
+      held.take_complete(patch, min_sheet, all, [&](std::uint32_t arrival) { count_lag(arrival); });
+  stats.thin_kept += kept;
+  stats.triangles += kept;
+}
+
 void StreamEngine::State::count_lag(std::uint32_t newest_arrival) {
   const std::uint64_t lag = stats.slices - newest_arrival;
   if (lag >= lags.size()) lags.resize(lag + 1, 0);
@@ -904,13 +914,8 @@ void StreamEngine::State::retire() {
       f |= kRetired;
       ++stats.retired_vertices;
       if (holding()) held.retired(v->info().id);
-      if (f & kAnnounced) {
-        if (holding() && held.holds(v->info().id)) {
-          held.defer_retirement(v->info().id);
-        } else {
-          patch.retired.push_back(v->info().id);
-        }
-      }
+      // While held facets use it, HeldSheets sends its retirement after them.
+      if ((f & kAnnounced) && !(holding() && held.holds(v->info().id))) patch.retired.push_back(v->info().id);
     }
     // Evictable: every cell around v is dead.
     if (evicting() && !(f & kEvicting) &&
@@ -920,6 +925,7 @@ void StreamEngine::State::retire() {
     }
   }
   recheck.clear();
+  if (holding()) take_sheets(false);
   stats.peak_vertices = std::max<std::uint64_t>(stats.peak_vertices, dt.number_of_vertices());
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
   evict();
@@ -980,13 +986,7 @@ Patch StreamEngine::finish() {
     throw std::logic_error("stream finished with undecided cells or vertices: waiting " + std::to_string(s.waiting.size()) +
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
                            std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()));
-  if (s.holding()) {
-    const std::size_t min_sheet = s.options.thin_parts == core::ThinParts::automatic ? core::kMinSheetTriangles : 0;
-    const std::uint64_t kept =
-        s.held.finish(s.patch, min_sheet, [&](std::uint32_t arrival) { s.count_lag(arrival); });
-    s.stats.thin_kept += kept;
-    s.stats.triangles += kept;
-  }
+  if (s.holding()) s.take_sheets(true);
   return s.take_patch();
 }
 

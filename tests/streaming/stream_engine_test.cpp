@@ -102,6 +102,24 @@ TEST(ExactStream, SheetsEqualInCore) {
   }
 }
 
+TEST(BoundedStreamSheets, ASheetIsDecidedOnceAllItsVerticesRetired) {
+  // Two open patches one after the other along the axis: the first one's sheet is complete (its
+  // vertices retired, which the bounded regime lets happen before the end: in the exact regime
+  // the cells joining the two patches keep them) while the second streams, so it comes out
+  // before the end, as in-core.
+  std::vector<Vec3> points = random_patch(1500, 12, 0.0001);
+  for (Vec3 p : random_patch(1500, 13, 0.0001)) points.push_back({p.x + 3, p.y, p.z});
+  points = sorted_along(points, Axis::x);
+  for (core::ThinParts thin : {core::ThinParts::convect, core::ThinParts::automatic}) {
+    const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, 8, nullptr, thin);
+    const PatchChecker got =
+        stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::surface, 8, true, 2, thin);
+    EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
+    EXPECT_GT(got.stats.thin_kept, 2000u);
+    EXPECT_GT(got.before_finish, got.triangles.size() / 3);
+  }
+}
+
 TEST(ExactStream, DensityRuleSurvivesEviction) {
   // A freed vertex may be among the k nearest neighbours of a vertex whose rho is not final yet:
   // the vertices that stay keep their distances to it, so rho and the result stay exact (the
