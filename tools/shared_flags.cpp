@@ -103,8 +103,8 @@ std::string reconstruction_flags_help() {
                         (default 8, at most 100; 0 keeps them; see README "Default mode")
   --open                default surface: the input samples surfaces with boundaries; keep every
                         thin sheet the convection on thin parts leaves (paper section 3.2),
-                        oriented sheet by sheet (see README "Open surfaces"; with --stream the
-                        sheets are written at the end of the stream)
+                        oriented sheet by sheet (see README "Open surfaces"; with --stream each
+                        sheet is written once all its vertices have arrived)
   --closed              default surface: the input samples closed surfaces; drop every thin
                         facet, as for volumes. Without --open or --closed the sheets of at
                         least 100 facets are kept, the smaller ones (a volume's slivers) dropped

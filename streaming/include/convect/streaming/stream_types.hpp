@@ -33,8 +33,8 @@ struct StreamOptions {
   core::SurfaceMode mode = core::SurfaceMode::surface;
   double pocket_ratio = core::kDefaultPocketRatio;
   int pocket_k = 4;
-  /// Surface mode: what becomes of thin facets (unless ThinParts::drop, `--closed`, decided at
-  /// the end of the stream, see held_sheets.hpp).
+  /// Surface mode: what becomes of thin facets (unless ThinParts::drop, `--closed`, each sheet
+  /// decided once complete, see held_sheets.hpp).
   core::ThinParts thin_parts = core::ThinParts::automatic;
   /// Surface mode: the largest bubble in cells (core/bubbles.hpp); 0 keeps bubbles.
   std::size_t bubble_cells = core::kDefaultBubbleCells;
