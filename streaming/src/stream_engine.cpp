@@ -123,7 +123,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   /// they may still need (StreamingDensity::keep_leaving_neighbours).
   bool evicting() const { return options.evict || bounded(); }
   bool bounded() const { return options.max_lag > 0; }
-  /// The default surface and `--open`: thin facets are held until the end (held_sheets.hpp).
+  /// The default surface and `--open`: thin facets are held until their sheet is complete
+  /// (held_sheets.hpp).
   bool holding() const {
     return options.mode == core::SurfaceMode::surface && options.thin_parts != core::ThinParts::drop;
   }
