@@ -42,11 +42,11 @@ void HeldSheets::add_thin(const std::array<PatchVertex, 3>& vertices, const std:
       parent_[b] = a;
       continue;
     }
-    auto [edge, new_edge] = thin_edges_.emplace(key, 0);
-    if (!new_edge) continue;
+    // A new edge of held facets: the surface facets already on it move to thin_edges_.
+    std::uint32_t& on = thin_edges_[key];
     auto surface = surface_edges_.find(key);
     if (surface == surface_edges_.end()) continue;
-    edge->second = surface->second;
+    on = surface->second;
     surface_edges_.erase(surface);
   }
 }

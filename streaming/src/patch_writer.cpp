@@ -19,7 +19,7 @@ void PatchWriter::take(const Patch& p) {
   ++patches_;
   const std::string where = "patch " + std::to_string(patches_) + ": ";
   for (const PatchVertex& v : p.new_vertices) {
-    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0}).second
+    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0, {}}).second
                               : index_.emplace(v.id, writer_.add_vertex(v.position)).second;
     if (!fresh) throw core::InvalidInput(where + "vertex " + std::to_string(v.id) + " announced twice");
   }
@@ -52,7 +52,7 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
   std::array<Open*, 3> ends{};
   for (int k = 0; k < 3; ++k) {
     auto it = open_.find(t[k]);
-    if (it == open_.end()) throw missing(t[k]);
+    if (it == open_.end() || it->second.retired) throw missing(t[k]);  // retired, its fans waiting
     ends[k] = &it->second;
     w.positions[k] = it->second.position;
   }
@@ -68,12 +68,14 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
   for (Open* o : ends) o->star.push_back(slot);
 }
 
+int PatchWriter::corner_of(std::uint64_t id, std::uint32_t slot) const {
+  const auto& ids = waiting_[slot].ids;
+  return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;
+}
+
 std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, std::vector<Candidate>* candidates) const {
   const std::vector<std::uint32_t>& star = v.star;
-  auto corner = [&](std::uint32_t slot) {
-    const auto& ids = waiting_[slot].ids;
-    return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;
-  };
+  auto corner = [&](std::uint32_t slot) { return corner_of(id, slot); };
   std::vector<std::uint32_t> parent(star.size());
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](std::uint32_t i) {
@@ -109,22 +111,20 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, st
     around.clear();
     for (std::size_t k = i; k < j; ++k) around.push_back({uses[k].forward, uses[k].apex});
     auto pairs = core::continuing_pairs(v.position, uses[i].other_position, around);
-    auto pinched = pinched_.find(std::minmax(id, uses[i].other));
-    if (pinched != pinched_.end()) {  // its groups, from triangles to positions in `around`
-      std::vector<std::vector<std::size_t>> groups;
-      for (const std::vector<std::uint32_t>& slots : pinched->second) {
-        groups.emplace_back();
-        for (std::size_t k = i; k < j; ++k)
-          if (std::binary_search(slots.begin(), slots.end(), star[uses[k].local])) groups.back().push_back(k - i);
-      }
-      pairs = core::pinched_pairs(around, pairs, groups);
+    std::vector<std::vector<std::size_t>> groups;  // the edge's pinched groups, as positions in `around`
+    for (const auto& [other, slots] : v.pinched) {
+      if (other != uses[i].other) continue;
+      groups.emplace_back();
+      for (std::size_t k = i; k < j; ++k)
+        if (std::binary_search(slots.begin(), slots.end(), star[uses[k].local])) groups.back().push_back(k - i);
     }
+    if (!groups.empty()) pairs = core::pinched_pairs(around, pairs, groups);
     for (const auto& [x, y] : pairs) parent[find(uses[i + x].local)] = find(uses[i + y].local);
-    if (candidates && j - i >= 3) shared.push_back({i, around, std::move(pairs)});
+    if (j - i >= 3) shared.push_back({i, around, std::move(pairs)});
     i = j;
   }
-  for (const Shared& e : shared) {
-    if (!candidates) break;
+  for (std::size_t n = 0; candidates && n < shared.size(); ++n) {
+    const Shared& e = shared[n];
     std::vector<std::uint32_t> fan;
     for (std::size_t k = 0; k < e.around.size(); ++k) fan.push_back(find(uses[e.first + k].local));
     for (const std::vector<std::size_t>& group : core::pinch_candidates(e.around, e.pairs, fan)) {
@@ -141,7 +141,7 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, st
 
 void PatchWriter::retire(std::uint64_t id) {
   auto it = open_.find(id);
-  if (it == open_.end()) return;
+  if (it == open_.end() || it->second.retired) return;
   Open& v = it->second;
   v.retired = true;
   // A pinched edge (core::split_non_manifold) needs both ends' fans: each end lists as candidates
@@ -167,7 +167,8 @@ void PatchWriter::retire(std::uint64_t id) {
       const bool mine = std::any_of(candidates.begin(), candidates.end(),
                                     [&](const Candidate& m) { return m.other == other && m.slots == c->slots; });
       if (!mine) continue;
-      pinched_[std::minmax(id, other)].push_back(c->slots);
+      v.pinched.emplace_back(other, c->slots);
+      o->second.pinched.emplace_back(id, c->slots);
       pinched = true;
     }
     theirs.erase(answered, theirs.end());
@@ -191,10 +192,7 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
   auto it = open_.find(id);
   const Open& v = it->second;
   const std::vector<std::uint32_t>& star = v.star;
-  auto corner = [&](std::uint32_t slot) {
-    const auto& ids = waiting_[slot].ids;
-    return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;
-  };
+  auto corner = [&](std::uint32_t slot) { return corner_of(id, slot); };
   std::vector<std::vector<std::array<core::Vec3, 3>>> triangles(star.size());
   for (std::uint32_t i = 0; i < star.size(); ++i) triangles[fan[i]].push_back(waiting_[star[i]].positions);
   std::vector<std::uint32_t> fan_vertex(star.size(), kUnset);
@@ -219,7 +217,8 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
 
 void PatchWriter::finish() {
   if (!open_.empty())
-    throw core::InvalidInput(std::to_string(open_.size()) + " vertices were announced and never retired");
+    throw core::InvalidInput(std::to_string(open_.size()) +
+                             " vertices were announced and never retired (or wait for a neighbour that never was)");
   writer_.finish();
 }
 

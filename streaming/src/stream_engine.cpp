@@ -767,9 +767,8 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
 }
 
 void StreamEngine::State::take_sheets(bool all) {
-  const std::size_t min_sheet = options.thin_parts == core::ThinParts::automatic ? core::kMinSheetTriangles : 0;
-  const std::uint64_t kept =
-      held.take_complete(patch, min_sheet, all, [&](std::uint32_t arrival) { count_lag(arrival); });
+  const std::uint64_t kept = held.take_complete(patch, core::min_sheet_triangles(options.thin_parts), all,
+                                                [&](std::uint32_t arrival) { count_lag(arrival); });
   stats.thin_kept += kept;
   stats.triangles += kept;
 }

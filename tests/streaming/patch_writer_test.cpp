@@ -161,5 +161,21 @@ TEST(PatchWriter, UnretiredVerticesInSplitModeAreAnError) {
   EXPECT_THROW(w.take(bad), core::InvalidInput);
 }
 
+TEST(PatchWriter, AVertexWaitingForItsPinchedNeighbourTakesNoTriangle) {
+  // Vertex 0 retires first of the squeezed tube's pinched edge and waits for vertex 6: it is
+  // retired all the same, so a later triangle on it breaks the patch stream's rules.
+  const Mesh input = core::pinched_torus(false);
+  core::test::TempDir dir;
+  streaming::PatchWriter w(dir.file("out.ply"), core::MeshFormat::ply_binary, true);
+  streaming::Patch first;
+  for (std::uint64_t i = 0; i < input.vertices.size(); ++i) first.new_vertices.push_back({i, input.vertices[i]});
+  for (const core::Triangle& t : input.triangles) first.triangles.push_back({t[0], t[1], t[2]});
+  first.retired = {0};
+  w.take(first);
+  streaming::Patch late;
+  late.triangles = {{0, 1, 2}};
+  EXPECT_THROW(w.take(late), core::InvalidInput);
+}
+
 }  // namespace
 }  // namespace convect::test

@@ -84,7 +84,7 @@ TEST(ExactStream, EvictsWhatNoDecisionCanReach) {
 }
 
 TEST(ExactStream, SheetsEqualInCore) {
-  // --open and the default: the thin sheets are decided at the end of the stream as in-core
+  // --open and the default: each thin sheet is decided once complete, as in-core
   // (held_sheets.hpp), from the surface edges held while their vertices had not retired.
   for (const auto& [input, ratio] : {std::pair{random_patch(1500, 9, 0.0001), 8.0},
                                       std::pair{random_patch(1200, 10, 0.01), 0.0},

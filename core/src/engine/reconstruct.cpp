@@ -64,7 +64,7 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
     out.insert(out.end(), thin.begin(), thin.end());
   } else if (options.thin_parts != ThinParts::drop) {
     std::vector<bool> kept = surviving_thin_facets(thin, surface, [&](std::uint32_t id) { return points[id]; });
-    if (options.thin_parts == ThinParts::automatic) keep_large_sheets(thin, kept, kMinSheetTriangles);
+    keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
     std::vector<IdTriangle> sheets;
     for (std::size_t i = 0; i < thin.size(); ++i)
       if (kept[i]) sheets.push_back(thin[i]);

@@ -73,6 +73,7 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
 }
 
 void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles) {
+  if (min_triangles <= 1) return;
   std::vector<std::uint32_t> parent(thin.size());
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](std::uint32_t i) {

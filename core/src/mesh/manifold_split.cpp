@@ -27,9 +27,6 @@ std::uint32_t third_vertex(const Triangle& t, std::uint32_t lo, std::uint32_t hi
 
 }  // namespace
 
-std::vector<std::pair<std::size_t, std::size_t>> pinch_pairs(const std::vector<EdgeTriangle>& around,
-                                                            const std::vector<std::pair<std::size_t, std::size_t>>& pairs);
-
 namespace {
 
 /// pinch_pairs on the uses `group` of an edge (its pairs stay inside it: a pair joins two uses of
@@ -124,7 +121,7 @@ std::vector<std::pair<std::size_t, std::size_t>> pinched_pairs(const std::vector
   std::vector<bool> in_pinched(around.size(), false);
   for (const auto& group : pinched) {
     for (std::size_t k : group) in_pinched[k] = true;
-    const auto [changed, repaired] = restricted_pinch(around, pairs, group);
+    const auto repaired = restricted_pinch(around, pairs, group).second;
     out.insert(out.end(), repaired.begin(), repaired.end());
   }
   for (const auto& p : pairs)
@@ -134,8 +131,11 @@ std::vector<std::pair<std::size_t, std::size_t>> pinched_pairs(const std::vector
 
 SplitCounts split_non_manifold(Mesh& m) {
   SplitCounts counts;
-  if (m.triangles.size() >= (std::size_t(1) << 31))  // an edge use packs 2 * triangle + 1 in 32 bits
-    throw InvalidInput("the manifold split takes at most 2^31 - 1 triangles, not " + std::to_string(m.triangles.size()));
+  // A corner is 3 * triangle + k in 32 bits (and an edge use packs 2 * triangle + 1 in 32 bits).
+  constexpr std::size_t kMaxTriangles = 0xFFFFFFFFu / 3;
+  if (m.triangles.size() > kMaxTriangles)
+    throw InvalidInput("the manifold split takes at most " + std::to_string(kMaxTriangles) + " triangles, not " +
+                       std::to_string(m.triangles.size()));
   // The edge uses grouped by edge: bucketed by their lower vertex, each bucket sorted by the
   // higher one (a few uses per vertex, where sorting them all would cost n log n).
   const std::uint32_t n = static_cast<std::uint32_t>(m.vertices.size());
@@ -219,7 +219,7 @@ SplitCounts split_non_manifold(Mesh& m) {
       if (std::find(at_hi.begin(), at_hi.end(), group) != at_hi.end()) both.push_back(group);
     if (both.empty()) continue;
     e.pairs = pinched_pairs(e.around, e.pairs, both);
-    counts.pinched_edges += both.size();
+    counts.pinched_edges += both.size();  // groups: an edge may hold two squeezed tubes
   }
   if (counts.pinched_edges > 0) join_all(false);
 

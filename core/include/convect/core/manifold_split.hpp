@@ -14,7 +14,7 @@ namespace convect::core {
 struct SplitCounts {
   std::uint64_t paired_edges = 0;     // edges of three or more triangles whose sheets were paired
   std::uint64_t added_vertices = 0;   // copies made for the second and later fans of a vertex
-  std::uint64_t pinched_edges = 0;    // of those, edges whose pairs pinch_pairs changed
+  std::uint64_t pinched_edges = 0;    // of those, groups of triangles pinch_pairs re-paired
   std::uint64_t remaining_non_manifold_edges = 0;  // pairs that still share both end vertices
   /// For each added vertex, in order (they are appended), the vertex it copies.
   std::vector<std::uint32_t> copies_of;
@@ -28,7 +28,7 @@ struct SplitCounts {
 /// tube squeezed to the edge), their pairs are those of pinch_pairs instead. A vertex gets one copy per group of its
 /// triangles joined across its edges. Triangles keep
 /// their order and orientation; normals, when present, are copied with their vertex.
-/// Throws InvalidInput for a mesh of 2^31 triangles or more.
+/// Throws InvalidInput for a mesh of more than (2^32 - 1) / 3 triangles (corners are 32-bit).
 SplitCounts split_non_manifold(Mesh& mesh);
 
 /// A triangle around an edge (a, b): whether it traverses the edge a -> b, and its third corner.

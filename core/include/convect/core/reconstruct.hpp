@@ -6,6 +6,7 @@
 
 #include "convect/core/bubbles.hpp"
 #include "convect/core/geometry_types.hpp"
+#include "convect/core/thin_parts.hpp"
 #include "convect/core/progress.hpp"
 
 namespace convect::core {
@@ -37,10 +38,15 @@ enum class ThinParts {
   /// sheet by sheet: surfaces with boundaries.
   convect,
   /// The default: as convect, then keeps only the sheets of at least kMinSheetTriangles facets
-  /// (drop_small_sheets in thin_parts.hpp): a volume's slivers go, a surface with boundaries
+  /// (keep_large_sheets in thin_parts.hpp): a volume's slivers go, a surface with boundaries
   /// stays.
   automatic,
 };
+
+/// The smallest sheet `thin_parts` keeps (0: every sheet).
+inline std::size_t min_sheet_triangles(ThinParts thin_parts) {
+  return thin_parts == ThinParts::automatic ? kMinSheetTriangles : 0;
+}
 
 struct ReconstructionOptions {
   SurfaceMode mode = SurfaceMode::surface;

@@ -11,8 +11,8 @@
 // kept as a wanted sheet; a volume's thin facets, slivers hanging off it, are opened away.
 //
 // The result is a closure (opening only frees edges), so it does not depend on the order in which
-// the facets are opened. The streaming engine runs the same functions at the end of the stream
-// (streaming/src/held_sheets.hpp).
+// the facets are opened. The streaming engine runs the same functions on each sheet once it is
+// complete (streaming/src/held_sheets.hpp).
 #include <array>
 #include <cstdint>
 #include <functional>

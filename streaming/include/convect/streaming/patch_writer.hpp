@@ -9,7 +9,6 @@
 // vertices have retired. Each fan vertex gets the normal of its fan (core/surface_normals.hpp).
 #include <array>
 #include <cstdint>
-#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -36,7 +35,8 @@ class PatchWriter {
   void finish();
 
   std::uint64_t patches() const { return patches_; }
-  /// The most vertices announced and not yet retired at once.
+  /// The most vertices announced and not yet written at once (split mode: a retired vertex of a
+  /// pinched edge waits for the edge's other end).
   std::uint64_t max_open_vertices() const { return max_open_; }
   std::uint64_t triangles() const { return writer_.triangles(); }
   /// Split mode: vertex copies made for second and later fans.
@@ -61,12 +61,17 @@ class PatchWriter {
     bool retired = false;
     std::vector<Candidate> candidates;  // those whose other end has not retired yet
     std::size_t unanswered = 0;         // the distinct other ends among them
+    /// The pinched groups (slots, ascending) of its edges, by other end.
+    std::vector<std::pair<std::uint64_t, std::vector<std::uint32_t>>> pinched;
   };
   void take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where);
   void retire(std::uint64_t id);
+  /// Which corner of triangle `slot` vertex `id` is.
+  int corner_of(std::uint64_t id, std::uint32_t slot) const;
   /// The fan of each triangle of v's star (an index into it), as core::split_non_manifold joins
-  /// them, the pinched groups known so far (pinched_) included; lists in `candidates` the groups
-  /// core::pinch_candidates finds at this end.
+  /// them, v's pinched groups included; lists in `candidates` the groups core::pinch_candidates
+  /// finds at this end. Candidates are asked for when v retires, before any group of its edges
+  /// is pinched (that needs both ends retired), so they come from the plain pairs as in-core.
   std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v, std::vector<Candidate>* candidates) const;
   /// Writes vertex id once per fan (`fan`, from fans()) and the triangles this completes.
   void write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan);
@@ -76,8 +81,6 @@ class PatchWriter {
   std::unordered_map<std::uint64_t, std::uint32_t> index_;  // plain: id -> output vertex
   std::unordered_map<std::uint64_t, Open> open_;            // split
   std::vector<Waiting> waiting_;
-  /// Pinched groups (slots, ascending) by edge (lower id first).
-  std::map<std::pair<std::uint64_t, std::uint64_t>, std::vector<std::vector<std::uint32_t>>> pinched_;
   std::vector<std::uint32_t> free_slots_;
   std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0;
 };
