@@ -120,7 +120,7 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, st
     }
     if (!groups.empty()) pairs = core::pinched_pairs(around, pairs, groups);
     for (const auto& [x, y] : pairs) parent[find(uses[i + x].local)] = find(uses[i + y].local);
-    if (j - i >= 3) shared.push_back({i, around, std::move(pairs)});
+    if (candidates && j - i >= 3) shared.push_back({i, around, std::move(pairs)});
     i = j;
   }
   for (std::size_t n = 0; candidates && n < shared.size(); ++n) {

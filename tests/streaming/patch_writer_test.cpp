@@ -37,15 +37,20 @@ std::multiset<Key> triangle_set(const Mesh& m) {
   return out;
 }
 
+/// All of `m`'s vertices and triangles in one patch.
+streaming::Patch whole(const Mesh& m) {
+  streaming::Patch p;
+  for (std::uint64_t i = 0; i < m.vertices.size(); ++i) p.new_vertices.push_back({i, m.vertices[i]});
+  for (const core::Triangle& t : m.triangles) p.triangles.push_back({t[0], t[1], t[2]});
+  return p;
+}
+
 /// `m` as patches: all vertices and triangles at once, then retirements in `order`, a few per
 /// patch.
 Mesh written(const Mesh& m, const std::vector<std::uint64_t>& order, bool split, const core::test::TempDir& dir) {
   const std::string path = dir.file("out.ply");
   streaming::PatchWriter w(path, core::MeshFormat::ply_binary, split);
-  streaming::Patch first;
-  for (std::uint64_t i = 0; i < m.vertices.size(); ++i) first.new_vertices.push_back({i, m.vertices[i]});
-  for (const core::Triangle& t : m.triangles) first.triangles.push_back({t[0], t[1], t[2]});
-  w.take(first);
+  w.take(whole(m));
   for (std::size_t i = 0; i < order.size(); i += 3) {
     streaming::Patch p;
     for (std::size_t k = i; k < std::min(order.size(), i + 3); ++k) p.retired.push_back(order[k]);
@@ -167,9 +172,7 @@ TEST(PatchWriter, AVertexWaitingForItsPinchedNeighbourTakesNoTriangle) {
   const Mesh input = core::pinched_torus(false);
   core::test::TempDir dir;
   streaming::PatchWriter w(dir.file("out.ply"), core::MeshFormat::ply_binary, true);
-  streaming::Patch first;
-  for (std::uint64_t i = 0; i < input.vertices.size(); ++i) first.new_vertices.push_back({i, input.vertices[i]});
-  for (const core::Triangle& t : input.triangles) first.triangles.push_back({t[0], t[1], t[2]});
+  streaming::Patch first = whole(input);
   first.retired = {0};
   w.take(first);
   streaming::Patch late;

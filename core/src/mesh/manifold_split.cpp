@@ -25,10 +25,6 @@ std::uint32_t third_vertex(const Triangle& t, std::uint32_t lo, std::uint32_t hi
   return lo;
 }
 
-}  // namespace
-
-namespace {
-
 /// pinch_pairs on the uses `group` of an edge (its pairs stay inside it: a pair joins two uses of
 /// one fan): whether it changes them, and the group's new pairs, as indices into `around`.
 std::pair<bool, std::vector<std::pair<std::size_t, std::size_t>>> restricted_pinch(
