@@ -172,7 +172,10 @@ void Convection::sweep(Cell_handle c, int entered_through) {
   c->info().bits |= kSwept;
   ++counts_.swept_cells;
   for (int i = 0; i < 4; ++i)
-    if (i != entered_through) front_.push_back({c, i});
+    if (i != entered_through) {
+      front_.push_back({c, i});
+      __builtin_prefetch(&*c->neighbor(i));
+    }
 }
 
 void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& progress) {
@@ -181,6 +184,11 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
     if (progress && pops % (1u << 18) == 0) progress({"convection", counts_.swept_cells, cells});
     HalfFacet h = front_.back();
     front_.pop_back();
+    if (!front_.empty()) {
+      const HalfFacet& next = front_.back();
+      Cell_handle n = next.hidden();
+      __builtin_prefetch(&*n->vertex(n->index(next.cell)));
+    }
     if (open(h.cell, h.index)) continue;
     Cell_handle hidden = h.hidden();
     if (!final(hidden)) {
@@ -223,7 +231,12 @@ void Convection::raw_surface(const std::function<void(const RawTriangle&)>& visi
   auto id = [&](Vertex_handle v) {
     return dt_.is_infinite(v) ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(v->info().id);
   };
-  for (const HalfFacet& h : rejected_) {
+  // Memory-bound: the cells of later half-facets are fetched ahead.
+  constexpr std::size_t kAhead = 8;
+  for (std::size_t r = 0; r < rejected_.size(); ++r) {
+    if (r + 2 * kAhead < rejected_.size()) __builtin_prefetch(&*rejected_[r + 2 * kAhead].cell);
+    if (r + kAhead < rejected_.size()) __builtin_prefetch(&*rejected_[r + kAhead].hidden());
+    const HalfFacet& h = rejected_[r];
     Cell_handle hidden = h.hidden();
     const int back = hidden->index(h.cell);
     if (!swept(hidden)) {

@@ -59,19 +59,23 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
     if (flip) std::swap(ids[1], ids[2]);
     (t.thin ? thin : surface).push_back(ids);
   });
-  out.insert(out.end(), surface.begin(), surface.end());
+  std::vector<IdTriangle> sheets;
   if (options.mode == SurfaceMode::raw) {
-    out.insert(out.end(), thin.begin(), thin.end());
+    sheets = std::move(thin);
   } else if (options.thin_parts != ThinParts::drop) {
     std::vector<bool> kept = surviving_thin_facets(thin, surface, [&](std::uint32_t id) { return points[id]; });
     keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
-    std::vector<IdTriangle> sheets;
     for (std::size_t i = 0; i < thin.size(); ++i)
       if (kept[i]) sheets.push_back(thin[i]);
     orient_sheets(sheets);
     stats.thin_kept += sheets.size();
-    out.insert(out.end(), sheets.begin(), sheets.end());
   }
+  if (out.empty()) {
+    out = std::move(surface);
+  } else {
+    out.insert(out.end(), surface.begin(), surface.end());
+  }
+  out.insert(out.end(), sheets.begin(), sheets.end());
 }
 
 }  // namespace
@@ -126,10 +130,20 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
       rest = nested_points(nested, pass, options.pocket_k);
     }
   }
+  // The split changes only the fans of the vertices it copies: the normals of the surface before
+  // it are computed meanwhile, on another thread and on the input ids, and those of the copied
+  // vertices again after.
+  std::future<std::vector<Vec3>> normals_by_id;
+  if (options.mode == SurfaceMode::surface)
+    normals_by_id = std::async(std::launch::async, [&] { return vertex_normals(points, triangles); });
   // Output vertices: those used by a kept triangle, in input order.
   std::vector<std::uint32_t> slot(points.size(), std::numeric_limits<std::uint32_t>::max());
   for (const IdTriangle& t : triangles)
     for (std::uint32_t id : t) slot[id] = 0;
+  const std::size_t used = static_cast<std::size_t>(std::count(slot.begin(), slot.end(), 0u));
+  result.input_index.reserve(used);
+  result.mesh.vertices.reserve(used);
+  result.mesh.triangles.reserve(triangles.size());
   for (std::uint32_t i = 0; i < slot.size(); ++i) {
     if (slot[i] != 0) continue;
     slot[i] = static_cast<std::uint32_t>(result.input_index.size());
@@ -138,10 +152,6 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   }
   for (const IdTriangle& t : triangles) result.mesh.triangles.push_back({slot[t[0]], slot[t[1]], slot[t[2]]});
   if (options.mode == SurfaceMode::surface) {
-    // The split changes only the fans of the vertices it copies: the normals are computed on the
-    // mesh before it meanwhile, on another thread, and those of the copied vertices again after.
-    std::future<std::vector<Vec3>> normals =
-        std::async(std::launch::async, [unsplit = result.mesh] { return vertex_normals(unsplit); });
     const std::uint32_t unsplit_vertices = static_cast<std::uint32_t>(result.mesh.vertices.size());
     const SplitCounts split = split_non_manifold(result.mesh);
     for (std::uint32_t v : split.copies_of) result.input_index.push_back(result.input_index[v]);
@@ -149,7 +159,9 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
     stats.paired_edges = split.paired_edges;
     std::vector<std::uint32_t> changed(split.copies_of);
     for (std::uint32_t k = 0; k < split.copies_of.size(); ++k) changed.push_back(unsplit_vertices + k);
-    result.mesh.normals = normals.get();
+    const std::vector<Vec3> by_id = normals_by_id.get();
+    result.mesh.normals.resize(unsplit_vertices);
+    for (std::uint32_t v = 0; v < unsplit_vertices; ++v) result.mesh.normals[v] = by_id[result.input_index[v]];
     update_vertex_normals(result.mesh, changed, result.mesh.normals);
   }
   stats.triangles = result.mesh.triangles.size();

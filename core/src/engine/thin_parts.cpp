@@ -14,11 +14,20 @@ bool opens_across(const std::array<Vec3, 3>& t, int k) {
 
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
                                         const std::function<Vec3(std::uint32_t)>& position) {
+  // A surface triangle's edge is looked up only when both its ends are on a thin facet: the few
+  // thin facets' vertices, marked in a bit set, spare the hash lookups of nearly every edge.
   std::unordered_map<std::uint64_t, std::uint32_t> on_thin_edges;
+  std::vector<bool> on_thin;
   for (const IdTriangle& t : thin)
-    for (int k = 0; k < 3; ++k) on_thin_edges.emplace(edge_key(t[k], t[(k + 1) % 3]), 0);
+    for (int k = 0; k < 3; ++k) {
+      on_thin_edges.emplace(edge_key(t[k], t[(k + 1) % 3]), 0);
+      if (t[k] >= on_thin.size()) on_thin.resize(std::size_t(t[k]) + 1, false);
+      on_thin[t[k]] = true;
+    }
+  auto marked = [&](std::uint32_t v) { return v < on_thin.size() && on_thin[v]; };
   for (const IdTriangle& t : surface)
     for (int k = 0; k < 3; ++k) {
+      if (!marked(t[k]) || !marked(t[(k + 1) % 3])) continue;
       auto e = on_thin_edges.find(edge_key(t[k], t[(k + 1) % 3]));
       if (e != on_thin_edges.end()) ++e->second;
     }

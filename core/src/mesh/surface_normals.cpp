@@ -31,16 +31,17 @@ namespace {
 /// Writes the normal of every vertex `wanted` marks (every vertex when it is empty) into
 /// `normals`: the triangles of those vertices in one flat array (counting sort by vertex), then
 /// one fan at a time through a reused buffer.
-void fan_normals(const Mesh& mesh, const std::vector<bool>& wanted, std::vector<Vec3>& normals) {
-  const std::size_t n = mesh.vertices.size();
+void fan_normals(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles,
+                 const std::vector<bool>& wanted, std::vector<Vec3>& normals) {
+  const std::size_t n = vertices.size();
   auto asked = [&](std::uint32_t v) { return wanted.empty() || wanted[v]; };
   std::vector<std::uint32_t> start(n + 1, 0);
-  for (const Triangle& t : mesh.triangles)
+  for (const Triangle& t : triangles)
     for (std::uint32_t v : t) start[v + 1] += asked(v);
   for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
   std::vector<std::uint32_t> incident(start[n]), fill(start.begin(), start.end() - 1);
-  for (std::uint32_t i = 0; i < mesh.triangles.size(); ++i)
-    for (std::uint32_t v : mesh.triangles[i])
+  for (std::uint32_t i = 0; i < triangles.size(); ++i)
+    for (std::uint32_t v : triangles[i])
       if (asked(v)) incident[fill[v]++] = i;
   std::vector<std::array<Vec3, 3>> fan;
   for (std::uint32_t v = 0; v < n; ++v) {
@@ -49,8 +50,8 @@ void fan_normals(const Mesh& mesh, const std::vector<bool>& wanted, std::vector<
     if (start[v] == start[v + 1]) continue;
     fan.clear();
     for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) {
-      const Triangle& t = mesh.triangles[incident[k]];
-      fan.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+      const Triangle& t = triangles[incident[k]];
+      fan.push_back({vertices[t[0]], vertices[t[1]], vertices[t[2]]});
     }
     normals[v] = fan_normal(fan);
   }
@@ -58,18 +59,20 @@ void fan_normals(const Mesh& mesh, const std::vector<bool>& wanted, std::vector<
 
 }  // namespace
 
-std::vector<Vec3> vertex_normals(const Mesh& mesh) {
-  std::vector<Vec3> normals(mesh.vertices.size());
-  fan_normals(mesh, {}, normals);
+std::vector<Vec3> vertex_normals(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles) {
+  std::vector<Vec3> normals(vertices.size());
+  fan_normals(vertices, triangles, {}, normals);
   return normals;
 }
+
+std::vector<Vec3> vertex_normals(const Mesh& mesh) { return vertex_normals(mesh.vertices, mesh.triangles); }
 
 void update_vertex_normals(const Mesh& mesh, const std::vector<std::uint32_t>& changed, std::vector<Vec3>& normals) {
   normals.resize(mesh.vertices.size(), Vec3{0, 0, 0});
   if (changed.empty()) return;
   std::vector<bool> wanted(mesh.vertices.size(), false);
   for (std::uint32_t v : changed) wanted[v] = true;
-  fan_normals(mesh, wanted, normals);
+  fan_normals(mesh.vertices, mesh.triangles, wanted, normals);
 }
 
 }  // namespace convect::core

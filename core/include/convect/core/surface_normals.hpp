@@ -18,6 +18,8 @@ Vec3 fan_normal(std::vector<std::array<Vec3, 3>>& triangles);
 /// The normal of every vertex of `mesh`, each vertex's triangles taken as one fan (as after
 /// split_non_manifold); (0,0,0) for a vertex no triangle uses.
 std::vector<Vec3> vertex_normals(const Mesh& mesh);
+/// The same for the mesh (vertices, triangles).
+std::vector<Vec3> vertex_normals(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles);
 
 /// Brings `normals`, computed on an earlier state of `mesh`, up to date: sized to the mesh's
 /// vertices (new ones start at (0,0,0)), with the normals of the vertices in `changed`, those
