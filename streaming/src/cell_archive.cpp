@@ -31,19 +31,21 @@ std::uint16_t reindex(std::uint16_t bits, const std::array<int, 4>& where) {
 CellArchive::CellArchive(const core::Delaunay& dt, const std::function<bool(Vertex_handle)>& keep,
                          std::uint16_t filler)
     : filler_(filler) {
-  number_.reserve(dt.number_of_vertices() + 1);
   kept_.reserve(dt.number_of_vertices());
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
-    if (!keep(v)) continue;
-    number_.emplace(v, static_cast<std::uint32_t>(kept_.size()));
+    if (!keep(v)) {
+      v->info().archive_number = kNotKept;
+      continue;
+    }
+    v->info().archive_number = static_cast<std::uint32_t>(kept_.size());
     kept_.emplace_back(v->point(), v->info());
   }
-  number_.emplace(dt.infinite_vertex(), static_cast<std::uint32_t>(kept_.size()));
+  dt.infinite_vertex()->info().archive_number = static_cast<std::uint32_t>(kept_.size());
   // Two passes, so that the archive is allocated once at its size.
   auto archived = [&](Cell_handle c) {
     if (c->info().bits == filler_) return false;
     for (int i = 0; i < 4; ++i)
-      if (!number_.count(c->vertex(i))) return false;
+      if (number(c->vertex(i)) == kNotKept) return false;
     return true;
   };
   std::size_t count = 0;
@@ -60,7 +62,7 @@ CellArchive::CellArchive(const core::Delaunay& dt, const std::function<bool(Vert
 
 CellArchive::Key CellArchive::sorted(Cell_handle c, std::array<int, 4>& position) const {
   std::array<std::pair<std::uint32_t, int>, 4> by_number;
-  for (int i = 0; i < 4; ++i) by_number[i] = {number_.at(c->vertex(i)), i};
+  for (int i = 0; i < 4; ++i) by_number[i] = {number(c->vertex(i)), i};
   std::sort(by_number.begin(), by_number.end());
   Key k;
   for (int m = 0; m < 4; ++m) {
@@ -99,8 +101,7 @@ bool CellArchive::spans_three_dimensions() const {
 
 void CellArchive::rebuild(core::Delaunay& dt) {
   const Vertex_handle old_infinite = dt.infinite_vertex();
-  const std::uint32_t infinite = number_.at(old_infinite);
-  number_.clear();
+  const std::uint32_t infinite = number(old_infinite);
   dt.clear();
   std::vector<core::Point> points(kept_.size());
   for (std::size_t n = 0; n < kept_.size(); ++n) points[n] = kept_[n].first;
@@ -113,12 +114,12 @@ void CellArchive::rebuild(core::Delaunay& dt) {
   for (std::size_t n : order) {
     Vertex_handle v = dt.insert(points[n], hint);
     v->info() = kept_[n].second;
+    v->info().archive_number = static_cast<std::uint32_t>(n);
     vertex_[n] = v;
-    number_.emplace(v, static_cast<std::uint32_t>(n));
     hint = v->cell();
   }
   vertex_[infinite] = dt.infinite_vertex();
-  number_.emplace(dt.infinite_vertex(), infinite);
+  dt.infinite_vertex()->info().archive_number = infinite;
   kept_ = {};
 }
 

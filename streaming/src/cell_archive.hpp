@@ -7,7 +7,6 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -22,7 +21,7 @@ class CellArchive {
 
   /// Numbers the vertices of `dt` for which keep(v) and archives the state of every cell made of
   /// them alone, unless it is `filler`, the state of a new cell no old cell had the vertices of.
-  /// `dt` is not changed.
+  /// Only the vertices' archive numbers (core::VertexInfo) are written in `dt`.
   CellArchive(const core::Delaunay& dt, const std::function<bool(core::Vertex_handle)>& keep, std::uint16_t filler);
 
   /// Before rebuild(): a ticket for archived cell `c` (made of kept vertices, not in the filler's
@@ -30,7 +29,7 @@ class CellArchive {
   /// ticket.
   std::uint32_t name(core::Cell_handle c);
   /// The number of a kept vertex, in either triangulation.
-  std::uint32_t number(core::Vertex_handle v) const { return number_.at(v); }
+  std::uint32_t number(core::Vertex_handle v) const { return v->info().archive_number; }
 
   /// True when the kept vertices span three dimensions (a rebuild keeps the dimension).
   bool spans_three_dimensions() const;
@@ -58,8 +57,9 @@ class CellArchive {
   /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
   Key sorted(core::Cell_handle c, std::array<int, 4>& position) const;
 
+  /// The archive number of a vertex not kept.
+  static constexpr std::uint32_t kNotKept = ~std::uint32_t{0};
   std::uint16_t filler_;
-  std::unordered_map<core::Vertex_handle, std::uint32_t> number_;
   std::vector<std::pair<core::Point, core::VertexInfo>> kept_;  // by number, the infinite vertex excluded
   std::vector<core::Vertex_handle> vertex_;                     // after rebuild(): by number
   std::vector<Entry> entries_;                                  // sorted by key

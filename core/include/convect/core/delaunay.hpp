@@ -30,6 +30,8 @@ struct VertexInfo {
   /// Streaming: the slice at which rho(v) was last found not final (it cannot become final
   /// before the next slice).
   std::uint32_t rho_pending_at = 0;
+  /// Streaming: the vertex's number in the eviction rebuild's archive (cell_archive.hpp).
+  std::uint32_t archive_number = 0;
   double squared_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
