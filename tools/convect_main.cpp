@@ -110,6 +110,8 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
     << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"
     << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"
+    << "  \"rho_searches\": {\"window\": " << s.engine.rho_window_answers << ", \"walks\": " << s.engine.rho_walks
+    << ", \"kept_distances\": " << s.engine.rho_distances_kept << "},\n"
     << "  \"lag_slices\": {\"median\": " << s.engine.lag_median << ", \"max\": " << s.engine.lag_max << "},\n"
     << "  \"sorted_runs\": " << s.sorted_runs << ",\n"
     << "  \"max_open_output_vertices\": " << s.max_open_vertices << ",\n"

@@ -74,7 +74,7 @@ double coord(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == 
 /// cells final) and again whenever a decision around it changes (`recheck`).
 struct StreamEngine::State final : core::ConvectionObserver {
   explicit State(const StreamOptions& o)
-      : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future), scaffold_box(scaffolding_box(o.bounds)) {}
+      : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future, o.axis), scaffold_box(scaffolding_box(o.bounds)) {}
 
   void validate(const std::vector<core::Vec3>& points, double next_lower_bound,
                 const std::vector<std::uint32_t>* ids) const;
@@ -959,14 +959,14 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
       core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
   s.stats.points += points.size();
   ++s.stats.slices;
-  for (std::size_t i = known; i < s.created.size(); ++i)
-    s.created[i]->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(s.stats.slices, UINT32_MAX));
+  const std::vector<Vertex_handle> fresh(s.created.begin() + known, s.created.end());
+  for (Vertex_handle v : fresh) v->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(s.stats.slices, UINT32_MAX));
   if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing();
   s.bound = next_lower_bound;
   s.future.raise(next_lower_bound);
   s.recent_bounds.push_back(next_lower_bound);
   if (s.recent_bounds.size() > s.options.max_lag + 1) s.recent_bounds.pop_front();
-  s.density.next_slice();
+  s.density.next_slice(fresh, next_lower_bound);
   s.advance();
   return s.take_patch();
 }
@@ -995,6 +995,8 @@ StreamStats StreamEngine::stats() const {
   out.vertices = state_->dt.number_of_vertices() - state_->scaffold_alive;
   out.scaffold_points = state_->scaffold_alive;
   out.rho_distances_kept = state_->density.kept_distances();
+  out.rho_window_answers = state_->density.window_answers();
+  out.rho_walks = state_->density.walks();
   out.forced_decisions = state_->convection ? state_->convection->counts().scaffold_tests : 0;
   out.pending_half_facets = state_->convection ? state_->convection->pending() : 0;
   out.unsealed_cells = state_->unsealed.size();

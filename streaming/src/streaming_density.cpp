@@ -10,7 +10,25 @@ namespace {
 
 core::KNearest::Coords coords(const core::Point& p) { return {p.x(), p.y(), p.z()}; }
 
+double coord(const core::KNearest::Coords& p, Axis a) { return p[static_cast<int>(a)]; }
+
 }  // namespace
+
+void StreamingDensity::next_slice(const std::vector<core::Vertex_handle>& fresh, double bound) {
+  ++slice_;
+  bounds_.push_back(bound);
+  if (bounds_.size() > kWindowSlices) {
+    window_floor_ = bounds_.front();
+    bounds_.erase(bounds_.begin());
+  }
+  // The floor only rises: a point dropped earlier lies below it too.
+  window_points_.erase(std::remove_if(window_points_.begin(), window_points_.end(),
+                                      [&](const core::KNearest::Coords& p) { return coord(p, axis_) < window_floor_; }),
+                       window_points_.end());
+  for (core::Vertex_handle v : fresh)
+    if (!v->info().scaffold && coord(coords(v->point()), axis_) >= window_floor_) window_points_.push_back(coords(v->point()));
+  window_ = window_points_.size() > std::size_t(k_) ? std::make_unique<core::KNearest>(window_points_) : nullptr;
+}
 
 const std::vector<double>& StreamingDensity::nearest_distances(core::Vertex_handle v) {
   int found = 0;
@@ -29,9 +47,20 @@ std::optional<double> StreamingDensity::squared_rho(core::Vertex_handle v) {
   double& cached = v->info().squared_rho;
   if (!std::isnan(cached)) return cached;
   if (v->info().rho_pending_at == slice_) return std::nullopt;
-  const std::vector<double>& d = nearest_distances(v);
-  const int found = static_cast<int>(d.size());
-  const double r2 = d.empty() ? 0 : d.back();
+  const core::KNearest::Coords q = coords(v->point());
+  const double room = coord(q, axis_) - window_floor_;
+  int found = 0;
+  double r2 = 0;
+  if (window_ && room >= 0) r2 = window_->kth_other_squared_distance(q, k_);
+  if (window_ && room >= 0 && r2 < room * room * (1 - 1e-9)) {
+    found = k_;  // every sample outside the window is farther than room
+    ++window_answers_;
+  } else {
+    ++walks_;
+    const std::vector<double>& d = nearest_distances(v);
+    found = static_cast<int>(d.size());
+    r2 = d.empty() ? 0 : d.back();
+  }
   // With fewer than k other points loaded, a later point is the k-th nearest, wherever it falls.
   if (found < k_ ? !future_.empty() : !future_.farther_than(v->point(), r2)) {
     v->info().rho_pending_at = slice_;

@@ -93,6 +93,8 @@ struct StreamStats {
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed
   std::uint64_t rho_distances_kept = 0;  // distances to evicted points kept for a rho not final yet
+  std::uint64_t rho_window_answers = 0;  // rho searches the window of the last slices answered
+  std::uint64_t rho_walks = 0;           // rho searches that walked the triangulation
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
   std::uint64_t memory_bytes = 0;        // estimated: the triangulation's storage and the queues
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
