@@ -20,6 +20,10 @@ flags:
                         (two concentric spheres give two surfaces, the inner one facing the
                         cavity); off by default: it also closes the pockets the first pass
                         leaves as cavities (see README "Nested components")
+  --plug-tunnels        default surface, in-core: close the tunnels thinner than the sampling
+                        that noise digs through a closed surface (a thin facet spanning a
+                        tunnel's mouth is written on both sides; README "Tunnel plugs"); off by
+                        default until the streaming engine does it too
   --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
 
 streaming (paper 001):
@@ -63,6 +67,8 @@ CliOptions parse_cli(int argc, char** argv) {
       o.refine = false;
     } else if (arg == "--nested") {
       o.nested = true;
+    } else if (arg == "--plug-tunnels") {
+      o.plug_tunnels = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown flag " + arg + " (see --help)");
     } else {
@@ -76,6 +82,10 @@ CliOptions parse_cli(int argc, char** argv) {
     throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");
   if (o.nested && o.stream) throw UsageError("--nested is in-core only for now (it cannot be used with --stream)");
   if (o.nested && o.mode == core::SurfaceMode::raw) throw UsageError("--nested applies to the default surface, not to --raw");
+  if (o.plug_tunnels && o.stream) throw UsageError("--plug-tunnels is in-core only for now (it cannot be used with --stream)");
+  if (o.plug_tunnels && (o.mode == core::SurfaceMode::raw || o.open))
+    throw UsageError(std::string("--plug-tunnels applies to the default surface with its thin facets dropped, not to ") +
+                     (o.open ? "--open" : "--raw"));
   if ((o.open || o.closed) && o.mode == core::SurfaceMode::raw)
     throw UsageError(std::string(o.open ? "--open" : "--closed") +
                      " applies to the default surface, not to --raw (which keeps every thin facet)");

@@ -16,6 +16,7 @@ struct CliOptions : SharedFlags {
   bool evict = false;
   bool refine = true;  // --no-refinement clears it (to measure what refinement buys)
   bool nested = false;
+  bool plug_tunnels = false;
   bool quiet = false;
   bool help = false;
   bool version = false;

@@ -71,6 +71,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << "  \"thin_facets\": " << s.thin_facets << ",\n"
     << "  \"bubble_triangles\": " << s.bubble_triangles << ",\n"
     << "  \"nested_passes\": " << s.nested_passes << ",\n"
+    << "  \"tunnel_plugs\": " << s.tunnel_plugs << ",\n"
     << "  \"thin_kept\": " << s.thin_kept << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
@@ -179,6 +180,7 @@ int run(const tools::CliOptions& o) {
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.nested = o.nested;
+  options.plug_tunnels = o.plug_tunnels;
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

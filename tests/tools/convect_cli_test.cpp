@@ -65,7 +65,8 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--exact", "--max-lag", "--min-spacing", "--bubble-cells", "--nested", "--open"})
+                           "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--exact", "--max-lag", "--min-spacing", "--bubble-cells", "--nested", "--open",
+                           "--closed", "--plug-tunnels"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -148,6 +149,39 @@ TEST(ConvectCli, ANoisyOpenScanStreamsAsInCore) {
   EXPECT_EQ(core::triangles_not_in(in_core, streamed), 0u);
 }
 
+TEST(ConvectCli, PluggingANoiseTunnelRemovesAHandle) {
+  // A 30k triceratops scan with noise of 0.2% of the diagonal: one thin facet spans the mouth of a
+  // tunnel thinner than the sampling (tunnel_plugs.hpp). Written on both sides it closes the
+  // tunnel: two more triangles and an Euler characteristic higher by two per plug, still closed
+  // and manifold, with as many components.
+  TempDir dir;
+  const std::string scan = dir.file("scan.xyz");
+  ASSERT_EQ(run_tool("convect-sample", std::string(CONVECT_DATASETS_DIR) + "/triceratops.off " + scan +
+                                           " --points 30000 --noise 0.002 --seed 3",
+                     dir)
+                .exit_code,
+            0);
+  ASSERT_EQ(run_convect(scan + " " + dir.file("a.ply") + " --quiet", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(scan + " " + dir.file("b.ply") + " --quiet --plug-tunnels --stats " + dir.file("s.json"), dir).exit_code, 0);
+  std::ifstream f(dir.file("s.json"));
+  std::stringstream s;
+  s << f.rdbuf();
+  const std::size_t at = s.str().find("\"tunnel_plugs\": ");
+  ASSERT_NE(at, std::string::npos);
+  const long plugs = std::stol(s.str().substr(at + 16));
+  ASSERT_GE(plugs, 1);
+  const core::MeshQuality without = core::evaluate_mesh(core::read_mesh(dir.file("a.ply")));
+  const core::MeshQuality with = core::evaluate_mesh(core::read_mesh(dir.file("b.ply")));
+  EXPECT_EQ(with.triangles, without.triangles + 2 * plugs);
+  EXPECT_EQ(with.euler_characteristic, without.euler_characteristic + 2 * plugs);
+  EXPECT_EQ(with.components, without.components);
+  EXPECT_EQ(with.boundary_edges, 0u);
+  EXPECT_EQ(with.non_manifold_edges, 0u);
+  EXPECT_EQ(with.non_manifold_vertices, 0u);
+  EXPECT_EQ(with.inconsistent_edges, 0u);
+  EXPECT_EQ(with.duplicate_triangles, 0u);
+}
+
 TEST(ConvectCli, FormatFlagChoosesTheOutputFormat) {
   TempDir dir;
   const std::string in = torus_xyz(dir);
@@ -220,7 +254,8 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
                            "a.xyz b.ply --pocket-ratio -1", "a.xyz b.ply --pocket-k 0", "a.xyz b.ply --format stl",
                            "a.xyz b.ply --bubble-cells -1", "a.xyz b.ply --bubble-cells 2.5",
                            "a.xyz b.ply --nested --stream", "a.xyz b.ply --nested --raw",
-                           "a.xyz b.ply --open --raw"}) {
+                           "a.xyz b.ply --open --raw", "a.xyz b.ply --plug-tunnels --stream",
+                           "a.xyz b.ply --plug-tunnels --raw", "a.xyz b.ply --plug-tunnels --open"}) {
     const RunResult r = run_convect(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;

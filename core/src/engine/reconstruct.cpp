@@ -16,6 +16,7 @@
 #include "convect/core/nested_passes.hpp"
 #include "convect/core/surface_normals.hpp"
 #include "convect/core/thin_parts.hpp"
+#include "convect/core/tunnel_plugs.hpp"
 
 namespace convect::core {
 namespace {
@@ -43,7 +44,8 @@ void check_points(const std::vector<Vec3>& points) {
 }
 
 /// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result; else without
-/// its bubbles, and with the thin facets options.thin_parts says. `flip` reverses the triangles
+/// its bubbles, with the thin facets options.thin_parts says, and its tunnel plugs on both sides
+/// (options.plug_tunnels). `flip` reverses the triangles
 /// (a nested cavity's surface).
 void append_surface(const Convection& convection, const ReconstructionOptions& options, const std::vector<Vec3>& points,
                     bool flip, std::vector<IdTriangle>& out, ReconstructionStats& stats) {
@@ -59,22 +61,33 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
     if (flip) std::swap(ids[1], ids[2]);
     (t.thin ? thin : surface).push_back(ids);
   });
-  std::vector<IdTriangle> sheets;
+  std::vector<IdTriangle> sheets, plugs;
   if (options.mode == SurfaceMode::raw) {
     sheets = std::move(thin);
-  } else if (options.thin_parts != ThinParts::drop) {
-    std::vector<bool> kept = surviving_thin_facets(thin, surface, [&](std::uint32_t id) { return points[id]; });
-    keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
-    for (std::size_t i = 0; i < thin.size(); ++i)
-      if (kept[i]) sheets.push_back(thin[i]);
-    orient_sheets(sheets);
-    stats.thin_kept += sheets.size();
+  } else {
+    std::vector<bool> kept(thin.size(), false);
+    if (options.thin_parts != ThinParts::drop) {
+      kept = surviving_thin_facets(thin, surface, [&](std::uint32_t id) { return points[id]; });
+      keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
+      for (std::size_t i = 0; i < thin.size(); ++i)
+        if (kept[i]) sheets.push_back(thin[i]);
+      orient_sheets(sheets);
+      stats.thin_kept += sheets.size();
+    }
+    if (options.plug_tunnels && options.thin_parts != ThinParts::convect) {
+      for (std::uint32_t i : tunnel_plugs(thin, kept, surface)) {
+        plugs.push_back(thin[i]);
+        plugs.push_back({thin[i][0], thin[i][2], thin[i][1]});
+        ++stats.tunnel_plugs;
+      }
+    }
   }
   if (out.empty()) {
     out = std::move(surface);
   } else {
     out.insert(out.end(), surface.begin(), surface.end());
   }
+  out.insert(out.end(), plugs.begin(), plugs.end());
   out.insert(out.end(), sheets.begin(), sheets.end());
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "convect/core/error.hpp"
@@ -65,15 +66,26 @@ std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a,
     return Vec3{w.x - s * axis.x, w.y - s * axis.y, w.z - s * axis.z};
   };
   const Vec3 e1 = perpendicular(around[0].apex), e2 = cross(axis, e1);
-  std::vector<std::pair<double, std::size_t>> order;
+  std::vector<std::tuple<double, bool, std::size_t>> order;
   for (std::size_t k = 0; k < around.size(); ++k) {
     const Vec3 w = perpendicular(around[k].apex);
-    order.emplace_back(std::atan2(dot(w, e2), dot(w, e1)), k);
+    order.emplace_back(std::atan2(dot(w, e2), dot(w, e1)), around[k].forward, k);
   }
   std::sort(order.begin(), order.end());
   for (std::size_t k = 0; k < order.size(); ++k) {
-    const std::size_t here = order[k].second, next = order[(k + 1) % order.size()].second;
+    const std::size_t here = std::get<2>(order[k]), next = std::get<2>(order[(k + 1) % order.size()]);
     if (!around[here].forward && around[next].forward) pairs.emplace_back(here, next);
+  }
+  // A tunnel plug (tunnel_plugs.hpp) written on both sides: two of the four triangles coincide,
+  // opposite. Ordered backward first (the tie above), the rule pairs them with each other, which
+  // would part the plug from the surface; each is paired instead with the triangle its side faces,
+  // which closes the tunnel on both sides.
+  if (around.size() == 4 && pairs.size() == 2) {
+    for (std::size_t i = 0; i < 4; ++i)
+      for (std::size_t j = i + 1; j < 4; ++j)
+        if (around[i].forward != around[j].forward && around[i].apex.x == around[j].apex.x &&
+            around[i].apex.y == around[j].apex.y && around[i].apex.z == around[j].apex.z)
+          return pinch_pairs(around, pairs);
   }
   return pairs;
 }

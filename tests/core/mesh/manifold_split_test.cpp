@@ -106,6 +106,25 @@ TEST(ManifoldSplit, ASqueezedTubeOpensBesideAnotherSolidOnTheEdge) {
   EXPECT_EQ(q.euler_characteristic, 2);  // a torus and a sphere
 }
 
+TEST(ManifoldSplit, ATunnelPluggedOnBothSidesBecomesASphere) {
+  // The hole's triangle written both ways (tunnel_plugs.hpp): at each of its edges each copy is
+  // paired with the torus face it faces, which cuts the tube's inner wall along the hole's rim.
+  auto [m, hole] = torus_with_a_triangular_hole(6);
+  m.triangles.push_back(hole);
+  m.triangles.push_back({hole[0], hole[2], hole[1]});
+  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 3u);
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.paired_edges, 3u);
+  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
+  EXPECT_EQ(c.added_vertices, 3u);  // the rim, once on each side
+  expect_manifold(m);
+  const MeshQuality q = evaluate_mesh(m);
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.duplicate_triangles, 0u);
+  EXPECT_EQ(q.components, 1u);
+  EXPECT_EQ(q.euler_characteristic, 2);
+}
+
 TEST(ManifoldSplit, SolidsSharingAVertexComeApart) {
   Mesh m = join(tetrahedron(), tetrahedron({-1, -1, -1}));
   for (Triangle& t : m.triangles)

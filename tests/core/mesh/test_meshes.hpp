@@ -57,6 +57,14 @@ inline Mesh pinched_torus(bool torn) {
   return t;
 }
 
+/// grid_torus(3, m): its hole is the triangle of the three inner vertices (j = m / 2, in the
+/// plane z = 0), the first triangle of the result, apart from the torus's 6m.
+inline std::pair<Mesh, Triangle> torus_with_a_triangular_hole(int m) {
+  Mesh t = grid_torus(3, m);
+  const std::uint32_t j = static_cast<std::uint32_t>(m / 2), step = static_cast<std::uint32_t>(m);
+  return {t, Triangle{j, step + j, 2 * step + j}};
+}
+
 /// The unit square at height z, two triangles facing +z.
 inline Mesh square(double z) {
   Mesh m;

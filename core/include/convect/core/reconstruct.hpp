@@ -61,6 +61,10 @@ struct ReconstructionOptions {
   /// Off by default: on inputs with pockets it finds their insides as cavities.
   bool nested = false;
   ThinParts thin_parts = ThinParts::automatic;
+  /// Surface mode, thin facets dropped (drop, or automatic's small sheets): write the thin facets
+  /// that plug a tunnel thinner than the sampling on both sides (tunnel_plugs.hpp). In-core only
+  /// for now, so off by default (the streamed default surface equals the in-core one).
+  bool plug_tunnels = false;
   ProgressCallback progress;
 };
 
@@ -77,6 +81,7 @@ struct ReconstructionStats {
   std::uint64_t bubble_triangles = 0;  // facets of bubbles, dropped (surface mode)
   std::uint64_t thin_kept = 0;         // thin facets kept by the convection on thin parts
   std::uint64_t nested_passes = 0;     // SHRINK passes on unreached points (surface mode)
+  std::uint64_t tunnel_plugs = 0;      // thin facets written on both sides (plug_tunnels)
   std::uint64_t split_vertices = 0;  // copies made by the manifold split (surface mode)
   std::uint64_t paired_edges = 0;    // edges of 3+ triangles whose sheets the split paired
   double delaunay_seconds = 0;
