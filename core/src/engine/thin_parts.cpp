@@ -12,25 +12,31 @@ bool opens_across(const std::array<Vec3, 3>& t, int k) {
   return CGAL::angle(point(t[k]), point(t[(k + 2) % 3]), point(t[(k + 1) % 3])) == CGAL::OBTUSE;
 }
 
-std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
-                                        const std::function<Vec3(std::uint32_t)>& position) {
-  // A surface triangle's edge is looked up only when both its ends are on a thin facet: the few
-  // thin facets' vertices, marked in a bit set, spare the hash lookups of nearly every edge.
-  std::unordered_map<std::uint64_t, std::uint32_t> on_thin_edges;
-  std::vector<bool> on_thin;
-  for (const IdTriangle& t : thin)
+std::unordered_map<std::uint64_t, std::uint32_t> surface_on_edges(const std::vector<IdTriangle>& facets,
+                                                                  const std::vector<IdTriangle>& surface) {
+  // A surface triangle's edge is looked up only when both its ends are facet vertices: marked in
+  // a bit set, they spare the hash lookups of nearly every edge.
+  std::unordered_map<std::uint64_t, std::uint32_t> on_edges;
+  std::vector<bool> marked;
+  for (const IdTriangle& t : facets)
     for (int k = 0; k < 3; ++k) {
-      on_thin_edges.emplace(edge_key(t[k], t[(k + 1) % 3]), 0);
-      if (t[k] >= on_thin.size()) on_thin.resize(std::size_t(t[k]) + 1, false);
-      on_thin[t[k]] = true;
+      on_edges.emplace(edge_key(t[k], t[(k + 1) % 3]), 0);
+      if (t[k] >= marked.size()) marked.resize(std::size_t(t[k]) + 1, false);
+      marked[t[k]] = true;
     }
-  auto marked = [&](std::uint32_t v) { return v < on_thin.size() && on_thin[v]; };
+  auto is_marked = [&](std::uint32_t v) { return v < marked.size() && marked[v]; };
   for (const IdTriangle& t : surface)
     for (int k = 0; k < 3; ++k) {
-      if (!marked(t[k]) || !marked(t[(k + 1) % 3])) continue;
-      auto e = on_thin_edges.find(edge_key(t[k], t[(k + 1) % 3]));
-      if (e != on_thin_edges.end()) ++e->second;
+      if (!is_marked(t[k]) || !is_marked(t[(k + 1) % 3])) continue;
+      auto e = on_edges.find(edge_key(t[k], t[(k + 1) % 3]));
+      if (e != on_edges.end()) ++e->second;
     }
+  return on_edges;
+}
+
+std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
+                                        const std::function<Vec3(std::uint32_t)>& position) {
+  const std::unordered_map<std::uint64_t, std::uint32_t> on_thin_edges = surface_on_edges(thin, surface);
   return surviving_thin_facets(
       thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(edge_key(a, b)); }, position);
 }

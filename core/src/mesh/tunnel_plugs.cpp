@@ -92,25 +92,11 @@ bool joined_around(const Incidence& incidence, const std::vector<IdTriangle>& su
 
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
                                         const std::vector<IdTriangle>& surface) {
-  // Candidates first, from the surface triangles on the dropped thin facets' edges (a bit set of
-  // their vertices spares the lookups of nearly every edge): each edge on exactly two.
-  std::unordered_map<std::uint64_t, std::uint32_t> on_edges;
-  std::vector<bool> marked;
-  for (std::uint32_t i = 0; i < thin.size(); ++i) {
-    if (kept[i]) continue;
-    for (int k = 0; k < 3; ++k) {
-      on_edges.emplace(edge_key(thin[i][k], thin[i][(k + 1) % 3]), 0);
-      if (thin[i][k] >= marked.size()) marked.resize(std::size_t(thin[i][k]) + 1, false);
-      marked[thin[i][k]] = true;
-    }
-  }
-  auto is_marked = [&](std::uint32_t v) { return v < marked.size() && marked[v]; };
-  for (const IdTriangle& t : surface)
-    for (int k = 0; k < 3; ++k) {
-      if (!is_marked(t[k]) || !is_marked(t[(k + 1) % 3])) continue;
-      auto e = on_edges.find(edge_key(t[k], t[(k + 1) % 3]));
-      if (e != on_edges.end()) ++e->second;
-    }
+  // Candidates first: dropped thin facets with each edge on exactly two surface triangles.
+  std::vector<IdTriangle> dropped;
+  for (std::uint32_t i = 0; i < thin.size(); ++i)
+    if (!kept[i]) dropped.push_back(thin[i]);
+  const std::unordered_map<std::uint64_t, std::uint32_t> on_edges = surface_on_edges(dropped, surface);
   std::vector<std::uint32_t> candidates;
   for (std::uint32_t i = 0; i < thin.size(); ++i) {
     if (kept[i]) continue;

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <unordered_map>
 #include <vector>
 
 #include "convect/core/geometry_types.hpp"
@@ -32,6 +33,11 @@ bool opens_across(const std::array<Vec3, 3>& t, int k);
 inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
 }
+
+/// For each edge of `facets`, how many triangles of `surface` have it (a few facets against a
+/// whole surface: only the edges whose two ends are facet vertices are looked up).
+std::unordered_map<std::uint64_t, std::uint32_t> surface_on_edges(const std::vector<IdTriangle>& facets,
+                                                                  const std::vector<IdTriangle>& surface);
 
 /// Which of the thin facets survive the convection on thin parts, surface_on(a, b) giving how
 /// many other facets of the result have edge (a, b) (never opened, they hold the edges they
