@@ -19,8 +19,11 @@ namespace convect::streaming {
 /// rho is looked up first in a kd-tree over the window: every sample loaded with a sweep
 /// coordinate at least the bound declared kWindowSlices slices ago (evicted ones included). Its
 /// answer is taken when the k-th nearest lies closer than the window's floor, so that no point
-/// outside could be nearer: the same k points, the same distance. Otherwise (a vertex below the
-/// window, or a sparse neighbourhood) the Delaunay graph is walked, as for every vertex before.
+/// outside could be nearer: exact over every sample loaded, as in-core. Otherwise (a vertex below
+/// the window, or a sparse neighbourhood) the Delaunay graph is walked, with the distances kept
+/// at evictions; those are kept for the vertices alive then only, so the walk would miss an
+/// evicted point among the k nearest of a vertex loaded after it left (not seen in the tests,
+/// where streamed equals in-core).
 class StreamingDensity : public core::DensitySource {
  public:
   static constexpr std::size_t kWindowSlices = 2;

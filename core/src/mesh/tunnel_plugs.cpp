@@ -67,17 +67,17 @@ bool is_edge_of(const IdTriangle& m, std::uint32_t a, std::uint32_t b) {
   return false;
 }
 
-/// True when a walk across the surface's two-triangle edges, not across m's edges, leads from
-/// `from` to `to` within kPlugSearchTriangles triangles.
+/// True when a walk across the surface's two-triangle edges, not across m's edges nor the rims of
+/// the plugs taken (`cut`), leads from `from` to `to` within kPlugSearchTriangles triangles.
 bool joined_around(const Incidence& incidence, const std::vector<IdTriangle>& surface, const IdTriangle& m,
-                   std::uint32_t from, std::uint32_t to) {
+                   const std::unordered_set<std::uint64_t>& cut, std::uint32_t from, std::uint32_t to) {
   std::vector<std::uint32_t> queue{from};
   std::unordered_set<std::uint32_t> seen{from};
   for (std::size_t q = 0; q < queue.size() && queue.size() < kPlugSearchTriangles; ++q) {
     const IdTriangle& t = surface[queue[q]];
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      if (is_edge_of(m, a, b)) continue;
+      if (is_edge_of(m, a, b) || cut.count(edge_key(a, b))) continue;
       const std::vector<std::uint32_t> across = incidence.on_edge(a, b);
       if (across.size() != 2) continue;
       const std::uint32_t other = across[0] == queue[q] ? across[1] : across[0];
@@ -88,15 +88,25 @@ bool joined_around(const Incidence& incidence, const std::vector<IdTriangle>& su
   return false;
 }
 
+IdTriangle sorted(IdTriangle t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
                                         const std::vector<IdTriangle>& surface) {
-  // Candidates first: dropped thin facets with each edge on exactly two surface triangles.
-  std::vector<IdTriangle> dropped;
-  for (std::uint32_t i = 0; i < thin.size(); ++i)
-    if (!kept[i]) dropped.push_back(thin[i]);
-  const std::unordered_map<std::uint64_t, std::uint32_t> on_edges = surface_on_edges(dropped, surface);
+  // The result's other triangles are the surface and the kept sheets. Candidates first: dropped
+  // thin facets with each edge on exactly two of them.
+  std::vector<IdTriangle> dropped, sheets;
+  for (std::uint32_t i = 0; i < thin.size(); ++i) (kept[i] ? sheets : dropped).push_back(thin[i]);
+  std::unordered_map<std::uint64_t, std::uint32_t> on_edges = surface_on_edges(dropped, surface);
+  for (const IdTriangle& t : sheets)
+    for (int k = 0; k < 3; ++k) {
+      auto e = on_edges.find(edge_key(t[k], t[(k + 1) % 3]));
+      if (e != on_edges.end()) ++e->second;
+    }
   std::vector<std::uint32_t> candidates;
   for (std::uint32_t i = 0; i < thin.size(); ++i) {
     if (kept[i]) continue;
@@ -106,12 +116,26 @@ std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, con
   }
   std::vector<std::uint32_t> plugs;
   if (candidates.empty()) return plugs;
-  const Incidence incidence(surface);
+  // One at a time, in the order of their sorted ids (whatever order the facets come in), each
+  // against the surface the plugs taken before leave: cut along their rims (two plugs on one
+  // tunnel would cut a shell off it), and with two fans at their vertices (a candidate on one is
+  // left).
+  std::sort(candidates.begin(), candidates.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return sorted(thin[a]) < sorted(thin[b]); });
+  std::vector<IdTriangle> others(surface);
+  others.insert(others.end(), sheets.begin(), sheets.end());
+  const Incidence incidence(others);
+  std::unordered_set<std::uint32_t> plugged;  // the vertices of the plugs taken
+  std::unordered_set<std::uint64_t> cut;       // their edges
   for (std::uint32_t i : candidates) {
     const IdTriangle& m = thin[i];
+    if (plugged.count(m[0]) || plugged.count(m[1]) || plugged.count(m[2])) continue;
     if (!incidence.one_closed_fan(m[0]) || !incidence.one_closed_fan(m[1]) || !incidence.one_closed_fan(m[2])) continue;
     const std::vector<std::uint32_t> sides = incidence.on_edge(m[0], m[1]);
-    if (sides.size() == 2 && joined_around(incidence, surface, m, sides[0], sides[1])) plugs.push_back(i);
+    if (sides.size() != 2 || !joined_around(incidence, others, m, cut, sides[0], sides[1])) continue;
+    plugs.push_back(i);
+    plugged.insert(m.begin(), m.end());
+    for (int k = 0; k < 3; ++k) cut.insert(edge_key(m[k], m[(k + 1) % 3]));
   }
   return plugs;
 }

@@ -20,6 +20,23 @@ TEST(TunnelPlugs, AKeptThinFacetIsNoPlug) {
   EXPECT_TRUE(tunnel_plugs({hole}, {true}, ids(torus)).empty());
 }
 
+TEST(TunnelPlugs, AKeptSheetOnAMouthsEdgeCounts) {
+  // A kept thin facet on the rim edge (hole[0], hole[1]) makes three other triangles there.
+  const auto [torus, hole] = torus_with_a_triangular_hole(6);
+  const IdTriangle fin{hole[0], hole[1], 100};
+  EXPECT_TRUE(tunnel_plugs({hole, fin}, {false, true}, ids(torus)).empty());
+}
+
+TEST(TunnelPlugs, OneTunnelTakesOnePlug) {
+  // The rings j = 2 and j = 3 of grid_torus(3, 6) are both triangles across the hole: either
+  // alone closes it, both would cut the band between them off as a shell. The first in the order
+  // of sorted ids, ring 2's, is taken.
+  const auto [torus, hole] = torus_with_a_triangular_hole(6);
+  const IdTriangle ring2{2, 8, 14};
+  EXPECT_EQ(tunnel_plugs({hole, ring2}, {false, false}, ids(torus)), std::vector<std::uint32_t>{1});
+  EXPECT_EQ(tunnel_plugs({ring2, hole}, {false, false}, ids(torus)), std::vector<std::uint32_t>{0});
+}
+
 TEST(TunnelPlugs, AMouthThatSeparatesTheSurfaceIsNoPlug) {
   // A triangular bipyramid: the equator (0, 1, 2) bounds the north cap.
   const std::vector<IdTriangle> bipyramid = {{3, 0, 1}, {3, 1, 2}, {3, 2, 0}, {4, 1, 0}, {4, 2, 1}, {4, 0, 2}};

@@ -23,8 +23,9 @@ namespace convect::core {
 /// How many triangles the walk from one side of a mouth to the other visits at most.
 inline constexpr std::size_t kPlugSearchTriangles = 400;
 
-/// The indices of the thin facets (`thin`, those with kept[i] false) that plug a tunnel of
-/// `surface`, the result's other triangles.
+/// The indices of the thin facets (`thin`, those with kept[i] false) that plug a tunnel of the
+/// result's other triangles: `surface` and the kept thin facets. Taken one at a time in the order
+/// of their sorted vertex ids, none sharing a vertex with an earlier plug.
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
                                         const std::vector<IdTriangle>& surface);
 
