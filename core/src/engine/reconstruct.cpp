@@ -66,16 +66,21 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
     sheets = std::move(thin);
   } else {
     std::vector<bool> kept(thin.size(), false);
+    const bool plugging = options.plug_tunnels && options.thin_parts != ThinParts::convect;
+    std::unordered_map<std::uint64_t, std::uint32_t> on_thin_edges;
+    if (options.thin_parts != ThinParts::drop || plugging) on_thin_edges = surface_on_edges(thin, surface);
     if (options.thin_parts != ThinParts::drop) {
-      kept = surviving_thin_facets(thin, surface, [&](std::uint32_t id) { return points[id]; });
+      kept = surviving_thin_facets(
+          thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(edge_key(a, b)); },
+          [&](std::uint32_t id) { return points[id]; });
       keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
       for (std::size_t i = 0; i < thin.size(); ++i)
         if (kept[i]) sheets.push_back(thin[i]);
       orient_sheets(sheets);
       stats.thin_kept += sheets.size();
     }
-    if (options.plug_tunnels && options.thin_parts != ThinParts::convect) {
-      for (std::uint32_t i : tunnel_plugs(thin, kept, surface)) {
+    if (plugging) {
+      for (std::uint32_t i : tunnel_plugs(thin, kept, surface, on_thin_edges)) {
         plugs.push_back(thin[i]);
         plugs.push_back({thin[i][0], thin[i][2], thin[i][1]});
         ++stats.tunnel_plugs;

@@ -96,22 +96,26 @@ IdTriangle sorted(IdTriangle t) {
 }  // namespace
 
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
-                                        const std::vector<IdTriangle>& surface) {
+                                        const std::vector<IdTriangle>& surface,
+                                        const std::unordered_map<std::uint64_t, std::uint32_t>& on_thin_edges) {
   // The result's other triangles are the surface and the kept sheets. Candidates first: dropped
   // thin facets with each edge on exactly two of them.
-  std::vector<IdTriangle> dropped, sheets;
-  for (std::uint32_t i = 0; i < thin.size(); ++i) (kept[i] ? sheets : dropped).push_back(thin[i]);
-  std::unordered_map<std::uint64_t, std::uint32_t> on_edges = surface_on_edges(dropped, surface);
-  for (const IdTriangle& t : sheets)
-    for (int k = 0; k < 3; ++k) {
-      auto e = on_edges.find(edge_key(t[k], t[(k + 1) % 3]));
-      if (e != on_edges.end()) ++e->second;
-    }
+  std::vector<IdTriangle> sheets;
+  std::unordered_map<std::uint64_t, std::uint32_t> on_sheets;
+  for (std::uint32_t i = 0; i < thin.size(); ++i) {
+    if (!kept[i]) continue;
+    sheets.push_back(thin[i]);
+    for (int k = 0; k < 3; ++k) ++on_sheets[edge_key(thin[i][k], thin[i][(k + 1) % 3])];
+  }
+  auto others_on = [&](std::uint64_t e) {
+    auto s = on_sheets.find(e);
+    return on_thin_edges.at(e) + (s == on_sheets.end() ? 0 : s->second);
+  };
   std::vector<std::uint32_t> candidates;
   for (std::uint32_t i = 0; i < thin.size(); ++i) {
     if (kept[i]) continue;
     bool two_each = true;
-    for (int k = 0; k < 3; ++k) two_each = two_each && on_edges.at(edge_key(thin[i][k], thin[i][(k + 1) % 3])) == 2;
+    for (int k = 0; k < 3; ++k) two_each = two_each && others_on(edge_key(thin[i][k], thin[i][(k + 1) % 3])) == 2;
     if (two_each) candidates.push_back(i);
   }
   std::vector<std::uint32_t> plugs;

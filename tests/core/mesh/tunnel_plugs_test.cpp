@@ -10,21 +10,26 @@ namespace {
 
 std::vector<IdTriangle> ids(const Mesh& m) { return {m.triangles.begin(), m.triangles.end()}; }
 
+std::vector<std::uint32_t> plugs_of(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
+                                    const std::vector<IdTriangle>& surface) {
+  return tunnel_plugs(thin, kept, surface, surface_on_edges(thin, surface));
+}
+
 TEST(TunnelPlugs, TheHoleOfACoarseTorusIsPlugged) {
   const auto [torus, hole] = torus_with_a_triangular_hole(6);
-  EXPECT_EQ(tunnel_plugs({hole}, {false}, ids(torus)), std::vector<std::uint32_t>{0});
+  EXPECT_EQ(plugs_of({hole}, {false}, ids(torus)), std::vector<std::uint32_t>{0});
 }
 
 TEST(TunnelPlugs, AKeptThinFacetIsNoPlug) {
   const auto [torus, hole] = torus_with_a_triangular_hole(6);
-  EXPECT_TRUE(tunnel_plugs({hole}, {true}, ids(torus)).empty());
+  EXPECT_TRUE(plugs_of({hole}, {true}, ids(torus)).empty());
 }
 
 TEST(TunnelPlugs, AKeptSheetOnAMouthsEdgeCounts) {
   // A kept thin facet on the rim edge (hole[0], hole[1]) makes three other triangles there.
   const auto [torus, hole] = torus_with_a_triangular_hole(6);
   const IdTriangle fin{hole[0], hole[1], 100};
-  EXPECT_TRUE(tunnel_plugs({hole, fin}, {false, true}, ids(torus)).empty());
+  EXPECT_TRUE(plugs_of({hole, fin}, {false, true}, ids(torus)).empty());
 }
 
 TEST(TunnelPlugs, OneTunnelTakesOnePlug) {
@@ -33,21 +38,21 @@ TEST(TunnelPlugs, OneTunnelTakesOnePlug) {
   // of sorted ids, ring 2's, is taken.
   const auto [torus, hole] = torus_with_a_triangular_hole(6);
   const IdTriangle ring2{2, 8, 14};
-  EXPECT_EQ(tunnel_plugs({hole, ring2}, {false, false}, ids(torus)), std::vector<std::uint32_t>{1});
-  EXPECT_EQ(tunnel_plugs({ring2, hole}, {false, false}, ids(torus)), std::vector<std::uint32_t>{0});
+  EXPECT_EQ(plugs_of({hole, ring2}, {false, false}, ids(torus)), std::vector<std::uint32_t>{1});
+  EXPECT_EQ(plugs_of({ring2, hole}, {false, false}, ids(torus)), std::vector<std::uint32_t>{0});
 }
 
 TEST(TunnelPlugs, AMouthThatSeparatesTheSurfaceIsNoPlug) {
   // A triangular bipyramid: the equator (0, 1, 2) bounds the north cap.
   const std::vector<IdTriangle> bipyramid = {{3, 0, 1}, {3, 1, 2}, {3, 2, 0}, {4, 1, 0}, {4, 2, 1}, {4, 0, 2}};
-  EXPECT_TRUE(tunnel_plugs({{0, 1, 2}}, {false}, bipyramid).empty());
+  EXPECT_TRUE(plugs_of({{0, 1, 2}}, {false}, bipyramid).empty());
 }
 
 TEST(TunnelPlugs, AHandleLongerThanTheSearchIsNoPlug) {
   // Around the tube of grid_torus(3, 200), from one side of the hole's rim to the other, is
   // farther than kPlugSearchTriangles triangles: a handle of the sampled surface, not noise.
   const auto [torus, hole] = torus_with_a_triangular_hole(200);
-  EXPECT_TRUE(tunnel_plugs({hole}, {false}, ids(torus)).empty());
+  EXPECT_TRUE(plugs_of({hole}, {false}, ids(torus)).empty());
 }
 
 TEST(TunnelPlugs, AMouthOnATouchingVertexIsNoPlug) {
@@ -60,7 +65,7 @@ TEST(TunnelPlugs, AMouthOnATouchingVertexIsNoPlug) {
     for (std::uint32_t& v : t) v = v == 0 ? hole[0] : v + offset;
     torus.triangles.push_back(t);
   }
-  EXPECT_TRUE(tunnel_plugs({hole}, {false}, ids(torus)).empty());
+  EXPECT_TRUE(plugs_of({hole}, {false}, ids(torus)).empty());
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 // within kPlugSearchTriangles triangles (a tunnel thinner than the sampling is short).
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "convect/core/thin_parts.hpp"
@@ -24,9 +25,11 @@ namespace convect::core {
 inline constexpr std::size_t kPlugSearchTriangles = 400;
 
 /// The indices of the thin facets (`thin`, those with kept[i] false) that plug a tunnel of the
-/// result's other triangles: `surface` and the kept thin facets. Taken one at a time in the order
+/// result's other triangles: `surface` and the kept thin facets. `on_thin_edges` counts the
+/// surface triangles on every edge of `thin` (surface_on_edges). Taken one at a time in the order
 /// of their sorted vertex ids, none sharing a vertex with an earlier plug.
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
-                                        const std::vector<IdTriangle>& surface);
+                                        const std::vector<IdTriangle>& surface,
+                                        const std::unordered_map<std::uint64_t, std::uint32_t>& on_thin_edges);
 
 }  // namespace convect::core
