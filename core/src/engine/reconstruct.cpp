@@ -67,11 +67,11 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
   } else {
     std::vector<bool> kept(thin.size(), false);
     const bool plugging = options.plug_tunnels && options.thin_parts != ThinParts::convect;
-    std::unordered_map<std::uint64_t, std::uint32_t> on_thin_edges;
+    SurfaceOnEdges on_thin_edges{EdgeIndex(0), {}};
     if (options.thin_parts != ThinParts::drop || plugging) on_thin_edges = surface_on_edges(thin, surface);
     if (options.thin_parts != ThinParts::drop) {
       kept = surviving_thin_facets(
-          thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(edge_key(a, b)); },
+          thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); },
           [&](std::uint32_t id) { return points[id]; });
       keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
       for (std::size_t i = 0; i < thin.size(); ++i)

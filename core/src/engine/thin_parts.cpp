@@ -12,77 +12,111 @@ bool opens_across(const std::array<Vec3, 3>& t, int k) {
   return CGAL::angle(point(t[k]), point(t[(k + 2) % 3]), point(t[(k + 1) % 3])) == CGAL::OBTUSE;
 }
 
-std::unordered_map<std::uint64_t, std::uint32_t> surface_on_edges(const std::vector<IdTriangle>& facets,
-                                                                  const std::vector<IdTriangle>& surface) {
+EdgeIndex::EdgeIndex(std::size_t expected) {
+  std::size_t capacity = 16;
+  shift_ = 60;
+  while (capacity < 2 * expected) capacity *= 2, --shift_;
+  slot_keys_.assign(capacity, 0);
+  slot_numbers_.assign(capacity, kNone);
+  keys_.reserve(expected);
+}
+
+std::uint32_t EdgeIndex::insert(std::uint64_t key) {
+  if (2 * (keys_.size() + 1) > slot_keys_.size()) {  // grow: rehash at twice the room
+    EdgeIndex bigger(2 * keys_.size() + 2);
+    for (std::uint64_t k : keys_) bigger.insert(k);
+    *this = std::move(bigger);
+  }
+  const std::size_t mask = slot_keys_.size() - 1;
+  for (std::size_t s = slot(key);; s = (s + 1) & mask) {
+    if (slot_keys_[s] == key) return slot_numbers_[s];
+    if (slot_keys_[s] == 0) {
+      slot_keys_[s] = key;
+      slot_numbers_[s] = static_cast<std::uint32_t>(keys_.size());
+      keys_.push_back(key);
+      return slot_numbers_[s];
+    }
+  }
+}
+
+std::uint32_t EdgeIndex::find(std::uint64_t key) const {
+  const std::size_t mask = slot_keys_.size() - 1;
+  for (std::size_t s = slot(key);; s = (s + 1) & mask) {
+    if (slot_keys_[s] == key) return slot_numbers_[s];
+    if (slot_keys_[s] == 0) return kNone;
+  }
+}
+
+SurfaceOnEdges surface_on_edges(const std::vector<IdTriangle>& facets, const std::vector<IdTriangle>& surface) {
   // A surface triangle's edge is looked up only when both its ends are facet vertices: marked in
-  // a bit set, they spare the hash lookups of nearly every edge.
-  std::unordered_map<std::uint64_t, std::uint32_t> on_edges;
+  // a bit set, they spare the lookups of nearly every edge of a clean scan.
+  SurfaceOnEdges out{EdgeIndex(3 * facets.size()), {}};
   std::vector<bool> marked;
   for (const IdTriangle& t : facets)
     for (int k = 0; k < 3; ++k) {
-      on_edges.emplace(edge_key(t[k], t[(k + 1) % 3]), 0);
+      out.edges.insert(edge_key(t[k], t[(k + 1) % 3]));
       if (t[k] >= marked.size()) marked.resize(std::size_t(t[k]) + 1, false);
       marked[t[k]] = true;
     }
+  out.counts.assign(out.edges.size(), 0);
   auto is_marked = [&](std::uint32_t v) { return v < marked.size() && marked[v]; };
   for (const IdTriangle& t : surface)
     for (int k = 0; k < 3; ++k) {
       if (!is_marked(t[k]) || !is_marked(t[(k + 1) % 3])) continue;
-      auto e = on_edges.find(edge_key(t[k], t[(k + 1) % 3]));
-      if (e != on_edges.end()) ++e->second;
+      const std::uint32_t e = out.edges.find(edge_key(t[k], t[(k + 1) % 3]));
+      if (e != EdgeIndex::kNone) ++out.counts[e];
     }
-  return on_edges;
+  return out;
 }
 
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
                                         const std::function<Vec3(std::uint32_t)>& position) {
-  const std::unordered_map<std::uint64_t, std::uint32_t> on_thin_edges = surface_on_edges(thin, surface);
+  const SurfaceOnEdges on_thin_edges = surface_on_edges(thin, surface);
   return surviving_thin_facets(
-      thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(edge_key(a, b)); }, position);
+      thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); }, position);
 }
 
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
                                         const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
                                         const std::function<Vec3(std::uint32_t)>& position) {
-  // The facets on each edge of a thin facet: how many are left, and which thin ones.
-  struct Edge {
-    std::uint32_t left = 0;
-    std::vector<std::uint32_t> thin;
-  };
-  std::unordered_map<std::uint64_t, Edge> edges;
-  edges.reserve(3 * thin.size());
+  // The edges of the thin facets, numbered; for each, how many facets are left on it, and which
+  // thin ones (a list per edge, in one array).
+  EdgeIndex index(3 * thin.size());
+  std::vector<std::uint32_t> edge_of(3 * thin.size());  // facet i's edge k: edge_of[3i + k]
   for (std::uint32_t i = 0; i < thin.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      Edge& e = edges[edge_key(thin[i][k], thin[i][(k + 1) % 3])];
-      ++e.left;
-      e.thin.push_back(i);
-    }
-  for (auto& [key, e] : edges) e.left += surface_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
+    for (int k = 0; k < 3; ++k) edge_of[3 * i + k] = index.insert(edge_key(thin[i][k], thin[i][(k + 1) % 3]));
+  const std::size_t n = index.size();
+  std::vector<std::uint32_t> left(n, 0), start(n + 1, 0);
+  for (std::uint32_t e : edge_of) ++start[e + 1];
+  for (std::size_t e = 0; e < n; ++e) start[e + 1] += start[e];
+  std::vector<std::uint32_t> on(start[n]), fill(start.begin(), start.end() - 1);
+  for (std::uint32_t u = 0; u < edge_of.size(); ++u) on[fill[edge_of[u]]++] = u / 3;
+  for (std::uint32_t e = 0; e < n; ++e) {
+    const std::uint64_t key = index.key(e);
+    left[e] = start[e + 1] - start[e] + surface_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
+  }
   std::vector<bool> kept(thin.size(), true);
   auto corners = [&](std::uint32_t i) {
     return std::array<Vec3, 3>{position(thin[i][0]), position(thin[i][1]), position(thin[i][2])};
   };
-  // Facets to test across an edge that has only them left.
-  std::vector<std::uint64_t> free_edges;
-  for (const auto& [key, e] : edges)
-    if (e.left == 1 && e.thin.size() == 1) free_edges.push_back(key);
+  // Edges that have only one thin facet left, to test it across them.
+  std::vector<std::uint32_t> free_edges;
+  for (std::uint32_t e = 0; e < n; ++e)
+    if (left[e] == 1 && start[e + 1] - start[e] == 1) free_edges.push_back(e);
   while (!free_edges.empty()) {
-    const std::uint64_t key = free_edges.back();
+    const std::uint32_t e = free_edges.back();
     free_edges.pop_back();
-    const Edge& e = edges.at(key);
     std::uint32_t facet = 0;
     bool found = false;
-    for (std::uint32_t i : e.thin)
-      if (kept[i]) facet = i, found = true;
-    if (e.left != 1 || !found) continue;  // the last one is a surface facet
+    for (std::uint32_t k = start[e]; k < start[e + 1]; ++k)
+      if (kept[on[k]]) facet = on[k], found = true;
+    if (left[e] != 1 || !found) continue;  // the last one is a surface facet
     int k = 0;
-    while (edge_key(thin[facet][k], thin[facet][(k + 1) % 3]) != key) ++k;
+    while (edge_of[3 * facet + k] != e) ++k;
     if (!opens_across(corners(facet), k)) continue;
     kept[facet] = false;
-    for (int j = 0; j < 3; ++j) {
-      Edge& other = edges.at(edge_key(thin[facet][j], thin[facet][(j + 1) % 3]));
-      if (--other.left == 1) free_edges.push_back(edge_key(thin[facet][j], thin[facet][(j + 1) % 3]));
-    }
+    for (int j = 0; j < 3; ++j)
+      if (--left[edge_of[3 * facet + j]] == 1) free_edges.push_back(edge_of[3 * facet + j]);
   }
   return kept;
 }

@@ -97,7 +97,7 @@ IdTriangle sorted(IdTriangle t) {
 
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
                                         const std::vector<IdTriangle>& surface,
-                                        const std::unordered_map<std::uint64_t, std::uint32_t>& on_thin_edges) {
+                                        const SurfaceOnEdges& on_thin_edges) {
   // The result's other triangles are the surface and the kept sheets. Candidates first: dropped
   // thin facets with each edge on exactly two of them.
   std::vector<IdTriangle> sheets;
@@ -109,7 +109,7 @@ std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, con
   }
   auto others_on = [&](std::uint64_t e) {
     auto s = on_sheets.find(e);
-    return on_thin_edges.at(e) + (s == on_sheets.end() ? 0 : s->second);
+    return on_thin_edges.counts.at(on_thin_edges.edges.find(e)) + (s == on_sheets.end() ? 0 : s->second);
   };
   std::vector<std::uint32_t> candidates;
   for (std::uint32_t i = 0; i < thin.size(); ++i) {

@@ -16,7 +16,6 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <unordered_map>
 #include <vector>
 
 #include "convect/core/geometry_types.hpp"
@@ -34,10 +33,40 @@ inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
 }
 
+/// Undirected edges (edge_key) numbered 0, 1, ... as they are inserted, in a flat open-addressing
+/// table: the thin parts handle millions of edges on noisy scans, where a node per edge costs.
+class EdgeIndex {
+ public:
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  /// Room for `expected` edges without growing.
+  explicit EdgeIndex(std::size_t expected);
+  /// The number of edge `key`, a new one when it was not there.
+  std::uint32_t insert(std::uint64_t key);
+  /// The number of edge `key`, or kNone.
+  std::uint32_t find(std::uint64_t key) const;
+  std::size_t size() const { return keys_.size(); }
+  /// The key of edge number n.
+  std::uint64_t key(std::uint32_t n) const { return keys_[n]; }
+
+ private:
+  std::size_t slot(std::uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> shift_; }
+  int shift_;
+  std::vector<std::uint64_t> slot_keys_;  // 0: empty (an edge key is never 0: its ends differ)
+  std::vector<std::uint32_t> slot_numbers_;
+  std::vector<std::uint64_t> keys_;  // by number
+};
+
+/// How many triangles of a surface have each edge of some facets (surface_on_edges).
+struct SurfaceOnEdges {
+  EdgeIndex edges;
+  std::vector<std::uint32_t> counts;  // by edge number
+  /// The count of edge (a, b), which must be an edge of the facets.
+  std::uint32_t at(std::uint32_t a, std::uint32_t b) const { return counts.at(edges.find(edge_key(a, b))); }
+};
+
 /// For each edge of `facets`, how many triangles of `surface` have it (a few facets against a
 /// whole surface: only the edges whose two ends are facet vertices are looked up).
-std::unordered_map<std::uint64_t, std::uint32_t> surface_on_edges(const std::vector<IdTriangle>& facets,
-                                                                  const std::vector<IdTriangle>& surface);
+SurfaceOnEdges surface_on_edges(const std::vector<IdTriangle>& facets, const std::vector<IdTriangle>& surface);
 
 /// Which of the thin facets survive the convection on thin parts, surface_on(a, b) giving how
 /// many other facets of the result have edge (a, b) (never opened, they hold the edges they

@@ -14,7 +14,6 @@
 // within kPlugSearchTriangles triangles (a tunnel thinner than the sampling is short).
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "convect/core/thin_parts.hpp"
@@ -30,6 +29,6 @@ inline constexpr std::size_t kPlugSearchTriangles = 400;
 /// of their sorted vertex ids, none sharing a vertex with an earlier plug.
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
                                         const std::vector<IdTriangle>& surface,
-                                        const std::unordered_map<std::uint64_t, std::uint32_t>& on_thin_edges);
+                                        const SurfaceOnEdges& on_thin_edges);
 
 }  // namespace convect::core
