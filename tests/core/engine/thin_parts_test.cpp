@@ -2,6 +2,7 @@
 // brute-force fixpoint of its definition, and `--open` (ThinParts::convect) end to end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -16,6 +17,28 @@ namespace convect::test {
 namespace {
 
 using core::IdTriangle;
+
+TEST(ThinParts, EdgeIndexNumbersEdgesInOrderAndGrows) {
+  // Room for one edge, then a thousand: numbers in insertion order, found again after growing.
+  core::EdgeIndex index(1);
+  std::mt19937 random(5);
+  std::vector<std::uint64_t> keys;
+  while (keys.size() < 1000) {
+    const std::uint32_t a = random() % 5000, b = random() % 5000;
+    if (a == b) continue;
+    const std::uint64_t key = core::edge_key(a, b);
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
+    EXPECT_EQ(index.insert(key), keys.size());
+    keys.push_back(key);
+  }
+  ASSERT_EQ(index.size(), keys.size());
+  for (std::uint32_t n = 0; n < keys.size(); ++n) {
+    EXPECT_EQ(index.find(keys[n]), n);
+    EXPECT_EQ(index.insert(keys[n]), n);  // already there
+    EXPECT_EQ(index.key(n), keys[n]);
+  }
+  EXPECT_EQ(index.find(core::edge_key(6000, 6001)), core::EdgeIndex::kNone);
+}
 
 TEST(ThinParts, OpensAcrossAnEdgeExactlyWhenTheOppositeAngleIsObtuse) {
   const Vec3 a{0, 0, 0}, b{2, 0, 0};
