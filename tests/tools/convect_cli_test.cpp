@@ -28,21 +28,31 @@ struct RunResult {
   std::string err;
 };
 
+/// The whole content of the file at `path` ("" when it cannot be read).
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 /// Runs the tool `name` of build/bin with ARGS, capturing stdout and stderr.
 RunResult run_tool(const std::string& name, const std::string& args, const TempDir& dir) {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
   const std::string command = std::string(CONVECT_BIN_DIR) + "/" + name + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(command.c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, file_text(out), file_text(err)};
 }
 
 RunResult run_convect(const std::string& args, const TempDir& dir) { return run_tool("convect", args, dir); }
+
+/// A scan of the shared mesh `model` by convect-sample (`flags` as it takes them), in `dir`.
+std::string sampled_scan(const TempDir& dir, const std::string& name, const std::string& model, const std::string& flags) {
+  const std::string scan = dir.file(name);
+  const RunResult r = run_tool("convect-sample", std::string(CONVECT_DATASETS_DIR) + "/" + model + " " + scan + " " + flags, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return scan;
+}
 
 /// A noisy torus sample as an XYZ file.
 std::string torus_xyz(const TempDir& dir, std::vector<core::Vec3>* points = nullptr) {
@@ -133,12 +143,8 @@ TEST(ConvectCli, ANoisyOpenScanStreamsAsInCore) {
   // cannot be oriented, whose orientation must not depend on the order the stream brings their
   // facets in (core::orient_sheets). Exact stream and in-core: the same triangles, oriented alike.
   TempDir dir;
-  const std::string scan = dir.file("scan.ply");
-  ASSERT_EQ(run_tool("convect-sample", std::string(CONVECT_DATASETS_DIR) + "/mech-holes-shark.off " + scan +
-                                           " --points 100000 --noise 0.0005 --rotate --seed 3",
-                     dir)
-                .exit_code,
-            0);
+  const std::string scan =
+      sampled_scan(dir, "scan.ply", "mech-holes-shark.off", "--points 100000 --noise 0.0005 --rotate --seed 3");
   ASSERT_EQ(run_convect(scan + " " + dir.file("in.ply") + " --open --quiet", dir).exit_code, 0);
   ASSERT_EQ(run_convect(scan + " " + dir.file("st.ply") + " --open --stream --exact --slice-points 5000 --quiet", dir)
                 .exit_code,
@@ -155,20 +161,13 @@ TEST(ConvectCli, PluggingANoiseTunnelRemovesAHandle) {
   // tunnel: two more triangles and an Euler characteristic higher by two per plug, still closed
   // and manifold, with as many components.
   TempDir dir;
-  const std::string scan = dir.file("scan.xyz");
-  ASSERT_EQ(run_tool("convect-sample", std::string(CONVECT_DATASETS_DIR) + "/triceratops.off " + scan +
-                                           " --points 30000 --noise 0.002 --seed 3",
-                     dir)
-                .exit_code,
-            0);
+  const std::string scan = sampled_scan(dir, "scan.xyz", "triceratops.off", "--points 30000 --noise 0.002 --seed 3");
   ASSERT_EQ(run_convect(scan + " " + dir.file("a.ply") + " --quiet", dir).exit_code, 0);
   ASSERT_EQ(run_convect(scan + " " + dir.file("b.ply") + " --quiet --plug-tunnels --stats " + dir.file("s.json"), dir).exit_code, 0);
-  std::ifstream f(dir.file("s.json"));
-  std::stringstream s;
-  s << f.rdbuf();
-  const std::size_t at = s.str().find("\"tunnel_plugs\": ");
+  const std::string s = file_text(dir.file("s.json"));
+  const std::size_t at = s.find("\"tunnel_plugs\": ");
   ASSERT_NE(at, std::string::npos);
-  const long plugs = std::stol(s.str().substr(at + 16));
+  const long plugs = std::stol(s.substr(at + 16));
   ASSERT_GE(plugs, 1);
   const core::MeshQuality without = core::evaluate_mesh(core::read_mesh(dir.file("a.ply")));
   const core::MeshQuality with = core::evaluate_mesh(core::read_mesh(dir.file("b.ply")));
@@ -201,13 +200,11 @@ TEST(ConvectCli, StatsFileHoldsTheFigures) {
   TempDir dir;
   const std::string in = torus_xyz(dir);
   ASSERT_EQ(run_convect(in + " " + dir.file("out.obj") + " --quiet --stats " + dir.file("s.json"), dir).exit_code, 0);
-  std::ifstream f(dir.file("s.json"));
-  std::stringstream s;
-  s << f.rdbuf();
+  const std::string s = file_text(dir.file("s.json"));
   for (const char* key : {"\"points_read\": 1000", "\"duplicates_merged\": 0", "\"cells\"", "\"triangles\"",
                           "\"thin_facets\"", "\"components\"", "\"read\"", "\"delaunay\"", "\"convection\"", "\"write\"",
                           "\"peak_rss_bytes\""})
-    EXPECT_NE(s.str().find(key), std::string::npos) << key << " in " << s.str();
+    EXPECT_NE(s.find(key), std::string::npos) << key << " in " << s;
 }
 
 TEST(ConvectCli, MissingInputIsAnErrorAndWritesNothing) {
@@ -226,9 +223,7 @@ TEST(ConvectCli, BadInputLeavesAnExistingOutputUntouched) {
   const RunResult r = run_convect(in + " " + out, dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("bad.xyz: line 3"), std::string::npos) << r.err;
-  std::ifstream f(out);
-  std::string content((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(content, "previous result");
+  EXPECT_EQ(file_text(out), "previous result");
   // No temporary file is left beside it.
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"bad.xyz", "out.ply", "stderr.txt", "stdout.txt"}));
 }
@@ -313,10 +308,8 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file("core.ply"))) << flags << " " << slicing;
   }
-  std::ifstream f(dir.file("s.json"));
-  std::stringstream s;
-  s << f.rdbuf();
-  EXPECT_NE(s.str().find("\"slices\": 11"), std::string::npos) << s.str();  // 1000 points by 100, and finish
+  const std::string s = file_text(dir.file("s.json"));
+  EXPECT_NE(s.find("\"slices\": 11"), std::string::npos) << s;  // 1000 points by 100, and finish
 }
 
 TEST(ConvectCliStream, RegimeIsBoundedByDefaultAndReported) {
@@ -329,10 +322,8 @@ TEST(ConvectCliStream, RegimeIsBoundedByDefaultAndReported) {
     const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --quiet --stream --slice-points 50 " + flags +
                                         " --stats " + dir.file("s.json"), dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::ifstream f(dir.file("s.json"));
-    std::stringstream s;
-    s << f.rdbuf();
-    EXPECT_NE(s.str().find(expected), std::string::npos) << flags << ":\n" << s.str();
+    const std::string s = file_text(dir.file("s.json"));
+    EXPECT_NE(s.find(expected), std::string::npos) << flags << ":\n" << s;
   }
 }
 
@@ -355,12 +346,10 @@ TEST(ConvectCliStream, MinSpacingDropsPointsCloserThanItToAKeptOne) {
     ASSERT_TRUE(points.count({p.x, p.y, p.z}));
     for (std::size_t j = 0; j < i; ++j) ASSERT_GE(core::norm(core::sub(p, out.vertices[j])), spacing);
   }
-  std::ifstream f(dir.file("s.json"));
-  std::stringstream s;
-  s << f.rdbuf();
-  const std::size_t at = s.str().find("\"points_dropped\": ");
-  ASSERT_NE(at, std::string::npos) << s.str();
-  const long dropped = std::stol(s.str().substr(at + 18));
+  const std::string s = file_text(dir.file("s.json"));
+  const std::size_t at = s.find("\"points_dropped\": ");
+  ASSERT_NE(at, std::string::npos) << s;
+  const long dropped = std::stol(s.substr(at + 18));
   EXPECT_GT(dropped, static_cast<long>(input.size() / 4));
   EXPECT_LE(out.vertices.size(), input.size() - static_cast<std::size_t>(dropped));
   EXPECT_GT(out.triangles.size(), 0u);
@@ -401,10 +390,8 @@ TEST(ConvectCliStream, StatsTellTheSort) {
   const RunResult r = run_convect(torus_xyz(dir) + " " + dir.file("o.ply") + " --quiet --stream --stats " +
                                       dir.file("s.json"), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ifstream f(dir.file("s.json"));
-  std::stringstream s;
-  s << f.rdbuf();
-  EXPECT_NE(s.str().find("\"sorted_runs\": 1"), std::string::npos) << s.str();  // in memory: one run
+  const std::string s = file_text(dir.file("s.json"));
+  EXPECT_NE(s.find("\"sorted_runs\": 1"), std::string::npos) << s;  // in memory: one run
 }
 
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
@@ -432,10 +419,7 @@ TEST(ConvectEval, ReportsTheFiguresOfAKnownMesh) {
                            "non-manifold vertices   0\n", "inconsistent edges      0\n", "components              1\n",
                            "euler characteristic    2\n", "signed volume           0.166667\n"})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << " not in:\n" << r.out;
-  std::ifstream json(dir.file("q.json"));
-  std::stringstream text;
-  text << json.rdbuf();
-  const std::string q = text.str();
+  const std::string q = file_text(dir.file("q.json"));
   EXPECT_NE(q.find("\"euler_characteristic\": 2"), std::string::npos) << q;
   for (const char* key : {"\"output_to_reference\"", "\"reference_to_output\""}) {
     const std::size_t at = q.find("\"max\": ", q.find(key));

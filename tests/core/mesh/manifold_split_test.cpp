@@ -16,6 +16,17 @@ void expect_manifold(const Mesh& m) {
   EXPECT_EQ(q.inconsistent_edges, 0u);
 }
 
+/// Splits `m`, whose one non-manifold edge is pinched (pinch_pairs), and checks that the result is
+/// manifold; returns the split's counts.
+SplitCounts split_pinched_edge(Mesh& m) {
+  EXPECT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
+  const SplitCounts c = split_non_manifold(m);
+  EXPECT_EQ(c.pinched_edges, 1u);
+  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
+  expect_manifold(m);
+  return c;
+}
+
 TEST(ManifoldSplit, SolidsSharingAnEdgeComeApart) {
   // Two tetrahedra on either side of the z axis, sharing the edge (0,0,0)-(0,0,1).
   Mesh m = join(tetrahedron({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}),
@@ -63,13 +74,9 @@ TEST(ManifoldSplit, ATubeSqueezedToAnEdgeOpensAgain) {
   // One fan at each end of the edge holds its four triangles: copying vertices per fan cannot
   // part them; pairing the triangles the other way gives back the torus.
   Mesh m = pinched_torus(false);
-  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
-  const SplitCounts c = split_non_manifold(m);
+  const SplitCounts c = split_pinched_edge(m);
   EXPECT_EQ(c.paired_edges, 1u);
-  EXPECT_EQ(c.pinched_edges, 1u);
-  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
   EXPECT_EQ(c.added_vertices, 2u);
-  expect_manifold(m);
   const MeshQuality q = evaluate_mesh(m);
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.components, 1u);
@@ -80,11 +87,7 @@ TEST(ManifoldSplit, ASheetRimOnASqueezedTubeComesOff) {
   // Three triangles on the edge, one fan at each end: the lone one is paired with the one it
   // continues, and the third becomes the rim of a hole.
   Mesh m = pinched_torus(true);
-  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
-  const SplitCounts c = split_non_manifold(m);
-  EXPECT_EQ(c.pinched_edges, 1u);
-  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
-  expect_manifold(m);
+  split_pinched_edge(m);
   const MeshQuality q = evaluate_mesh(m);
   EXPECT_EQ(q.boundary_edges, 3u);
   EXPECT_EQ(q.components, 1u);
@@ -95,11 +98,7 @@ TEST(ManifoldSplit, ASqueezedTubeOpensBesideAnotherSolidOnTheEdge) {
   // Six triangles on the edge: the tetrahedron's two have fans of their own, the tube's four are
   // one fan at each end, and only they are paired the other way.
   Mesh m = pinched_torus_and_tetrahedron();
-  ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
-  const SplitCounts c = split_non_manifold(m);
-  EXPECT_EQ(c.pinched_edges, 1u);
-  EXPECT_EQ(c.remaining_non_manifold_edges, 0u);
-  expect_manifold(m);
+  split_pinched_edge(m);
   const MeshQuality q = evaluate_mesh(m);
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.components, 2u);
