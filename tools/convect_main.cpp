@@ -114,6 +114,10 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"rho_searches\": {\"window\": " << s.engine.rho_window_answers << ", \"walks\": " << s.engine.rho_walks
     << ", \"kept_distances\": " << s.engine.rho_distances_kept << "},\n"
     << "  \"lag_slices\": {\"median\": " << s.engine.lag_median << ", \"max\": " << s.engine.lag_max << "},\n"
+    << "  \"engine_seconds\": {\"insertion\": " << s.engine.seconds.insertion
+    << ", \"convection\": " << s.engine.seconds.convection << ", \"refinement\": " << s.engine.seconds.refinement
+    << ", \"sealing\": " << s.engine.seconds.sealing << ", \"retirement\": " << s.engine.seconds.retirement
+    << ", \"eviction\": " << s.engine.seconds.eviction << "},\n"
     << "  \"sorted_runs\": " << s.sorted_runs << ",\n"
     << "  \"max_open_output_vertices\": " << s.max_open_vertices << ",\n"
     << "  \"seconds\": {\"first_pass\": " << s.first_pass_seconds << ", \"sort\": " << s.sort_seconds

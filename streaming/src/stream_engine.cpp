@@ -5,6 +5,7 @@
 #endif
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -59,6 +60,14 @@ std::string describe(const core::Vec3& p) {
   s.precision(17);
   s << "(" << p.x << ", " << p.y << ", " << p.z << ")";
   return s.str();
+}
+
+/// Adds the time `work` takes to `total`.
+template <class Work>
+void timed(double& total, Work&& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
@@ -223,15 +232,19 @@ void StreamEngine::State::compact_waiting() {
 
 void StreamEngine::State::advance() {
   if (dt.dimension() < 3) return;
-  if (!convection) {
-    start_convection();
-  } else {
-    wait_for_new_cells();
-  }
-  sweep_final();
-  refine();
-  seal();
-  retire();
+  StreamStats::Seconds& t = stats.seconds;
+  timed(t.convection, [&] {
+    if (!convection) {
+      start_convection();
+    } else {
+      wait_for_new_cells();
+    }
+    sweep_final();
+  });
+  timed(t.refinement, [&] { refine(); });
+  timed(t.sealing, [&] { seal(); });
+  timed(t.retirement, [&] { retire(); });
+  timed(t.eviction, [&] { evict(); });
 }
 
 void StreamEngine::State::sweep_final() {
@@ -354,23 +367,25 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
   // goes from the lists, and the cells that replace it start waiting. A point on the hull (a face
   // of the scaffolding box) destroys infinite cells, swept at once: they lose their pending
   // half-facets, and the infinite cells that replace them are swept in turn.
-  core::Delaunay::Locate_type type;
-  int li = 0, lj = 0;
-  Cell_handle c = dt.locate(p, type, li, lj, near);
-  if (type == core::Delaunay::VERTEX) return false;
   auto forbidden = [&](Cell_handle t) {
     return (convection->swept(t) && !dt.is_infinite(t)) || (t->info().bits & kSealed);
   };
-  // Nearly every refusal is for a swept cell around `near`'s vertices (1M triceratops: 99%):
-  // looked at first, it spares the search below a walk through the whole conflict region, which
-  // is connected and would find that cell too (often after thousands of cells).
+  // Nearly every refusal is for a swept cell around `near`'s sample vertices (1M triceratops:
+  // 98%): looked at first, it spares the search below a walk through the whole conflict region,
+  // which is connected and would find that cell too (often after thousands of cells). Not around
+  // scaffolding: a corner of the box has cells all along the box (that look took 90% of the
+  // refinement's time at 1M).
   for (int k = 0; k < 4; ++k) {
-    if (dt.is_infinite(near->vertex(k))) continue;
+    if (dt.is_infinite(near->vertex(k)) || near->vertex(k)->info().scaffold) continue;
     scratch.clear();
     dt.incident_cells(near->vertex(k), std::back_inserter(scratch));
     for (Cell_handle t : scratch)
       if (forbidden(t) && dt.side_of_sphere(t, p, true) == CGAL::ON_BOUNDED_SIDE) return false;
   }
+  core::Delaunay::Locate_type type;
+  int li = 0, lj = 0;
+  Cell_handle c = dt.locate(p, type, li, lj, near);
+  if (type == core::Delaunay::VERTEX) return false;
   // The cells in conflict with p (with the symbolic perturbation insertion uses) are connected
   // and include c; p's nearest point is a vertex of one of them (it becomes p's neighbour).
   scratch.assign(1, c);
@@ -832,13 +847,15 @@ void StreamEngine::State::evict() {
   // triangulation of the other vertices holds every cell of the current one that avoids the
   // evicted vertices (a Delaunay cell stays Delaunay in a subset), and fills the region of their
   // cells with "fillers" that no later point conflicts with either: later points lie outside
-  // that region, and the fillers of a larger set are those of the smaller one. The cells found
-  // in the current triangulation keep their state (cell_archive.hpp); fillers are marked final
-  // and sealed: inert, like the cells they stand for, whose facets are all decided. Rebuilding
-  // costs a Delaunay construction of the kept vertices, so it waits until the vertices that can
-  // go number half of those that stay: the triangulation then peaks at 1.5 times what it keeps.
-  // (Triceratops 1M, 50k slices: waiting for as many as stay, 298 MB and 31.7 s; half, 272 MB
-  // and 35.3 s; a quarter, 263 MB and 40.6 s.)
+  // that region, and the fillers of a larger set are those of the smaller one. Fillers are
+  // marked final and sealed: inert, like the cells they stand for, whose facets are all decided.
+  // Rebuilding costs a Delaunay construction of the kept vertices, so it waits until the vertices
+  // that can go number half of those that stay: the triangulation then peaks at 1.5 times what it
+  // keeps. (Triceratops 1M, 50k slices: waiting for as many as stay, 298 MB and 31.7 s; half, 272
+  // MB and 35.3 s; a quarter, 263 MB and 40.6 s.) Rebuilding also lays the cells out again in
+  // the spatial order of their vertices: refilling the evicted cells' hole in place instead (the
+  // Delaunay cells of the hole's own kept vertices inside it) took half the eviction time but
+  // slowed every other step as much (1M: 38.8 s either way), and held more memory.
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
   if (to_evict.size() < 64 || 2 * to_evict.size() < kept) return;
   rebuild_without_evicted();
@@ -928,7 +945,6 @@ void StreamEngine::State::retire() {
   if (holding()) take_sheets(false);
   stats.peak_vertices = std::max<std::uint64_t>(stats.peak_vertices, dt.number_of_vertices());
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
-  evict();
 }
 
 Patch StreamEngine::State::take_patch() {
@@ -953,10 +969,12 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
                               const std::vector<std::uint32_t>* ids) {
   State& s = *state_;
   s.validate(points, next_lower_bound, ids);
-  if (s.bounded()) s.remove_scaffold_above();
+  if (s.bounded()) timed(s.stats.seconds.refinement, [&] { s.remove_scaffold_above(); });
   const std::size_t known = s.created.size();
-  s.stats.duplicates_merged +=
-      core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
+  timed(s.stats.seconds.insertion, [&] {
+    s.stats.duplicates_merged +=
+        core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
+  });
   s.stats.points += points.size();
   ++s.stats.slices;
   const std::vector<Vertex_handle> fresh(s.created.begin() + known, s.created.end());

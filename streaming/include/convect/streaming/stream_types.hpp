@@ -112,6 +112,15 @@ struct StreamStats {
                                          // the sealing search included)
   std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
                                          // could still open them
+  /// Where the engine's time went, in seconds (steady clock, summed over the slices).
+  struct Seconds {
+    double insertion = 0;   // Delaunay insertion of the slices' points
+    double convection = 0;  // new cells, finality, SHRINK
+    double refinement = 0;  // scaffolding points in and out (bounded regime)
+    double sealing = 0;     // the sealing search
+    double retirement = 0;  // retiring vertices, finding those to evict
+    double eviction = 0;    // rebuilding the triangulation without the evicted vertices
+  } seconds;
 };
 
 }  // namespace convect::streaming
