@@ -75,6 +75,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << "  \"thin_kept\": " << s.thin_kept << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
+    << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
     << "  \"components\": " << core::count_components(mesh) << ",\n"
     << "  \"boundary_edges\": " << edges.boundary << ",\n"
     << "  \"non_manifold_edges\": " << edges.non_manifold << ",\n"

@@ -175,6 +175,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
     for (std::uint32_t v : split.copies_of) result.input_index.push_back(result.input_index[v]);
     stats.split_vertices = split.added_vertices;
     stats.paired_edges = split.paired_edges;
+    stats.untangled_edges = split.untangled_edges;
     std::vector<std::uint32_t> changed(split.copies_of);
     for (std::uint32_t k = 0; k < split.copies_of.size(); ++k) changed.push_back(unsplit_vertices + k);
     const std::vector<Vec3> by_id = normals_by_id.get();

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 #include <vector>
 
 #include "convect/core/error.hpp"
@@ -24,6 +25,158 @@ std::uint32_t third_vertex(const Triangle& t, std::uint32_t lo, std::uint32_t hi
   for (std::uint32_t v : t)
     if (v != lo && v != hi) return v;
   return lo;
+}
+
+/// An edge of three or more triangles: its ends, its first use, its triangles around it (in the
+/// order of their uses: ascending triangle) and the pairs that continue each other.
+struct Shared {
+  std::uint32_t lo, hi;
+  std::size_t first;
+  std::vector<EdgeTriangle> around;
+  std::vector<std::uint32_t> triangles;  // of each use
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+};
+
+/// Every pairing of an edge's uses in which each pair joins a backward use with a forward one and
+/// as many uses as possible are paired, in lexicographic order.
+std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const std::vector<EdgeTriangle>& around) {
+  std::vector<std::size_t> backward, forward;
+  for (std::size_t k = 0; k < around.size(); ++k) (around[k].forward ? forward : backward).push_back(k);
+  const bool flip = backward.size() > forward.size();  // match the smaller side into the larger
+  const std::vector<std::size_t>& few = flip ? forward : backward;
+  std::vector<std::size_t> many = flip ? backward : forward;
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> out;
+  std::sort(many.begin(), many.end());
+  do {
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t i = 0; i < few.size(); ++i)
+      pairs.emplace_back(flip ? many[i] : few[i], flip ? few[i] : many[i]);  // (backward, forward)
+    std::sort(pairs.begin(), pairs.end());
+    if (std::find(out.begin(), out.end(), pairs) == out.end()) out.push_back(pairs);
+  } while (std::next_permutation(many.begin(), many.end()));
+  return out;
+}
+
+/// An edge of three or more triangles is tangled when its pairs leave more than two of its
+/// triangles between the same fans of its ends: fan(t, v) names the fan of triangle t at vertex v.
+template <class Fan>
+bool tangled(const Shared& e, const Fan& fan) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;
+  for (std::uint32_t t : e.triangles) ends.emplace_back(fan(t, e.lo), fan(t, e.hi));
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t a = 0; a + 2 < ends.size(); ++a)
+    if (ends[a] == ends[a + 2]) return true;
+  return false;
+}
+
+/// The fans at vertex x of its triangles `star` (ascending), joined across each edge at x: a
+/// shared edge by its pairs (`pairs_of`: by its index in `shared`), another by its two triangles
+/// when they traverse it in opposite directions. fan[k] is the fan of star[k].
+template <class PairsOf>
+std::vector<std::uint32_t> fans_around(const Mesh& m, std::uint32_t x, const std::vector<std::uint32_t>& star,
+                                       const std::unordered_map<std::uint64_t, std::size_t>& shared_at,
+                                       const PairsOf& pairs_of) {
+  std::vector<std::uint32_t> fan(star.size());
+  std::iota(fan.begin(), fan.end(), 0u);
+  auto find = [&](std::uint32_t k) {
+    while (fan[k] != k) k = fan[k] = fan[fan[k]];
+    return k;
+  };
+  struct Use {
+    std::uint32_t other, k;
+    bool forward;
+    bool operator<(const Use& u) const { return std::tie(other, k) < std::tie(u.other, u.k); }
+  };
+  std::vector<Use> uses;
+  for (std::uint32_t k = 0; k < star.size(); ++k) {
+    const Triangle& t = m.triangles[star[k]];
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t a = t[c], b = t[(c + 1) % 3];
+      if (a == b || (a != x && b != x)) continue;
+      const std::uint32_t w = a == x ? b : a;
+      uses.push_back({w, k, a < b});  // forward: from the lower end to the higher
+    }
+  }
+  std::sort(uses.begin(), uses.end());
+  for (std::size_t i = 0, j; i < uses.size(); i = j) {
+    for (j = i; j < uses.size() && uses[j].other == uses[i].other; ++j) {}
+    const std::uint32_t w = uses[i].other;
+    auto e = shared_at.find((std::uint64_t(std::min(x, w)) << 32) | std::max(x, w));
+    if (e != shared_at.end()) {
+      for (const auto& [p, q] : pairs_of(e->second)) fan[find(uses[i + p].k)] = find(uses[i + q].k);
+    } else if (j - i == 2 && uses[i].forward != uses[i + 1].forward) {
+      fan[find(uses[i].k)] = find(uses[i + 1].k);
+    }
+  }
+  for (std::uint32_t k = 0; k < star.size(); ++k) fan[k] = find(k);
+  return fan;
+}
+
+/// A tangled edge's fans hold its sheets in a way no pinch describes (a fan at one end passes the
+/// edge three times, say). Each tangled edge of at most kMaxUntangled triangles takes, among the
+/// pairings of its triangles that keep the orientation (orientable_pairings), the first under
+/// which fewer of the shared edges at its ends are tangled, the fans at its ends recomputed
+/// (fans_around; `fan` gives the current fans elsewhere). Returns how many edges changed pairs.
+constexpr std::size_t kMaxUntangled = 6;
+template <class Fan>
+std::uint64_t untangle(const Mesh& m, std::vector<Shared>& shared, const Fan& fan) {
+  std::vector<std::size_t> knots;
+  for (std::size_t i = 0; i < shared.size(); ++i)
+    if (shared[i].around.size() <= kMaxUntangled && tangled(shared[i], fan)) knots.push_back(i);
+  if (knots.empty()) return 0;
+  std::unordered_map<std::uint64_t, std::size_t> shared_at;
+  for (std::size_t i = 0; i < shared.size(); ++i) shared_at[(std::uint64_t(shared[i].lo) << 32) | shared[i].hi] = i;
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> star;
+  for (std::size_t i : knots) star[shared[i].lo], star[shared[i].hi];
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+    for (std::uint32_t v : m.triangles[t]) {
+      auto s = star.find(v);
+      if (s != star.end() && (s->second.empty() || s->second.back() != t)) s->second.push_back(t);
+    }
+  std::uint64_t changed = 0;
+  for (std::size_t knot : knots) {
+    Shared& e = shared[knot];
+    const std::vector<std::uint32_t>& at_lo = star[e.lo];
+    const std::vector<std::uint32_t>& at_hi = star[e.hi];
+    // The shared edges at either end.
+    std::vector<std::size_t> near;
+    for (std::uint32_t x : {e.lo, e.hi})
+      for (std::uint32_t t : star[x])
+        for (std::uint32_t w : m.triangles[t]) {
+          auto s = shared_at.find((std::uint64_t(std::min(x, w)) << 32) | std::max(x, w));
+          if (w != x && s != shared_at.end()) near.push_back(s->second);
+        }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    auto count = [&](const std::vector<std::pair<std::size_t, std::size_t>>& pairs) {
+      auto pairs_of = [&](std::size_t i) -> const std::vector<std::pair<std::size_t, std::size_t>>& {
+        return i == knot ? pairs : shared[i].pairs;
+      };
+      const std::vector<std::uint32_t> lo_fans = fans_around(m, e.lo, at_lo, shared_at, pairs_of);
+      const std::vector<std::uint32_t> hi_fans = fans_around(m, e.hi, at_hi, shared_at, pairs_of);
+      auto local = [&](std::uint32_t t, std::uint32_t v) {
+        auto in = [&](const std::vector<std::uint32_t>& s, const std::vector<std::uint32_t>& fans) {
+          return fans[std::lower_bound(s.begin(), s.end(), t) - s.begin()];
+        };
+        // Fans of one end and of the other are numbered apart, and apart from `fan`'s.
+        return v == e.lo ? in(at_lo, lo_fans) : v == e.hi ? in(at_hi, hi_fans) : fan(t, v);
+      };
+      std::size_t n = 0;
+      for (std::size_t i : near) n += tangled(shared[i], local);
+      return n;
+    };
+    std::size_t best = count(e.pairs);
+    std::vector<std::pair<std::size_t, std::size_t>> chosen = e.pairs;
+    for (const auto& pairs : orientable_pairings(e.around)) {
+      const std::size_t n = count(pairs);
+      if (n < best) best = n, chosen = pairs;
+    }
+    if (chosen != e.pairs) {
+      e.pairs = chosen;
+      ++changed;
+    }
+  }
+  return changed;
 }
 
 /// pinch_pairs on the uses `group` of an edge (its pairs stay inside it: a pair joins two uses of
@@ -182,13 +335,7 @@ SplitCounts split_non_manifold(Mesh& m) {
   auto join = [&](std::uint32_t lo, EdgeUse x, EdgeUse y) {
     for (std::uint32_t v : {lo, high_end(x)}) parent[find(corner(triangle_of(x), v))] = find(corner(triangle_of(y), v));
   };
-  // The edges of three or more triangles: lo, the first use, and continuing_pairs' answer.
-  struct Shared {
-    std::uint32_t lo;
-    std::size_t first;
-    std::vector<EdgeTriangle> around;
-    std::vector<std::pair<std::size_t, std::size_t>> pairs;
-  };
+  // The edges of three or more triangles, paired by continuing_pairs.
   std::vector<Shared> shared;
   // Joins across every edge; the first time, also finds the edges of three or more triangles.
   auto join_all = [&](bool first_time) {
@@ -200,9 +347,11 @@ SplitCounts split_non_manifold(Mesh& m) {
         if (j - i == 2 && forward(uses[i]) != forward(uses[i + 1])) join(lo, uses[i], uses[i + 1]);
         if (j - i <= 2 || !first_time) continue;
         const std::uint32_t hi = high_end(uses[i]);
-        Shared e{lo, i, {}, {}};
-        for (std::size_t k = i; k < j; ++k)
+        Shared e{lo, hi, i, {}, {}, {}};
+        for (std::size_t k = i; k < j; ++k) {
           e.around.push_back({forward(uses[k]), m.vertices[third_vertex(m.triangles[triangle_of(uses[k])], lo, hi)]});
+          e.triangles.push_back(triangle_of(uses[k]));
+        }
         e.pairs = continuing_pairs(m.vertices[lo], m.vertices[hi], e.around);
         shared.push_back(std::move(e));
       }
@@ -230,6 +379,8 @@ SplitCounts split_non_manifold(Mesh& m) {
     counts.pinched_edges += both.size();  // groups: an edge may hold two squeezed tubes
   }
   if (counts.pinched_edges > 0) join_all(false);
+  counts.untangled_edges = untangle(m, shared, [&](std::uint32_t t, std::uint32_t v) { return find(corner(t, v)); });
+  if (counts.untangled_edges > 0) join_all(false);
 
   // One vertex per group of corners: the first group of a vertex keeps it, the others get copies.
   const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();

@@ -15,6 +15,8 @@ struct SplitCounts {
   std::uint64_t paired_edges = 0;     // edges of three or more triangles whose sheets were paired
   std::uint64_t added_vertices = 0;   // copies made for the second and later fans of a vertex
   std::uint64_t pinched_edges = 0;    // of those, groups of triangles pinch_pairs re-paired
+  std::uint64_t untangled_edges = 0;  // edges paired another way so that the fans at their ends
+                                      // pass them fewer times (split_non_manifold)
   std::uint64_t remaining_non_manifold_edges = 0;  // pairs that still share both end vertices
   /// For each added vertex, in order (they are appended), the vertex it copies.
   std::vector<std::uint32_t> copies_of;

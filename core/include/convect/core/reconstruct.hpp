@@ -84,6 +84,7 @@ struct ReconstructionStats {
   std::uint64_t tunnel_plugs = 0;      // thin facets written on both sides (plug_tunnels)
   std::uint64_t split_vertices = 0;  // copies made by the manifold split (surface mode)
   std::uint64_t paired_edges = 0;    // edges of 3+ triangles whose sheets the split paired
+  std::uint64_t untangled_edges = 0; // of those, paired another way to pass their fans fewer times
   double delaunay_seconds = 0;
   double convection_seconds = 0;
   double extraction_seconds = 0;
