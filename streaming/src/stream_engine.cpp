@@ -19,6 +19,7 @@
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "cell_archive.hpp"
+#include "finality_queue.hpp"
 #include "future_region.hpp"
 #include "held_sheets.hpp"
 #include "scaffolding.hpp"
@@ -43,15 +44,6 @@ constexpr std::uint8_t kRetired = 2;    // no later triangle uses it
 constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
 constexpr std::uint8_t kEvicting = 8;   // listed in `to_evict`
 constexpr std::uint8_t kCorner = 16;    // a scaffolding corner of the box: stays to the end
-
-/// A cell that is not final yet, with the bound expected to make it final. The cell may be
-/// destroyed meanwhile and its memory reused by another cell: that one has an entry of its own,
-/// and since finality is certified on the cell found, a stale entry costs a test, not a mistake.
-struct Waiting {
-  double threshold;
-  Cell_handle cell;
-  friend bool operator>(const Waiting& a, const Waiting& b) { return a.threshold > b.threshold; }
-};
 
 double coord(const core::Vec3& v, Axis a) { return a == Axis::x ? v.x : a == Axis::y ? v.y : v.z; }
 
@@ -83,7 +75,11 @@ double coord(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == 
 /// cells final) and again whenever a decision around it changes (`recheck`).
 struct StreamEngine::State final : core::ConvectionObserver {
   explicit State(const StreamOptions& o)
-      : options(o), future(o.bounds, o.axis), density(dt, o.pocket_k, future, o.axis), scaffold_box(scaffolding_box(o.bounds)) {}
+      : options(o),
+        future(o.bounds, o.axis),
+        density(dt, o.pocket_k, future, o.axis),
+        waiting(coord(o.bounds.min, o.axis), coord(o.bounds.max, o.axis)),
+        scaffold_box(scaffolding_box(o.bounds)) {}
 
   void validate(const std::vector<core::Vec3>& points, double next_lower_bound,
                 const std::vector<std::uint32_t>* ids) const;
@@ -151,7 +147,10 @@ struct StreamEngine::State final : core::ConvectionObserver {
   bool finished = false;
   StreamStats stats;
   Patch patch;
-  std::vector<Waiting> waiting;  // a min-heap on threshold (std::push_heap with greater)
+  /// The cells that are not final yet, by the bound expected to make them final. A cell may be
+  /// destroyed meanwhile and its memory reused by another cell: that one has an entry of its own,
+  /// and since finality is certified on the cell found, a stale entry costs a test, not a mistake.
+  FinalityQueue waiting;
   std::vector<Vertex_handle> created, recheck;
   std::vector<Vertex_handle> to_evict;  // dead vertices, removed by the next rebuild
   std::vector<Cell_handle> unsealed;
@@ -213,8 +212,7 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
 }
 
 void StreamEngine::State::wait_for(Cell_handle c) {
-  waiting.push_back({future.final_threshold(dt, c), c});
-  std::push_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
+  waiting.push(future.final_threshold(dt, c), c);
 }
 
 void StreamEngine::State::compact_waiting() {
@@ -222,12 +220,7 @@ void StreamEngine::State::compact_waiting() {
   // when they outnumber the live waiting cells.
   const std::size_t live = dt.number_of_cells() - final_alive;
   if (waiting.size() < 2 * live + 4096) return;
-  waiting.erase(std::remove_if(waiting.begin(), waiting.end(),
-                               [&](const Waiting& w) {
-                                 return !dt.tds().cells().is_used(w.cell) || convection->final(w.cell);
-                               }),
-                waiting.end());
-  std::make_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
+  waiting.erase_if([&](Cell_handle c) { return !dt.tds().cells().is_used(c) || convection->final(c); });
 }
 
 void StreamEngine::State::advance() {
@@ -464,32 +457,22 @@ void StreamEngine::State::wait_for_fresh(Cell_handle seed) {
 }
 
 void StreamEngine::State::update_finality() {
-  std::vector<Cell_handle> retry;
-  while (!waiting.empty() && (future.empty() || waiting.front().threshold < bound)) {
-    std::pop_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
-    const Waiting w = waiting.back();
-    waiting.pop_back();
-    if (!dt.tds().cells().is_used(w.cell) || convection->final(w.cell)) continue;
-    if (!future.cell_is_final(dt, w.cell)) {
-      retry.push_back(w.cell);  // the estimate was low: look again after the next slice
-      continue;
-    }
-    convection->finalize(w.cell);
+  waiting.take_below(bound, future.empty(), [&](Cell_handle c) {
+    if (!dt.tds().cells().is_used(c) || convection->final(c)) return false;
+    if (!future.cell_is_final(dt, c)) return true;  // the estimate was low: look again after the next slice
+    convection->finalize(c);
     ++stats.final_cells;
     ++final_alive;
     // A final cell blocks retirement until it is swept or sealed, and those events touch its
     // vertices; an infinite cell is swept right away.
-    if (dt.is_infinite(w.cell)) {
-      for (int i = 0; i < 4; ++i) touch(w.cell->vertex(i));
+    if (dt.is_infinite(c)) {
+      for (int i = 0; i < 4; ++i) touch(c->vertex(i));
     } else {
-      unsealed.push_back(w.cell);
+      unsealed.push_back(c);
       ++finalized_since_seal;
     }
-  }
-  for (Cell_handle c : retry) {
-    waiting.push_back({bound, c});
-    std::push_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
-  }
+    return false;
+  });
   compact_waiting();
 }
 
@@ -905,10 +888,9 @@ void StreamEngine::State::rebuild_without_evicted() {
     if (convection->final(c)) {
       ++final_alive;
     } else {
-      waiting.push_back({future.final_threshold(dt, c), c});
+      waiting.push(future.final_threshold(dt, c), c);
     }
   }
-  std::make_heap(waiting.begin(), waiting.end(), std::greater<Waiting>());
   for (std::size_t n = 0; n < unsealed.size(); ++n) unsealed[n] = archive.named(unsealed_tickets[n]);
   std::size_t next_pending = 0;
   convection->remap_pending([&](const core::HalfFacet&) {  // in the order listed above
@@ -1031,7 +1013,7 @@ StreamStats StreamEngine::stats() const {
   const State& s = *state_;
   out.memory_bytes = s.dt.tds().cells().capacity() * sizeof(core::Delaunay::Cell) +
                      s.dt.tds().vertices().capacity() * sizeof(core::Delaunay::Vertex) +
-                     s.waiting.capacity() * sizeof(Waiting) +
+                     s.waiting.capacity_bytes() +
                      (s.unsealed.capacity() + s.scratch.capacity()) * sizeof(Cell_handle) +
                      (s.created.capacity() + s.recheck.capacity()) * sizeof(Vertex_handle);
   return out;

@@ -1,0 +1,95 @@
+// FinalityQueue against its definition: a take at bound b hands out exactly the cells pushed
+// with a threshold below b and not handed out yet (a brute-force list says which), whatever
+// the thresholds (below the box, inside it, at its top, beyond it, infinite); a cell sent back
+// waits until the bound exceeds the one it was sent back at; the last take hands out the rest.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+
+#include "../core/engine/test_points.hpp"
+#include "finality_queue.hpp"
+
+namespace convect::test {
+namespace {
+
+TEST(FinalityQueue, HandsOutTheCellsWhoseThresholdTheBoundPassed) {
+  core::Delaunay dt;
+  for (const Vec3& p : random_in_cube(200, 4)) dt.insert(core::Point(p.x, p.y, p.z));
+  std::vector<core::Cell_handle> cells;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) cells.push_back(c);
+  ASSERT_GT(cells.size(), 500u);
+
+  const double inf = std::numeric_limits<double>::infinity();
+  streaming::FinalityQueue queue(-1, 1);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> spread(-1.5, 1.5);
+  std::map<core::Cell_handle, double> waiting;  // the brute force: cell -> threshold
+  auto push = [&](core::Cell_handle c, double threshold) {
+    queue.push(threshold, c);
+    waiting[c] = threshold;
+  };
+  std::size_t next = 0;
+  double bound = -1.2;
+  std::size_t taken_total = 0, sent_back = 0;
+  for (int step = 0; step < 40; ++step) {
+    for (int k = 0; k < 20 && next < cells.size(); ++k, ++next) {  // thresholds of every kind
+      const double t = next % 17 == 0 ? -inf : next % 19 == 0 ? inf : next % 23 == 0 ? 1.0 : spread(rng);
+      push(cells[next], t);
+    }
+    bound += 0.06;
+    std::set<core::Cell_handle> expected, got;
+    for (const auto& [c, t] : waiting)
+      if (t < bound) expected.insert(c);
+    std::vector<core::Cell_handle> back;
+    queue.take_below(bound, false, [&](core::Cell_handle c) {
+      EXPECT_TRUE(got.insert(c).second);  // once each
+      const bool again = (got.size() % 5) == 0;
+      if (again) back.push_back(c);
+      return again;
+    });
+    EXPECT_EQ(got, expected);
+    for (core::Cell_handle c : got) waiting.erase(c);
+    for (core::Cell_handle c : back) waiting[c] = bound;  // waits for a bound beyond this one
+    taken_total += got.size() - back.size();
+    sent_back += back.size();
+    EXPECT_EQ(queue.size(), waiting.size());
+  }
+  EXPECT_GT(sent_back, 0u);
+  EXPECT_GT(taken_total, 100u);
+  ASSERT_FALSE(waiting.empty());  // the infinite thresholds at least
+  std::set<core::Cell_handle> rest;
+  queue.take_below(bound, true, [&](core::Cell_handle c) {
+    rest.insert(c);
+    return false;
+  });
+  std::set<core::Cell_handle> expected_rest;
+  for (const auto& [c, t] : waiting) expected_rest.insert(c);
+  EXPECT_EQ(rest, expected_rest);
+  EXPECT_TRUE(queue.empty());
+}
+
+TEST(FinalityQueue, ErasesWhatIsGone) {
+  core::Delaunay dt;
+  for (const Vec3& p : random_in_cube(50, 5)) dt.insert(core::Point(p.x, p.y, p.z));
+  streaming::FinalityQueue queue(0, 1);
+  std::set<core::Cell_handle> kept;
+  std::size_t n = 0;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c, ++n) {
+    queue.push(0.01 * double(n % 100), c);
+    if (n % 3 != 0) kept.insert(c);
+  }
+  queue.erase_if([&](core::Cell_handle c) { return !kept.count(c); });
+  EXPECT_EQ(queue.size(), kept.size());
+  std::set<core::Cell_handle> rest;
+  queue.take_below(2.0, false, [&](core::Cell_handle c) {
+    rest.insert(c);
+    return false;
+  });
+  EXPECT_EQ(rest, kept);
+}
+
+}  // namespace
+}  // namespace convect::test
