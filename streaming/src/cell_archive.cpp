@@ -51,16 +51,13 @@ CellArchive::CellArchive(const core::Delaunay& dt, const std::function<bool(Vert
   std::size_t count = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) count += archived(c);
   entries_.reserve(count);
-  std::size_t slots = 2;
-  while (slots < 2 * count) slots *= 2;
-  slots_.assign(slots, kEmpty);
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     if (!archived(c)) continue;
     std::array<int, 4> position;
     const Key key = sorted(c, position);
-    slots_[slot(key)] = static_cast<std::uint32_t>(entries_.size());
     entries_.push_back({key, reindex(c->info().bits, position), kNoTicket});
   }
+  std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
 }
 
 CellArchive::Key CellArchive::sorted(Cell_handle c, std::array<int, 4>& position) const {
@@ -75,17 +72,9 @@ CellArchive::Key CellArchive::sorted(Cell_handle c, std::array<int, 4>& position
   return k;
 }
 
-std::size_t CellArchive::slot(const Key& k) const {
-  std::uint64_t h = 0;
-  for (std::uint32_t n : k) h = (h ^ n) * 0x9E3779B97F4A7C15ull;
-  const std::size_t mask = slots_.size() - 1;
-  for (std::size_t s = (h ^ (h >> 29)) & mask;; s = (s + 1) & mask)
-    if (slots_[s] == kEmpty || entries_[slots_[s]].key == k) return s;
-}
-
 std::vector<CellArchive::Entry>::iterator CellArchive::find(const Key& k) {
-  const std::uint32_t e = slots_[slot(k)];
-  return e == kEmpty ? entries_.end() : entries_.begin() + e;
+  auto e = std::lower_bound(entries_.begin(), entries_.end(), k, [](const Entry& a, const Key& b) { return a.key < b; });
+  return e != entries_.end() && e->key == k ? e : entries_.end();
 }
 
 std::uint32_t CellArchive::name(Cell_handle c) {

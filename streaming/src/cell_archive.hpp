@@ -53,10 +53,7 @@ class CellArchive {
     std::uint32_t ticket;
   };
   static constexpr std::uint32_t kNoTicket = ~std::uint32_t{0};
-  static constexpr std::uint32_t kEmpty = ~std::uint32_t{0};
   std::vector<Entry>::iterator find(const Key& k);
-  /// The slot of key k in slots_: the one holding it, or the empty one where it would go.
-  std::size_t slot(const Key& k) const;
   /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
   Key sorted(core::Cell_handle c, std::array<int, 4>& position) const;
 
@@ -65,8 +62,7 @@ class CellArchive {
   std::uint16_t filler_;
   std::vector<std::pair<core::Point, core::VertexInfo>> kept_;  // by number, the infinite vertex excluded
   std::vector<core::Vertex_handle> vertex_;                     // after rebuild(): by number
-  std::vector<Entry> entries_;
-  std::vector<std::uint32_t> slots_;  // open addressing on the key: an entry's index, or kEmpty
+  std::vector<Entry> entries_;                                  // sorted by key
   std::vector<core::Cell_handle> named_;                        // by ticket
 };
 
