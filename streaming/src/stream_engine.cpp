@@ -421,10 +421,15 @@ void StreamEngine::State::remove_scaffold_above() {
   std::size_t kept = 0;
   std::vector<Cell_handle> around;
   for (Vertex_handle v : refinement) {
+    // Most lie below the bound: the coordinate first, the cells (a scaffolding point may have
+    // thousands) only for the others.
+    if (coord(v->point(), options.axis) < bound) {
+      refinement[kept++] = v;
+      continue;
+    }
     around.clear();
     dt.incident_cells(v, std::back_inserter(around));
-    if (coord(v->point(), options.axis) < bound ||
-        std::any_of(around.begin(), around.end(), [&](Cell_handle c) { return convection->final(c); })) {
+    if (std::any_of(around.begin(), around.end(), [&](Cell_handle c) { return convection->final(c); })) {
       refinement[kept++] = v;
       continue;
     }
