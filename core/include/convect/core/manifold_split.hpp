@@ -27,8 +27,10 @@ struct SplitCounts {
 /// and their normals face away from the wedge between them (they bound the inside of the same
 /// solid); a two-triangle edge joins its triangles when they traverse it in opposite directions.
 /// Where one fan at each end of an edge holds the same 3 or 4 of its triangles and no other (a
-/// tube squeezed to the edge), their pairs are those of pinch_pairs instead. A vertex gets one copy per group of its
-/// triangles joined across its edges. Triangles keep
+/// tube squeezed to the edge), their pairs are those of pinch_pairs instead. An edge of at most six
+/// triangles still left with more than two between the same fans of its ends (tangled) is paired
+/// another way that keeps the orientation, when one leaves fewer tangled edges at its two ends.
+/// A vertex gets one copy per group of its triangles joined across its edges. Triangles keep
 /// their order and orientation; normals, when present, are copied with their vertex.
 /// Throws InvalidInput for a mesh of more than (2^32 - 1) / 3 triangles (corners are 32-bit).
 SplitCounts split_non_manifold(Mesh& mesh);
