@@ -19,11 +19,13 @@
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/point_reader.hpp"
 #include "process_memory.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace {
 
 using namespace convect;
-using Clock = std::chrono::steady_clock;
+using core::Clock;
+using core::seconds_since;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 const char* kHelp = R"(usage: convect-afsr INPUT OUTPUT [flags]
@@ -54,7 +56,6 @@ struct Timings {
   double read = 0, reconstruct = 0, write = 0, total = 0;
 };
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 Options parse(int argc, char** argv) {
   Options o;

@@ -19,11 +19,13 @@
 #include "arguments.hpp"
 #include "process_memory.hpp"
 #include "surface_sampler.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace {
 
 using namespace convect;
-using Clock = std::chrono::steady_clock;
+using core::Clock;
+using core::seconds_since;
 
 const char* kHelp = R"(usage: convect-bench [flags]
 
@@ -39,7 +41,6 @@ flags:
   --help             this text
 )";
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Runs `work` in a child process; it prints its own row.
 void in_child(const std::function<void()>& work) {

@@ -14,13 +14,14 @@
 #include "convect/streaming/file_stream.hpp"
 #include "process_memory.hpp"
 #include "progress_printer.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace {
 
 using namespace convect;
-using Clock = std::chrono::steady_clock;
+using core::Clock;
+using core::seconds_since;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Reads every point of the input in batches, reporting progress by bytes.
 core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress) {

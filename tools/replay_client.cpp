@@ -8,12 +8,13 @@
 #include "convect/proto/connection.hpp"
 #include "convect/proto/patch_messages.hpp"
 #include "convect/streaming/patch_writer.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace convect::tools {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using core::Clock;
+using core::seconds_since;
 
 core::Error server_error(const proto::Error& e) {
   std::string text = "server: " + proto::error_code_name(e.code()) + ": " + e.message();

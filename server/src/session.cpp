@@ -7,13 +7,12 @@
 #include <cmath>
 
 #include "convect/proto/patch_messages.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace convect::server {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using core::seconds_since;
 
 /// `patch` cut into patches of at most `max_entries` vertices, triangles or retired ids each, in
 /// an order that keeps the patch rules: vertices first, then triangles, then retirements.

@@ -4,12 +4,13 @@
 
 #include "convect/streaming/patch_writer.hpp"
 #include "convect/streaming/stream_engine.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace convect::streaming {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using core::Clock;
+using core::seconds_since;
 
 }  // namespace
 

@@ -9,14 +9,15 @@
 #include "convect/core/error.hpp"
 #include "convect/streaming/external_sort.hpp"
 #include "spacing_filter.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace convect::streaming {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using core::Clock;
+using core::seconds_since;
 constexpr std::size_t kBatch = 1u << 16;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 double coord(const core::Vec3& p, Axis a) { return a == Axis::x ? p.x : a == Axis::y ? p.y : p.z; }
 const char* axis_name(Axis a) { return a == Axis::x ? "x" : a == Axis::y ? "y" : "z"; }
 

@@ -24,6 +24,7 @@
 #include "held_sheets.hpp"
 #include "scaffolding.hpp"
 #include "streaming_density.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace convect::streaming {
 namespace {
@@ -54,13 +55,7 @@ std::string describe(const core::Vec3& p) {
   return s.str();
 }
 
-/// Adds the time `work` takes to `total`.
-template <class Work>
-void timed(double& total, Work&& work) {
-  const auto start = std::chrono::steady_clock::now();
-  work();
-  total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using core::timed;
 
 bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 

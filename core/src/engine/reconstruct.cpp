@@ -17,15 +17,10 @@
 #include "convect/core/surface_normals.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "convect/core/tunnel_plugs.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace convect::core {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// rho already on every vertex (squared_rho_of_points).
 class CachedDensity : public DensitySource {
