@@ -97,6 +97,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"forced_seals\": " << s.engine.forced_seals << ",\n"
     << "  \"scaffold_inserted\": " << s.engine.scaffold_inserted << ",\n"
     << "  \"scaffold_removed\": " << s.engine.scaffold_removed << ",\n"
+    << "  \"scaffold_refills_refused\": " << s.engine.scaffold_refills_refused << ",\n"
     << "  \"refinement_refused\": " << s.engine.refinement_refused << ",\n"
     << "  \"points_read\": " << s.engine.points + s.points_dropped << ",\n"
     << "  \"points_dropped\": " << s.points_dropped << ",\n"
@@ -118,6 +119,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"lag_slices\": {\"median\": " << s.engine.lag_median << ", \"max\": " << s.engine.lag_max << "},\n"
     << "  \"engine_seconds\": {\"insertion\": " << s.engine.seconds.insertion
     << ", \"convection\": " << s.engine.seconds.convection << ", \"refinement\": " << s.engine.seconds.refinement
+    << ", \"scaffold_removal\": " << s.engine.seconds.scaffold_removal
     << ", \"sealing\": " << s.engine.seconds.sealing << ", \"retirement\": " << s.engine.seconds.retirement
     << ", \"eviction\": " << s.engine.seconds.eviction << "},\n"
     << "  \"sorted_runs\": " << s.sorted_runs << ",\n"

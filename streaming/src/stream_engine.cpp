@@ -22,6 +22,7 @@
 #include "finality_queue.hpp"
 #include "future_region.hpp"
 #include "held_sheets.hpp"
+#include "hole_refill.hpp"
 #include "scaffolding.hpp"
 #include "streaming_density.hpp"
 #include "convect/core/stopwatch.hpp"
@@ -45,6 +46,7 @@ constexpr std::uint8_t kRetired = 2;    // no later triangle uses it
 constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
 constexpr std::uint8_t kEvicting = 8;   // listed in `to_evict`
 constexpr std::uint8_t kCorner = 16;    // a scaffolding corner of the box: stays to the end
+constexpr std::uint8_t kRemoving = 32;  // scratch: scaffolding removed together (remove_scaffold_above)
 
 double coord(const core::Vec3& v, Axis a) { return a == Axis::x ? v.x : a == Axis::y ? v.y : v.z; }
 
@@ -411,10 +413,12 @@ void StreamEngine::State::remove_scaffold_above() {
   // goes, so that it cannot interfere with the new points. Its cells are not final (a final
   // cell's circumsphere lies below the bound, and so do its vertices), so no decision is undone;
   // a point outside the stream's box may have final cells (no later point reaches them): it
-  // stays, harmless. The cells that fill a hole are found from the cells around it, which the
-  // removal keeps.
+  // stays, harmless. The points off the hull go together (hole_refill.hpp), the others (and all
+  // of them when ties keep the refill from matching) one by one; the cells that fill a hole are
+  // found from the cells around it, which the removal keeps.
   std::size_t kept = 0;
   std::vector<Cell_handle> around;
+  std::vector<Vertex_handle> going, on_hull;
   for (Vertex_handle v : refinement) {
     // Most lie below the bound: the coordinate first, the cells (a scaffolding point may have
     // thousands) only for the others.
@@ -428,14 +432,30 @@ void StreamEngine::State::remove_scaffold_above() {
       refinement[kept++] = v;
       continue;
     }
+    const bool hull = std::any_of(around.begin(), around.end(), [&](Cell_handle c) { return dt.is_infinite(c); });
+    (hull ? on_hull : going).push_back(v);
+  }
+  refinement.resize(kept);
+  scaffold_alive -= going.size() + on_hull.size();
+  stats.scaffold_removed += going.size() + on_hull.size();
+  if (!going.empty()) {
+    for (Vertex_handle v : going) v->info().flags |= kRemoving;
+    HoleRefill refill(dt, going, kRemoving, kMark);
+    if (refill.possible()) {
+      for (Cell_handle c : refill.apply()) wait_for_fresh(c);
+    } else {
+      ++stats.scaffold_refills_refused;
+      on_hull.insert(on_hull.end(), going.begin(), going.end());
+    }
+  }
+  for (Vertex_handle v : on_hull) {
+    around.clear();
+    dt.incident_cells(v, std::back_inserter(around));
     for (Cell_handle& c : around) c = c->neighbor(c->index(v));
     dt.remove(v);
-    --scaffold_alive;
-    ++stats.scaffold_removed;
     for (Cell_handle c : around)
       for (int i = 0; i < 4; ++i) wait_for_fresh(c->neighbor(i));
   }
-  refinement.resize(kept);
 }
 
 void StreamEngine::State::wait_for_fresh(Cell_handle seed) {
@@ -951,7 +971,7 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
                               const std::vector<std::uint32_t>* ids) {
   State& s = *state_;
   s.validate(points, next_lower_bound, ids);
-  if (s.bounded()) timed(s.stats.seconds.refinement, [&] { s.remove_scaffold_above(); });
+  if (s.bounded()) timed(s.stats.seconds.scaffold_removal, [&] { s.remove_scaffold_above(); });
   const std::size_t known = s.created.size();
   timed(s.stats.seconds.insertion, [&] {
     s.stats.duplicates_merged +=

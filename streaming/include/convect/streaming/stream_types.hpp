@@ -106,6 +106,7 @@ struct StreamStats {
   std::uint64_t scaffold_points = 0;     // in the triangulation now, the box corners included
   std::uint64_t scaffold_inserted = 0;   // refinement points inserted so far
   std::uint64_t scaffold_removed = 0;    // refinement points above the bound, removed before a slice
+  std::uint64_t scaffold_refills_refused = 0;  // removals one by one: ties kept the refill from matching
   std::uint64_t refinement_refused = 0;  // cells not refined: their refinement point was too close
                                          // to a point, or would undo a decision
   std::uint64_t forced_decisions = 0;    // half-facet tests that met a scaffolding point (those of
@@ -116,7 +117,8 @@ struct StreamStats {
   struct Seconds {
     double insertion = 0;   // Delaunay insertion of the slices' points
     double convection = 0;  // new cells, finality, SHRINK
-    double refinement = 0;  // scaffolding points in and out (bounded regime)
+    double refinement = 0;  // scaffolding points in (bounded regime)
+    double scaffold_removal = 0;  // scaffolding above the bound out, before each slice
     double sealing = 0;     // the sealing search
     double retirement = 0;  // retiring vertices, finding those to evict
     double eviction = 0;    // rebuilding the triangulation without the evicted vertices

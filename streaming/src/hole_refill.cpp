@@ -1,0 +1,164 @@
+#include "hole_refill.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+#include <utility>
+
+namespace convect::streaming {
+
+using core::Cell_handle;
+using core::Vertex_handle;
+
+namespace {
+
+// Bits of the local triangulation's cell states (fresh on construction: core::kFreshCell).
+constexpr std::uint16_t kBoundaryFacets = 0x000f;  // bit i: facet i lies on the hole's boundary
+constexpr std::uint16_t kFiller = 1u << 8;        // inside the hole
+static_assert((core::kFreshCell & (kBoundaryFacets | kFiller)) == 0);
+
+}  // namespace
+
+HoleRefill::HoleRefill(core::Delaunay& dt, const std::vector<Vertex_handle>& going, std::uint8_t flag,
+                       std::uint16_t mark)
+    : dt_(dt), going_(going), flag_(flag), mark_(mark) {
+  possible_ = plan();
+}
+
+HoleRefill::~HoleRefill() {
+  if (applied_) return;
+  for (Cell_handle c : hole_) c->info().bits &= ~mark_;
+}
+
+bool HoleRefill::plan() {
+  // The hole is the union of the going vertices' stars: flood it from their cells, number its
+  // kept vertices and list its boundary.
+  auto going = [&](Vertex_handle v) { return (v->info().flags & flag_) != 0; };
+  auto take = [&](Cell_handle c) {
+    c->info().bits |= mark_;
+    hole_.push_back(c);
+  };
+  for (Vertex_handle v : going_)
+    if (!(v->cell()->info().bits & mark_)) take(v->cell());
+  struct Face {
+    Cell_handle hole;
+    int index;
+  };
+  std::vector<Face> faces;
+  for (std::size_t next = 0; next < hole_.size(); ++next) {
+    Cell_handle c = hole_[next];
+    if (dt_.is_infinite(c)) return false;
+    for (int i = 0; i < 4; ++i) {
+      Vertex_handle v = c->vertex(i);
+      std::uint32_t& number = v->info().archive_number;
+      if (!going(v) && !(number < around_.size() && around_[number] == v)) {
+        number = static_cast<std::uint32_t>(around_.size());
+        around_.push_back(v);
+      }
+      Cell_handle n = c->neighbor(i);
+      if (n->info().bits & mark_) continue;
+      if (going(n->vertex(0)) || going(n->vertex(1)) || going(n->vertex(2)) || going(n->vertex(3))) {
+        take(n);
+      } else {
+        faces.push_back({c, i});  // a kept cell, maybe infinite
+      }
+    }
+  }
+  std::vector<std::pair<core::Point, core::VertexInfo>> points;
+  points.reserve(around_.size());
+  for (std::uint32_t k = 0; k < around_.size(); ++k) {
+    core::VertexInfo info;
+    info.id = k;
+    points.emplace_back(around_[k]->point(), info);
+  }
+  local_.insert(points.begin(), points.end());
+  if (local_.dimension() < 3 || local_.number_of_vertices() != around_.size()) return false;
+  std::vector<Vertex_handle> local_vertex(around_.size());
+  for (auto v = local_.finite_vertices_begin(); v != local_.finite_vertices_end(); ++v) local_vertex[v->info().id] = v;
+
+  // Each boundary facet is a facet of the local triangulation; its cell on the hole's side (the
+  // side of the hole cell's fourth vertex) is a filler, and the facet stops the search below.
+  std::vector<Cell_handle> stack;
+  for (const Face& f : faces) {
+    std::array<Vertex_handle, 3> v;
+    std::array<core::Point, 3> p;
+    for (int k = 0; k < 3; ++k) {
+      Vertex_handle w = f.hole->vertex((f.index + 1 + k) & 3);
+      v[k] = local_vertex[w->info().archive_number];
+      p[k] = w->point();
+    }
+    Cell_handle c;
+    int i, j, k;
+    if (!local_.is_facet(v[0], v[1], v[2], c, i, j, k)) return false;
+    const int m = 6 - i - j - k;
+    const CGAL::Orientation side = CGAL::orientation(p[0], p[1], p[2], f.hole->vertex(f.index)->point());
+    auto inside = [&](Cell_handle t, int opposite) {
+      return !local_.is_infinite(t) && CGAL::orientation(p[0], p[1], p[2], t->vertex(opposite)->point()) == side;
+    };
+    Cell_handle other = c->neighbor(m);
+    const int back = other->index(c);
+    const bool here = inside(c, m), there = inside(other, back);
+    if (here == there) return false;
+    Cell_handle filler = here ? c : other;
+    const int facet = here ? m : back;
+    if (filler->info().bits & (1u << facet)) return false;  // two boundary facets in one place
+    filler->info().bits |= std::uint16_t(1u << facet);
+    Cell_handle kept = f.hole->neighbor(f.index);
+    boundary_.push_back({filler, facet, kept, kept->index(f.hole)});
+    if (!(filler->info().bits & kFiller)) {
+      filler->info().bits |= kFiller;
+      stack.push_back(filler);
+    }
+  }
+  // Every kept vertex lies on the boundary or inside the hole, so some filler has it.
+  std::vector<bool> covered(around_.size(), false);
+  while (!stack.empty()) {
+    Cell_handle t = stack.back();
+    stack.pop_back();
+    fillers_.push_back(t);
+    for (int k = 0; k < 4; ++k) covered[t->vertex(k)->info().id] = true;
+    for (int i = 0; i < 4; ++i) {
+      if (t->info().bits & (1u << i)) continue;
+      Cell_handle n = t->neighbor(i);
+      if (local_.is_infinite(n)) return false;  // the boundary does not close: not a hole's
+      if (n->info().bits & kFiller) continue;
+      n->info().bits |= kFiller;
+      stack.push_back(n);
+    }
+  }
+  return std::find(covered.begin(), covered.end(), false) == covered.end();
+}
+
+std::vector<Cell_handle> HoleRefill::apply() {
+  applied_ = true;
+  auto& tds = dt_.tds();
+  std::unordered_map<Cell_handle, Cell_handle> made;
+  made.reserve(fillers_.size());
+  std::vector<Cell_handle> result;
+  result.reserve(fillers_.size());
+  for (Cell_handle t : fillers_) {
+    Cell_handle c = tds.create_cell(around_[t->vertex(0)->info().id], around_[t->vertex(1)->info().id],
+                                    around_[t->vertex(2)->info().id], around_[t->vertex(3)->info().id]);
+    made.emplace(t, c);
+    result.push_back(c);
+  }
+  for (Cell_handle t : fillers_) {
+    Cell_handle c = made[t];
+    for (int i = 0; i < 4; ++i)
+      if (!(t->info().bits & (1u << i))) c->set_neighbor(i, made[t->neighbor(i)]);
+  }
+  for (const Boundary& b : boundary_) {
+    Cell_handle c = made[b.filler];
+    c->set_neighbor(b.filler_index, b.kept);
+    b.kept->set_neighbor(b.kept_index, c);
+    for (int k = 1; k < 4; ++k) c->vertex((b.filler_index + k) & 3)->set_cell(b.kept);
+  }
+  // A kept vertex with no kept cell left lies inside the hole: a filler holds it.
+  for (Cell_handle c : result)
+    for (int k = 0; k < 4; ++k)
+      if (c->vertex(k)->cell()->info().bits & mark_) c->vertex(k)->set_cell(c);
+  for (Cell_handle c : hole_) tds.delete_cell(c);
+  for (Vertex_handle v : going_) tds.delete_vertex(v);
+  return result;
+}
+
+}  // namespace convect::streaming
