@@ -75,6 +75,10 @@ TEST(BoundedStream, ClosedTorusStaysClosedAndMatchesInCore) {
     EXPECT_LE(differing(got.triangles, expected), expected.size() / 500) << differing(got.triangles, expected);
     // Scaffolding never reaches the output: every vertex is an input point.
     for (const auto& [id, position] : got.announced) ASSERT_LT(id, points.size());
+    // Scaffolding above the bound went before later slices, its holes refilled in one go each
+    // time (hole_refill.hpp), the output above unharmed (measured: 37, 37 and 23 points).
+    EXPECT_GT(got.stats.scaffold_removed, 0u);
+    EXPECT_EQ(got.stats.scaffold_refills_refused, 0u);
   }
 }
 
