@@ -102,7 +102,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void spread_recent(std::size_t from, const std::optional<double>& horizon_at, std::vector<Cell_handle>& blocked);
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
-  bool retirable(Vertex_handle v, const std::vector<Cell_handle>& around) const;
+  /// True when cell c, around v, keeps v from retiring.
+  bool blocks_retirement(Cell_handle c, Vertex_handle v) const;
   bool decided(Cell_handle c, int i) const;
   bool dead(Cell_handle c) const;
   /// Frees the vertices in `to_evict` once they are many enough (rebuild_without_evicted).
@@ -810,17 +811,15 @@ bool StreamEngine::State::decided(Cell_handle c, int i) const {
   return convection->swept(n) ? convection->rejected(n, n->index(c)) : (n->info().bits & kSealed) != 0;
 }
 
-bool StreamEngine::State::retirable(Vertex_handle v, const std::vector<Cell_handle>& around) const {
+bool StreamEngine::State::blocks_retirement(Cell_handle c, Vertex_handle v) const {
   // No later triangle uses v when every cell around it is final and swept or sealed, and every
   // facet through it between a swept cell and another cell is decided.
-  for (Cell_handle c : around) {
-    if (!convection->final(c)) return false;
-    if (c->info().bits & kSealed) continue;
-    if (!convection->swept(c)) return false;
-    for (int i = 0; i < 4; ++i)
-      if (c->vertex(i) != v && !decided(c, i)) return false;
-  }
-  return true;
+  if (!convection->final(c)) return true;
+  if (c->info().bits & kSealed) return false;
+  if (!convection->swept(c)) return true;
+  for (int i = 0; i < 4; ++i)
+    if (c->vertex(i) != v && !decided(c, i)) return true;
+  return false;
 }
 
 bool StreamEngine::State::dead(Cell_handle c) const {
@@ -923,13 +922,22 @@ void StreamEngine::State::rebuild_without_evicted() {
 }
 
 void StreamEngine::State::retire() {
+  // A vertex that cannot retire keeps the cell that stopped it as its cell (CGAL's entry to its
+  // star, any cell around it will do): most vertices are looked at again while that cell still
+  // stops them, which the cell alone then tells.
   for (Vertex_handle v : recheck) {
     std::uint8_t& f = v->info().flags;
     f &= ~kQueued;
+    const bool retiring = !v->info().scaffold && !(f & kRetired);
+    if (retiring && blocks_retirement(v->cell(), v)) continue;
     scratch.clear();
     dt.incident_cells(v, std::back_inserter(scratch));
-    if (!v->info().scaffold && !(f & kRetired)) {
-      if (!retirable(v, scratch)) continue;
+    if (retiring) {
+      const auto blocker = std::find_if(scratch.begin(), scratch.end(), [&](Cell_handle c) { return blocks_retirement(c, v); });
+      if (blocker != scratch.end()) {
+        v->set_cell(*blocker);
+        continue;
+      }
       f |= kRetired;
       ++stats.retired_vertices;
       if (holding()) held.retired(v->info().id);
