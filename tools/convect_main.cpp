@@ -5,6 +5,10 @@
 #include <fstream>
 #include <sstream>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include "cli_options.hpp"
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
@@ -144,6 +148,12 @@ void warn_if_open(const tools::CliOptions& o, std::uint64_t thin_dropped, std::u
 
 int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   const auto start = Clock::now();
+#ifdef __GLIBC__
+  // The stream reads and writes on threads of their own (stream_file): one malloc arena for all
+  // keeps their allocations in the heap the engine trims after each rebuild (1M: 255 MB against
+  // 265 MB with an arena per thread).
+  mallopt(M_ARENA_MAX, 1);
+#endif
   tools::ProgressPrinter progress(!o.quiet);
   streaming::FileStreamOptions so;
   so.source = tools::slice_source_options(o, o.input);

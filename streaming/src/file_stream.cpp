@@ -1,6 +1,7 @@
 #include "convect/streaming/file_stream.hpp"
 
 #include <chrono>
+#include <future>
 
 #include "convect/streaming/patch_writer.hpp"
 #include "convect/streaming/stream_engine.hpp"
@@ -28,16 +29,31 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   so.axis = o.source.axis;
   StreamEngine engine(so);
   PatchWriter writer(o.output, o.output_format, so.mode == core::SurfaceMode::surface);
-  Slice slice;
-  while (source.next(slice)) {
-    writer.take(engine.add_slice(slice.points, slice.next_lower_bound, slice.ids.empty() ? nullptr : &slice.ids));
-    if (after_slice) after_slice({source.points_read(), source.total_points(), writer.patches(), engine.stats()});
+  // Three stages on two cores: while the engine takes a slice, the next one is read and the
+  // previous patch written, one of each at a time (memory: one slice and one patch more). The
+  // futures wait for their work when destroyed, before what it uses goes (an error midway).
+  Slice slice, next;
+  std::uint64_t patches = 0;
+  std::future<void> writing;
+  auto write = [&](Patch patch) {
+    if (writing.valid()) writing.get();  // rethrows the writer's error
+    writing = std::async(std::launch::async, [&writer, p = std::move(patch)] { writer.take(p); });
+    ++patches;
+  };
+  std::future<bool> reading = std::async(std::launch::async, [&] { return source.next(next); });
+  while (reading.get()) {
+    std::swap(slice, next);
+    const std::uint64_t points_read = source.points_read();
+    reading = std::async(std::launch::async, [&] { return source.next(next); });
+    write(engine.add_slice(slice.points, slice.next_lower_bound, slice.ids.empty() ? nullptr : &slice.ids));
+    if (after_slice) after_slice({points_read, source.total_points(), patches, engine.stats()});
   }
-  writer.take(engine.finish());
+  write(engine.finish());
+  writing.get();
   stats.points_dropped = source.points_dropped();
   stats.stream_seconds = seconds_since(t0);
   stats.engine = engine.stats();
-  stats.patches = writer.patches();
+  stats.patches = patches;
   stats.max_open_vertices = writer.max_open_vertices();
   stats.split_vertices = writer.added_vertices();
   t0 = Clock::now();

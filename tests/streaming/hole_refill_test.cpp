@@ -4,6 +4,7 @@
 // and the fillers start fresh. When the refill refuses, nothing has changed.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
