@@ -72,24 +72,47 @@ bool HoleRefill::plan() {
   }
   local_.insert(points.begin(), points.end());
   if (local_.dimension() < 3 || local_.number_of_vertices() != around_.size()) return false;
-  std::vector<Vertex_handle> local_vertex(around_.size());
-  for (auto v = local_.finite_vertices_begin(); v != local_.finite_vertices_end(); ++v) local_vertex[v->info().id] = v;
+  // The local facets by their vertices' numbers, from their finite cells (every facet has one),
+  // sorted to be found by binary search: CGAL's is_facet walks a vertex's cells each time.
+  const std::uint64_t n = around_.size();
+  if (n >= (1u << 21)) return false;  // keys of three numbers below 2^21
+  auto key = [n](std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+    if (a > b) std::swap(a, b);
+    if (b > c) std::swap(b, c);
+    if (a > b) std::swap(a, b);
+    return (a * n + b) * n + c;
+  };
+  struct LocalFacet {
+    std::uint64_t key;
+    Cell_handle cell;
+    int index;
+    bool operator<(const LocalFacet& o) const { return key < o.key; }
+  };
+  std::vector<LocalFacet> local_facets;
+  local_facets.reserve(4 * local_.number_of_finite_cells());
+  for (auto c = local_.finite_cells_begin(); c != local_.finite_cells_end(); ++c)
+    for (int i = 0; i < 4; ++i)
+      local_facets.push_back({key(c->vertex((i + 1) & 3)->info().id, c->vertex((i + 2) & 3)->info().id,
+                                  c->vertex((i + 3) & 3)->info().id),
+                              c, i});
+  std::sort(local_facets.begin(), local_facets.end());
 
   // Each boundary facet is a facet of the local triangulation; its cell on the hole's side (the
   // side of the hole cell's fourth vertex) is a filler, and the facet stops the search below.
   std::vector<Cell_handle> stack;
   for (const Face& f : faces) {
-    std::array<Vertex_handle, 3> v;
+    std::array<std::uint64_t, 3> v;
     std::array<core::Point, 3> p;
     for (int k = 0; k < 3; ++k) {
       Vertex_handle w = f.hole->vertex((f.index + 1 + k) & 3);
-      v[k] = local_vertex[w->info().archive_number];
+      v[k] = w->info().archive_number;
       p[k] = w->point();
     }
-    Cell_handle c;
-    int i, j, k;
-    if (!local_.is_facet(v[0], v[1], v[2], c, i, j, k)) return false;
-    const int m = 6 - i - j - k;
+    const LocalFacet wanted{key(v[0], v[1], v[2]), Cell_handle(), 0};
+    const auto found = std::lower_bound(local_facets.begin(), local_facets.end(), wanted);
+    if (found == local_facets.end() || found->key != wanted.key) return false;
+    const Cell_handle c = found->cell;
+    const int m = found->index;
     const CGAL::Orientation side = CGAL::orientation(p[0], p[1], p[2], f.hole->vertex(f.index)->point());
     auto inside = [&](Cell_handle t, int opposite) {
       return !local_.is_infinite(t) && CGAL::orientation(p[0], p[1], p[2], t->vertex(opposite)->point()) == side;
