@@ -29,7 +29,8 @@ class HoleRefill {
   HoleRefill& operator=(const HoleRefill&) = delete;
 
   /// False when the hole cannot be refilled this way: it reaches the infinite vertex, its kept
-  /// vertices do not span three dimensions, or their triangulation does not match the hole's
+  /// vertices do not span three dimensions or number 2^21 or more (the facet keys hold three
+  /// numbers below that), or their triangulation does not match the hole's
   /// boundary (not expected: CGAL's symbolic perturbation makes the triangulation of a point set
   /// unique, cospherical or not, so the small one agrees with the whole; checked all the same).
   /// Nothing may be applied then: the caller removes the vertices one by one instead.

@@ -106,7 +106,7 @@ struct StreamStats {
   std::uint64_t scaffold_points = 0;     // in the triangulation now, the box corners included
   std::uint64_t scaffold_inserted = 0;   // refinement points inserted so far
   std::uint64_t scaffold_removed = 0;    // refinement points above the bound, removed before a slice
-  std::uint64_t scaffold_refills_refused = 0;  // removals one by one: ties kept the refill from matching
+  std::uint64_t scaffold_refills_refused = 0;  // removals one by one: the refill was not possible (HoleRefill::possible)
   std::uint64_t refinement_refused = 0;  // cells not refined: their refinement point was too close
                                          // to a point, or would undo a decision
   std::uint64_t forced_decisions = 0;    // half-facet tests that met a scaffolding point (those of
