@@ -114,6 +114,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"thin_facets\": " << s.engine.thin_facets << ",\n"
     << "  \"bubble_triangles\": " << s.engine.bubble_triangles << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
+    << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
     << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"

@@ -56,6 +56,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   stats.patches = patches;
   stats.max_open_vertices = writer.max_open_vertices();
   stats.split_vertices = writer.added_vertices();
+  stats.untangled_edges = writer.untangled_edges();
   t0 = Clock::now();
   writer.finish();
   stats.write_seconds = seconds_since(t0);

@@ -19,7 +19,7 @@ void PatchWriter::take(const Patch& p) {
   ++patches_;
   const std::string where = "patch " + std::to_string(patches_) + ": ";
   for (const PatchVertex& v : p.new_vertices) {
-    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0, {}}).second
+    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0, {}, {}, {}}).second
                               : index_.emplace(v.id, writer_.add_vertex(v.position)).second;
     if (!fresh) throw core::InvalidInput(where + "vertex " + std::to_string(v.id) + " announced twice");
   }
@@ -32,6 +32,7 @@ void PatchWriter::take(const Patch& p) {
       index_.erase(id);
     }
   }
+  if (split_) settle();
 }
 
 void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where) {
@@ -73,7 +74,9 @@ int PatchWriter::corner_of(std::uint64_t id, std::uint32_t slot) const {
   return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;
 }
 
-std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, std::vector<Candidate>* candidates) const {
+std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v) const { return fans(id, v, FanQuery{}); }
+
+std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, const FanQuery& query) const {
   const std::vector<std::uint32_t>& star = v.star;
   auto corner = [&](std::uint32_t slot) { return corner_of(id, slot); };
   std::vector<std::uint32_t> parent(star.size());
@@ -119,19 +122,37 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, st
         if (std::binary_search(slots.begin(), slots.end(), star[uses[k].local])) groups.back().push_back(k - i);
     }
     if (!groups.empty()) pairs = core::pinched_pairs(around, pairs, groups);
+    // An untangled edge (or the pairing untangle() tries) has its own pairs.
+    const SlotPairs* fixed = query.trial && query.trial->first == uses[i].other ? query.trial : nullptr;
+    for (const SlotPairs& u : v.untangled)
+      if (!fixed && u.first == uses[i].other) fixed = &u;
+    if (fixed) {
+      auto position = [&](std::uint32_t slot) {
+        std::size_t k = i;
+        while (star[uses[k].local] != slot) ++k;
+        return k - i;
+      };
+      pairs.clear();
+      for (const auto& [a, b] : fixed->second) pairs.emplace_back(position(a), position(b));
+    }
     for (const auto& [x, y] : pairs) parent[find(uses[i + x].local)] = find(uses[i + y].local);
-    if (candidates && j - i >= 3) shared.push_back({i, around, std::move(pairs)});
+    if ((query.candidates || query.knots) && j - i >= 3) shared.push_back({i, around, std::move(pairs)});
     i = j;
   }
-  for (std::size_t n = 0; candidates && n < shared.size(); ++n) {
-    const Shared& e = shared[n];
+  for (const Shared& e : shared) {
     std::vector<std::uint32_t> fan;
     for (std::size_t k = 0; k < e.around.size(); ++k) fan.push_back(find(uses[e.first + k].local));
+    for (std::size_t k = 0; query.knots && e.around.size() <= core::kMaxUntangledTriangles && k < fan.size(); ++k)
+      if (std::count(fan.begin(), fan.end(), fan[k]) >= 3) {  // tangled needs this at both ends
+        query.knots->push_back(uses[e.first].other);
+        break;
+      }
+    if (!query.candidates) continue;
     for (const std::vector<std::size_t>& group : core::pinch_candidates(e.around, e.pairs, fan)) {
       Candidate c{uses[e.first].other, {}};
       for (std::size_t k : group) c.slots.push_back(star[uses[e.first + k].local]);
       std::sort(c.slots.begin(), c.slots.end());
-      candidates->push_back(std::move(c));
+      query.candidates->push_back(std::move(c));
     }
   }
   std::vector<std::uint32_t> fan(star.size());
@@ -148,7 +169,9 @@ void PatchWriter::retire(std::uint64_t id) {
   // the groups of the edge's triangles that are all of one of its fans (by triangle), and a group
   // both list is pinched. A vertex with a candidate whose other end has not retired waits for it.
   std::vector<Candidate> candidates;
-  const std::vector<std::uint32_t> fan = fans(id, v, &candidates);
+  std::vector<std::uint64_t> knots;
+  const std::vector<std::uint32_t> fan = fans(id, v, {&candidates, &knots, nullptr});
+  v.knots = std::move(knots);
   bool pinched = false;
   std::vector<std::uint64_t> ready;
   std::vector<std::uint64_t> neighbours;
@@ -184,8 +207,124 @@ void PatchWriter::retire(std::uint64_t id) {
   }
   std::sort(waited.begin(), waited.end());
   v.unanswered = static_cast<std::size_t>(std::unique(waited.begin(), waited.end()) - waited.begin());
-  if (v.unanswered == 0) write_fans(id, pinched ? fans(id, v, nullptr) : fan);
-  for (std::uint64_t r : ready) write_fans(r, fans(r, open_.at(r), nullptr));
+  if (v.unanswered == 0 && v.knots.empty()) {
+    write_fans(id, pinched ? fans(id, v) : fan);
+  } else {
+    unsettled_.push_back(id);  // like the neighbours made ready above, written by settle()
+  }
+}
+
+void PatchWriter::settle() {
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t n = 0; n < unsettled_.size(); ++n) {
+      const std::uint64_t id = unsettled_[n];
+      Open& v = open_.at(id);
+      if (v.unanswered > 0) continue;
+      v.knots.erase(std::remove_if(v.knots.begin(), v.knots.end(), [&](std::uint64_t other) { return untangle(id, other); }),
+                    v.knots.end());
+      if (!v.knots.empty()) continue;
+      write_fans(id, fans(id, v));
+      unsettled_[n--] = unsettled_.back();
+      unsettled_.pop_back();
+      progress = true;
+    }
+  }
+}
+
+std::vector<std::uint32_t> PatchWriter::edge_slots(const Open& v, std::uint64_t other) const {
+  std::vector<std::uint32_t> slots;
+  for (std::uint32_t slot : v.star) {
+    const auto& ids = waiting_[slot].ids;
+    if (std::find(ids.begin(), ids.end(), other) != ids.end()) slots.push_back(slot);
+  }
+  return slots;
+}
+
+bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
+  // b written already, or b retired and no fan there holds three of the edge's triangles: not
+  // tangled (b would have waited for a otherwise).
+  auto found = open_.find(b);
+  if (found == open_.end()) return true;
+  Open& ob = found->second;
+  if (!ob.retired || ob.unanswered > 0) return false;
+  if (std::find(ob.knots.begin(), ob.knots.end(), a) == ob.knots.end()) return true;
+  Open& oa = open_.at(a);
+  // The shared edges (three or more triangles) at either end, the knot among them, and the fans
+  // at their far ends: of a vertex written, the copy each triangle got; of a vertex retired, its
+  // fans now (its pinches decided); a vertex still to retire is waited for.
+  struct Edge {
+    std::uint64_t end, far;
+    std::vector<std::uint32_t> slots;
+  };
+  std::vector<Edge> near;
+  for (std::uint64_t end : {a, b}) {
+    const Open& o = end == a ? oa : ob;
+    std::vector<std::uint64_t> others;
+    for (std::uint32_t slot : o.star)
+      for (std::uint64_t w : waiting_[slot].ids)
+        if (w != end) others.push_back(w);
+    std::sort(others.begin(), others.end());
+    for (std::size_t i = 0, j; i < others.size(); i = j) {
+      for (j = i; j < others.size() && others[j] == others[i]; ++j) {}
+      if (j - i < 3 || (end == b && others[i] == a)) continue;
+      near.push_back({end, others[i], edge_slots(o, others[i])});
+    }
+  }
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> far_fans;  // of retired far ends
+  for (const Edge& e : near) {
+    if (e.far == a || e.far == b || far_fans.count(e.far)) continue;
+    auto w = open_.find(e.far);
+    if (w == open_.end()) continue;
+    if (!w->second.retired || w->second.unanswered > 0) return false;
+    far_fans[e.far] = fans(e.far, w->second);
+  }
+  auto fan_in = [&](const Open& o, const std::vector<std::uint32_t>& fan, std::uint32_t slot) {
+    return fan[std::find(o.star.begin(), o.star.end(), slot) - o.star.begin()];
+  };
+  // The tangled edges among them, a pairing assumed for the knot.
+  auto count = [&](const SlotPairs* at_a, const SlotPairs* at_b, bool knot_only) {
+    const std::vector<std::uint32_t> fa = fans(a, oa, {nullptr, nullptr, at_a});
+    const std::vector<std::uint32_t> fb = fans(b, ob, {nullptr, nullptr, at_b});
+    auto label = [&](std::uint64_t x, std::uint32_t slot) -> std::uint64_t {
+      if (x == a) return fan_in(oa, fa, slot);
+      if (x == b) return fan_in(ob, fb, slot);
+      auto w = far_fans.find(x);
+      if (w != far_fans.end()) return fan_in(open_.at(x), w->second, slot);
+      return waiting_[slot].out[corner_of(x, slot)];
+    };
+    std::size_t n = 0;
+    for (const Edge& e : near) {
+      if (knot_only && !(e.end == a && e.far == b)) continue;
+      std::vector<std::pair<std::uint64_t, std::uint64_t>> ends;
+      for (std::uint32_t slot : e.slots) ends.emplace_back(label(e.end, slot), label(e.far, slot));
+      n += core::passes_more_than_twice(std::move(ends));
+    }
+    return n;
+  };
+  ob.knots.erase(std::remove(ob.knots.begin(), ob.knots.end(), a), ob.knots.end());
+  if (count(nullptr, nullptr, true) == 0) return true;
+  const std::vector<std::uint32_t> slots = edge_slots(oa, b);
+  std::vector<core::EdgeTriangle> around;
+  for (std::uint32_t slot : slots) {
+    const Waiting& w = waiting_[slot];
+    const int k = corner_of(a, slot);
+    around.push_back({w.ids[(k + 1) % 3] == b, w.positions[w.ids[(k + 1) % 3] == b ? (k + 2) % 3 : (k + 1) % 3]});
+  }
+  std::size_t best = count(nullptr, nullptr, false);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> chosen;
+  for (const auto& pairs : core::orientable_pairings(around)) {
+    SlotPairs at_a{b, {}}, at_b{a, {}};
+    for (const auto& [x, y] : pairs) at_a.second.emplace_back(slots[x], slots[y]);
+    at_b.second = at_a.second;
+    const std::size_t n = count(&at_a, &at_b, false);
+    if (n < best) best = n, chosen = at_a.second;
+  }
+  if (chosen.empty()) return true;
+  oa.untangled.push_back({b, chosen});
+  ob.untangled.push_back({a, chosen});
+  ++untangled_edges_;
+  return true;
 }
 
 void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan) {
@@ -216,6 +355,7 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
 }
 
 void PatchWriter::finish() {
+  if (split_) settle();
   if (!open_.empty())
     throw core::InvalidInput(std::to_string(open_.size()) +
                              " vertices were announced and never retired (or wait for a neighbour that never was)");

@@ -20,7 +20,8 @@ namespace {
 
 using core::Mesh;
 using core::Vec3;
-using Key = std::array<std::array<double, 3>, 3>;
+using Vec3Key = std::array<double, 3>;
+using Key = std::array<Vec3Key, 3>;
 
 /// A triangle by its corner coordinates, rotated to start at the smallest (orientation kept).
 std::multiset<Key> triangle_set(const Mesh& m) {
@@ -33,6 +34,26 @@ std::multiset<Key> triangle_set(const Mesh& m) {
     }
     std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
     out.insert(k);
+  }
+  return out;
+}
+
+/// Each vertex by its position and the triangles around it (triangle_set's keys, sorted): two
+/// meshes split alike give the same.
+std::multiset<std::pair<Vec3Key, std::vector<Key>>> fans_of(const Mesh& m) {
+  std::vector<std::vector<Key>> around(m.vertices.size());
+  for (const core::Triangle& t : m.triangles) {
+    Mesh one;
+    one.vertices = m.vertices;
+    one.triangles = {t};
+    const Key k = *triangle_set(one).begin();
+    for (std::uint32_t v : t) around[v].push_back(k);
+  }
+  std::multiset<std::pair<Vec3Key, std::vector<Key>>> out;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    if (around[v].empty()) continue;
+    std::sort(around[v].begin(), around[v].end());
+    out.insert({{m.vertices[v].x, m.vertices[v].y, m.vertices[v].z}, around[v]});
   }
   return out;
 }
@@ -111,6 +132,25 @@ TEST(PatchWriter, SqueezedTubesOpenAsInCoreInEveryRetirementOrder) {
       EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u);
       EXPECT_EQ(q.boundary_edges, torn ? 3u : 0u);
     }
+  }
+}
+
+TEST(PatchWriter, TangledEdgeIsUntangledAsInCoreInEveryRetirementOrder) {
+  // Its two ends and the far ends of the shared edges at them must all have retired: whichever
+  // comes first waits.
+  const Mesh input = core::tangled_edge();
+  Mesh expected = input;
+  ASSERT_EQ(core::split_non_manifold(expected).untangled_edges, 1u);
+  const auto expected_fans = fans_of(expected);
+  std::vector<std::uint64_t> order(input.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 rng(11);
+  core::test::TempDir dir;
+  for (int round = 0; round < 12; ++round) {
+    std::shuffle(order.begin(), order.end(), rng);
+    const Mesh got = written(input, order, true, dir);
+    EXPECT_TRUE(fans_of(got) == expected_fans) << "round " << round;
+    EXPECT_EQ(core::evaluate_mesh(got).non_manifold_edges, 0u) << "round " << round;
   }
 }
 

@@ -37,36 +37,13 @@ struct Shared {
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
 };
 
-/// Every pairing of an edge's uses in which each pair joins a backward use with a forward one and
-/// as many uses as possible are paired, in lexicographic order.
-std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const std::vector<EdgeTriangle>& around) {
-  std::vector<std::size_t> backward, forward;
-  for (std::size_t k = 0; k < around.size(); ++k) (around[k].forward ? forward : backward).push_back(k);
-  const bool flip = backward.size() > forward.size();  // match the smaller side into the larger
-  const std::vector<std::size_t>& few = flip ? forward : backward;
-  std::vector<std::size_t> many = flip ? backward : forward;
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> out;
-  std::sort(many.begin(), many.end());
-  do {
-    std::vector<std::pair<std::size_t, std::size_t>> pairs;
-    for (std::size_t i = 0; i < few.size(); ++i)
-      pairs.emplace_back(flip ? many[i] : few[i], flip ? few[i] : many[i]);  // (backward, forward)
-    std::sort(pairs.begin(), pairs.end());
-    if (std::find(out.begin(), out.end(), pairs) == out.end()) out.push_back(pairs);
-  } while (std::next_permutation(many.begin(), many.end()));
-  return out;
-}
-
 /// An edge of three or more triangles is tangled when its pairs leave more than two of its
 /// triangles between the same fans of its ends: fan(t, v) names the fan of triangle t at vertex v.
 template <class Fan>
 bool tangled(const Shared& e, const Fan& fan) {
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> ends;
   for (std::uint32_t t : e.triangles) ends.emplace_back(fan(t, e.lo), fan(t, e.hi));
-  std::sort(ends.begin(), ends.end());
-  for (std::size_t a = 0; a + 2 < ends.size(); ++a)
-    if (ends[a] == ends[a + 2]) return true;
-  return false;
+  return passes_more_than_twice(std::move(ends));
 }
 
 /// The fans at vertex x of its triangles `star` (ascending), joined across each edge at x: a
@@ -113,16 +90,15 @@ std::vector<std::uint32_t> fans_around(const Mesh& m, std::uint32_t x, const std
 }
 
 /// A tangled edge's fans hold its sheets in a way no pinch describes (a fan at one end passes the
-/// edge three times, say). Each tangled edge of at most kMaxUntangled triangles takes, among the
-/// pairings of its triangles that keep the orientation (orientable_pairings), the first under
-/// which fewer of the shared edges at its ends are tangled, the fans at its ends recomputed
+/// edge three times, say). Each tangled edge of at most kMaxUntangledTriangles triangles takes,
+/// among the pairings of its triangles that keep the orientation (orientable_pairings), the first
+/// under which fewer of the shared edges at its ends are tangled, the fans at its ends recomputed
 /// (fans_around; `fan` gives the current fans elsewhere). Returns how many edges changed pairs.
-constexpr std::size_t kMaxUntangled = 6;
 template <class Fan>
 std::uint64_t untangle(const Mesh& m, std::vector<Shared>& shared, const Fan& fan) {
   std::vector<std::size_t> knots;
   for (std::size_t i = 0; i < shared.size(); ++i)
-    if (shared[i].around.size() <= kMaxUntangled && tangled(shared[i], fan)) knots.push_back(i);
+    if (shared[i].around.size() <= kMaxUntangledTriangles && tangled(shared[i], fan)) knots.push_back(i);
   if (knots.empty()) return 0;
   std::unordered_map<std::uint64_t, std::size_t> shared_at;
   for (std::size_t i = 0; i < shared.size(); ++i) shared_at[(std::uint64_t(shared[i].lo) << 32) | shared[i].hi] = i;
@@ -197,6 +173,42 @@ std::pair<bool, std::vector<std::pair<std::size_t, std::size_t>>> restricted_pin
 }
 
 }  // namespace
+
+std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const std::vector<EdgeTriangle>& around) {
+  // Enumerated over the triangles ranked by apex (then direction), and the smaller direction
+  // matched into the larger (on a tie, the direction of the first ranked), so that the order of
+  // `around` and the naming of the edge's ends do not change which pairing comes first.
+  std::vector<std::size_t> rank(around.size());
+  std::iota(rank.begin(), rank.end(), 0);
+  std::sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) {
+    const Vec3 &p = around[a].apex, &q = around[b].apex;
+    return std::tie(p.x, p.y, p.z, around[a].forward) < std::tie(q.x, q.y, q.z, around[b].forward);
+  });
+  std::vector<std::size_t> one, other;  // positions in `rank`, ascending
+  for (std::size_t r = 0; r < rank.size(); ++r)
+    (around[rank[r]].forward == around[rank[0]].forward ? one : other).push_back(r);
+  const bool one_is_few = one.size() <= other.size();
+  const std::vector<std::size_t>& few = one_is_few ? one : other;
+  std::vector<std::size_t> many = one_is_few ? other : one;
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> out;
+  do {
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t i = 0; i < few.size(); ++i) {
+      const std::size_t a = rank[few[i]], b = rank[many[i]];
+      pairs.emplace_back(around[a].forward ? b : a, around[a].forward ? a : b);  // (backward, forward)
+    }
+    std::sort(pairs.begin(), pairs.end());
+    if (std::find(out.begin(), out.end(), pairs) == out.end()) out.push_back(pairs);
+  } while (std::next_permutation(many.begin(), many.end()));
+  return out;
+}
+
+bool passes_more_than_twice(std::vector<std::pair<std::uint64_t, std::uint64_t>> ends) {
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t a = 0; a + 2 < ends.size(); ++a)
+    if (ends[a] == ends[a + 2]) return true;
+  return false;
+}
 
 std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a, const Vec3& b,
                                                                   const std::vector<EdgeTriangle>& around) {

@@ -162,27 +162,9 @@ TEST(ManifoldSplit, InconsistentNeighboursAreCut) {
 }
 
 TEST(ManifoldSplit, AnEdgeWhoseFanPassesItThreeTimesIsUntangled) {
-  // Six triangles on one edge, from a 1M scan of mech-holes-shark with 0.2% noise (`--open`): the
-  // triangles around the edge's two ends, as the split received them. At vertex 12 one fan holds
-  // all six, at vertex 11 they fall into fans of four and two: no pinch, and paired by angle
-  // (continuing_pairs) the edge keeps four triangles. Paired another way, the fans at both ends
-  // pass it at most twice.
-  Mesh m;
-  m.vertices = {
-      {0.17219865685610336, 0.096799235868399433, -0.29565086145969394},
-      {0.17718709674238592, 0.098197933367067863, -0.30136459733356341},
-      {0.17809946761897219, 0.10021555606006928, -0.289694922236863},
-      {0.175267527056952, 0.10025567084640333, -0.29289591644071045},
-      {0.17797241796124091, 0.095445804862828734, -0.29952032691781616},
-      {0.180196066072769, 0.096685896126177756, -0.29635014397687953},
-      {0.17308432410476915, 0.095920117142776234, -0.29532508427159088},
-      {0.17902122414943494, 0.10061969754764546, -0.29601351434607048},
-      {0.17873041721812927, 0.091954191875358124, -0.29243602130531687},
-      {0.17227865042719664, 0.094385795949500972, -0.29596783609841149},
-      {0.17565355801274868, 0.10059458914975275, -0.29407938146489288},
-      {0.17518241291591946, 0.095610229742437533, -0.29517623285192457},
-      {0.17671627092070785, 0.097867114649390921, -0.29499195206764828}};
-  m.triangles = {{6, 0, 12}, {11, 6, 12}, {12, 0, 11}, {11, 0, 1}, {12, 1, 4}, {12, 4, 11}, {1, 12, 11}, {9, 6, 11}, {11, 4, 9}, {12, 8, 11}, {5, 11, 8}, {5, 12, 11}, {8, 12, 2}, {12, 7, 10}, {12, 10, 3}, {12, 3, 2}, {12, 5, 7}};
+  // No pinch, and paired by angle (continuing_pairs) the edge keeps four triangles between the
+  // same fans; paired another way, the fans at both ends pass it at most twice.
+  Mesh m = tangled_edge();
   const Mesh before = m;
   ASSERT_EQ(evaluate_mesh(m).non_manifold_edges, 1u);
   const SplitCounts c = split_non_manifold(m);

@@ -35,6 +35,7 @@ struct FileStreamStats {
   std::uint64_t patches = 0;
   std::uint64_t max_open_vertices = 0;  // announced, not yet retired: the writer's map
   std::uint64_t split_vertices = 0;     // copies made by the manifold split (default mode)
+  std::uint64_t untangled_edges = 0;    // edges the split paired another way (core::split_non_manifold)
   std::uint64_t sorted_runs = 0;  // 0: the file was already sorted
   std::uint64_t points_dropped = 0;  // by --min-spacing
   double first_pass_seconds = 0;

@@ -7,6 +7,8 @@
 // retires, exactly as core::split_non_manifold would split the whole mesh (all the triangles of
 // a vertex, and so of its edges, have arrived by then), and a triangle is written once its three
 // vertices have retired. Each fan vertex gets the normal of its fan (core/surface_normals.hpp).
+// The rules that need more than one vertex's triangles wait for them: a pinched edge for its
+// other end, a tangled edge for its other end and the far ends of the shared edges at both.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -41,6 +43,8 @@ class PatchWriter {
   std::uint64_t triangles() const { return writer_.triangles(); }
   /// Split mode: vertex copies made for second and later fans.
   std::uint64_t added_vertices() const { return added_vertices_; }
+  /// Split mode: edges paired another way to untangle them (core::split_non_manifold).
+  std::uint64_t untangled_edges() const { return untangled_edges_; }
 
  private:
   /// A triangle waiting for its vertices' fans (split mode).
@@ -54,6 +58,8 @@ class PatchWriter {
     std::uint64_t other;  // the edge's other end
     std::vector<std::uint32_t> slots;
   };
+  /// Pairs of an edge's triangles (slots) that continue each other, by the edge's other end.
+  using SlotPairs = std::pair<std::uint64_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>>;
   struct Open {
     core::Vec3 position;
     std::vector<std::uint32_t> star;  // slots in waiting_ of its triangles
@@ -63,6 +69,17 @@ class PatchWriter {
     std::size_t unanswered = 0;         // the distinct other ends among them
     /// The pinched groups (slots, ascending) of its edges, by other end.
     std::vector<std::pair<std::uint64_t, std::vector<std::uint32_t>>> pinched;
+    /// The other ends of its edges that may be tangled (some fan here holds three or more of
+    /// their triangles), not decided yet.
+    std::vector<std::uint64_t> knots;
+    /// The pairs of its untangled edges, which replace the rules' pairs there.
+    std::vector<SlotPairs> untangled;
+  };
+  /// What fans() also finds or assumes.
+  struct FanQuery {
+    std::vector<Candidate>* candidates = nullptr;  // pinch candidates at this end
+    std::vector<std::uint64_t>* knots = nullptr;   // other ends of edges that may be tangled
+    const SlotPairs* trial = nullptr;              // pairs to assume for one edge
   };
   void take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where);
   void retire(std::uint64_t id);
@@ -72,7 +89,16 @@ class PatchWriter {
   /// them, v's pinched groups included; lists in `candidates` the groups core::pinch_candidates
   /// finds at this end. Candidates are asked for when v retires, before any group of its edges
   /// is pinched (that needs both ends retired), so they come from the plain pairs as in-core.
-  std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v, std::vector<Candidate>* candidates) const;
+  std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v, const FanQuery& query) const;
+  std::vector<std::uint32_t> fans(std::uint64_t id, const Open& v) const;
+  /// Decides every knot it can (its ends and the far ends of the shared edges at them retired,
+  /// their pinches decided) and writes the retired vertices left with nothing to wait for.
+  void settle();
+  /// Decides knot (a, b) as core::split_non_manifold does; false while something it needs to
+  /// know has not retired.
+  bool untangle(std::uint64_t a, std::uint64_t b);
+  /// The slots of v's triangles on the edge to `other`.
+  std::vector<std::uint32_t> edge_slots(const Open& v, std::uint64_t other) const;
   /// Writes vertex id once per fan (`fan`, from fans()) and the triangles this completes.
   void write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan);
 
@@ -82,7 +108,8 @@ class PatchWriter {
   std::unordered_map<std::uint64_t, Open> open_;            // split
   std::vector<Waiting> waiting_;
   std::vector<std::uint32_t> free_slots_;
-  std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0;
+  std::vector<std::uint64_t> unsettled_;  // retired, not written: waiting for pinches or knots
+  std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0, untangled_edges_ = 0;
 };
 
 }  // namespace convect::streaming
