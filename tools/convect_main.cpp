@@ -118,6 +118,8 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
     << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"
+    << "  \"peak_band\": {\"evictable\": " << s.engine.peak_evictable << ", \"unretired\": " << s.engine.peak_unretired
+    << "},\n"
     << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"
     << "  \"rho_searches\": {\"window\": " << s.engine.rho_window_answers << ", \"walks\": " << s.engine.rho_walks
     << ", \"kept_distances\": " << s.engine.rho_distances_kept << "},\n"

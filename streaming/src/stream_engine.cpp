@@ -953,7 +953,11 @@ void StreamEngine::State::retire() {
   }
   recheck.clear();
   if (holding()) take_sheets(false);
-  stats.peak_vertices = std::max<std::uint64_t>(stats.peak_vertices, dt.number_of_vertices());
+  if (dt.number_of_vertices() > stats.peak_vertices) {
+    stats.peak_vertices = dt.number_of_vertices();
+    stats.peak_evictable = to_evict.size();
+    stats.peak_unretired = dt.number_of_vertices() - scaffold_alive - (stats.retired_vertices - stats.evicted_vertices);
+  }
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
 }
 

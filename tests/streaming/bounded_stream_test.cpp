@@ -115,6 +115,15 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   // Measured 740 of 6,000 held at the peak; 1,657 while an eviction's fillers next to swept
   // cells kept their vertices from going.
   EXPECT_LT(bounded.stats.peak_vertices, points.size() / 5);
+  // The peak's parts: done and waiting for the rebuild, still to retire, and the rest (retired
+  // samples whose cells are not all done, scaffolding not done): measured 344 and 355 of 740.
+  // The exact regime's peak is samples still to retire (5,703 of 6,000, the other 297 waiting
+  // for the rebuild).
+  EXPECT_GT(bounded.stats.peak_evictable, 0u);
+  EXPECT_GT(bounded.stats.peak_unretired, 0u);
+  EXPECT_LE(bounded.stats.peak_evictable + bounded.stats.peak_unretired, bounded.stats.peak_vertices);
+  EXPECT_EQ(exact.stats.peak_evictable + exact.stats.peak_unretired, exact.stats.peak_vertices);
+  EXPECT_GT(exact.stats.peak_unretired, points.size() * 9 / 10);
   EXPECT_EQ(exact.stats.forced_seals + exact.stats.forced_decisions + exact.stats.scaffold_inserted, 0u);
   expect_closed_manifold(bounded, 2);
   EXPECT_LE(differing(bounded.triangles, exact.triangles), exact.triangles.size() / 1000);

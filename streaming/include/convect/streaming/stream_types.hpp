@@ -96,6 +96,11 @@ struct StreamStats {
   std::uint64_t rho_window_answers = 0;  // rho searches the window of the last slices answered
   std::uint64_t rho_walks = 0;           // rho searches that walked the triangulation
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
+  /// At that peak: the vertices (scaffolding too) whose cells are all done, waiting for the next
+  /// eviction rebuild (it waits until they number half of those that stay), and the samples
+  /// still to retire.
+  std::uint64_t peak_evictable = 0;
+  std::uint64_t peak_unretired = 0;
   std::uint64_t memory_bytes = 0;        // estimated: the triangulation's storage and the queues
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
   /// Emission lag of the triangles so far: the slices from the one that brought a triangle's
