@@ -24,31 +24,28 @@ using Vec3Key = std::array<double, 3>;
 using Key = std::array<Vec3Key, 3>;
 
 /// A triangle by its corner coordinates, rotated to start at the smallest (orientation kept).
+Key key_of(const Mesh& m, const core::Triangle& t) {
+  Key k;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3& v = m.vertices[t[i]];
+    k[i] = {v.x, v.y, v.z};
+  }
+  std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+  return k;
+}
+
 std::multiset<Key> triangle_set(const Mesh& m) {
   std::multiset<Key> out;
-  for (const core::Triangle& t : m.triangles) {
-    Key k;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3& v = m.vertices[t[i]];
-      k[i] = {v.x, v.y, v.z};
-    }
-    std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
-    out.insert(k);
-  }
+  for (const core::Triangle& t : m.triangles) out.insert(key_of(m, t));
   return out;
 }
 
-/// Each vertex by its position and the triangles around it (triangle_set's keys, sorted): two
-/// meshes split alike give the same.
+/// Each vertex by its position and the triangles around it (by key_of, sorted): two meshes split
+/// alike give the same.
 std::multiset<std::pair<Vec3Key, std::vector<Key>>> fans_of(const Mesh& m) {
   std::vector<std::vector<Key>> around(m.vertices.size());
-  for (const core::Triangle& t : m.triangles) {
-    Mesh one;
-    one.vertices = m.vertices;
-    one.triangles = {t};
-    const Key k = *triangle_set(one).begin();
-    for (std::uint32_t v : t) around[v].push_back(k);
-  }
+  for (const core::Triangle& t : m.triangles)
+    for (std::uint32_t v : t) around[v].push_back(key_of(m, t));
   std::multiset<std::pair<Vec3Key, std::vector<Key>>> out;
   for (std::size_t v = 0; v < m.vertices.size(); ++v) {
     if (around[v].empty()) continue;
@@ -81,6 +78,25 @@ Mesh written(const Mesh& m, const std::vector<std::uint64_t>& order, bool split,
   return core::read_mesh(path);
 }
 
+/// `input` written in split mode in `rounds` random retirement orders (seeded): each output,
+/// with its round, to `check`, after checking that it is split as core::split_non_manifold
+/// splits the whole mesh (`expected`).
+template <class Check>
+void in_random_retirement_orders(const Mesh& input, const Mesh& expected, unsigned seed, int rounds,
+                                 const Check& check) {
+  const auto expected_fans = fans_of(expected);
+  std::vector<std::uint64_t> order(input.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 rng(seed);
+  core::test::TempDir dir;
+  for (int round = 0; round < rounds; ++round) {
+    std::shuffle(order.begin(), order.end(), rng);
+    const Mesh got = written(input, order, true, dir);
+    EXPECT_TRUE(fans_of(got) == expected_fans) << "round " << round;
+    check(got, round);
+  }
+}
+
 /// Two tetrahedra sharing an edge and a third touching them at a vertex: non-manifold at an
 /// edge and at a vertex.
 Mesh touching_solids() {
@@ -97,20 +113,13 @@ TEST(PatchWriter, SplitEqualsTheWholeMeshSplitInEveryRetirementOrder) {
   Mesh expected = input;
   core::split_non_manifold(expected);
   ASSERT_GT(expected.vertices.size(), input.vertices.size());
-  std::vector<std::uint64_t> order(input.vertices.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::mt19937 rng(5);
-  core::test::TempDir dir;
-  for (int round = 0; round < 6; ++round) {
-    std::shuffle(order.begin(), order.end(), rng);
-    Mesh got = written(input, order, true, dir);
-    EXPECT_TRUE(triangle_set(got) == triangle_set(expected)) << "round " << round;
+  in_random_retirement_orders(input, expected, 5, 6, [&](const Mesh& got, int round) {
     const core::MeshQuality q = core::evaluate_mesh(got);
-    EXPECT_EQ(got.vertices.size(), q.vertices);  // no unused vertex written
+    EXPECT_EQ(got.vertices.size(), q.vertices) << "round " << round;  // no unused vertex written
     EXPECT_EQ(q.vertices, expected.vertices.size() - 3);  // the unused glued-away corners
     EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u);
     EXPECT_EQ(q.components, 3u);
-  }
+  });
 }
 
 TEST(PatchWriter, SqueezedTubesOpenAsInCoreInEveryRetirementOrder) {
@@ -120,18 +129,11 @@ TEST(PatchWriter, SqueezedTubesOpenAsInCoreInEveryRetirementOrder) {
     const Mesh input = kind == 2 ? core::pinched_torus_and_tetrahedron() : core::pinched_torus(torn);
     Mesh expected = input;
     ASSERT_EQ(core::split_non_manifold(expected).pinched_edges, 1u);
-    std::vector<std::uint64_t> order(input.vertices.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::mt19937 rng(7);
-    core::test::TempDir dir;
-    for (int round = 0; round < 8; ++round) {
-      std::shuffle(order.begin(), order.end(), rng);
-      const Mesh got = written(input, order, true, dir);
-      EXPECT_TRUE(triangle_set(got) == triangle_set(expected)) << "mesh " << kind << ", round " << round;
+    in_random_retirement_orders(input, expected, 7, 8, [&](const Mesh& got, int round) {
       const core::MeshQuality q = core::evaluate_mesh(got);
-      EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u);
+      EXPECT_EQ(q.non_manifold_edges + q.non_manifold_vertices, 0u) << "mesh " << kind << ", round " << round;
       EXPECT_EQ(q.boundary_edges, torn ? 3u : 0u);
-    }
+    });
   }
 }
 
@@ -141,17 +143,9 @@ TEST(PatchWriter, TangledEdgeIsUntangledAsInCoreInEveryRetirementOrder) {
   const Mesh input = core::tangled_edge();
   Mesh expected = input;
   ASSERT_EQ(core::split_non_manifold(expected).untangled_edges, 1u);
-  const auto expected_fans = fans_of(expected);
-  std::vector<std::uint64_t> order(input.vertices.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::mt19937 rng(11);
-  core::test::TempDir dir;
-  for (int round = 0; round < 12; ++round) {
-    std::shuffle(order.begin(), order.end(), rng);
-    const Mesh got = written(input, order, true, dir);
-    EXPECT_TRUE(fans_of(got) == expected_fans) << "round " << round;
+  in_random_retirement_orders(input, expected, 11, 12, [&](const Mesh& got, int round) {
     EXPECT_EQ(core::evaluate_mesh(got).non_manifold_edges, 0u) << "round " << round;
-  }
+  });
 }
 
 TEST(PatchWriter, SplitWritesTheInCoreNormals) {
