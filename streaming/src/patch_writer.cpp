@@ -127,9 +127,9 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, co
     for (const SlotPairs& u : v.untangled)
       if (!fixed && u.first == uses[i].other) fixed = &u;
     if (fixed) {
-      auto position = [&](std::uint32_t slot) {
+      auto position = [&](std::uint32_t slot) {  // the slots are this edge's (edge_slots)
         std::size_t k = i;
-        while (star[uses[k].local] != slot) ++k;
+        while (k + 1 < j && star[uses[k].local] != slot) ++k;
         return k - i;
       };
       pairs.clear();
