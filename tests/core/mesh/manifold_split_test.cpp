@@ -2,6 +2,9 @@
 // vertex come apart, a manifold mesh is left alone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/mesh_quality.hpp"
 #include "core/mesh/test_meshes.hpp"
@@ -174,6 +177,30 @@ TEST(ManifoldSplit, AnEdgeWhoseFanPassesItThreeTimesIsUntangled) {
   ASSERT_EQ(m.triangles.size(), before.triangles.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t)  // the same corners, in the same order
     for (int k = 0; k < 3; ++k) EXPECT_EQ(m.vertices[m.triangles[t][k]], before.vertices[before.triangles[t][k]]);
+}
+
+TEST(ManifoldSplit, PairingsComeInAnOrderSetByTheApexes) {
+  // Six triangles around an edge, three each way: 6 pairings. Listed in another order, or seen
+  // from the other end (every direction reversed), the same pairings come in the same order.
+  std::vector<EdgeTriangle> around;
+  for (int k = 0; k < 6; ++k) around.push_back({k % 2 == 0, {std::cos(k * 1.1), std::sin(k * 1.1), 0.1 * k}});
+  auto named = [](const std::vector<EdgeTriangle>& a, const std::vector<std::vector<std::pair<std::size_t, std::size_t>>>& pairings) {
+    std::vector<std::vector<std::pair<double, double>>> out;  // each pair by its two apexes' x
+    for (const auto& pairs : pairings) {
+      out.emplace_back();
+      for (const auto& [x, y] : pairs) out.back().emplace_back(std::minmax(a[x].apex.x, a[y].apex.x));
+      std::sort(out.back().begin(), out.back().end());
+    }
+    return out;
+  };
+  const auto first = named(around, orientable_pairings(around));
+  ASSERT_EQ(first.size(), 6u);
+  std::vector<EdgeTriangle> shuffled = {around[3], around[0], around[5], around[1], around[4], around[2]};
+  EXPECT_EQ(named(shuffled, orientable_pairings(shuffled)), first);
+  for (EdgeTriangle& t : shuffled) t.forward = !t.forward;
+  EXPECT_EQ(named(shuffled, orientable_pairings(shuffled)), first);
+  for (const auto& pairs : orientable_pairings(around))
+    for (const auto& [backward, forward] : pairs) EXPECT_TRUE(!around[backward].forward && around[forward].forward);
 }
 
 }  // namespace
