@@ -127,7 +127,7 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, co
     for (const SlotPairs& u : v.untangled)
       if (!fixed && u.first == uses[i].other) fixed = &u;
     if (fixed) {
-      auto position = [&](std::uint32_t slot) {  // the slots are this edge's (edge_slots)
+      auto position = [&](std::uint32_t slot) {  // the slots are this edge's (untangle())
         std::size_t k = i;
         while (k + 1 < j && star[uses[k].local] != slot) ++k;
         return k - i;
@@ -173,7 +173,6 @@ void PatchWriter::retire(std::uint64_t id) {
   const std::vector<std::uint32_t> fan = fans(id, v, {&candidates, &knots, nullptr});
   v.knots = std::move(knots);
   bool pinched = false;
-  std::vector<std::uint64_t> ready;
   std::vector<std::uint64_t> neighbours;
   for (std::uint32_t slot : v.star)
     for (std::uint64_t other : waiting_[slot].ids)
@@ -195,7 +194,7 @@ void PatchWriter::retire(std::uint64_t id) {
       pinched = true;
     }
     theirs.erase(answered, theirs.end());
-    if (--o->second.unanswered == 0) ready.push_back(other);
+    --o->second.unanswered;  // at 0, settle() writes it
   }
   v.candidates.clear();
   std::vector<std::uint64_t> waited;
@@ -210,7 +209,7 @@ void PatchWriter::retire(std::uint64_t id) {
   if (v.unanswered == 0 && v.knots.empty()) {
     write_fans(id, pinched ? fans(id, v) : fan);
   } else {
-    unsettled_.push_back(id);  // like the neighbours made ready above, written by settle()
+    unsettled_.push_back(id);  // written by settle()
   }
 }
 
@@ -232,15 +231,6 @@ void PatchWriter::settle() {
   }
 }
 
-std::vector<std::uint32_t> PatchWriter::edge_slots(const Open& v, std::uint64_t other) const {
-  std::vector<std::uint32_t> slots;
-  for (std::uint32_t slot : v.star) {
-    const auto& ids = waiting_[slot].ids;
-    if (std::find(ids.begin(), ids.end(), other) != ids.end()) slots.push_back(slot);
-  }
-  return slots;
-}
-
 bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
   // b written already, or b retired and no fan there holds three of the edge's triangles: not
   // tangled (b would have waited for a otherwise).
@@ -259,16 +249,17 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
   };
   std::vector<Edge> near;
   for (std::uint64_t end : {a, b}) {
-    const Open& o = end == a ? oa : ob;
-    std::vector<std::uint64_t> others;
-    for (std::uint32_t slot : o.star)
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> uses;  // other end, slot
+    for (std::uint32_t slot : (end == a ? oa : ob).star)
       for (std::uint64_t w : waiting_[slot].ids)
-        if (w != end) others.push_back(w);
-    std::sort(others.begin(), others.end());
-    for (std::size_t i = 0, j; i < others.size(); i = j) {
-      for (j = i; j < others.size() && others[j] == others[i]; ++j) {}
-      if (j - i < 3 || (end == b && others[i] == a)) continue;
-      near.push_back({end, others[i], edge_slots(o, others[i])});
+        if (w != end) uses.emplace_back(w, slot);
+    std::sort(uses.begin(), uses.end());
+    for (std::size_t i = 0, j; i < uses.size(); i = j) {
+      for (j = i; j < uses.size() && uses[j].first == uses[i].first; ++j) {}
+      if (j - i < 3 || (end == b && uses[i].first == a)) continue;
+      Edge e{end, uses[i].first, {}};
+      for (std::size_t k = i; k < j; ++k) e.slots.push_back(uses[k].second);
+      near.push_back(std::move(e));
     }
   }
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> far_fans;  // of retired far ends
@@ -304,7 +295,8 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
   };
   ob.knots.erase(std::remove(ob.knots.begin(), ob.knots.end(), a), ob.knots.end());
   if (count(nullptr, nullptr, true) == 0) return true;
-  const std::vector<std::uint32_t> slots = edge_slots(oa, b);
+  const std::vector<std::uint32_t>& slots =
+      std::find_if(near.begin(), near.end(), [&](const Edge& e) { return e.end == a && e.far == b; })->slots;
   std::vector<core::EdgeTriangle> around;
   for (std::uint32_t slot : slots) {
     const Waiting& w = waiting_[slot];

@@ -97,8 +97,6 @@ class PatchWriter {
   /// Decides knot (a, b) as core::split_non_manifold does; false while something it needs to
   /// know has not retired.
   bool untangle(std::uint64_t a, std::uint64_t b);
-  /// The slots of v's triangles on the edge to `other`.
-  std::vector<std::uint32_t> edge_slots(const Open& v, std::uint64_t other) const;
   /// Writes vertex id once per fan (`fan`, from fans()) and the triangles this completes.
   void write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan);
 
