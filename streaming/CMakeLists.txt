@@ -5,6 +5,7 @@ add_library(convect_streaming STATIC
   src/hole_refill.cpp
   src/scaffolding.cpp
   src/streaming_density.cpp
+  src/nested_candidates.cpp
   src/held_sheets.cpp
   src/stream_engine.cpp
   src/slice_source.cpp

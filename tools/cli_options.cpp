@@ -15,7 +15,7 @@ INPUT   points: .ply (ascii or binary), .xyz/.pts/.txt (3 or 6 columns), .off, .
 OUTPUT  mesh: .ply (binary, default), .off, .obj; the file appears only when complete
 
 flags:
-)" + reconstruction_flags_help() + R"(  --nested              default surface, in-core: run SHRINK again on the points it left
+)" + reconstruction_flags_help() + R"(  --nested              default surface: run SHRINK again on the points it left
                         unreached, so that surfaces nested inside the first one are found too
                         (two concentric spheres give two surfaces, the inner one facing the
                         cavity); off by default: it also closes the pockets the first pass
@@ -80,7 +80,6 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.min_spacing > 0 && !o.stream) throw UsageError("--min-spacing needs --stream");
   if (!o.refine && (!o.stream || o.max_lag == 0))
     throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");
-  if (o.nested && o.stream) throw UsageError("--nested is in-core only for now (it cannot be used with --stream)");
   if (o.nested && o.mode == core::SurfaceMode::raw) throw UsageError("--nested applies to the default surface, not to --raw");
   if (o.plug_tunnels && o.stream) throw UsageError("--plug-tunnels is in-core only for now (it cannot be used with --stream)");
   if (o.plug_tunnels && (o.mode == core::SurfaceMode::raw || o.open))

@@ -13,6 +13,7 @@
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/mesh_topology.hpp"
+#include "convect/core/nested_passes.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "convect/streaming/file_stream.hpp"
@@ -106,6 +107,8 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"points_read\": " << s.engine.points + s.points_dropped << ",\n"
     << "  \"points_dropped\": " << s.points_dropped << ",\n"
     << "  \"duplicates_merged\": " << s.engine.duplicates_merged << ",\n"
+    << "  \"nested_passes\": " << s.engine.nested_passes << ",\n"
+    << "  \"nested_points\": " << s.engine.nested_points << ",\n"
     << "  \"slices\": " << s.engine.slices << ",\n"
     << "  \"patches\": " << s.patches << ",\n"
     << "  \"vertices\": " << s.engine.vertices << ",\n"
@@ -165,6 +168,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
   so.stream.refine = o.refine;
+  if (o.nested) so.stream.nested_passes = core::kMaxNestedPasses;
   const streaming::FileStreamStats s = streaming::stream_file(
       so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort
       [&](const streaming::SliceProgress& p) {

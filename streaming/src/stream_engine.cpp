@@ -13,6 +13,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "convect/core/bubbles.hpp"
 #include "convect/core/convection.hpp"
@@ -23,6 +24,7 @@
 #include "future_region.hpp"
 #include "held_sheets.hpp"
 #include "hole_refill.hpp"
+#include "nested_candidates.hpp"
 #include "scaffolding.hpp"
 #include "streaming_density.hpp"
 #include "convect/core/stopwatch.hpp"
@@ -47,6 +49,7 @@ constexpr std::uint8_t kQueued = 4;     // listed in `recheck`
 constexpr std::uint8_t kEvicting = 8;   // listed in `to_evict`
 constexpr std::uint8_t kCorner = 16;    // a scaffolding corner of the box: stays to the end
 constexpr std::uint8_t kRemoving = 32;  // scratch: scaffolding removed together (remove_scaffold_above)
+constexpr std::uint8_t kNestedWait = 64;  // retired unreached, waiting in `nested_candidates` (kept from eviction)
 
 double coord(const core::Vec3& v, Axis a) { return a == Axis::x ? v.x : a == Axis::y ? v.y : v.z; }
 
@@ -76,6 +79,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
         future(o.bounds, o.axis),
         density(dt, o.pocket_k, future, o.axis),
         waiting(coord(o.bounds.min, o.axis), coord(o.bounds.max, o.axis)),
+        nested_candidates(dt, o.pocket_k, future),
         scaffold_box(scaffolding_box(o.bounds)) {}
 
   void validate(const std::vector<core::Vec3>& points, double next_lower_bound,
@@ -102,6 +106,8 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void spread_recent(std::size_t from, const std::optional<double>& horizon_at, std::vector<Cell_handle>& blocked);
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
+  /// Lists v in `to_evict` when evicting and every cell around it (in `scratch`) is dead.
+  void evict_if_dead(Vertex_handle v);
   /// True when cell c, around v, keeps v from retiring.
   bool blocks_retirement(Cell_handle c, Vertex_handle v) const;
   bool decided(Cell_handle c, int i) const;
@@ -121,11 +127,17 @@ struct StreamEngine::State final : core::ConvectionObserver {
   void after_collapse(const core::HalfFacet& h) override { touch_facet(h); }
   void after_open(const core::HalfFacet& h) override { touch_facet(h); }
   Patch take_patch();
+  /// Nested passes: the status of a sample for NestedCandidates, the samples it decided handed
+  /// on, and the next pass fed them (with `last`, fed and finished), its patch joined to ours.
+  NestedCandidates::Status nested_status(Vertex_handle v);
+  void decide_nested();
+  void feed_nested(bool last);
 
   /// With the density rule on, the vertices that stay keep their distances to the evicted ones
   /// they may still need (StreamingDensity::keep_leaving_neighbours).
   bool evicting() const { return options.evict || bounded(); }
   bool bounded() const { return options.max_lag > 0; }
+  bool nesting() const { return options.mode == core::SurfaceMode::surface && options.nested_passes > 0; }
   /// The default surface and `--open`: thin facets are held until their sheet is complete
   /// (held_sheets.hpp).
   bool holding() const {
@@ -156,6 +168,16 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::vector<Cell_handle> scratch;
   std::vector<Cell_handle> region;  // the cells of one region classify_region searched
   HeldSheets held;
+  // Nested passes.
+  NestedCandidates nested_candidates;
+  std::unique_ptr<StreamEngine> nested;     // the next pass, once a point was handed on
+  bool nested_pass = false;                 // this stream is a nested pass: too few points is no error
+  std::vector<core::Vec3> nested_points;    // decided, not yet fed to the next pass
+  std::vector<std::uint32_t> nested_ids;
+  double nested_bound = -std::numeric_limits<double>::infinity();  // the last promise to the next pass
+  /// By id, the slice that brought each point handed on and not yet retired by the next pass:
+  /// the emission lag of its triangles counts from there.
+  std::unordered_map<std::uint64_t, std::uint32_t> nested_arrival;
   /// Emitted triangles by emission lag: lags[k] triangles came k slices after their newest vertex.
   std::vector<std::uint64_t> lags;
   /// Final cells in the triangulation, those left by evictions included.
@@ -234,7 +256,10 @@ void StreamEngine::State::advance() {
   });
   timed(t.refinement, [&] { refine(); });
   timed(t.sealing, [&] { seal(); });
-  timed(t.retirement, [&] { retire(); });
+  timed(t.retirement, [&] {
+    retire();
+    if (nesting()) decide_nested();
+  });
   timed(t.eviction, [&] { evict(); });
 }
 
@@ -874,8 +899,9 @@ void StreamEngine::State::rebuild_without_evicted() {
     to_evict.clear();
     return;
   }
-  if (options.pocket_ratio > 0)
-    density.keep_leaving_neighbours([](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; });
+  auto leaving = [](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; };
+  if (options.pocket_ratio > 0) density.keep_leaving_neighbours(leaving);
+  if (nesting()) nested_candidates.keep_leaving_neighbours(leaving, [&](Vertex_handle v) { return nested_status(v); });
   // The cells that lists name, by ticket, to find again. seal() may not have pruned `unsealed`
   // since cells in it were swept (and may go now). A half-facet waiting for a rho may have
   // opened from its other side since (a collapse): its cell may be dead now, and shrink() would
@@ -917,8 +943,20 @@ void StreamEngine::State::rebuild_without_evicted() {
     Cell_handle c = archive.named(ticket);
     return core::HalfFacet{c, c->index(archive.vertex(opposite))};
   });
-  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+  nested_candidates.forget_handles();
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
     if (v->info().scaffold && !(v->info().flags & kCorner)) refinement.push_back(v);
+    if (v->info().flags & kNestedWait) nested_candidates.add(v);
+  }
+}
+
+void StreamEngine::State::evict_if_dead(Vertex_handle v) {
+  std::uint8_t& f = v->info().flags;
+  if (evicting() && !(f & (kEvicting | kNestedWait)) &&
+      std::all_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return dead(c); })) {
+    f |= kEvicting;
+    to_evict.push_back(v);
+  }
 }
 
 void StreamEngine::State::retire() {
@@ -926,7 +964,7 @@ void StreamEngine::State::retire() {
   // star, any cell around it will do): most vertices are looked at again while that cell still
   // stops them, which the cell alone then tells.
   for (Vertex_handle v : recheck) {
-    std::uint8_t& f = v->info().flags;
+      std::uint8_t& f = v->info().flags;
     f &= ~kQueued;
     const bool retiring = !v->info().scaffold && !(f & kRetired);
     if (retiring && blocks_retirement(v->cell(), v)) continue;
@@ -940,16 +978,15 @@ void StreamEngine::State::retire() {
       }
       f |= kRetired;
       ++stats.retired_vertices;
+      if (nesting() && std::none_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return convection->swept(c); })) {
+        f |= kNestedWait;
+        nested_candidates.add(v);
+      }
       if (holding()) held.retired(v->info().id);
       // While held facets use it, HeldSheets sends its retirement after them.
       if ((f & kAnnounced) && !(holding() && held.holds(v->info().id))) patch.retired.push_back(v->info().id);
     }
-    // Evictable: every cell around v is dead.
-    if (evicting() && !(f & kEvicting) &&
-        std::all_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return dead(c); })) {
-      f |= kEvicting;
-      to_evict.push_back(v);
-    }
+    evict_if_dead(v);
   }
   recheck.clear();
   if (holding()) take_sheets(false);
@@ -959,6 +996,75 @@ void StreamEngine::State::retire() {
     stats.peak_unretired = dt.number_of_vertices() - scaffold_alive - (stats.retired_vertices - stats.evicted_vertices);
   }
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
+}
+
+NestedCandidates::Status StreamEngine::State::nested_status(Vertex_handle v) {
+  // Reached: a swept cell has it (as core::nested_points says); unreached for good once retired.
+  scratch.clear();
+  dt.incident_cells(v, std::back_inserter(scratch));
+  if (std::any_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return convection->swept(c); }))
+    return NestedCandidates::Status::reached;
+  return (v->info().flags & kRetired) ? NestedCandidates::Status::unreached : NestedCandidates::Status::unknown;
+}
+
+void StreamEngine::State::decide_nested() {
+  nested_candidates.decide([&](Vertex_handle v) { return nested_status(v); },
+                           [&](Vertex_handle v, bool handed_on) {
+                             v->info().flags &= ~kNestedWait;
+                             scratch.clear();
+                             dt.incident_cells(v, std::back_inserter(scratch));
+                             evict_if_dead(v);
+                             if (!handed_on) return;
+                             const core::Point& p = v->point();
+                             nested_points.push_back({p.x(), p.y(), p.z()});
+                             nested_ids.push_back(v->info().id);
+                             nested_arrival.emplace(v->info().id, v->info().slice);
+                             ++stats.nested_points;
+                           });
+}
+
+void StreamEngine::State::feed_nested(bool last) {
+  if (!nested) {
+    if (nested_points.empty()) return;
+    StreamOptions o = options;
+    --o.nested_passes;
+    nested = std::make_unique<StreamEngine>(o);
+    nested->state_->nested_pass = true;
+  }
+  // The promise to the next pass: every point it will still get is a sample not retired yet, one
+  // waiting for its test, or a later point. In id order, so that the pass does not depend on the
+  // order the tests came in.
+  double promise = last ? std::max(nested_bound, coord(options.bounds.max, options.axis)) : bound;
+  if (!last)
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+      if ((!v->info().scaffold && !(v->info().flags & kRetired)) || (v->info().flags & kNestedWait))
+        promise = std::min(promise, coord(v->point(), options.axis));
+  nested_bound = promise;
+  std::vector<std::size_t> order(nested_ids.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nested_ids[a] < nested_ids[b]; });
+  std::vector<core::Vec3> points;
+  std::vector<std::uint32_t> ids;
+  for (std::size_t i : order) {
+    points.push_back(nested_points[i]);
+    ids.push_back(nested_ids[i]);
+  }
+  nested_points.clear();
+  nested_ids.clear();
+  auto join = [&](Patch&& p) {
+    patch.new_vertices.insert(patch.new_vertices.end(), p.new_vertices.begin(), p.new_vertices.end());
+    for (std::array<std::uint64_t, 3> t : p.triangles) {
+      std::swap(t[1], t[2]);  // the next pass's surfaces face the other way (twice over: as they were)
+      count_lag(std::max({nested_arrival.at(t[0]), nested_arrival.at(t[1]), nested_arrival.at(t[2])}));
+      patch.triangles.push_back(t);
+    }
+    for (std::uint64_t id : p.retired) {
+      patch.retired.push_back(id);
+      nested_arrival.erase(id);
+    }
+  };
+  join(nested->add_slice(points, promise, &ids));
+  if (last) join(nested->finish());
 }
 
 Patch StreamEngine::State::take_patch() {
@@ -1000,12 +1106,18 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
   if (s.recent_bounds.size() > s.options.max_lag + 1) s.recent_bounds.pop_front();
   s.density.next_slice(fresh, next_lower_bound);
   s.advance();
+  if (s.nesting()) s.feed_nested(false);
   return s.take_patch();
 }
 
 Patch StreamEngine::finish() {
   State& s = *state_;
   if (s.finished) throw SliceError("the stream is already finished");
+  if (s.nested_pass && s.dt.dimension() < 3) {  // too few points for a surface: none, as in-core
+    s.finished = true;
+    ++s.stats.slices;
+    return s.take_patch();
+  }
   core::require_dimension_3(s.dt);
   s.finished = true;
   ++s.stats.slices;
@@ -1014,11 +1126,14 @@ Patch StreamEngine::finish() {
   s.advance();
   const std::uint64_t unretired =
       s.dt.number_of_vertices() - s.scaffold_alive + s.stats.evicted_vertices - s.stats.retired_vertices;
-  if (!s.waiting.empty() || unretired != 0 || !s.unsealed.empty() || s.convection->pending() != 0)
+  if (!s.waiting.empty() || unretired != 0 || !s.unsealed.empty() || s.convection->pending() != 0 ||
+      !s.nested_candidates.waiting().empty())
     throw std::logic_error("stream finished with undecided cells or vertices: waiting " + std::to_string(s.waiting.size()) +
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
-                           std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()));
+                           std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()) +
+                           ", nested candidates " + std::to_string(s.nested_candidates.waiting().size()));
   if (s.holding()) s.take_sheets(true);
+  if (s.nesting()) s.feed_nested(true);
   return s.take_patch();
 }
 
@@ -1043,7 +1158,16 @@ StreamStats StreamEngine::stats() const {
     below += lags[k];
   }
   const State& s = *state_;
-  out.memory_bytes = s.dt.tds().cells().capacity() * sizeof(core::Delaunay::Cell) +
+  if (s.nested) {
+    const StreamStats n = s.nested->stats();
+    out.triangles += n.triangles;
+    out.bubble_triangles += n.bubble_triangles;
+    out.thin_kept += n.thin_kept;
+    out.nested_passes += n.nested_passes + (s.nested->state_->convection ? 1 : 0);
+    out.nested_points += n.nested_points;
+    out.memory_bytes += n.memory_bytes;
+  }
+  out.memory_bytes += s.dt.tds().cells().capacity() * sizeof(core::Delaunay::Cell) +
                      s.dt.tds().vertices().capacity() * sizeof(core::Delaunay::Vertex) +
                      s.waiting.capacity_bytes() +
                      (s.unsealed.capacity() + s.scratch.capacity()) * sizeof(Cell_handle) +

@@ -1,4 +1,4 @@
-add_executable(streaming_tests stream_engine_test.cpp bounded_stream_test.cpp spacing_filter_test.cpp slice_validation_test.cpp future_region_test.cpp streaming_density_test.cpp
+add_executable(streaming_tests stream_engine_test.cpp bounded_stream_test.cpp nested_stream_test.cpp nested_candidates_test.cpp spacing_filter_test.cpp slice_validation_test.cpp future_region_test.cpp streaming_density_test.cpp
   external_sort_test.cpp patch_writer_test.cpp file_stream_test.cpp cell_archive_test.cpp finality_queue_test.cpp
   hole_refill_test.cpp)
 target_link_libraries(streaming_tests PRIVATE convect_streaming GTest::gtest_main)

@@ -5,34 +5,10 @@
 // on the same input.
 #include <cmath>
 
-#include "convect/core/mesh_quality.hpp"
 #include "stream_test_support.hpp"
 
 namespace convect::test {
 namespace {
-
-/// The streamed triangles as a mesh, vertices merged by position.
-core::Mesh mesh_of(const std::multiset<Triangle>& triangles) {
-  core::Mesh m;
-  std::map<std::array<double, 3>, std::uint32_t> index;
-  for (const Triangle& t : triangles) {
-    core::Triangle out;
-    for (int k = 0; k < 3; ++k) {
-      auto [it, added] = index.emplace(t[k], static_cast<std::uint32_t>(m.vertices.size()));
-      if (added) m.vertices.push_back({t[k][0], t[k][1], t[k][2]});
-      out[k] = it->second;
-    }
-    m.triangles.push_back(out);
-  }
-  return m;
-}
-
-/// Triangles in one set and not in the other, both ways.
-std::size_t differing(const std::multiset<Triangle>& a, const std::multiset<Triangle>& b) {
-  std::vector<Triangle> d;
-  std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));
-  return d.size();
-}
 
 /// A closed capsule along x: a cylinder of the given length and radius with hemispherical caps.
 std::vector<Vec3> random_on_capsule(std::size_t n, unsigned seed, double length, double radius) {

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "../core/engine/test_points.hpp"
+#include "convect/core/mesh_quality.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "convect/streaming/stream_engine.hpp"
 
@@ -25,13 +26,8 @@ inline Triangle canonical(Triangle t) {
 
 /// The in-core triangles; `bubble_triangles`, when given, receives the count of bubble facets
 /// the default surface dropped.
-inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, core::SurfaceMode mode, double ratio,
-                                       std::uint64_t* bubble_triangles = nullptr,
-                                       core::ThinParts thin_parts = core::ThinParts::drop) {
-  core::ReconstructionOptions o;
-  o.mode = mode;
-  o.pocket_ratio = ratio;
-  o.thin_parts = thin_parts;
+inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, const core::ReconstructionOptions& o,
+                                       std::uint64_t* bubble_triangles = nullptr) {
   const core::Reconstruction r = core::reconstruct(points, o);
   if (bubble_triangles) *bubble_triangles = r.stats.bubble_triangles;
   std::multiset<Triangle> out;
@@ -41,6 +37,39 @@ inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, core::Su
     out.insert(canonical(c));
   }
   return out;
+}
+
+inline std::multiset<Triangle> in_core(const std::vector<Vec3>& points, core::SurfaceMode mode, double ratio,
+                                       std::uint64_t* bubble_triangles = nullptr,
+                                       core::ThinParts thin_parts = core::ThinParts::drop) {
+  core::ReconstructionOptions o;
+  o.mode = mode;
+  o.pocket_ratio = ratio;
+  o.thin_parts = thin_parts;
+  return in_core(points, o, bubble_triangles);
+}
+
+/// The streamed triangles as a mesh, vertices merged by position.
+inline core::Mesh mesh_of(const std::multiset<Triangle>& triangles) {
+  core::Mesh m;
+  std::map<std::array<double, 3>, std::uint32_t> index;
+  for (const Triangle& t : triangles) {
+    core::Triangle out;
+    for (int k = 0; k < 3; ++k) {
+      auto [it, added] = index.emplace(t[k], static_cast<std::uint32_t>(m.vertices.size()));
+      if (added) m.vertices.push_back({t[k][0], t[k][1], t[k][2]});
+      out[k] = it->second;
+    }
+    m.triangles.push_back(out);
+  }
+  return m;
+}
+
+/// Triangles in one set and not in the other, both ways.
+inline std::size_t differing(const std::multiset<Triangle>& a, const std::multiset<Triangle>& b) {
+  std::vector<Triangle> d;
+  std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));
+  return d.size();
 }
 
 inline double coord(const Vec3& p, Axis a) { return a == Axis::x ? p.x : a == Axis::y ? p.y : p.z; }
@@ -97,20 +126,11 @@ inline std::vector<Vec3> sorted_along(std::vector<Vec3> points, Axis axis) {
   return points;
 }
 
-/// Streams `points` (sorted along `axis`) in slices of the given sizes (zero: an empty slice),
-/// in the exact regime unless max_lag > 0.
-inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size_t>& sizes, Axis axis,
-                    core::SurfaceMode mode, double ratio, bool evict = true, unsigned max_lag = 0,
-                    core::ThinParts thin_parts = core::ThinParts::drop, bool refine = true) {
-  streaming::StreamOptions o;
-  o.refine = refine;
-  o.thin_parts = thin_parts;
-  o.evict = evict;
-  o.max_lag = max_lag;
-  o.bounds = bounding_box(points);
-  o.axis = axis;
-  o.mode = mode;
-  o.pocket_ratio = ratio;
+/// Streams `points` (sorted along o.axis, inside o.bounds) in slices of the given sizes (zero: an
+/// empty slice).
+inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size_t>& sizes,
+                           const streaming::StreamOptions& o) {
+  const Axis axis = o.axis;
   streaming::StreamEngine engine(o);
   PatchChecker checker;
   std::size_t at = 0;
@@ -138,6 +158,22 @@ inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<st
     EXPECT_EQ(checker.stats.lag_max, checker.lags.back());
   }
   return checker;
+}
+
+/// As above, in the exact regime unless max_lag > 0, in the points' bounding box.
+inline PatchChecker stream(const std::vector<Vec3>& points, const std::vector<std::size_t>& sizes, Axis axis,
+                           core::SurfaceMode mode, double ratio, bool evict = true, unsigned max_lag = 0,
+                           core::ThinParts thin_parts = core::ThinParts::drop, bool refine = true) {
+  streaming::StreamOptions o;
+  o.refine = refine;
+  o.thin_parts = thin_parts;
+  o.evict = evict;
+  o.max_lag = max_lag;
+  o.bounds = bounding_box(points);
+  o.axis = axis;
+  o.mode = mode;
+  o.pocket_ratio = ratio;
+  return stream(points, sizes, o);
 }
 
 inline std::vector<std::size_t> equal_slices(std::size_t n, std::size_t count) {

@@ -248,7 +248,7 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
   for (const char* args : {"", "a.xyz", "a.xyz b.ply --bogus", "a.xyz b.ply --pocket-ratio x",
                            "a.xyz b.ply --pocket-ratio -1", "a.xyz b.ply --pocket-k 0", "a.xyz b.ply --format stl",
                            "a.xyz b.ply --bubble-cells -1", "a.xyz b.ply --bubble-cells 2.5",
-                           "a.xyz b.ply --nested --stream", "a.xyz b.ply --nested --raw",
+                           "a.xyz b.ply --nested --raw",
                            "a.xyz b.ply --open --raw", "a.xyz b.ply --plug-tunnels --stream",
                            "a.xyz b.ply --plug-tunnels --raw", "a.xyz b.ply --plug-tunnels --open"}) {
     const RunResult r = run_convect(args, dir);
@@ -310,6 +310,30 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   }
   const std::string s = file_text(dir.file("s.json"));
   EXPECT_NE(s.find("\"slices\": 11"), std::string::npos) << s;  // 1000 points by 100, and finish
+}
+
+TEST(ConvectCliStream, NestedSpheresStreamAsInCore) {
+  // `--nested` streamed: the exact regime gives the in-core passes' triangles, the bounded one
+  // two closed surfaces, the inner facing the cavity.
+  TempDir dir;
+  const RunResult sample =
+      run_tool("convect-sample", "two-spheres " + dir.file("scan.ply") + " --points 6000 --seed 3 --sort x", dir);
+  ASSERT_EQ(sample.exit_code, 0) << sample.err;
+  const std::string scan = dir.file("scan.ply");
+  ASSERT_EQ(run_convect(scan + " " + dir.file("in.ply") + " --nested --quiet", dir).exit_code, 0);
+  RunResult r = run_convect(scan + " " + dir.file("exact.ply") + " --nested --stream --exact --axis x --slice-points 500 --quiet", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(triangles_of(dir.file("exact.ply")), triangles_of(dir.file("in.ply")));
+  r = run_convect(scan + " " + dir.file("bounded.ply") + " --nested --stream --axis x --slice-points 500 --quiet --stats " +
+                      dir.file("s.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const core::MeshQuality q = core::evaluate_mesh(core::read_mesh(dir.file("bounded.ply")));
+  EXPECT_EQ(q.components, 2u);
+  EXPECT_EQ(q.euler_characteristic, 4);
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.non_manifold_edges, 0u);
+  EXPECT_LT(q.signed_volume, core::evaluate_mesh(core::read_mesh(dir.file("in.ply"))).signed_volume * 1.01);
+  EXPECT_NE(file_text(dir.file("s.json")).find("\"nested_passes\": 1,"), std::string::npos);
 }
 
 TEST(ConvectCliStream, RegimeIsBoundedByDefaultAndReported) {

@@ -49,6 +49,11 @@ struct StreamOptions {
   /// Bounded regime: refine with scaffolding points; false leaves forced sealing alone (to
   /// measure what refinement buys, README "Bounded regime").
   bool refine = true;
+  /// Surface mode: how many more SHRINK passes run on the points each pass leaves unreached, the
+  /// surfaces nested inside (core/nested_passes.hpp; `--nested` asks for
+  /// core::kMaxNestedPasses). Each pass is a stream of its own, fed the unreached points as
+  /// they are decided; its triangles come in the same patches, reversed on odd passes.
+  unsigned nested_passes = 0;
 };
 
 /// A vertex announced by a patch: its id is the index of its point in the stream (the first
@@ -118,6 +123,10 @@ struct StreamStats {
                                          // the sealing search included)
   std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
                                          // could still open them
+  // Nested passes (StreamOptions::nested_passes); `triangles`, `bubble_triangles` and
+  // `thin_kept` count theirs too.
+  std::uint64_t nested_passes = 0;       // passes whose points spanned three dimensions so far
+  std::uint64_t nested_points = 0;       // points handed on to a nested pass
   /// Where the engine's time went, in seconds (steady clock, summed over the slices).
   struct Seconds {
     double insertion = 0;   // Delaunay insertion of the slices' points
