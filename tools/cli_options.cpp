@@ -15,12 +15,7 @@ INPUT   points: .ply (ascii or binary), .xyz/.pts/.txt (3 or 6 columns), .off, .
 OUTPUT  mesh: .ply (binary, default), .off, .obj; the file appears only when complete
 
 flags:
-)" + reconstruction_flags_help() + R"(  --nested              default surface: run SHRINK again on the points it left
-                        unreached, so that surfaces nested inside the first one are found too
-                        (two concentric spheres give two surfaces, the inner one facing the
-                        cavity); off by default: it also closes the pockets the first pass
-                        leaves as cavities (see README "Nested components")
-  --plug-tunnels        default surface, in-core: close the tunnels thinner than the sampling
+)" + reconstruction_flags_help() + R"(  --plug-tunnels        default surface, in-core: close the tunnels thinner than the sampling
                         that noise digs through a closed surface (a thin facet spanning a
                         tunnel's mouth is written on both sides; README "Tunnel plugs"); off by
                         default until the streaming engine does it too
@@ -65,8 +60,6 @@ CliOptions parse_cli(int argc, char** argv) {
       o.evict = true;
     } else if (arg == "--no-refinement") {
       o.refine = false;
-    } else if (arg == "--nested") {
-      o.nested = true;
     } else if (arg == "--plug-tunnels") {
       o.plug_tunnels = true;
     } else if (arg.size() > 1 && arg[0] == '-') {

@@ -15,7 +15,6 @@ struct CliOptions : SharedFlags {
   bool stream = false;
   bool evict = false;
   bool refine = true;  // --no-refinement clears it (to measure what refinement buys)
-  bool nested = false;
   bool plug_tunnels = false;
   bool quiet = false;
   bool help = false;

@@ -13,7 +13,6 @@
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/mesh_topology.hpp"
-#include "convect/core/nested_passes.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "convect/streaming/file_stream.hpp"
@@ -168,7 +167,6 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
   so.stream.refine = o.refine;
-  if (o.nested) so.stream.nested_passes = core::kMaxNestedPasses;
   const streaming::FileStreamStats s = streaming::stream_file(
       so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort
       [&](const streaming::SliceProgress& p) {
@@ -204,7 +202,6 @@ int run(const tools::CliOptions& o) {
   const double read_s = seconds_since(t0);
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
-  options.nested = o.nested;
   options.plug_tunnels = o.plug_tunnels;
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");

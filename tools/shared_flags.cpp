@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "convect/core/nested_passes.hpp"
+
 namespace convect::tools {
 namespace {
 
@@ -47,6 +49,8 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
   } else if (arg == "--open" || arg == "--closed") {
     (arg == "--open" ? f.open : f.closed) = true;
     if (f.open && f.closed) throw UsageError("--open and --closed exclude each other");
+  } else if (arg == "--nested") {
+    f.nested = true;
   } else if (arg == "--format") {
     const std::string name = args.value();
     f.output_format = core::parse_mesh_format(name);
@@ -108,6 +112,12 @@ std::string reconstruction_flags_help() {
   --closed              default surface: the input samples closed surfaces; drop every thin
                         facet, as for volumes. Without --open or --closed the sheets of at
                         least 100 facets are kept, the smaller ones (a volume's slivers) dropped
+  --nested              default surface: run SHRINK again on the points it left
+                        unreached, so that surfaces nested inside the first one are found too
+                        (two concentric spheres give two surfaces, the inner one facing the
+                        cavity; streamed, each pass is a stream fed the points as they are
+                        decided); off by default: it also closes the pockets the first pass
+                        leaves as cavities (see README "Nested components")
   --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
                         extension)
   --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
@@ -160,13 +170,16 @@ Options surface_options(const SharedFlags& f) {
 }  // namespace
 
 core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {
-  return surface_options<core::ReconstructionOptions>(f);
+  core::ReconstructionOptions o = surface_options<core::ReconstructionOptions>(f);
+  o.nested = f.nested;
+  return o;
 }
 
 streaming::StreamOptions stream_options(const SharedFlags& f) {
   streaming::StreamOptions o = surface_options<streaming::StreamOptions>(f);
   o.axis = f.axis;
   o.max_lag = f.max_lag;
+  if (f.nested) o.nested_passes = core::kMaxNestedPasses;
   return o;
 }
 

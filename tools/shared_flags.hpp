@@ -24,6 +24,8 @@ struct SharedFlags {
   /// neither: keep the large ones (core::ThinParts::automatic).
   bool open = false;
   bool closed = false;
+  /// `--nested`: SHRINK again on the points each pass leaves unreached (surfaces nested inside).
+  bool nested = false;
   std::uint64_t slice_points = 50000;
   double slice_thickness = 0;
   streaming::Axis axis = streaming::Axis::z;

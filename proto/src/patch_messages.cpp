@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "convect/core/nested_passes.hpp"
 #include "convect/proto/frame.hpp"
 
 namespace convect::proto {
@@ -58,6 +59,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (p.has_bubble_cells()) o.bubble_cells = p.bubble_cells();
   if (p.open()) o.thin_parts = core::ThinParts::convect;
   if (p.closed()) o.thin_parts = core::ThinParts::drop;
+  if (p.nested()) o.nested_passes = core::kMaxNestedPasses;
   return o;
 }
 
@@ -70,6 +72,7 @@ Parameters effective_parameters(const streaming::StreamOptions& o) {
   p.set_bubble_cells(static_cast<std::uint32_t>(o.bubble_cells));
   p.set_open(o.thin_parts == core::ThinParts::convect);
   p.set_closed(o.thin_parts == core::ThinParts::drop);
+  p.set_nested(o.nested_passes > 0);
   return p;
 }
 

@@ -237,6 +237,24 @@ TEST_F(Convectd, ReplayOutputEqualsLocalStream) {
   }
 }
 
+TEST_F(Convectd, NestedSessionsAddTheInnerSurface) {
+  // Parameters.nested: the server streams the nested pass too, as `convect --stream --nested`.
+  std::vector<Vec3> points = random_on_sphere(2500, 7, 1.0);
+  const std::vector<Vec3> inner = random_on_sphere(700, 8, 0.5);
+  points.insert(points.end(), inner.begin(), inner.end());
+  const std::string spheres = write_xyz(dir_, "spheres.xyz", points);
+  std::vector<TriangleSet> got;
+  for (const std::vector<std::string>& flags : {std::vector<std::string>{"--slice-points", "400"},
+                                                std::vector<std::string>{"--slice-points", "400", "--nested"}}) {
+    const std::string out = dir_.file("replay_" + std::to_string(unique_number()) + ".ply");
+    const RunResult r = replay(spheres, out, concat(flags, {"--quiet"}));
+    ASSERT_EQ(r.exit_code, 0) << describe(r) << "\nserver log:\n" << server_->log();
+    got.push_back(triangles_of_mesh(out));
+    EXPECT_TRUE(same_triangles(got.back(), local_stream(dir_, spheres, local_flags(flags))));
+  }
+  EXPECT_GT(got[1].size(), got[0].size() + 1000) << "no inner surface";
+}
+
 TEST_F(Convectd, EightConcurrentReplaysEachEqualLocalStream) {
   struct Client {
     std::string input;
