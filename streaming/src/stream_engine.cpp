@@ -73,7 +73,7 @@ double coord(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == 
 /// final, finite, unswept cells
 /// not yet known never to be swept. A vertex is checked for retirement when it settles (all its
 /// cells final) and again whenever a decision around it changes (`recheck`).
-struct StreamEngine::State final : core::ConvectionObserver {
+struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver {
   explicit State(const StreamOptions& o)
       : options(o),
         future(o.bounds, o.axis),
@@ -84,6 +84,9 @@ struct StreamEngine::State final : core::ConvectionObserver {
 
   void validate(const std::vector<core::Vec3>& points, double next_lower_bound,
                 const std::vector<std::uint32_t>* ids) const;
+  /// The bounded regime's insertions (core::HoleObserver): see boundary_facet().
+  void boundary_facet(Cell_handle c, int i) override;
+  void inserted(Vertex_handle v) override;
   void advance();
   /// Marks what became final and runs the convection as far as it can go.
   void sweep_final();
@@ -167,6 +170,7 @@ struct StreamEngine::State final : core::ConvectionObserver {
   std::size_t finalized_since_seal = 0;  // finite cells made final since seal() last searched
   std::vector<Cell_handle> scratch;
   std::vector<Cell_handle> region;  // the cells of one region classify_region searched
+  std::vector<std::pair<Cell_handle, int>> resealed;  // during an insertion: see boundary_facet()
   HeldSheets held;
   // Nested passes.
   NestedCandidates nested_candidates;
@@ -229,6 +233,28 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
       throw SliceError(where + describe(p) + " lies below the bound " + std::to_string(bound) +
                        " promised by the previous slice");
   }
+}
+
+void StreamEngine::State::boundary_facet(Cell_handle c, int i) {
+  // A sealed cell a later point destroys (one sealed before it was final, seal()) leaves a sealed
+  // cell on its boundary facet where a decision depends on it: a facet written between it and a
+  // swept cell, or a retired vertex, all of whose cells must stay swept or sealed.
+  if (!(c->info().bits & kSealed)) return;
+  Cell_handle out = c->neighbor(i);
+  const int back = out->index(c);
+  bool keep = convection->swept(out) && convection->rejected(out, back);
+  for (int k = 1; k < 4 && !keep; ++k) keep = (c->vertex((i + k) & 3)->info().flags & kRetired) != 0;
+  if (keep) resealed.emplace_back(out, back);
+}
+
+void StreamEngine::State::inserted(Vertex_handle) {
+  for (const auto& [out, i] : resealed) {
+    Cell_handle t = out->neighbor(i);
+    t->info().bits |= kSealed;
+    ++stats.resealed;
+    touch_cell(t);  // a vertex whose cells are all sealed now would not be looked at again
+  }
+  resealed.clear();
 }
 
 void StreamEngine::State::wait_for(Cell_handle c) {
@@ -737,6 +763,42 @@ void StreamEngine::State::seal() {
     seal_cells(region, verdict == core::RegionVerdict::bubble);
   }
   unsealed.resize(kept);
+  if (horizon_at) {
+    // The inside of a closed object behind the horizon, sealed as it stands before it is final:
+    // cells loaded before the horizon that no chain from the waiting front reaches, linked by
+    // half-facets that may open to a sealed cell. A later point that destroys one leaves sealed
+    // cells in its place (insert_inheriting_seals).
+    auto stands = [&](Cell_handle c) {
+      return !dt.is_infinite(c) && !(c->info().bits & (kSealed | kMark | kHorizonMark)) && !convection->final(c) &&
+             settled_long_ago(c, horizon_at) && !has_scaffold(c);
+    };
+    const std::size_t first = scratch.size();
+    for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+      if (!stands(c)) continue;
+      for (int i = 0; i < 4; ++i) {
+        Cell_handle n = c->neighbor(i);
+        if (dt.is_infinite(n) || (n->info().bits & (kSealed | Convection::kBubble)) != kSealed ||
+            convection->openable({n, n->index(c)}) == Convection::Openness::no)
+          continue;
+        c->info().bits |= kHorizonMark;
+        scratch.push_back(c);
+        break;
+      }
+    }
+    for (std::size_t q = first; q < scratch.size(); ++q) {
+      Cell_handle t = scratch[q];
+      for (int i = 0; i < 4; ++i) {
+        Cell_handle u = t->neighbor(i);
+        if (!stands(u) || convection->openable({t, i}) == Convection::Openness::no) continue;
+        u->info().bits |= kHorizonMark;
+        scratch.push_back(u);
+      }
+    }
+    const std::vector<Cell_handle> inside(scratch.begin() + first, scratch.end());
+    stats.forced_seals += inside.size();
+    stats.sealed_unfinished += inside.size();
+    seal_cells(inside, false);
+  }
   for (Cell_handle t : scratch) t->info().bits &= ~(kMark | kHorizonMark);
 }
 
@@ -839,8 +901,8 @@ bool StreamEngine::State::decided(Cell_handle c, int i) const {
 bool StreamEngine::State::blocks_retirement(Cell_handle c, Vertex_handle v) const {
   // No later triangle uses v when every cell around it is final and swept or sealed, and every
   // facet through it between a swept cell and another cell is decided.
+  if (c->info().bits & kSealed) return false;  // final, or sealed as it stands (seal())
   if (!convection->final(c)) return true;
-  if (c->info().bits & kSealed) return false;
   if (!convection->swept(c)) return true;
   for (int i = 0; i < 4; ++i)
     if (c->vertex(i) != v && !decided(c, i)) return true;
@@ -854,7 +916,7 @@ bool StreamEngine::State::dead(Cell_handle c) const {
   // be swept reads only that the cell is sealed, which the filler standing for it after a rebuild
   // is too (and not a bubble: a bubble's neighbours are all swept); the facet between them stays,
   // its vertices being that neighbour's.
-  if (!convection->final(c)) return false;
+  if (!convection->final(c) && !(c->info().bits & kSealed)) return false;
   if (convection->swept(c)) {
     for (int i = 0; i < 4; ++i)
       if (!decided(c, i)) return false;
@@ -1093,7 +1155,8 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
   const std::size_t known = s.created.size();
   timed(s.stats.seconds.insertion, [&] {
     s.stats.duplicates_merged +=
-        core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {});
+        core::insert_points(s.dt, points, ids, static_cast<std::uint32_t>(s.stats.points), &s.created, {},
+                            s.bounded() && s.convection ? &s : nullptr);
   });
   s.stats.points += points.size();
   ++s.stats.slices;

@@ -16,6 +16,7 @@ gtest_discover_tests(core_io_tests DISCOVERY_MODE PRE_TEST)
 # Engine tests.
 add_executable(core_engine_tests
   engine/convection_test.cpp
+  engine/delaunay_insertion_test.cpp
   engine/degenerate_input_test.cpp
   engine/local_density_test.cpp
   engine/nested_passes_test.cpp

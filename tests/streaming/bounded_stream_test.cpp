@@ -72,6 +72,21 @@ TEST(BoundedStream, WithoutRefinementOnlySealingIsForced) {
   expect_closed_manifold(without, 0);
 }
 
+TEST(BoundedStream, TheInsideSealedBeforeItIsFinalStaysSealed) {
+  // Behind the horizon, the inside's cells that no chain from the waiting front reaches are
+  // sealed before they are final, so their vertices retire; a later point that destroys such a
+  // cell must leave sealed cells where a facet was written against it or a retired vertex lies
+  // (the collector checks that no retired vertex is used again and no triangle comes twice).
+  const auto points = sorted_along(random_on_torus(20000, 23, 1.0, 0.35), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
+  const PatchChecker got = stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::surface,
+                                  core::kDefaultPocketRatio, true, 2, core::ThinParts::automatic);
+  EXPECT_GT(got.stats.sealed_unfinished, 0u);
+  EXPECT_GT(got.stats.resealed, 0u);
+  expect_closed_manifold(got, 0);
+  EXPECT_LE(differing(got.triangles, expected), expected.size() / 1000) << differing(got.triangles, expected);
+}
+
 class BoundedStreamOnCapsule : public ::testing::TestWithParam<double> {};
 
 TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {

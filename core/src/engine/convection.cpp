@@ -191,9 +191,10 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
     }
     if (open(h.cell, h.index)) continue;
     Cell_handle hidden = h.hidden();
-    if (!final(hidden)) {
+    if (!final(hidden) && !(hidden->info().bits & kSealed)) {
       // The half-ball's content is certain once no later point can enter it; rejecting needs no
-      // more than that, opening needs the final cell to sweep.
+      // more than that, opening needs the final cell to sweep. (A sealed cell, which the
+      // streaming engine may seal before it is final, rejects at once.)
       if (later_ && !dt_.is_infinite(hidden) && half_ball_settled(h) && openable(h) == Openness::no) {
         reject(h, observer);
       } else {

@@ -2,6 +2,8 @@
 
 #include <CGAL/spatial_sort.h>
 
+#include <boost/iterator/function_output_iterator.hpp>
+
 #include <algorithm>
 #include <numeric>
 #include <string>
@@ -29,11 +31,30 @@ struct IndexSortTraits {
   Less_z_3 less_z_3_object() const { return {pts}; }
 };
 
+/// Inserts p as dt.insert(p, hint) does, showing `observer` the hole (dimension 3). Returns the
+/// vertex at p, new or not.
+Vertex_handle insert_observed(Delaunay& dt, const Point& p, Cell_handle hint, HoleObserver& observer) {
+  Delaunay::Locate_type type;
+  int li = 0, lj = 0;
+  Cell_handle c = dt.locate(p, type, li, lj, hint);
+  if (type == Delaunay::VERTEX) return c->vertex(li);
+  std::vector<Cell_handle> hole;
+  Delaunay::Facet first(Cell_handle(), 0);
+  dt.find_conflicts(p, c, boost::make_function_output_iterator([&](const Delaunay::Facet& f) {
+                      if (first.first == Cell_handle()) first = f;
+                      observer.boundary_facet(f.first, f.second);
+                    }),
+                    std::back_inserter(hole));
+  Vertex_handle v = dt.insert_in_hole(p, hole.begin(), hole.end(), first.first, first.second);
+  observer.inserted(v);
+  return v;
+}
+
 }  // namespace
 
 std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, const std::vector<std::uint32_t>* ids,
                             std::uint32_t first_id, std::vector<Vertex_handle>* created,
-                            const ProgressCallback& progress) {
+                            const ProgressCallback& progress, HoleObserver* observer) {
   std::vector<std::uint32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0u);
   CGAL::spatial_sort(order.begin(), order.end(), IndexSortTraits{&points});
@@ -44,7 +65,8 @@ std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, const
     const Vec3& p = points[order[n]];
     const std::uint32_t id = ids ? (*ids)[order[n]] : first_id + order[n];
     const std::size_t before = dt.number_of_vertices();
-    Vertex_handle v = dt.insert(Point(p.x, p.y, p.z), hint);
+    const Point at(p.x, p.y, p.z);
+    Vertex_handle v = observer && dt.dimension() == 3 ? insert_observed(dt, at, hint, *observer) : dt.insert(at, hint);
     if (dt.number_of_vertices() == before) {
       ++duplicates;
       v->info().id = std::min(v->info().id, id);  // keep the first occurrence in input order

@@ -122,7 +122,9 @@ struct StreamStats {
   std::uint64_t forced_decisions = 0;    // half-facet tests that met a scaffolding point (those of
                                          // the sealing search included)
   std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
-                                         // could still open them
+                                         // could still open them (those below included)
+  std::uint64_t sealed_unfinished = 0;   // of those, the inside's cells sealed before they were final
+  std::uint64_t resealed = 0;            // cells sealed where a later point destroyed a sealed cell
   // Nested passes (StreamOptions::nested_passes); `triangles`, `bubble_triangles` and
   // `thin_kept` count theirs too.
   std::uint64_t nested_passes = 0;       // passes whose points spanned three dimensions so far
