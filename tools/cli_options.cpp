@@ -73,14 +73,11 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.min_spacing > 0 && !o.stream) throw UsageError("--min-spacing needs --stream");
   if (!o.refine && (!o.stream || o.max_lag == 0))
     throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");
-  if (o.nested && o.mode == core::SurfaceMode::raw) throw UsageError("--nested applies to the default surface, not to --raw");
   if (o.plug_tunnels && o.stream) throw UsageError("--plug-tunnels is in-core only for now (it cannot be used with --stream)");
   if (o.plug_tunnels && (o.mode == core::SurfaceMode::raw || o.open))
     throw UsageError(std::string("--plug-tunnels applies to the default surface with its thin facets dropped, not to ") +
                      (o.open ? "--open" : "--raw"));
-  if ((o.open || o.closed) && o.mode == core::SurfaceMode::raw)
-    throw UsageError(std::string(o.open ? "--open" : "--closed") +
-                     " applies to the default surface, not to --raw (which keeps every thin facet)");
+  check_shared_flags(o);
   o.input = positional[0];
   o.output = positional[1];
   return o;

@@ -81,6 +81,7 @@ Command parse(int argc, char** argv) {
   if (c.help || !c.status_address.empty()) return c;
   if (c.replay.address.empty()) throw tools::UsageError("--connect HOST:PORT is required (see --help)");
   if (positional.size() != 2) throw tools::UsageError("expected INPUT and OUTPUT (see --help)");
+  tools::check_shared_flags(c.replay.flags);
   c.replay.input = positional[0];
   c.replay.output = positional[1];
   return c;

@@ -169,6 +169,14 @@ Options surface_options(const SharedFlags& f) {
 
 }  // namespace
 
+void check_shared_flags(const SharedFlags& f) {
+  if (f.mode != core::SurfaceMode::raw) return;
+  if (f.nested) throw UsageError("--nested applies to the default surface, not to --raw");
+  if (f.open || f.closed)
+    throw UsageError(std::string(f.open ? "--open" : "--closed") +
+                     " applies to the default surface, not to --raw (which keeps every thin facet)");
+}
+
 core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {
   core::ReconstructionOptions o = surface_options<core::ReconstructionOptions>(f);
   o.nested = f.nested;

@@ -41,6 +41,10 @@ struct SharedFlags {
 /// Throws UsageError for a bad value.
 bool parse_shared_flag(Arguments& args, SharedFlags& f);
 
+/// Throws UsageError for shared flags that exclude each other (the default surface's flags with
+/// --raw), once all are parsed.
+void check_shared_flags(const SharedFlags& f);
+
 /// Help lines for the reconstruction and format flags.
 std::string reconstruction_flags_help();
 /// Help lines for the slicing flags.
