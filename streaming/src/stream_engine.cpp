@@ -100,6 +100,10 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void compact_waiting();
   void update_finality();
   void seal();
+  /// Seals `cells` (a bubble's: its facets unwritten), writing their facets the swept side rejected.
+  void seal_cells(const std::vector<Cell_handle>& cells, bool bubble);
+  /// Part of seal(), with its marks still set: see there.
+  void seal_inside(double horizon_at);
   std::optional<double> horizon() const;
   void measure_spacing();
   bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
@@ -729,22 +733,6 @@ void StreamEngine::State::seal() {
     if ((n->info().bits & kSealed) || beyond_horizon(n, horizon_at)) return core::RegionRole::large;
     return candidate(n) && !(n->info().bits & kMark) ? core::RegionRole::member : core::RegionRole::undecided;
   };
-  auto seal_cells = [&](const std::vector<Cell_handle>& cells, bool bubble) {
-    for (Cell_handle m : cells) m->info().bits |= kSealed | (bubble ? Convection::kBubble : 0);
-    for (Cell_handle m : cells) {
-      touch_cell(m);
-      for (int i = 0; i < 4; ++i) {
-        Cell_handle s = m->neighbor(i);
-        if (evicting()) touch_cell(s);  // its facet toward m is decided now: s may be dead
-        if (!convection->swept(s)) continue;
-        if (bubble) {
-          ++stats.bubble_triangles;
-        } else if (convection->rejected(s, s->index(m))) {
-          emit(core::outward_facet(m, i), false);
-        }
-      }
-    }
-  };
   const std::size_t bubble_cells = options.mode == core::SurfaceMode::surface ? options.bubble_cells : 0;
   kept = 0;
   for (Cell_handle t : unsealed) {
@@ -763,43 +751,63 @@ void StreamEngine::State::seal() {
     seal_cells(region, verdict == core::RegionVerdict::bubble);
   }
   unsealed.resize(kept);
-  if (horizon_at) {
-    // The inside of a closed object behind the horizon, sealed as it stands before it is final:
-    // cells loaded before the horizon that no chain from the waiting front reaches, linked by
-    // half-facets that may open to a sealed cell. A later point that destroys one leaves sealed
-    // cells in its place (insert_inheriting_seals).
-    auto stands = [&](Cell_handle c) {
-      return !dt.is_infinite(c) && !(c->info().bits & (kSealed | kMark | kHorizonMark)) && !convection->final(c) &&
-             settled_long_ago(c, horizon_at) && !has_scaffold(c);
-    };
-    const std::size_t first = scratch.size();
-    for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
-      if (!stands(c)) continue;
-      for (int i = 0; i < 4; ++i) {
-        Cell_handle n = c->neighbor(i);
-        if (dt.is_infinite(n) || (n->info().bits & (kSealed | Convection::kBubble)) != kSealed ||
-            convection->openable({n, n->index(c)}) == Convection::Openness::no)
-          continue;
-        c->info().bits |= kHorizonMark;
-        scratch.push_back(c);
-        break;
-      }
-    }
-    for (std::size_t q = first; q < scratch.size(); ++q) {
-      Cell_handle t = scratch[q];
-      for (int i = 0; i < 4; ++i) {
-        Cell_handle u = t->neighbor(i);
-        if (!stands(u) || convection->openable({t, i}) == Convection::Openness::no) continue;
-        u->info().bits |= kHorizonMark;
-        scratch.push_back(u);
-      }
-    }
-    const std::vector<Cell_handle> inside(scratch.begin() + first, scratch.end());
-    stats.forced_seals += inside.size();
-    stats.sealed_unfinished += inside.size();
-    seal_cells(inside, false);
-  }
+  if (horizon_at) seal_inside(*horizon_at);
   for (Cell_handle t : scratch) t->info().bits &= ~(kMark | kHorizonMark);
+}
+
+void StreamEngine::State::seal_cells(const std::vector<Cell_handle>& cells, bool bubble) {
+  for (Cell_handle m : cells) m->info().bits |= kSealed | (bubble ? Convection::kBubble : 0);
+  for (Cell_handle m : cells) {
+    touch_cell(m);
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle s = m->neighbor(i);
+      if (evicting()) touch_cell(s);  // its facet toward m is decided now: s may be dead
+      if (!convection->swept(s)) continue;
+      if (bubble) {
+        ++stats.bubble_triangles;
+      } else if (convection->rejected(s, s->index(m))) {
+        emit(core::outward_facet(m, i), false);
+      }
+    }
+  }
+}
+
+void StreamEngine::State::seal_inside(double horizon_at) {
+  // The inside of a closed object behind the horizon, sealed as it stands before it is final:
+  // cells loaded before the horizon that seal()'s search did not reach from the waiting front
+  // (kMark, still set), linked by half-facets that may open to a sealed cell. A later point that
+  // destroys one leaves sealed cells in its place where a decision depends on it
+  // (boundary_facet()).
+  auto stands = [&](Cell_handle c) {
+    return !dt.is_infinite(c) && !(c->info().bits & (kSealed | kMark | kHorizonMark)) && !convection->final(c) &&
+           settled_long_ago(c, horizon_at) && !has_scaffold(c);
+  };
+  const std::size_t first = scratch.size();
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    if (!stands(c)) continue;
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle n = c->neighbor(i);
+      if (dt.is_infinite(n) || (n->info().bits & (kSealed | Convection::kBubble)) != kSealed ||
+          convection->openable({n, n->index(c)}) == Convection::Openness::no)
+        continue;
+      c->info().bits |= kHorizonMark;
+      scratch.push_back(c);
+      break;
+    }
+  }
+  for (std::size_t q = first; q < scratch.size(); ++q) {
+    Cell_handle t = scratch[q];
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle u = t->neighbor(i);
+      if (!stands(u) || convection->openable({t, i}) == Convection::Openness::no) continue;
+      u->info().bits |= kHorizonMark;
+      scratch.push_back(u);
+    }
+  }
+  const std::vector<Cell_handle> inside(scratch.begin() + first, scratch.end());
+  stats.forced_seals += inside.size();
+  stats.sealed_unfinished += inside.size();
+  seal_cells(inside, false);
 }
 
 void StreamEngine::State::touch(Vertex_handle v) {
@@ -931,8 +939,9 @@ bool StreamEngine::State::dead(Cell_handle c) const {
 }
 
 void StreamEngine::State::evict() {
-  // Every cell around a vertex in `to_evict` is final and dead: no later point conflicts with
-  // them, so the vertex never gains a cell, and no later step reads them. The Delaunay
+  // Every cell around a vertex in `to_evict` is dead: final, or sealed before it was final
+  // (seal_inside()), and no later step reads it; no later point conflicts with a final one, and
+  // one that conflicts with a sealed one leaves sealed cells where a decision needs them. The Delaunay
   // triangulation of the other vertices holds every cell of the current one that avoids the
   // evicted vertices (a Delaunay cell stays Delaunay in a subset), and fills the region of their
   // cells with "fillers" that no later point conflicts with either: later points lie outside
