@@ -31,14 +31,15 @@ struct IndexSortTraits {
   Less_z_3 less_z_3_object() const { return {pts}; }
 };
 
-/// Inserts p as dt.insert(p, hint) does, showing `observer` the hole (dimension 3). Returns the
-/// vertex at p, new or not.
-Vertex_handle insert_observed(Delaunay& dt, const Point& p, Cell_handle hint, HoleObserver& observer) {
+/// Inserts p as dt.insert(p, hint) does, showing `observer` the hole (dimension 3; `hole` is
+/// scratch). Returns the vertex at p, new or not.
+Vertex_handle insert_observed(Delaunay& dt, const Point& p, Cell_handle hint, HoleObserver& observer,
+                              std::vector<Cell_handle>& hole) {
   Delaunay::Locate_type type;
   int li = 0, lj = 0;
   Cell_handle c = dt.locate(p, type, li, lj, hint);
   if (type == Delaunay::VERTEX) return c->vertex(li);
-  std::vector<Cell_handle> hole;
+  hole.clear();
   Delaunay::Facet first(Cell_handle(), 0);
   dt.find_conflicts(p, c, boost::make_function_output_iterator([&](const Delaunay::Facet& f) {
                       if (first.first == Cell_handle()) first = f;
@@ -59,6 +60,7 @@ std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, const
   std::iota(order.begin(), order.end(), 0u);
   CGAL::spatial_sort(order.begin(), order.end(), IndexSortTraits{&points});
   std::uint64_t duplicates = 0;
+  std::vector<Cell_handle> hole;
   Cell_handle hint = dt.dimension() == 3 ? dt.infinite_vertex()->cell() : Cell_handle();
   constexpr std::size_t kReportEvery = 1u << 16;
   for (std::size_t n = 0; n < order.size(); ++n) {
@@ -66,7 +68,7 @@ std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, const
     const std::uint32_t id = ids ? (*ids)[order[n]] : first_id + order[n];
     const std::size_t before = dt.number_of_vertices();
     const Point at(p.x, p.y, p.z);
-    Vertex_handle v = observer && dt.dimension() == 3 ? insert_observed(dt, at, hint, *observer) : dt.insert(at, hint);
+    Vertex_handle v = observer && dt.dimension() == 3 ? insert_observed(dt, at, hint, *observer, hole) : dt.insert(at, hint);
     if (dt.number_of_vertices() == before) {
       ++duplicates;
       v->info().id = std::min(v->info().id, id);  // keep the first occurrence in input order
