@@ -180,8 +180,7 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   NestedCandidates nested_candidates;
   std::unique_ptr<StreamEngine> nested;     // the next pass, once a point was handed on
   bool nested_pass = false;                 // this stream is a nested pass: too few points is no error
-  std::vector<core::Vec3> nested_points;    // decided, not yet fed to the next pass
-  std::vector<std::uint32_t> nested_ids;
+  std::vector<std::pair<std::uint32_t, core::Vec3>> to_hand_on;  // by id: decided, not yet fed to the next pass
   double nested_bound = -std::numeric_limits<double>::infinity();  // the last promise to the next pass
   /// By id, the slice that brought each point handed on and not yet retired by the next pass:
   /// the emission lag of its triangles counts from there.
@@ -779,8 +778,8 @@ void StreamEngine::State::seal_inside(double horizon_at) {
   // destroys one leaves sealed cells in its place where a decision depends on it
   // (boundary_facet()).
   auto stands = [&](Cell_handle c) {
-    return !dt.is_infinite(c) && !(c->info().bits & (kSealed | kMark | kHorizonMark)) && !convection->final(c) &&
-           settled_long_ago(c, horizon_at) && !has_scaffold(c);
+    return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && !convection->final(c) &&
+           settled_long_ago(c, horizon_at) && !has_scaffold(c);  // settled_long_ago: finite
   };
   const std::size_t first = scratch.size();
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
@@ -1087,8 +1086,7 @@ void StreamEngine::State::decide_nested() {
                              evict_if_dead(v);
                              if (!handed_on) return;
                              const core::Point& p = v->point();
-                             nested_points.push_back({p.x(), p.y(), p.z()});
-                             nested_ids.push_back(v->info().id);
+                             to_hand_on.emplace_back(v->info().id, core::Vec3{p.x(), p.y(), p.z()});
                              nested_arrival.emplace(v->info().id, v->info().slice);
                              ++stats.nested_points;
                            });
@@ -1096,7 +1094,7 @@ void StreamEngine::State::decide_nested() {
 
 void StreamEngine::State::feed_nested(bool last) {
   if (!nested) {
-    if (nested_points.empty()) return;
+    if (to_hand_on.empty()) return;
     StreamOptions o = options;
     --o.nested_passes;
     nested = std::make_unique<StreamEngine>(o);
@@ -1111,17 +1109,14 @@ void StreamEngine::State::feed_nested(bool last) {
       if ((!v->info().scaffold && !(v->info().flags & kRetired)) || (v->info().flags & kNestedWait))
         promise = std::min(promise, coord(v->point(), options.axis));
   nested_bound = promise;
-  std::vector<std::size_t> order(nested_ids.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nested_ids[a] < nested_ids[b]; });
+  std::sort(to_hand_on.begin(), to_hand_on.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<core::Vec3> points;
   std::vector<std::uint32_t> ids;
-  for (std::size_t i : order) {
-    points.push_back(nested_points[i]);
-    ids.push_back(nested_ids[i]);
+  for (const auto& [id, p] : to_hand_on) {
+    ids.push_back(id);
+    points.push_back(p);
   }
-  nested_points.clear();
-  nested_ids.clear();
+  to_hand_on.clear();
   auto join = [&](Patch&& p) {
     patch.new_vertices.insert(patch.new_vertices.end(), p.new_vertices.begin(), p.new_vertices.end());
     for (std::array<std::uint64_t, 3> t : p.triangles) {
