@@ -87,6 +87,10 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     const double n = parse_number(arg, args.value());
     if (n < 1 || n > 1e6 || n != std::floor(n)) throw UsageError("--max-lag must be an integer in [1, 1000000] (--exact: no horizon)");
     f.max_lag = static_cast<unsigned>(n);
+  } else if (arg == "--horizon-depth") {
+    const double d = parse_number(arg, args.value());
+    if (!(d >= 0 && d <= 1)) throw UsageError("--horizon-depth must be a fraction of the box's diagonal in [0, 1]");
+    f.horizon_depth = d;
   } else {
     return false;
   }
@@ -146,6 +150,12 @@ std::string regime_flags_help() {
                         forced, by refinement with scaffolding points or by sealing; memory
                         follows the active band; counted in --stats (see README "Bounded
                         regime")
+  --horizon-depth F     bounded regime: the horizon lies at least F times the box's diagonal
+                        behind the newest slice (default 0.02). Smaller holds less and lags less
+                        on thin slices but forces more decisions: on a 4M scan in 12,500-point
+                        slices 0.01 held 25% fewer vertices, 0.0037% of the triangles differed
+                        from in-core and the surface gained a handle (see README "Bounded
+                        regime")
   --exact               exact regime: decisions wait as long as they must, and the output
                         equals the in-core one triangle for triangle (memory as the geometry
                         demands: a closed object stays until its end)
@@ -170,6 +180,7 @@ Options surface_options(const SharedFlags& f) {
 }  // namespace
 
 void check_shared_flags(const SharedFlags& f) {
+  if (f.horizon_depth && f.max_lag == 0) throw UsageError("--horizon-depth applies to the bounded regime, not to --exact");
   if (f.mode != core::SurfaceMode::raw) return;
   if (f.nested) throw UsageError("--nested applies to the default surface, not to --raw");
   if (f.open || f.closed)
@@ -187,6 +198,7 @@ streaming::StreamOptions stream_options(const SharedFlags& f) {
   streaming::StreamOptions o = surface_options<streaming::StreamOptions>(f);
   o.axis = f.axis;
   o.max_lag = f.max_lag;
+  if (f.horizon_depth) o.horizon_depth = *f.horizon_depth;
   if (f.nested) o.nested_passes = core::kMaxNestedPasses;
   return o;
 }

@@ -35,6 +35,8 @@ struct SharedFlags {
   double min_spacing = 0;
   /// The streaming regime: N > 0 bounded with a horizon of N slices (the default), 0 exact.
   unsigned max_lag = streaming::kDefaultMaxLag;
+  /// `--horizon-depth F`: the bounded regime's least horizon depth (fraction of the diagonal).
+  std::optional<double> horizon_depth;
 };
 
 /// When args.current() is a shared flag, consumes it (and its value) into `f` and returns true.

@@ -46,6 +46,8 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (p.pocket_k() > 64) throw ProtocolError(BAD_PARAMETERS, "pocket_k must be in [1, 64] (0: the default 4)");
   if (p.bubble_cells() > 100) throw ProtocolError(BAD_PARAMETERS, "bubble_cells must be in [0, 100]");
   if (p.max_lag() > 1000000) throw ProtocolError(BAD_PARAMETERS, "max_lag must be in [0, 1000000] (0: exact)");
+  if (p.has_horizon_depth() && !(p.horizon_depth() >= 0 && p.horizon_depth() <= 1))
+    throw ProtocolError(BAD_PARAMETERS, "horizon_depth must be in [0, 1] (a fraction of the diagonal)");
   if (open.client_name().size() > 256) throw ProtocolError(BAD_PARAMETERS, "client_name is longer than 256 bytes");
   if (!Axis_IsValid(open.axis())) throw ProtocolError(BAD_PARAMETERS, "unknown axis");
   if (p.open() && p.closed()) throw ProtocolError(BAD_PARAMETERS, "open and closed exclude each other");
@@ -56,6 +58,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (p.has_pocket_ratio()) o.pocket_ratio = p.pocket_ratio();
   o.pocket_k = p.pocket_k() == 0 ? 4 : static_cast<int>(p.pocket_k());
   if (p.has_max_lag()) o.max_lag = p.max_lag();
+  if (p.has_horizon_depth()) o.horizon_depth = p.horizon_depth();
   if (p.has_bubble_cells()) o.bubble_cells = p.bubble_cells();
   if (p.open()) o.thin_parts = core::ThinParts::convect;
   if (p.closed()) o.thin_parts = core::ThinParts::drop;
@@ -69,6 +72,7 @@ Parameters effective_parameters(const streaming::StreamOptions& o) {
   p.set_pocket_ratio(o.pocket_ratio);
   p.set_pocket_k(static_cast<std::uint32_t>(o.pocket_k));
   p.set_max_lag(o.max_lag);
+  p.set_horizon_depth(o.horizon_depth);
   p.set_bubble_cells(static_cast<std::uint32_t>(o.bubble_cells));
   p.set_open(o.thin_parts == core::ThinParts::convect);
   p.set_closed(o.thin_parts == core::ThinParts::drop);

@@ -564,12 +564,12 @@ bool StreamEngine::State::has_scaffold(Cell_handle c) const {
 }
 
 std::optional<double> StreamEngine::State::horizon() const {
-  // The promise of max_lag slices ago, and at least 2% of the box's diagonal and ten sample
-  // spacings behind the bound: thin slices give no cell the room to become final within a few
+  // The promise of max_lag slices ago, and at least horizon_depth (2%) of the box's diagonal and
+  // ten sample spacings behind the bound: thin slices give no cell the room to become final within a few
   // of them, and refinement needs room to stay clear of the samples.
   if (!bounded() || future.empty() || recent_bounds.size() <= options.max_lag || spacing.count == 0)
     return std::nullopt;
-  const double room = std::max(0.02 * core::norm(core::sub(options.bounds.max, options.bounds.min)), 10 * spacing.mean());
+  const double room = std::max(options.horizon_depth * core::norm(core::sub(options.bounds.max, options.bounds.min)), 10 * spacing.mean());
   return std::min(recent_bounds.front(), bound - room);
 }
 
@@ -1147,6 +1147,8 @@ StreamEngine::StreamEngine(const StreamOptions& options) : state_(std::make_uniq
   if (!(options.pocket_ratio >= 0) || !std::isfinite(options.pocket_ratio))
     throw core::InvalidInput("pocket ratio must be a finite number >= 0");
   if (options.pocket_k < 1 || options.pocket_k > 64) throw core::InvalidInput("pocket k must be in [1, 64]");
+  if (!(options.horizon_depth >= 0 && options.horizon_depth <= 1))
+    throw core::InvalidInput("the horizon depth must be a fraction of the box's diagonal in [0, 1]");
 }
 
 StreamEngine::~StreamEngine() = default;

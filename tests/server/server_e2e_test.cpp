@@ -12,6 +12,7 @@
 #include "convect/core/bubbles.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "convect/proto/connection.hpp"
+#include "convect/streaming/stream_types.hpp"
 #include "core/engine/test_points.hpp"
 #include "server_test_support.hpp"
 
@@ -325,6 +326,7 @@ TEST_F(Convectd, RawSessionsEqualLocalStreamAndAreConsistent) {
     EXPECT_EQ(r.accepted->parameters().pocket_ratio(), k.pocket_ratio);
     EXPECT_EQ(r.accepted->parameters().pocket_k(), 4u);
     EXPECT_EQ(r.accepted->parameters().max_lag(), 2u);  // bounded by default
+    EXPECT_EQ(r.accepted->parameters().horizon_depth(), streaming::kDefaultHorizonDepth);
     EXPECT_EQ(r.accepted->parameters().bubble_cells(), core::kDefaultBubbleCells);
     EXPECT_GT(r.accepted->limits().max_frame_bytes(), 0u);
     EXPECT_EQ(r.accepted->compress(), k.compress);
@@ -656,6 +658,11 @@ TEST_F(Convectd, ParametersOutOfRangeAreBadParameters) {
     proto::ClientMessage open = open_message(kBox);
     open.mutable_open()->mutable_parameters()->set_max_lag(2000000);
     EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS));
+  }
+  for (double depth : {-0.5, 2.0}) {  // A horizon depth beyond the range.
+    proto::ClientMessage open = open_message(kBox);
+    open.mutable_open()->mutable_parameters()->set_horizon_depth(depth);
+    EXPECT_TRUE(ended_with_error(send_raw(address(), plain_frame(open)), proto::BAD_PARAMETERS)) << depth;
   }
   {  // A bubble size beyond the range.
     proto::ClientMessage open = open_message(kBox);

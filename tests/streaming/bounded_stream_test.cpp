@@ -4,6 +4,7 @@
 // surface (closed, manifold, oriented), against the in-core result, and against the exact regime
 // on the same input.
 #include <cmath>
+#include <limits>
 
 #include "stream_test_support.hpp"
 
@@ -126,6 +127,31 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PocketRatios, BoundedStreamOnCapsule, ::testing::Values(0.0, core::kDefaultPocketRatio));
+
+TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
+  // --horizon-depth: the horizon lies at least that fraction of the diagonal behind the newest
+  // slice. On this capsule ten sample spacings (0.7) exceed the default's 2% (0.18); a quarter of
+  // the diagonal (2.3, 17 slices) keeps decisions waiting longer, and the vertices with them
+  // (measured: peak 740 and 3,062 vertices, lag median 2 and 9, forced seals 35,345 and 0).
+  const auto points = sorted_along(random_on_capsule(6000, 22, 8.0, 0.5), Axis::x);
+  const auto slices = equal_slices(points.size(), 60);
+  streaming::StreamOptions o;
+  o.bounds = bounding_box(points);
+  o.axis = Axis::x;
+  o.pocket_ratio = core::kDefaultPocketRatio;
+  const PatchChecker usual = stream(points, slices, o);
+  o.horizon_depth = 0.25;
+  const PatchChecker deep = stream(points, slices, o);
+  EXPECT_GT(deep.stats.peak_vertices, usual.stats.peak_vertices * 3);
+  EXPECT_GT(deep.stats.lag_median, usual.stats.lag_median + 5);
+  EXPECT_LT(deep.stats.forced_seals, usual.stats.forced_seals);
+  expect_closed_manifold(usual, 2);
+  expect_closed_manifold(deep, 2);
+  for (double bad : {-0.01, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
+    o.horizon_depth = bad;
+    EXPECT_THROW(streaming::StreamEngine{o}, core::InvalidInput) << bad;
+  }
+}
 
 class BoundedStreamOnDataset : public ::testing::TestWithParam<std::tuple<const char*, double>> {};
 

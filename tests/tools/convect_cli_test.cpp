@@ -75,7 +75,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--exact", "--max-lag", "--min-spacing", "--bubble-cells", "--nested", "--open",
+                           "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--exact", "--max-lag", "--horizon-depth", "--min-spacing", "--bubble-cells", "--nested", "--open",
                            "--closed", "--plug-tunnels"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
@@ -340,8 +340,8 @@ TEST(ConvectCliStream, RegimeIsBoundedByDefaultAndReported) {
   TempDir dir;
   const std::string in = sorted_torus_xyz(dir);
   for (const auto& [flags, expected] : std::vector<std::pair<std::string, std::string>>{
-           {"", "\"regime\": \"bounded\",\n  \"max_lag\": 2,"},
-           {"--max-lag 5", "\"regime\": \"bounded\",\n  \"max_lag\": 5,"},
+           {"", "\"regime\": \"bounded\",\n  \"max_lag\": 2,\n  \"horizon_depth\": 0.02,"},
+           {"--max-lag 5 --horizon-depth 0.005", "\"regime\": \"bounded\",\n  \"max_lag\": 5,\n  \"horizon_depth\": 0.005,"},
            {"--exact", "\"regime\": \"exact\",\n  \"max_lag\": 0,"}}) {
     const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --quiet --stream --slice-points 50 " + flags +
                                         " --stats " + dir.file("s.json"), dir);
@@ -422,6 +422,8 @@ TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
   TempDir dir;
   for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
                            "a b --stream --max-lag 0", "a b --stream --max-lag 1.5", "a b --min-spacing 0.1",
+                           "a b --horizon-depth 0.01", "a b --stream --horizon-depth 1.5",
+                           "a b --stream --horizon-depth -1", "a b --stream --exact --horizon-depth 0.01",
                            "a b --no-refinement", "a b --stream --exact --no-refinement",
                            "a b --stream --min-spacing -1",
                            "a b --bbox 1,1,1,0,0,0"})

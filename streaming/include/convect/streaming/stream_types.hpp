@@ -23,6 +23,9 @@ struct Box {
 /// The default horizon of the bounded regime, in slices (chosen by measurement: README "Bounded
 /// regime").
 constexpr unsigned kDefaultMaxLag = 2;
+/// The bounded regime's least horizon depth, as a fraction of the box's diagonal (README "Bounded
+/// regime": thinner horizons hold less but force more, and change the topology of thin slices).
+constexpr double kDefaultHorizonDepth = 0.02;
 
 /// Everything a stream is opened with.
 struct StreamOptions {
@@ -46,6 +49,9 @@ struct StreamOptions {
   /// where a decision still waiting N slices after the region it lies in was loaded is forced by
   /// refinement with scaffolding points or by sealing (see README "Bounded regime").
   unsigned max_lag = kDefaultMaxLag;
+  /// Bounded regime: the horizon lies at least this fraction of the box's diagonal (and ten
+  /// sample spacings) behind the current bound, however thin the slices. In [0, 1].
+  double horizon_depth = kDefaultHorizonDepth;
   /// Bounded regime: refine with scaffolding points; false leaves forced sealing alone (to
   /// measure what refinement buys, README "Bounded regime").
   bool refine = true;
