@@ -565,11 +565,12 @@ bool StreamEngine::State::has_scaffold(Cell_handle c) const {
 
 std::optional<double> StreamEngine::State::horizon() const {
   // The promise of max_lag slices ago, and at least horizon_depth (2%) of the box's diagonal and
-  // ten sample spacings behind the bound: thin slices give no cell the room to become final within a few
-  // of them, and refinement needs room to stay clear of the samples.
+  // ten sample spacings behind the bound: thin slices give no cell the room to become final
+  // within a few of them, and refinement needs room to stay clear of the samples.
   if (!bounded() || future.empty() || recent_bounds.size() <= options.max_lag || spacing.count == 0)
     return std::nullopt;
-  const double room = std::max(options.horizon_depth * core::norm(core::sub(options.bounds.max, options.bounds.min)), 10 * spacing.mean());
+  const double diagonal = core::norm(core::sub(options.bounds.max, options.bounds.min));
+  const double room = std::max(options.horizon_depth * diagonal, 10 * spacing.mean());
   return std::min(recent_bounds.front(), bound - room);
 }
 
