@@ -220,6 +220,7 @@ TEST_F(Convectd, ReplayOutputEqualsLocalStream) {
       {torus, "--compress --raw --slice-points 250 --name compressed-torus"},
       {torus, "--exact --slice-points 200"},
       {torus, "--max-lag 3 --axis y --slice-points 150"},
+      {torus, "--horizon-depth 0.4 --axis x --slice-points 100"},
   };
   for (const auto& [input, flag_text] : cases) {
     SCOPED_TRACE(input + " " + flag_text);
