@@ -152,10 +152,8 @@ std::string regime_flags_help() {
                         regime")
   --horizon-depth F     bounded regime: the horizon lies at least F times the box's diagonal
                         behind the newest slice (default 0.02). Smaller holds less and lags less
-                        on thin slices but forces more decisions: on a 4M scan in 12,500-point
-                        slices 0.01 held 25% fewer vertices, 0.0037% of the triangles differed
-                        from in-core and the surface gained a handle (see README "Bounded
-                        regime")
+                        on thin slices but forces more decisions, which can change the surface's
+                        topology (measured in README "Bounded regime")
   --exact               exact regime: decisions wait as long as they must, and the output
                         equals the in-core one triangle for triangle (memory as the geometry
                         demands: a closed object stays until its end)
