@@ -105,6 +105,8 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// Part of seal(), with its marks still set: see there.
   void seal_inside(double horizon_at);
   std::optional<double> horizon() const;
+  /// The least depth of the horizon behind the bound (horizon()).
+  double horizon_room() const;
   void measure_spacing();
   bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
   bool has_scaffold(Cell_handle c) const;
@@ -569,9 +571,12 @@ std::optional<double> StreamEngine::State::horizon() const {
   // within a few of them, and refinement needs room to stay clear of the samples.
   if (!bounded() || future.empty() || recent_bounds.size() <= options.max_lag || spacing.count == 0)
     return std::nullopt;
+  return std::min(recent_bounds.front(), bound - horizon_room());
+}
+
+double StreamEngine::State::horizon_room() const {
   const double diagonal = core::norm(core::sub(options.bounds.max, options.bounds.min));
-  const double room = std::max(options.horizon_depth * diagonal, 10 * spacing.mean());
-  return std::min(recent_bounds.front(), bound - room);
+  return std::max(options.horizon_depth * diagonal, 10 * spacing.mean());
 }
 
 void StreamEngine::State::measure_spacing() {
@@ -711,15 +716,21 @@ void StreamEngine::State::seal() {
   spread_recent(from_front, horizon_at, horizon_seeds);
   // What only the horizon's cells could still open, one connected region at a time: sealed by
   // force unless the region holds scaffolding (empty space, to be swept: a sealed cell's facets
-  // are output).
+  // are output) or is a dent: a region of fewer cells than three times the horizon's depth in
+  // sample spacings. The forced rule exists for the inside of a closed object, a region of
+  // many cells; a dent in the surface next to the horizon is swept in-core from far ahead
+  // (README "Bounded regime": 6 to 68 slices later on a thin-sliced scan), and sealing it
+  // wrote its facets and made handles. A dent waits as the exact regime would.
+  const double dent_cells = 3 * horizon_room() / spacing.mean();
   for (Cell_handle t : horizon_seeds) {
     if (t->info().bits & (kMark | kHorizonMark)) continue;
     const std::size_t first = scratch.size();
     t->info().bits |= kHorizonMark;
     scratch.push_back(t);
     spread(first, kHorizonMark, std::nullopt);
-    const bool scaffold = std::any_of(scratch.begin() + first, scratch.end(), [&](Cell_handle c) { return has_scaffold(c); });
-    if (scaffold) {
+    const bool waits = static_cast<double>(scratch.size() - first) <= dent_cells ||
+                       std::any_of(scratch.begin() + first, scratch.end(), [&](Cell_handle c) { return has_scaffold(c); });
+    if (waits) {
       for (auto c = scratch.begin() + first; c != scratch.end(); ++c) (*c)->info().bits |= kMark;
     } else {
       stats.forced_seals += scratch.size() - first;

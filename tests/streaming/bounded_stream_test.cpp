@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "convect/core/mesh_io.hpp"
 #include "stream_test_support.hpp"
 
 namespace convect::test {
@@ -151,6 +152,31 @@ TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
     o.horizon_depth = bad;
     EXPECT_THROW(streaming::StreamEngine{o}, core::InvalidInput) << bad;
   }
+}
+
+TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
+  // A dense scan in thin slices (about 170 of 300 points): the horizon is its depth, 2% of the
+  // diagonal, a few slices. The feet's dents next to it are regions of a few final cells that
+  // only a chain from in front of the horizon links to the front, and the in-core sweep enters
+  // them only from far ahead (6 to 68 slices later on a 200k scan). Sealed by force, as the
+  // inside of a closed object is, they were written and made handles (measured on this input:
+  // 432 triangles differing from in-core, Euler -4 instead of 2); small regions now wait.
+  // (The engine's triangles come before the manifold split: in-core has 2 non-manifold edges.)
+  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
+  const auto points = sorted_along(core::sample_surface(model, 50000, 5), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
+  streaming::StreamOptions o;
+  o.bounds = bounding_box(points);
+  o.axis = Axis::x;
+  o.pocket_ratio = core::kDefaultPocketRatio;
+  const PatchChecker got = stream(points, equal_slices(points.size(), points.size() / 300), o);
+  EXPECT_GT(got.stats.forced_seals, 0u);
+  EXPECT_LT(got.stats.peak_vertices, points.size() / 3);
+  EXPECT_EQ(differing(got.triangles, expected), 0u);
+  const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_EQ(q.euler_characteristic, 2);
 }
 
 class BoundedStreamOnDataset : public ::testing::TestWithParam<std::tuple<const char*, double>> {};
