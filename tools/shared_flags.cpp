@@ -151,9 +151,9 @@ std::string regime_flags_help() {
                         follows the active band; counted in --stats (see README "Bounded
                         regime")
   --horizon-depth F     bounded regime: the horizon lies at least F times the box's diagonal
-                        behind the newest slice (default 0.02). Smaller holds less and lags less
-                        on thin slices but forces more decisions, which can change the surface's
-                        topology (measured in README "Bounded regime")
+                        behind the newest slice (default 0.02). Smaller lags less on thin slices
+                        and may hold less, but forces more decisions (measured in README
+                        "Bounded regime")
   --exact               exact regime: decisions wait as long as they must, and the output
                         equals the in-core one triangle for triangle (memory as the geometry
                         demands: a closed object stays until its end)
