@@ -722,7 +722,7 @@ void StreamEngine::State::seal() {
   // of a closed object, a region of many cells; a dent in the surface next to the horizon is
   // swept in-core from far ahead (6 to 68 slices later on a thin-sliced scan), and sealing it
   // wrote its facets and made handles. A dent waits as the exact regime would.
-  const double depth = horizon_room() / spacing.mean();
+  const double depth = horizon_at ? horizon_room() / spacing.mean() : 0;  // no horizon: no seeds
   const double dent_cells = std::max(3 * depth, depth * depth / 8);
   for (Cell_handle t : horizon_seeds) {
     if (t->info().bits & (kMark | kHorizonMark)) continue;
