@@ -32,6 +32,15 @@ std::vector<Vec3> random_on_capsule(std::size_t n, unsigned seed, double length,
   return p;
 }
 
+/// The stream's defaults (bounded regime, default surface) for points swept along x.
+streaming::StreamOptions defaults_along_x(const std::vector<Vec3>& points) {
+  streaming::StreamOptions o;
+  o.bounds = bounding_box(points);
+  o.axis = Axis::x;
+  o.pocket_ratio = core::kDefaultPocketRatio;
+  return o;
+}
+
 void expect_closed_manifold(const PatchChecker& got, std::int64_t euler) {
   const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
   EXPECT_EQ(q.boundary_edges, 0u);
@@ -136,10 +145,7 @@ TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
   // (measured: peak 740 and 3,062 vertices, lag median 2 and 9, forced seals 35,345 and 0).
   const auto points = sorted_along(random_on_capsule(6000, 22, 8.0, 0.5), Axis::x);
   const auto slices = equal_slices(points.size(), 60);
-  streaming::StreamOptions o;
-  o.bounds = bounding_box(points);
-  o.axis = Axis::x;
-  o.pocket_ratio = core::kDefaultPocketRatio;
+  streaming::StreamOptions o = defaults_along_x(points);
   const PatchChecker usual = stream(points, slices, o);
   o.horizon_depth = 0.25;
   const PatchChecker deep = stream(points, slices, o);
@@ -165,11 +171,7 @@ TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
   const auto points = sorted_along(core::sample_surface(model, 50000, 5), Axis::x);
   const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
-  streaming::StreamOptions o;
-  o.bounds = bounding_box(points);
-  o.axis = Axis::x;
-  o.pocket_ratio = core::kDefaultPocketRatio;
-  const PatchChecker got = stream(points, equal_slices(points.size(), points.size() / 300), o);
+  const PatchChecker got = stream(points, equal_slices(points.size(), points.size() / 300), defaults_along_x(points));
   EXPECT_GT(got.stats.forced_seals, 0u);
   EXPECT_LT(got.stats.peak_vertices, points.size() / 3);
   EXPECT_EQ(differing(got.triangles, expected), 0u);

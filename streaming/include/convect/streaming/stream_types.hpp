@@ -24,7 +24,7 @@ struct Box {
 /// regime").
 constexpr unsigned kDefaultMaxLag = 2;
 /// The bounded regime's least horizon depth, as a fraction of the box's diagonal (README "Bounded
-/// regime": thinner horizons hold less but force more, and change the topology of thin slices).
+/// regime": a thinner horizon lags less on thin slices but forces more decisions).
 constexpr double kDefaultHorizonDepth = 0.02;
 
 /// Everything a stream is opened with.
