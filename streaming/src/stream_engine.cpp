@@ -605,15 +605,22 @@ bool StreamEngine::State::beyond_horizon(Cell_handle c, const std::optional<doub
 void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std::optional<double>& horizon_at) {
   // Marks every candidate cell that a chain of half-facets not certainly closed links to the
   // cells scratch[from..], which carry `mark`; with a horizon, the chains may also pass through
-  // the cells beyond it, as they stand now.
+  // the cells beyond it, as they stand now: a half-facet into or out of such a cell counts only
+  // when it is open as the cells and rho stand (Convection::Rho::now). A density test that waits
+  // for a rho near the bound would otherwise link the waiting front outside to the inside of a
+  // closed object through the cells that straddle the horizon, and keep the whole inside (4M
+  // triceratops scan, horizon 0.5%: up to 1.6M cells) waiting slice after slice.
   for (std::size_t q = from; q < scratch.size(); ++q) {
     Cell_handle t = scratch[q];
+    const bool t_beyond = beyond_horizon(t, horizon_at);
     for (int i = 0; i < 4; ++i) {
       Cell_handle u = t->neighbor(i);
       if (u->info().bits & (kMark | kHorizonMark)) continue;
-      const bool enter = candidate(u) ? !certainly_closed(t, u)
-                                      : beyond_horizon(u, horizon_at) &&
-                                            convection->openable({t, i}) != Convection::Openness::no;
+      const bool u_beyond = beyond_horizon(u, horizon_at);
+      const bool enter = t_beyond || u_beyond
+                             ? (u_beyond || candidate(u)) &&
+                                   convection->openable({t, i}, Convection::Rho::now) == Convection::Openness::yes
+                             : candidate(u) && !certainly_closed(t, u);
       if (!enter) continue;
       u->info().bits |= mark;
       scratch.push_back(u);

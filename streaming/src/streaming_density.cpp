@@ -64,11 +64,17 @@ std::optional<double> StreamingDensity::squared_rho(core::Vertex_handle v) {
   // With fewer than k other points loaded, a later point is the k-th nearest, wherever it falls.
   if (found < k_ ? !future_.empty() : !future_.farther_than(v->point(), r2)) {
     v->info().rho_pending_at = slice_;
+    v->info().squared_rho_now = found < k_ ? std::numeric_limits<float>::infinity() : static_cast<float>(r2);
     return std::nullopt;
   }
   cached = r2;
   evicted_.erase(v->info().id);
   return cached;
+}
+
+double StreamingDensity::squared_rho_now(core::Vertex_handle v) {
+  if (const std::optional<double> r = squared_rho(v)) return *r;
+  return v->info().squared_rho_now;
 }
 
 void StreamingDensity::keep_leaving_neighbours(const std::function<bool(core::Vertex_handle)>& leaving) {

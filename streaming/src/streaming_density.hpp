@@ -33,6 +33,9 @@ class StreamingDensity : public core::DensitySource {
 
   /// rho(v)^2 once final (cached on the vertex), nullopt before.
   std::optional<double> squared_rho(core::Vertex_handle v) override;
+  /// The final rho(v)^2 if it is, else the k-th nearest squared distance over the points loaded
+  /// now (kept from the last search, so once per slice as squared_rho).
+  double squared_rho_now(core::Vertex_handle v) override;
   /// A slice was loaded (or the stream finished): a rho found not final may be final now. Until
   /// then the answer stands (scaffolding is looked through, and evictions keep the distances),
   /// so it is not searched again. `fresh` are the slice's new vertices (samples), `bound` its

@@ -79,7 +79,7 @@ void Convection::retry_pending() {
   pending_.clear();
 }
 
-Convection::Openness Convection::openable(const HalfFacet& h) {
+Convection::Openness Convection::openable(const HalfFacet& h, Rho rho) {
   ++counts_.tests;
   Cell_handle hidden = h.hidden();
   if (hidden->info().bits & kSealed) return Openness::no;
@@ -96,7 +96,7 @@ Convection::Openness Convection::openable(const HalfFacet& h) {
     if (in_diametral_sphere(a, b, c, apex->point()) && (!apex->info().scaffold || sample_in_half_ball(h)))
       return Openness::yes;
   }
-  return density_openness(h.vertex(0), h.vertex(1), h.vertex(2));
+  return density_openness(h.vertex(0), h.vertex(1), h.vertex(2), rho);
 }
 
 bool Convection::sample_in_half_ball(const HalfFacet& h) const {
@@ -135,10 +135,14 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) const {
   return false;
 }
 
-Convection::Openness Convection::density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c) {
+Convection::Openness Convection::density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c, Rho rho) {
   if (squared_ratio_ <= 0) return Openness::no;
   double rho2 = std::numeric_limits<double>::infinity();
   for (Vertex_handle v : {a, b, c}) {
+    if (rho == Rho::now) {
+      rho2 = std::min(rho2, density_->squared_rho_now(v));
+      continue;
+    }
     const std::optional<double> r = density_->squared_rho(v);
     if (!r) return Openness::unknown;
     rho2 = std::min(rho2, *r);

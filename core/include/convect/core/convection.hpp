@@ -23,6 +23,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -75,6 +76,11 @@ class DensitySource {
   virtual ~DensitySource() = default;
   /// rho(v)^2, or nullopt while a later point may still change it.
   virtual std::optional<double> squared_rho(Vertex_handle v) = 0;
+  /// rho(v)^2 over the points known now, final or not: later points only come closer, so it
+  /// bounds the final value from above (infinite while fewer than k other points are known).
+  virtual double squared_rho_now(Vertex_handle v) {
+    return squared_rho(v).value_or(std::numeric_limits<double>::infinity());
+  }
 };
 
 /// What the streaming engine knows of the points still to come (paper 001 section 3.2).
@@ -154,11 +160,14 @@ class Convection {
   bool rejected(Cell_handle c, int i) const { return (c->info().bits & (1u << (4 + i))) != 0; }
 
   enum class Openness { no, yes, unknown };
+  /// Which rho the density rule reads: only final ones (else the answer is unknown), or each as
+  /// it stands now (DensitySource::squared_rho_now; the streaming engine's forced rule).
+  enum class Rho { final, now };
   /// The opening condition for half-facet `h` (see the file comment); unknown only when the
   /// density rule needs a rho that is not final yet. Scaffolding points are not samples: a facet
   /// through one is empty space and always opens, and when only the hidden apex is one, the
   /// half-ball is searched for samples (sample_in_half_ball).
-  Openness openable(const HalfFacet& h);
+  Openness openable(const HalfFacet& h, Rho rho = Rho::final);
 
   const ConvectionCounts& counts() const { return counts_; }
   const Delaunay& triangulation() const { return dt_; }
@@ -180,7 +189,7 @@ class Convection {
   /// alone, for a hidden apex that is a scaffolding point inside that ball.
   bool sample_in_half_ball(const HalfFacet& h) const;
   /// The density rule alone for the facet (a, b, c): no when it is off.
-  Openness density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c);
+  Openness density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c, Rho rho);
   void mark_open(const HalfFacet& h);
   void reject(const HalfFacet& h, ConvectionObserver* observer);
   /// True when no later point can enter the diametral ball of h's facet (streaming).

@@ -32,6 +32,8 @@ struct VertexInfo {
   std::uint32_t rho_pending_at = 0;
   /// Streaming: the vertex's number in the eviction rebuild's archive (cell_archive.hpp).
   std::uint32_t archive_number = 0;
+  /// Streaming: rho(v)^2 over the points loaded at rho_pending_at (StreamingDensity::squared_rho_now).
+  float squared_rho_now = std::numeric_limits<float>::infinity();
   double squared_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
