@@ -417,6 +417,19 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
   auto forbidden = [&](Cell_handle t) {
     return (convection->swept(t) && !dt.is_infinite(t)) || (t->info().bits & kSealed);
   };
+  // Nor may p sit behind a facet of samples that the front opens now: the convection would
+  // enter p's star there and, through p's facets (which always open), sweep every cell of it,
+  // where in-core the sweep enters one cell and stops at the samples' facets behind it. p's star
+  // is the space p conflicts with, the whole inside of a sampled sphere for its center (30k
+  // points on the unit sphere, seed 2: the front opened a sliver's facet next to that star and
+  // swept the inside, turning the surface inside out).
+  auto sample_facet = [&](Cell_handle t, int i) {
+    for (int k = 1; k < 4; ++k) {
+      Vertex_handle v = t->vertex((i + k) & 3);
+      if (dt.is_infinite(v) || v->info().scaffold) return false;
+    }
+    return true;
+  };
   // Nearly every refusal is for a swept cell around `near`'s sample vertices (1M triceratops:
   // 98%): looked at first, it spares the search below a walk through the whole conflict region,
   // which is connected and would find that cell too (often after thousands of cells). Not around
@@ -449,7 +462,12 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
         ok = false;
     for (int i = 0; i < 4 && ok; ++i) {
       Cell_handle n = t->neighbor(i);
-      if ((n->info().bits & kMark) || dt.side_of_sphere(n, p, true) != CGAL::ON_BOUNDED_SIDE) continue;
+      if (n->info().bits & kMark) continue;
+      if (dt.side_of_sphere(n, p, true) != CGAL::ON_BOUNDED_SIDE) {
+        if (convection->swept(n) && sample_facet(t, i) && convection->openable({n, n->index(t)}) == Convection::Openness::yes)
+          ok = false;  // the front would open into p's star
+        continue;
+      }
       n->info().bits |= kMark;
       scratch.push_back(n);
     }

@@ -8,6 +8,7 @@
 
 #include "convect/core/mesh_io.hpp"
 #include "stream_test_support.hpp"
+#include "surface_sampler.hpp"
 
 namespace convect::test {
 namespace {
@@ -179,6 +180,48 @@ TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.inconsistent_edges, 0u);
   EXPECT_EQ(q.euler_characteristic, 2);
+}
+
+TEST(BoundedStream, NoScaffoldingBehindAFacetTheFrontOpens) {
+  // Samples of the unit sphere are cospherical up to rounding: every cell of four samples has
+  // the sphere as its circumsphere, so a refinement point at the center is in conflict with the
+  // whole inside. The front opens some facets of samples next to that star (a sliver's facet,
+  // whose fourth point lies in its half-ball), and through the point's facets, which always
+  // open, it swept the whole inside: the surface came out inside out, with a hole (this seed of
+  // the scan simulator's sphere, 3,000-point slices: volume -4.187, 4 boundary edges). Such a
+  // point is refused now.
+  tools::SampleOptions sampling;
+  sampling.points = 30000;
+  sampling.seed = 2;
+  const auto points = sorted_along(tools::sample_shape("sphere", sampling), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
+  const PatchChecker got = stream(points, equal_slices(points.size(), 10), defaults_along_x(points));
+  EXPECT_GT(got.stats.scaffold_inserted, 0u);
+  EXPECT_EQ(differing(got.triangles, expected), 0u);
+  expect_closed_manifold(got, 2);
+  EXPECT_NEAR(core::evaluate_mesh(mesh_of(got.triangles)).signed_volume, 4 * M_PI / 3, 0.01);
+}
+
+TEST(BoundedStream, TheInsideIsNotHeldThroughTheHorizonsDensityTests) {
+  // A shallow horizon (1% of the diagonal, 80 slices of 1,250 points): the cells beyond it
+  // straddle it, and their facets' density tests wait for a rho near the bound. Counted as
+  // possibly open, they linked the waiting front outside to the model's inside, which then waited
+  // (peak 18,170 vertices on this input; 26,037 before refinement points behind an opening facet
+  // were refused). Taken as the cells and rho stand, the inside is sealed as it goes (15,931).
+  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
+  tools::SampleOptions sampling;
+  sampling.points = 100000;
+  sampling.seed = 3;
+  const auto points = sorted_along(tools::sample_mesh(model, sampling, nullptr), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
+  streaming::StreamOptions o = defaults_along_x(points);
+  o.horizon_depth = 0.01;
+  const PatchChecker got = stream(points, equal_slices(points.size(), 80), o);
+  EXPECT_LT(got.stats.peak_vertices, 17000u) << got.stats.peak_vertices;
+  EXPECT_EQ(differing(got.triangles, expected), 0u);
+  const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));  // before the manifold split
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
 }
 
 class BoundedStreamOnDataset : public ::testing::TestWithParam<std::tuple<const char*, double>> {};
