@@ -7,6 +7,8 @@
 #
 #   tools/bench-bounded.sh [POINTS] [SLICE_POINTS] [LAGS...]     (defaults 200000 10000 1 2 4)
 #
+# BOUNDED_FLAGS adds flags to the bounded runs, e.g. BOUNDED_FLAGS="--horizon-depth 0.005".
+#
 # Needs the build (scripts/build.sh). Works in a temporary folder, removed at the end.
 set -euo pipefail
 points=${1:-200000}
@@ -51,5 +53,6 @@ for model in torus triceratops knot2 mech-holes-shark; do
   # shellcheck disable=SC2086  # $ratio is zero or two words
   "$bin/convect" "$work/scan.ply" "$work/in.ply" --quiet $ratio
   run "$model $points" "$work/scan.ply" --exact
-  for lag in "${lags[@]}"; do run "$model $points" "$work/scan.ply" --max-lag "$lag"; done
+  # shellcheck disable=SC2086  # BOUNDED_FLAGS is a list of words
+  for lag in "${lags[@]}"; do run "$model $points" "$work/scan.ply" --max-lag "$lag" ${BOUNDED_FLAGS:-}; done
 done
