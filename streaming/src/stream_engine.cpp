@@ -584,7 +584,7 @@ bool StreamEngine::State::has_scaffold(Cell_handle c) const {
 }
 
 std::optional<double> StreamEngine::State::horizon() const {
-  // The promise of max_lag slices ago, and at least horizon_depth (2%) of the box's diagonal and
+  // The promise of max_lag slices ago, and at least horizon_depth (0.5%) of the box's diagonal and
   // ten sample spacings behind the bound: thin slices give no cell the room to become final
   // within a few of them, and refinement needs room to stay clear of the samples.
   if (!bounded() || future.empty() || recent_bounds.size() <= options.max_lag || spacing.count == 0)

@@ -141,7 +141,7 @@ INSTANTIATE_TEST_SUITE_P(PocketRatios, BoundedStreamOnCapsule, ::testing::Values
 
 TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
   // --horizon-depth: the horizon lies at least that fraction of the diagonal behind the newest
-  // slice. On this capsule ten sample spacings (0.7) exceed the default's 2% (0.18); a quarter of
+  // slice. On this capsule ten sample spacings (0.7) exceed the default's 0.5% (0.05); a quarter of
   // the diagonal (2.3, 17 slices) keeps decisions waiting longer, and the vertices with them
   // (measured: peak 740 and 3,062 vertices, lag median 2 and 9, forced seals 35,345 and 0).
   const auto points = sorted_along(random_on_capsule(6000, 22, 8.0, 0.5), Axis::x);
@@ -163,7 +163,7 @@ TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
 
 TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   // A dense scan in thin slices (about 170 of 300 points): the horizon is its depth, 2% of the
-  // diagonal, a few slices. The feet's dents next to it are regions of a few final cells that
+  // diagonal (the default until the fifteenth session), a few slices. The feet's dents next to it are regions of a few final cells that
   // only a chain from in front of the horizon links to the front, and the in-core sweep enters
   // them only from far ahead (6 to 68 slices later on a 200k scan). Sealed by force, as the
   // inside of a closed object is, they were written and made handles (measured on this input:
@@ -172,7 +172,9 @@ TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
   const auto points = sorted_along(core::sample_surface(model, 50000, 5), Axis::x);
   const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
-  const PatchChecker got = stream(points, equal_slices(points.size(), points.size() / 300), defaults_along_x(points));
+  streaming::StreamOptions o = defaults_along_x(points);
+  o.horizon_depth = 0.02;
+  const PatchChecker got = stream(points, equal_slices(points.size(), points.size() / 300), o);
   EXPECT_GT(got.stats.forced_seals, 0u);
   EXPECT_LT(got.stats.peak_vertices, points.size() / 3);
   EXPECT_EQ(differing(got.triangles, expected), 0u);

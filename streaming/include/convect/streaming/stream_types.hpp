@@ -24,8 +24,9 @@ struct Box {
 /// regime").
 constexpr unsigned kDefaultMaxLag = 2;
 /// The bounded regime's least horizon depth, as a fraction of the box's diagonal (README "Bounded
-/// regime": a thinner horizon lags less on thin slices but forces more decisions).
-constexpr double kDefaultHorizonDepth = 0.02;
+/// regime": a thinner horizon lags less on thin slices but forces more decisions; on the 16M
+/// scan in 50k slices 0.5% held 1.35 GB where 2% held 2.36 GB, both exact).
+constexpr double kDefaultHorizonDepth = 0.005;
 
 /// Everything a stream is opened with.
 struct StreamOptions {
