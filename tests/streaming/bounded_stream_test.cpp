@@ -165,9 +165,10 @@ TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   // A dense scan in thin slices (about 170 of 300 points): the horizon is its depth, 2% of the
   // diagonal (the default until the fifteenth session), a few slices. The feet's dents next to
   // it are regions of a few final cells that only a chain from in front of the horizon links to
-  // the front, and the in-core sweep enters them only from far ahead (6 to 68 slices later on a 200k scan). Sealed by force, as the
-  // inside of a closed object is, they were written and made handles (measured on this input:
-  // 432 triangles differing from in-core, Euler -4 instead of 2); small regions now wait.
+  // the front, and the in-core sweep enters them only from far ahead (6 to 68 slices later on a
+  // 200k scan). Sealed by force, as the inside of a closed object is, they were written and made
+  // handles (measured on this input: 432 triangles differing from in-core, Euler -4 instead of
+  // 2); small regions now wait.
   // (The engine's triangles come before the manifold split: in-core has 2 non-manifold edges.)
   const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
   const auto points = sorted_along(core::sample_surface(model, 50000, 5), Axis::x);
