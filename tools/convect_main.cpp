@@ -124,7 +124,10 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
     << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"
     << "  \"peak_band\": {\"evictable\": " << s.engine.peak_evictable << ", \"unretired\": " << s.engine.peak_unretired
-    << "},\n"
+    << ", \"held_by\": {\"cell_not_final\": " << s.engine.peak_held_by.cell_not_final
+    << ", \"of_them_scaffolding\": " << s.engine.peak_held_by.scaffolding
+    << ", \"cell_unswept\": " << s.engine.peak_held_by.cell_unswept
+    << ", \"facet_undecided\": " << s.engine.peak_held_by.facet_undecided << "}},\n"
     << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"
     << "  \"rho_searches\": {\"window\": " << s.engine.rho_window_answers << ", \"walks\": " << s.engine.rho_walks
     << ", \"kept_distances\": " << s.engine.rho_distances_kept << "},\n"

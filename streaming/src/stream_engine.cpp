@@ -115,6 +115,8 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void spread_recent(std::size_t from, const std::optional<double>& horizon_at, std::vector<Cell_handle>& blocked);
   bool certainly_closed(Cell_handle from, Cell_handle into);
   void retire();
+  /// At a new peak: what keeps the samples still to retire (StreamStats::peak_held_by).
+  void count_holders();
   /// Lists v in `to_evict` when evicting and every cell around it (in `scratch`) is dead.
   void evict_if_dead(Vertex_handle v);
   /// True when cell c, around v, keeps v from retiring.
@@ -1103,8 +1105,33 @@ void StreamEngine::State::retire() {
     stats.peak_vertices = dt.number_of_vertices();
     stats.peak_evictable = to_evict.size();
     stats.peak_unretired = dt.number_of_vertices() - scaffold_alive - (stats.retired_vertices - stats.evicted_vertices);
+    count_holders();
   }
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
+}
+
+void StreamEngine::State::count_holders() {
+  // Each sample still to retire, by the first of these its cells show (blocks_retirement): a
+  // cell not final yet, a final cell neither swept nor sealed, a swept cell with a facet through
+  // it still undecided. Every such sample has one (retire() looks at a vertex again whenever a
+  // decision around it changes), so the three add up to peak_unretired.
+  StreamStats::Holders& h = stats.peak_held_by;
+  h = {};
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    if (v->info().scaffold || (v->info().flags & kRetired)) continue;
+    scratch.clear();
+    dt.incident_cells(v, std::back_inserter(scratch));
+    auto any = [&](auto&& holds) { return std::any_of(scratch.begin(), scratch.end(), holds); };
+    auto open_cell = [&](Cell_handle c) { return !(c->info().bits & kSealed); };
+    if (any([&](Cell_handle c) { return open_cell(c) && !convection->final(c); })) {
+      ++h.cell_not_final;
+      if (any([&](Cell_handle c) { return open_cell(c) && !convection->final(c) && has_scaffold(c); })) ++h.scaffolding;
+    } else if (any([&](Cell_handle c) { return open_cell(c) && !convection->swept(c); })) {
+      ++h.cell_unswept;
+    } else if (any([&](Cell_handle c) { return blocks_retirement(c, v); })) {
+      ++h.facet_undecided;
+    }  // else nothing keeps it: retire() looks at it once a decision around it changes
+  }
 }
 
 NestedCandidates::Status StreamEngine::State::nested_status(Vertex_handle v) {

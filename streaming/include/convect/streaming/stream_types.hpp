@@ -113,6 +113,16 @@ struct StreamStats {
   /// still to retire.
   std::uint64_t peak_evictable = 0;
   std::uint64_t peak_unretired = 0;
+  /// The samples still to retire at that peak, by what keeps them (each counted once, by the first
+  /// that applies): a cell around them not final yet (of those, how many have such a cell with a
+  /// scaffolding vertex), a final cell around them neither swept nor sealed, or else a facet
+  /// through them between a swept cell and another still undecided.
+  struct Holders {
+    std::uint64_t cell_not_final = 0;
+    std::uint64_t scaffolding = 0;
+    std::uint64_t cell_unswept = 0;
+    std::uint64_t facet_undecided = 0;
+  } peak_held_by;
   std::uint64_t memory_bytes = 0;        // estimated: the triangulation's storage and the queues
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
   /// Emission lag of the triangles so far: the slices from the one that brought a triangle's
