@@ -12,6 +12,7 @@ set(CONVECT_CORE_IO_SOURCES
   src/io/obj_reader.cpp
   src/io/point_reader.cpp
   src/io/mesh_writer.cpp
+  src/io/scratch_file.cpp
   src/io/mesh_stream_writer.cpp
   src/io/mesh_reader.cpp
 )

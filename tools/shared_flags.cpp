@@ -136,7 +136,8 @@ std::string slicing_flags_help() {
                         the bounding box of the points; without it a first pass over INPUT
                         computes it and checks the order (with it, INPUT must be sorted)
   --tmp-dir DIR         where to sort an unsorted INPUT (default: the system's temporary
-                        folder); the files are removed on success and on error
+                        folder); the files have no name once open: none is left, however the
+                        run ends
   --memory-limit MB     memory for one sorted run (default 1024)
   --min-spacing S       drop a point closer than S to a point already kept (simplification while
                         streaming; memory follows a band of width S); the output's vertex ids

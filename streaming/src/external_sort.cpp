@@ -10,6 +10,7 @@
 #include <queue>
 
 #include "convect/core/error.hpp"
+#include "convect/core/scratch_file.hpp"
 
 namespace convect::streaming {
 namespace {
@@ -22,10 +23,10 @@ struct Record {
 
 double key(const Record& r, Axis a) { return a == Axis::x ? r.point.x : a == Axis::y ? r.point.y : r.point.z; }
 
-/// Writes records to a zstd-compressed file.
-void write_run(const std::string& path, const std::vector<Record>& records) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) throw core::OutputError(path, "cannot create a temporary sort file");
+/// Writes records to a new zstd-compressed scratch file (core::open_scratch_file: nameless, so no
+/// run outlives the process) and returns it, rewound.
+std::FILE* write_run(const std::string& path, const std::string& tmp_dir, const std::vector<Record>& records) {
+  std::FILE* f = core::open_scratch_file(path, tmp_dir);
   ZSTD_CCtx* cctx = ZSTD_createCCtx();
   ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, 1);
   std::vector<char> out(ZSTD_CStreamOutSize());
@@ -38,15 +39,20 @@ void write_run(const std::string& path, const std::vector<Record>& records) {
     done = left == 0;
   }
   ZSTD_freeCCtx(cctx);
-  ok = std::fclose(f) == 0 && ok;
-  if (!ok) throw core::OutputError(path, "cannot write a temporary sort file (disk full?)");
+  ok = std::fflush(f) == 0 && ok;
+  if (!ok) {
+    std::fclose(f);
+    throw core::OutputError(path, "cannot write a temporary sort file (disk full?)");
+  }
+  std::rewind(f);
+  return f;
 }
 
 /// Reads a run back, record by record.
 class RunReader {
  public:
-  explicit RunReader(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "rb")) {
-    if (file_ == nullptr) throw core::OutputError(path, "cannot reopen a temporary sort file");
+  /// Takes over `file`, a run as write_run() returns it; `path` names it in errors.
+  RunReader(std::FILE* file, const std::string& path) : path_(path), file_(file) {
     dctx_ = ZSTD_createDCtx();
     in_.resize(ZSTD_DStreamInSize());
     records_.resize(4096);
@@ -100,11 +106,9 @@ class RunReader {
 
 struct ExternalSort::State {
   Axis axis;
-  std::string folder;
-  std::vector<std::string> run_paths;
   std::vector<Record> memory_run;  // the whole input, when it fits in one run
   std::size_t memory_at = 0;
-  std::vector<std::unique_ptr<RunReader>> readers;
+  std::vector<std::unique_ptr<RunReader>> readers;  // one per run written, in order
   struct Head {
     Record record;
     std::size_t run;
@@ -118,14 +122,6 @@ struct ExternalSort::State {
   };
   std::priority_queue<Head, std::vector<Head>, Later> heads{Later{Axis::z}};
   std::uint64_t points = 0;
-
-  ~State() {
-    readers.clear();
-    if (!folder.empty()) {
-      std::error_code ec;
-      std::filesystem::remove_all(folder, ec);
-    }
-  }
 };
 
 ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFormat> format, Axis axis,
@@ -145,17 +141,11 @@ ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFo
   run.reserve(std::min<std::size_t>(capacity, 1u << 20));
   auto flush = [&] {
     std::sort(run.begin(), run.end(), by_key);
-    if (s.folder.empty()) {
-      static std::atomic<unsigned> counter{0};
-      s.folder = (std::filesystem::path(tmp_dir) /
-                  ("convect-sort-" + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
-                     .string();
-      std::error_code ec;
-      if (!std::filesystem::create_directories(s.folder, ec))
-        throw core::OutputError(tmp_dir, "cannot create a temporary folder for sorting: " + ec.message());
-    }
-    s.run_paths.push_back(s.folder + "/run-" + std::to_string(s.run_paths.size()) + ".zst");
-    write_run(s.run_paths.back(), run);
+    static std::atomic<unsigned> counter{0};
+    const std::string path = (std::filesystem::path(tmp_dir) / ("convect-sort-" + std::to_string(::getpid()) + "-" +
+                                                                 std::to_string(counter++) + ".zst"))
+                                 .string();
+    s.readers.push_back(std::make_unique<RunReader>(write_run(path, tmp_dir, run), path));
     run.clear();
   };
   core::PointBatch batch;
@@ -167,16 +157,15 @@ ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFo
     if (progress) progress({"sort", reader->bytes_read(), reader->file_size()});
   }
   if (s.points == 0) throw core::InputError(input, "", "no points");
-  if (s.run_paths.empty()) {
+  if (s.readers.empty()) {
     std::sort(run.begin(), run.end(), by_key);
     s.memory_run = std::move(run);
     return;
   }
   if (!run.empty()) flush();
-  for (std::size_t i = 0; i < s.run_paths.size(); ++i) {
-    s.readers.push_back(std::make_unique<RunReader>(s.run_paths[i]));
+  for (std::size_t i = 0; i < s.readers.size(); ++i) {
     Record r;
-    if (s.readers.back()->next(r)) s.heads.push({r, i});
+    if (s.readers[i]->next(r)) s.heads.push({r, i});
   }
 }
 
@@ -204,8 +193,7 @@ std::size_t ExternalSort::read(std::vector<core::Vec3>& out, std::vector<std::ui
   return out.size();
 }
 
-std::size_t ExternalSort::runs() const { return state_->readers.empty() ? 1 : state_->run_paths.size(); }
+std::size_t ExternalSort::runs() const { return state_->readers.empty() ? 1 : state_->readers.size(); }
 std::uint64_t ExternalSort::points() const { return state_->points; }
-const std::string& ExternalSort::folder() const { return state_->folder; }
 
 }  // namespace convect::streaming

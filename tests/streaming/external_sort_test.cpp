@@ -1,5 +1,5 @@
 // The out-of-core sort against std::stable_sort, across several compressed runs; its temporary
-// folder disappears on success and on error.
+// files have no name once open, so none is left in the folder, while sorting or after.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,7 +42,7 @@ TEST(ExternalSort, MergedRunsEqualTheStableSort) {
   // 1024 records (32 bytes each, two buffers) per run: six runs.
   streaming::ExternalSort sort(file, std::nullopt, streaming::Axis::y, dir.path.string(), 64 * 1024, {});
   EXPECT_EQ(sort.runs(), 6u);
-  EXPECT_TRUE(fs::is_directory(sort.folder()));
+  EXPECT_EQ(dir.entries(), 1u);  // the input: the runs are open but nameless
   std::vector<Vec3> batch;
   std::vector<std::uint32_t> positions;
   std::size_t at = 0;
@@ -55,16 +55,17 @@ TEST(ExternalSort, MergedRunsEqualTheStableSort) {
   EXPECT_EQ(at, points.size());
 }
 
-TEST(ExternalSort, TemporaryFolderIsRemovedWhenDone) {
+TEST(ExternalSort, RunsAreNamelessWhileOpenAndFreedWhenDone) {
   Scratch dir;
   const std::string file = dir.write("in.xyz", random_in_cube(3000, 5));
-  std::string folder;
+  std::vector<Vec3> batch;
+  std::vector<std::uint32_t> positions;
   {
     streaming::ExternalSort sort(file, std::nullopt, streaming::Axis::z, dir.path.string(), 32 * 1024, {});
-    folder = sort.folder();
-    EXPECT_EQ(dir.entries(), 2u);  // the input and the sort's folder
+    ASSERT_GT(sort.runs(), 1u);
+    EXPECT_EQ(dir.entries(), 1u);
+    EXPECT_EQ(sort.read(batch, positions, 10000), 3000u);  // read back through the open files
   }
-  EXPECT_FALSE(fs::exists(folder));
   EXPECT_EQ(dir.entries(), 1u);
 }
 
@@ -78,7 +79,7 @@ TEST(ExternalSort, BadInputLeavesNoTemporaryFiles) {
   EXPECT_EQ(dir.entries(), 1u);
 }
 
-TEST(ExternalSort, UncreatableTemporaryFolderIsAnOutputError) {
+TEST(ExternalSort, UnwritableTemporaryFolderIsAnOutputError) {
   Scratch dir;
   const std::string file = dir.write("in.xyz", random_in_cube(3000, 8));
   EXPECT_THROW(streaming::ExternalSort(file, std::nullopt, streaming::Axis::z, file + "/below-a-file", 32 * 1024, {}),
@@ -92,7 +93,6 @@ TEST(ExternalSort, SmallInputIsSortedInMemory) {
   streaming::ExternalSort sort(dir.write("in.xyz", points), std::nullopt, streaming::Axis::x, dir.path.string(),
                                std::uint64_t{1} << 30, {});
   EXPECT_EQ(sort.runs(), 1u);
-  EXPECT_TRUE(sort.folder().empty());
   std::vector<Vec3> batch;
   std::vector<std::uint32_t> positions;
   EXPECT_EQ(sort.read(batch, positions, 1000), 100u);

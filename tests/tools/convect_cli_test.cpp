@@ -392,6 +392,33 @@ TEST(ConvectCliStream, UnsortedInputIsSortedOutOfCoreAndEqualsInCore) {
   EXPECT_TRUE(std::filesystem::is_empty(dir.file("tmp")));
 }
 
+TEST(ConvectCliStream, AKilledStreamLeavesNoTemporaryFile) {
+  // An unsorted scan, sorted out of core in four runs, then streamed in thin slices: killed
+  // (SIGKILL, no cleanup possible) once the output's spool files are open, while the runs are
+  // too, it leaves nothing beside the input, in the output's folder or the sort's.
+  TempDir dir;
+  const RunResult sample = run_tool("convect-sample", "sphere " + dir.file("in.ply") + " --points 60000 --seed 1", dir);
+  ASSERT_EQ(sample.exit_code, 0) << sample.err;
+  std::filesystem::create_directories(dir.file("tmp"));
+  const std::string script =
+      std::string(CONVECT_BIN_DIR) + "/convect " + dir.file("in.ply") + " " + dir.file("out.ply") +
+      " --stream --axis x --slice-points 100 --memory-limit 1 --tmp-dir " + dir.file("tmp") + " --quiet & pid=$!\n"
+      "seen=no\n"
+      "for i in $(seq 1 4000); do\n"
+      "  fds=$(ls -l /proc/$pid/fd 2>/dev/null)\n"
+      "  if echo \"$fds\" | grep -q 'out.ply.triangles.tmp-.*(deleted)' && echo \"$fds\" | grep -q 'convect-sort-.*(deleted)'; then seen=yes; break; fi\n"
+      "  sleep 0.005\n"
+      "done\n"
+      "kill -9 $pid\n"
+      "wait $pid\n"
+      "echo $seen > " + dir.file("seen.txt") + "\n";
+  dir.write("kill.sh", script);
+  ASSERT_NE(std::system(("sh " + dir.file("kill.sh") + " 2>/dev/null").c_str()), -1);
+  EXPECT_EQ(file_text(dir.file("seen.txt")), "yes\n");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"in.ply", "kill.sh", "seen.txt", "stderr.txt", "stdout.txt", "tmp"}));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.file("tmp")));
+}
+
 TEST(ConvectCliStream, UnsortedInputWithABoxIsRefusedWithThePoint) {
   TempDir dir;
   const std::string in = dir.write("u.xyz", "0 0 0\n1 0 1\n0 1 0.5\n0 0 2\n");

@@ -9,16 +9,11 @@
 #include <stdexcept>
 
 #include "convect/core/error.hpp"
+#include "convect/core/scratch_file.hpp"
 #include "io/mesh_data.hpp"
 
 namespace convect::core {
 namespace {
-
-std::FILE* create(const std::string& path, const std::string& for_output) {
-  std::FILE* f = std::fopen(path.c_str(), "w+b");
-  if (f == nullptr) throw OutputError(for_output, "cannot create " + path + ": " + std::strerror(errno));
-  return f;
-}
 
 /// The two temporary files as MeshData, read back in order.
 class SpooledMesh : public io::MeshData {
@@ -67,14 +62,11 @@ MeshStreamWriter::MeshStreamWriter(std::string path, MeshFormat format, bool nor
     : path_(std::move(path)), format_(format), normals_(normals) {
   static std::atomic<unsigned> counter{0};
   const std::string suffix = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  vertex_path_ = path_ + ".vertices" + suffix;
-  triangle_path_ = path_ + ".triangles" + suffix;
-  vertex_file_ = create(vertex_path_, path_);
+  vertex_file_ = open_scratch_file(path_ + ".vertices" + suffix, path_);
   try {
-    triangle_file_ = create(triangle_path_, path_);
+    triangle_file_ = open_scratch_file(path_ + ".triangles" + suffix, path_);
   } catch (...) {
     std::fclose(vertex_file_);
-    std::remove(vertex_path_.c_str());
     throw;
   }
 }
@@ -82,8 +74,6 @@ MeshStreamWriter::MeshStreamWriter(std::string path, MeshFormat format, bool nor
 MeshStreamWriter::~MeshStreamWriter() {
   std::fclose(vertex_file_);
   std::fclose(triangle_file_);
-  std::remove(vertex_path_.c_str());
-  std::remove(triangle_path_.c_str());
 }
 
 void MeshStreamWriter::write(std::FILE* file, const void* data, std::size_t size) {

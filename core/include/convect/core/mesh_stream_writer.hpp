@@ -1,6 +1,7 @@
 #pragma once
 // Writing a mesh whose vertices and triangles arrive piece by piece, without holding them: they
-// go to two temporary files beside the output and are joined into the final file by finish().
+// go to two temporary files beside the output (scratch_file.hpp: nameless once open, so nothing
+// is left behind however the process ends) and are joined into the final file by finish().
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -15,7 +16,7 @@ class MeshStreamWriter {
   /// Creates the temporary files next to `path`. Throws OutputError when that fails. With
   /// `normals`, every vertex comes with a normal, written as write_mesh writes them.
   MeshStreamWriter(std::string path, MeshFormat format, bool normals = false);
-  /// Removes the temporary files; `path` is untouched unless finish() succeeded.
+  /// Closes (so frees) the temporary files; `path` is untouched unless finish() succeeded.
   ~MeshStreamWriter();
   MeshStreamWriter(const MeshStreamWriter&) = delete;
   MeshStreamWriter& operator=(const MeshStreamWriter&) = delete;
@@ -37,7 +38,6 @@ class MeshStreamWriter {
   std::string path_;
   MeshFormat format_;
   bool normals_;
-  std::string vertex_path_, triangle_path_;
   std::FILE* vertex_file_ = nullptr;
   std::FILE* triangle_file_ = nullptr;
   std::uint64_t vertices_ = 0, triangles_ = 0;

@@ -1,7 +1,8 @@
 #pragma once
 // Out-of-core sorting of a point file along the sweep axis, so that files of any size can be
-// streamed: sorted runs that fit the memory limit are written zstd-compressed to a temporary
-// folder, then merged on the fly. Ties keep file order: the result is the file's stable sort.
+// streamed: sorted runs that fit the memory limit are written zstd-compressed to temporary files
+// (core/scratch_file.hpp: nameless once open, so no run outlives the process, however it ends),
+// then merged on the fly. Ties keep file order: the result is the file's stable sort.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -16,12 +17,12 @@ namespace convect::streaming {
 
 class ExternalSort {
  public:
-  /// Reads `input` once into sorted runs of at most `memory_limit_bytes` each (written under a
-  /// folder of its own in `tmp_dir` when more than one is needed). Throws core::InputError for
-  /// the input, core::OutputError when the temporary files cannot be written.
+  /// Reads `input` once into sorted runs of at most `memory_limit_bytes` each (written as
+  /// temporary files in `tmp_dir` when more than one is needed). Throws core::InputError for the
+  /// input, core::OutputError when the temporary files cannot be written.
   ExternalSort(const std::string& input, std::optional<core::PointFormat> format, Axis axis,
                const std::string& tmp_dir, std::uint64_t memory_limit_bytes, const core::ProgressCallback& progress);
-  /// Removes the temporary folder and its files, on success and on error alike.
+  /// Closes (so frees) the temporary files.
   ~ExternalSort();
   ExternalSort(const ExternalSort&) = delete;
   ExternalSort& operator=(const ExternalSort&) = delete;
@@ -32,8 +33,6 @@ class ExternalSort {
 
   std::size_t runs() const;
   std::uint64_t points() const;
-  /// The folder holding the runs (empty when one run fitted in memory).
-  const std::string& folder() const;
 
  private:
   struct State;
