@@ -1,4 +1,5 @@
 // write_mesh: PLY (binary little endian or ascii), OFF and OBJ through a temporary file.
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -27,22 +28,35 @@ namespace {
 constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 constexpr std::size_t kBufferSize = std::size_t{1} << 20;
 
-// A file written under a temporary name next to `path` and renamed to `path` by commit(); the
-// destructor removes it when commit() was not reached.
+// A file written next to `path` and renamed to `path` by commit(); `path` is untouched until
+// then. Where the system allows it (Linux: O_TMPFILE, and /proc to name it) the file has no name
+// until commit() links it under its temporary name just before the rename, so a process killed
+// while writing leaves nothing; elsewhere it is written under that name, which the destructor
+// removes when commit() was not reached.
 class OutputFile {
  public:
   explicit OutputFile(std::string path) : path_(std::move(path)) {
     static std::atomic<unsigned> counter{0};
     temp_path_ = path_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-    file_ = std::fopen(temp_path_.c_str(), "wb");
-    if (file_ == nullptr) fail("cannot create " + temp_path_);
+#ifdef O_TMPFILE
+    const std::filesystem::path folder = std::filesystem::path(path_).parent_path();
+    const int fd = ::access("/proc/self/fd", F_OK) == 0
+                       ? ::open(folder.empty() ? "." : folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666)
+                       : -1;
+    if (fd >= 0 && (file_ = ::fdopen(fd, "wb")) == nullptr) ::close(fd);
+#endif
+    if (file_ == nullptr) {
+      file_ = std::fopen(temp_path_.c_str(), "wb");
+      if (file_ == nullptr) fail("cannot create " + temp_path_);
+      named_ = true;
+    }
     buffer_.reserve(kBufferSize);
   }
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
   ~OutputFile() {
     if (file_ != nullptr) std::fclose(file_);
-    if (!committed_) std::remove(temp_path_.c_str());
+    if (named_ && !committed_) std::remove(temp_path_.c_str());
   }
 
   void text(std::string_view s) {
@@ -72,6 +86,13 @@ class OutputFile {
 
   void commit() {
     flush();
+    if (!named_) {
+      if (std::fflush(file_) != 0) fail("cannot write " + temp_path_);
+      const std::string self = "/proc/self/fd/" + std::to_string(::fileno(file_));
+      if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, temp_path_.c_str(), AT_SYMLINK_FOLLOW) != 0)
+        fail("cannot create " + temp_path_);
+      named_ = true;
+    }
     const int closed = std::fclose(file_);
     file_ = nullptr;
     if (closed != 0) fail("cannot write " + temp_path_);
@@ -94,6 +115,7 @@ class OutputFile {
   std::string temp_path_;
   std::FILE* file_ = nullptr;
   std::vector<char> buffer_;
+  bool named_ = false;  // temp_path_ names the file
   bool committed_ = false;
 };
 

@@ -476,6 +476,8 @@ TEST(MeshStreamWriter, AbandonedWriterLeavesNothing) {
   {
     MeshStreamWriter w(dir.file("x.ply"), MeshFormat::ply_binary);
     w.add_vertex({1, 2, 3});
+    // The spool files have no name while the writer works: a process killed now leaves nothing.
+    EXPECT_TRUE(dir.entries().empty());
   }
   EXPECT_TRUE(dir.entries().empty());
 }
