@@ -2,8 +2,9 @@
 # Bounded streaming regime benchmark (issue 4): scans of the shared models and a torus, sorted
 # along x, streamed with --max-lag N (and --evict) against the exact regime and the in-core
 # result on the same file, at the default density rule (the open model at --pocket-ratio 0).
-# Prints one table row per run: time, peak RSS, peak vertices held,
-# forced seals, scaffolding points, triangles differing from in-core, components.
+# Prints one table row per run: time, peak RSS, peak vertices held and what held the samples
+# still to retire then (a cell not final / a final cell unswept / an undecided facet: `held_by`
+# in --stats), forced seals, scaffolding points, triangles differing from in-core, components.
 #
 #   tools/bench-bounded.sh [POINTS] [SLICE_POINTS] [LAGS...]     (defaults 200000 10000 1 2 4)
 #
@@ -24,8 +25,8 @@ trap 'rm -rf "$work"' EXIT
 field() { grep -o "\"$2\": [0-9.e+-]*" "$1" | head -1 | awk '{print $2}'; }
 quality() { "$bin/convect-eval" "$1" "$2" --samples 1000 --json "$work/q.json" > /dev/null; }
 
-echo "| input | regime | time s | peak RSS MB | peak vertices | forced seals | scaffolding | triangles missing / extra | components |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| input | regime | time s | peak RSS MB | peak vertices | held by not final / unswept / facet | forced seals | scaffolding | triangles missing / extra | components |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 run() {  # name, file, regime flags...
   local name=$1 file=$2
   shift 2
@@ -38,6 +39,7 @@ run() {  # name, file, regime flags...
   quality "$work/out.ply" "$work/in.ply"
   echo "| $name | ${*} | $(awk "BEGIN { printf \"%.1f\", $end - $start }") |" \
     "$(( $(field "$work/s.json" peak_rss_bytes) >> 20 )) | $(field "$work/s.json" peak_vertices) |" \
+    "$(field "$work/s.json" cell_not_final) / $(field "$work/s.json" cell_unswept) / $(field "$work/s.json" facet_undecided) |" \
     "$(field "$work/s.json" forced_seals) | $(field "$work/s.json" scaffold_inserted) |" \
     "$(field "$work/q.json" reference_triangles_missing) / $(field "$work/q.json" triangles_not_in_reference) |" \
     "$(field "$work/q.json" components) |"
