@@ -1114,21 +1114,38 @@ void StreamEngine::State::count_holders() {
   // Each sample still to retire, by the first of these its cells show (blocks_retirement): a
   // cell not final yet, a final cell neither swept nor sealed, a swept cell with a facet through
   // it still undecided. Every such sample has one (retire() looks at a vertex again whenever a
-  // decision around it changes), so the three add up to peak_unretired.
+  // decision around it changes), so the three add up to peak_unretired. One pass over the cells
+  // marks their vertices, numbered through their archive numbers (scratch outside a rebuild).
+  constexpr std::uint8_t kNotFinal = 1, kNextToScaffolding = 2, kUnswept = 4, kUndecided = 8;
+  std::uint32_t count = 0;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) v->info().archive_number = count++;
+  std::vector<std::uint8_t> seen(count, 0);
+  auto mark = [&](Vertex_handle v, std::uint8_t what) {
+    if (!dt.is_infinite(v)) seen[v->info().archive_number] |= what;
+  };
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    if (c->info().bits & kSealed) continue;
+    if (!convection->final(c)) {
+      for (int k = 0; k < 4; ++k) mark(c->vertex(k), kNotFinal | (has_scaffold(c) ? kNextToScaffolding : 0));
+    } else if (!convection->swept(c)) {
+      for (int k = 0; k < 4; ++k) mark(c->vertex(k), kUnswept);
+    } else {
+      for (int i = 0; i < 4; ++i)
+        if (!decided(c, i))
+          for (int k = 1; k < 4; ++k) mark(c->vertex((i + k) & 3), kUndecided);
+    }
+  }
   StreamStats::Holders& h = stats.peak_held_by;
   h = {};
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
     if (v->info().scaffold || (v->info().flags & kRetired)) continue;
-    scratch.clear();
-    dt.incident_cells(v, std::back_inserter(scratch));
-    auto any = [&](auto&& holds) { return std::any_of(scratch.begin(), scratch.end(), holds); };
-    auto open_cell = [&](Cell_handle c) { return !(c->info().bits & kSealed); };
-    if (any([&](Cell_handle c) { return open_cell(c) && !convection->final(c); })) {
+    const std::uint8_t what = seen[v->info().archive_number];
+    if (what & kNotFinal) {
       ++h.cell_not_final;
-      if (any([&](Cell_handle c) { return open_cell(c) && !convection->final(c) && has_scaffold(c); })) ++h.scaffolding;
-    } else if (any([&](Cell_handle c) { return open_cell(c) && !convection->swept(c); })) {
+      if (what & kNextToScaffolding) ++h.scaffolding;
+    } else if (what & kUnswept) {
       ++h.cell_unswept;
-    } else if (any([&](Cell_handle c) { return blocks_retirement(c, v); })) {
+    } else if (what & kUndecided) {
       ++h.facet_undecided;
     }  // else nothing keeps it: retire() looks at it once a decision around it changes
   }
