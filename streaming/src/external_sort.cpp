@@ -1,10 +1,8 @@
 #include "convect/streaming/external_sort.hpp"
 
-#include <unistd.h>
 #include <zstd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <queue>
@@ -23,10 +21,10 @@ struct Record {
 
 double key(const Record& r, Axis a) { return a == Axis::x ? r.point.x : a == Axis::y ? r.point.y : r.point.z; }
 
-/// Writes records to a new zstd-compressed scratch file (core::open_scratch_file: nameless, so no
-/// run outlives the process) and returns it, rewound.
-std::FILE* write_run(const std::string& path, const std::string& tmp_dir, const std::vector<Record>& records) {
-  std::FILE* f = core::open_scratch_file(path, tmp_dir);
+/// Writes records to a new zstd-compressed scratch file in `tmp_dir` (core/scratch_file.hpp:
+/// nameless, so no run outlives the process) and returns it, rewound.
+core::ScratchFile write_run(const std::string& tmp_dir, const std::vector<Record>& records) {
+  core::ScratchFile f = core::open_scratch_file((std::filesystem::path(tmp_dir) / "convect-sort-").string(), tmp_dir);
   ZSTD_CCtx* cctx = ZSTD_createCCtx();
   ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, 1);
   std::vector<char> out(ZSTD_CStreamOutSize());
@@ -35,32 +33,25 @@ std::FILE* write_run(const std::string& path, const std::string& tmp_dir, const 
   for (bool done = false; !done && ok;) {
     ZSTD_outBuffer o{out.data(), out.size(), 0};
     const std::size_t left = ZSTD_compressStream2(cctx, &o, &in, ZSTD_e_end);
-    ok = !ZSTD_isError(left) && std::fwrite(out.data(), 1, o.pos, f) == o.pos;
+    ok = !ZSTD_isError(left) && std::fwrite(out.data(), 1, o.pos, f.get()) == o.pos;
     done = left == 0;
   }
   ZSTD_freeCCtx(cctx);
-  ok = std::fflush(f) == 0 && ok;
-  if (!ok) {
-    std::fclose(f);
-    throw core::OutputError(path, "cannot write a temporary sort file (disk full?)");
-  }
-  std::rewind(f);
+  if (!ok || std::fflush(f.get()) != 0) throw core::OutputError(tmp_dir, "cannot write a temporary sort file (disk full?)");
+  std::rewind(f.get());
   return f;
 }
 
 /// Reads a run back, record by record.
 class RunReader {
  public:
-  /// Takes over `file`, a run as write_run() returns it; `path` names it in errors.
-  RunReader(std::FILE* file, const std::string& path) : path_(path), file_(file) {
+  /// Takes over a run as write_run() returns it; `tmp_dir` is named in errors.
+  RunReader(core::ScratchFile file, const std::string& tmp_dir) : tmp_dir_(tmp_dir), file_(std::move(file)) {
     dctx_ = ZSTD_createDCtx();
     in_.resize(ZSTD_DStreamInSize());
     records_.resize(4096);
   }
-  ~RunReader() {
-    ZSTD_freeDCtx(dctx_);
-    std::fclose(file_);
-  }
+  ~RunReader() { ZSTD_freeDCtx(dctx_); }
   RunReader(const RunReader&) = delete;
   RunReader& operator=(const RunReader&) = delete;
 
@@ -77,23 +68,23 @@ class RunReader {
     ZSTD_outBuffer out{records_.data(), records_.size() * sizeof(Record), 0};
     while (out.pos < out.size) {
       if (in_buf_.pos == in_buf_.size && !eof_) {
-        const std::size_t n = std::fread(in_.data(), 1, in_.size(), file_);
+        const std::size_t n = std::fread(in_.data(), 1, in_.size(), file_.get());
         eof_ = n == 0;
         in_buf_ = {in_.data(), n, 0};
       }
       const std::size_t before = out.pos;
       if (ZSTD_isError(ZSTD_decompressStream(dctx_, &out, &in_buf_)))
-        throw core::OutputError(path_, "temporary sort file is corrupt");
+        throw core::OutputError(tmp_dir_, "a temporary sort file is corrupt");
       if (eof_ && out.pos == before) break;  // nothing left in the file nor in zstd's buffers
     }
-    if (out.pos % sizeof(Record) != 0) throw core::OutputError(path_, "temporary sort file is truncated");
+    if (out.pos % sizeof(Record) != 0) throw core::OutputError(tmp_dir_, "a temporary sort file is truncated");
     count_ = out.pos / sizeof(Record);
     at_ = 0;
     return count_ > 0;
   }
 
-  std::string path_;
-  std::FILE* file_;
+  std::string tmp_dir_;
+  core::ScratchFile file_;
   ZSTD_DCtx* dctx_;
   std::vector<char> in_;
   ZSTD_inBuffer in_buf_{nullptr, 0, 0};
@@ -141,11 +132,12 @@ ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFo
   run.reserve(std::min<std::size_t>(capacity, 1u << 20));
   auto flush = [&] {
     std::sort(run.begin(), run.end(), by_key);
-    static std::atomic<unsigned> counter{0};
-    const std::string path = (std::filesystem::path(tmp_dir) / ("convect-sort-" + std::to_string(::getpid()) + "-" +
-                                                                 std::to_string(counter++) + ".zst"))
-                                 .string();
-    s.readers.push_back(std::make_unique<RunReader>(write_run(path, tmp_dir, run), path));
+    if (s.readers.empty()) {  // --tmp-dir may name a folder still to make
+      std::error_code ec;
+      std::filesystem::create_directories(tmp_dir, ec);
+      if (ec) throw core::OutputError(tmp_dir, "cannot create the folder for sorting: " + ec.message());
+    }
+    s.readers.push_back(std::make_unique<RunReader>(write_run(tmp_dir, run), tmp_dir));
     run.clear();
   };
   core::PointBatch batch;

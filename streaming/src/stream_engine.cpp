@@ -1126,7 +1126,8 @@ void StreamEngine::State::count_holders() {
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     if (c->info().bits & kSealed) continue;
     if (!convection->final(c)) {
-      for (int k = 0; k < 4; ++k) mark(c->vertex(k), kNotFinal | (has_scaffold(c) ? kNextToScaffolding : 0));
+      const std::uint8_t what = kNotFinal | (has_scaffold(c) ? kNextToScaffolding : 0);
+      for (int k = 0; k < 4; ++k) mark(c->vertex(k), what);
     } else if (!convection->swept(c)) {
       for (int k = 0; k < 4; ++k) mark(c->vertex(k), kUnswept);
     } else {
@@ -1147,7 +1148,7 @@ void StreamEngine::State::count_holders() {
       ++h.cell_unswept;
     } else if (what & kUndecided) {
       ++h.facet_undecided;
-    }  // else nothing keeps it: retire() looks at it once a decision around it changes
+    }  // else retire() missed a change around it (a bug): the three then fall short of unretired
   }
 }
 

@@ -127,18 +127,19 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   EXPECT_LE(bounded.stats.peak_evictable + bounded.stats.peak_unretired, bounded.stats.peak_vertices);
   EXPECT_EQ(exact.stats.peak_evictable + exact.stats.peak_unretired, exact.stats.peak_vertices);
   EXPECT_GT(exact.stats.peak_unretired, points.size() * 9 / 10);
-  // What keeps them, each counted once. Every sample of a capsule lies on its convex hull, whose
-  // cells the exact regime leaves waiting to the end (the hull still grows): all 5,703 have a
-  // cell not final. The bounded regime's box corners close the hull at once; measured 362 (174
-  // next to scaffolding) held by a cell not final, 48 by a final cell not swept or sealed, of 410.
+  // What keeps those still to retire, each counted once, the three adding up (else retire()
+  // missed one). Every sample of a capsule lies on its convex hull, whose cells the exact regime
+  // leaves waiting to the end (the hull still grows): all have a cell not final. The bounded
+  // regime's box corners close the hull at once; measured at ratio 0 (8): 362 (368) held by a
+  // cell not final, 174 (266) of them next to scaffolding, and 48 (74) by a final cell not swept
+  // or sealed.
   for (const PatchChecker* run : {&exact, &bounded}) {
     const streaming::StreamStats::Holders& h = run->stats.peak_held_by;
     EXPECT_EQ(h.cell_not_final + h.cell_unswept + h.facet_undecided, run->stats.peak_unretired);
-    EXPECT_LE(h.scaffolding, h.cell_not_final);
   }
   EXPECT_EQ(exact.stats.peak_held_by.cell_not_final, exact.stats.peak_unretired);
-  EXPECT_EQ(exact.stats.peak_held_by.scaffolding, 0u);
   EXPECT_GT(bounded.stats.peak_held_by.scaffolding, 0u);
+  EXPECT_LT(bounded.stats.peak_held_by.scaffolding, bounded.stats.peak_held_by.cell_not_final);
   EXPECT_GT(bounded.stats.peak_held_by.cell_unswept, 0u);
   EXPECT_EQ(exact.stats.forced_seals + exact.stats.forced_decisions + exact.stats.scaffold_inserted, 0u);
   expect_closed_manifold(bounded, 2);

@@ -69,6 +69,16 @@ TEST(ExternalSort, RunsAreNamelessWhileOpenAndFreedWhenDone) {
   EXPECT_EQ(dir.entries(), 1u);
 }
 
+TEST(ExternalSort, MakesATemporaryFolderThatDoesNotExistYet) {
+  Scratch dir;
+  const std::string file = dir.write("in.xyz", random_in_cube(3000, 9));
+  const fs::path folder = dir.path / "not" / "yet";
+  streaming::ExternalSort sort(file, std::nullopt, streaming::Axis::x, folder.string(), 32 * 1024, {});
+  EXPECT_GT(sort.runs(), 1u);
+  EXPECT_TRUE(fs::is_directory(folder));
+  EXPECT_TRUE(fs::is_empty(folder));
+}
+
 TEST(ExternalSort, BadInputLeavesNoTemporaryFiles) {
   Scratch dir;
   auto points = random_in_cube(5000, 6);

@@ -396,6 +396,7 @@ TEST(ConvectCliStream, AKilledStreamLeavesNoTemporaryFile) {
   // An unsorted scan, sorted out of core in four runs, then streamed in thin slices: killed
   // (SIGKILL, no cleanup possible) once the output's spool files are open, while the runs are
   // too, it leaves nothing beside the input, in the output's folder or the sort's.
+  if (!std::filesystem::is_directory("/proc/self/fd")) GTEST_SKIP() << "needs /proc to see the open files";
   TempDir dir;
   const RunResult sample = run_tool("convect-sample", "sphere " + dir.file("in.ply") + " --points 60000 --seed 1", dir);
   ASSERT_EQ(sample.exit_code, 0) << sample.err;
@@ -406,7 +407,7 @@ TEST(ConvectCliStream, AKilledStreamLeavesNoTemporaryFile) {
       "seen=no\n"
       "for i in $(seq 1 4000); do\n"
       "  fds=$(ls -l /proc/$pid/fd 2>/dev/null)\n"
-      "  if echo \"$fds\" | grep -q 'out.ply.triangles.tmp-.*(deleted)' && echo \"$fds\" | grep -q 'convect-sort-.*(deleted)'; then seen=yes; break; fi\n"
+      "  if echo \"$fds\" | grep -q 'out.ply.triangles.tmp-.*(deleted)' && echo \"$fds\" | grep -q 'tmp/convect-sort-.*(deleted)'; then seen=yes; break; fi\n"
       "  sleep 0.005\n"
       "done\n"
       "kill -9 $pid\n"

@@ -1,8 +1,6 @@
 #include "convect/core/mesh_stream_writer.hpp"
 
-#include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <limits>
@@ -59,22 +57,13 @@ class SpooledMesh : public io::MeshData {
 }  // namespace
 
 MeshStreamWriter::MeshStreamWriter(std::string path, MeshFormat format, bool normals)
-    : path_(std::move(path)), format_(format), normals_(normals) {
-  static std::atomic<unsigned> counter{0};
-  const std::string suffix = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  vertex_file_ = open_scratch_file(path_ + ".vertices" + suffix, path_);
-  try {
-    triangle_file_ = open_scratch_file(path_ + ".triangles" + suffix, path_);
-  } catch (...) {
-    std::fclose(vertex_file_);
-    throw;
-  }
-}
+    : path_(std::move(path)),
+      format_(format),
+      normals_(normals),
+      vertex_file_(open_scratch_file(path_ + ".vertices.tmp-", path_)),
+      triangle_file_(open_scratch_file(path_ + ".triangles.tmp-", path_)) {}
 
-MeshStreamWriter::~MeshStreamWriter() {
-  std::fclose(vertex_file_);
-  std::fclose(triangle_file_);
-}
+MeshStreamWriter::~MeshStreamWriter() = default;
 
 void MeshStreamWriter::write(std::FILE* file, const void* data, std::size_t size) {
   if (std::fwrite(data, size, 1, file) != 1)
@@ -86,22 +75,22 @@ std::uint32_t MeshStreamWriter::add_vertex(const Vec3& position, const Vec3* nor
   if ((normal != nullptr) != normals_)
     throw std::invalid_argument(normals_ ? "MeshStreamWriter: a vertex without its normal" : "MeshStreamWriter: a normal for a writer without normals");
   all_float_ = all_float_ && io::is_float(position);
-  write(vertex_file_, &position, sizeof position);
-  if (normal) write(vertex_file_, normal, sizeof *normal);
+  write(vertex_file_.get(), &position, sizeof position);
+  if (normal) write(vertex_file_.get(), normal, sizeof *normal);
   return static_cast<std::uint32_t>(vertices_++);
 }
 
 void MeshStreamWriter::add_triangle(const Triangle& triangle) {
   for (std::uint32_t v : triangle)
     if (v >= vertices_) throw std::invalid_argument("MeshStreamWriter: triangle uses a vertex not added yet");
-  write(triangle_file_, triangle.data(), sizeof triangle);
+  write(triangle_file_.get(), triangle.data(), sizeof triangle);
   ++triangles_;
 }
 
 void MeshStreamWriter::finish() {
-  if (std::fflush(vertex_file_) != 0 || std::fflush(triangle_file_) != 0)
+  if (std::fflush(vertex_file_.get()) != 0 || std::fflush(triangle_file_.get()) != 0)
     throw OutputError(path_, std::string("cannot write a temporary file: ") + std::strerror(errno));
-  io::write_mesh_data(path_, SpooledMesh(vertex_file_, triangle_file_, vertices_, triangles_, all_float_, normals_, path_), format_);
+  io::write_mesh_data(path_, SpooledMesh(vertex_file_.get(), triangle_file_.get(), vertices_, triangles_, all_float_, normals_, path_), format_);
 }
 
 }  // namespace convect::core

@@ -29,15 +29,14 @@ constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 constexpr std::size_t kBufferSize = std::size_t{1} << 20;
 
 // A file written next to `path` and renamed to `path` by commit(); `path` is untouched until
-// then. Where the system allows it (Linux: O_TMPFILE, and /proc to name it) the file has no name
-// until commit() links it under its temporary name just before the rename, so a process killed
-// while writing leaves nothing; elsewhere it is written under that name, which the destructor
-// removes when commit() was not reached.
+// then. Where the system allows it (Linux with O_TMPFILE on the output's file system, and /proc
+// to name the file) it has no name until commit() links it under a temporary name just before
+// the rename, so a process killed while writing leaves nothing; elsewhere it is written under
+// that name, which the destructor removes when commit() was not reached.
 class OutputFile {
  public:
   explicit OutputFile(std::string path) : path_(std::move(path)) {
-    static std::atomic<unsigned> counter{0};
-    temp_path_ = path_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    temp_path_ = fresh_temp_path();
 #ifdef O_TMPFILE
     const std::filesystem::path folder = std::filesystem::path(path_).parent_path();
     const int fd = ::access("/proc/self/fd", F_OK) == 0
@@ -86,13 +85,21 @@ class OutputFile {
 
   void commit() {
     flush();
+#ifdef O_TMPFILE
     if (!named_) {
       if (std::fflush(file_) != 0) fail("cannot write " + temp_path_);
+      // A name left by a killed run of a process with the same id is skipped, not replaced.
       const std::string self = "/proc/self/fd/" + std::to_string(::fileno(file_));
-      if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, temp_path_.c_str(), AT_SYMLINK_FOLLOW) != 0)
-        fail("cannot create " + temp_path_);
+      int linked = -1;
+      for (int attempt = 0; attempt < 100 && linked != 0; ++attempt) {
+        if (attempt > 0) temp_path_ = fresh_temp_path();
+        linked = ::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, temp_path_.c_str(), AT_SYMLINK_FOLLOW);
+        if (linked != 0 && errno != EEXIST) break;
+      }
+      if (linked != 0) fail("cannot link the finished file as " + temp_path_);
       named_ = true;
     }
+#endif
     const int closed = std::fclose(file_);
     file_ = nullptr;
     if (closed != 0) fail("cannot write " + temp_path_);
@@ -106,6 +113,10 @@ class OutputFile {
   void flush() {
     if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) fail("cannot write " + temp_path_);
     buffer_.clear();
+  }
+  std::string fresh_temp_path() const {
+    static std::atomic<unsigned> counter{0};
+    return path_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   }
   [[noreturn]] void fail(const std::string& what) const {
     throw OutputError(path_, what + ": " + std::strerror(errno));

@@ -3,6 +3,7 @@
 #include "convect/core/mesh_stream_writer.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdint>
@@ -186,6 +187,19 @@ TEST(WriteMesh, PlyAsciiHeaderDeclaresNormals) {
   EXPECT_EQ(text.rfind("ply\nformat ascii 1.0\n", 0), 0u);
   EXPECT_NE(text.find("property float nx\nproperty float ny\nproperty float nz\n"), std::string::npos);
   EXPECT_NE(text.find("\n0.5 0.25 -2 0 0 1\n"), std::string::npos);
+}
+
+TEST(WriteMesh, TheOutputGetsTheUsualPermissions) {
+  // Nameless until complete or not, the file is created as fopen would: 0666 less the umask.
+  TempDir dir;
+  const Mesh mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+  const mode_t before = ::umask(022);
+  write_mesh(dir.file("a.ply"), mesh, MeshFormat::ply_binary);
+  ::umask(before);
+  struct stat st;
+  ASSERT_EQ(::stat(dir.file("a.ply").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0644u);
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.ply"}));
 }
 
 TEST(WriteMesh, FailsWhenTheFolderIsMissingAndLeavesNothing) {

@@ -30,7 +30,8 @@ struct VertexInfo {
   /// Streaming: the slice at which rho(v) was last found not final (it cannot become final
   /// before the next slice).
   std::uint32_t rho_pending_at = 0;
-  /// Streaming: the vertex's number in the eviction rebuild's archive (cell_archive.hpp).
+  /// Streaming: the vertex's number in the eviction rebuild's archive (cell_archive.hpp); scratch
+  /// numbering elsewhere (hole_refill.hpp, the engine's peak count).
   std::uint32_t archive_number = 0;
   /// Streaming: rho(v)^2 over the points loaded at rho_pending_at (StreamingDensity::squared_rho_now).
   float squared_rho_now = std::numeric_limits<float>::infinity();

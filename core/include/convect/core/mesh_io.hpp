@@ -20,7 +20,8 @@ std::optional<MeshFormat> parse_mesh_format(const std::string& name);
 
 /// Writes `mesh` to `path`. The data goes to a temporary file in the same folder, renamed to
 /// `path` only when complete: on any failure the temporary file is removed, nothing is left under
-/// `path`, and OutputError is thrown. PLY vertices are written as float when every coordinate is
+/// `path`, and OutputError is thrown. On Linux the temporary file has no name until it is complete
+/// (O_TMPFILE, where the file system has it): a process killed while writing leaves nothing. PLY vertices are written as float when every coordinate is
 /// exactly a float, as double otherwise; normals are written when `mesh.normals` is not empty
 /// (as floats: PLY nx ny nz, NOFF, OBJ vn). Text formats write the shortest decimal form that reads
 /// back as the same double. A mesh that is not well formed (a triangle index >= vertices.size(), a

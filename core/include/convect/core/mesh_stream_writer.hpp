@@ -8,6 +8,7 @@
 
 #include "convect/core/geometry_types.hpp"
 #include "convect/core/mesh_io.hpp"
+#include "convect/core/scratch_file.hpp"
 
 namespace convect::core {
 
@@ -38,8 +39,8 @@ class MeshStreamWriter {
   std::string path_;
   MeshFormat format_;
   bool normals_;
-  std::FILE* vertex_file_ = nullptr;
-  std::FILE* triangle_file_ = nullptr;
+  ScratchFile vertex_file_;
+  ScratchFile triangle_file_;
   std::uint64_t vertices_ = 0, triangles_ = 0;
   bool all_float_ = true;
 };

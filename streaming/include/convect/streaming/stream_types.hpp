@@ -114,9 +114,10 @@ struct StreamStats {
   std::uint64_t peak_evictable = 0;
   std::uint64_t peak_unretired = 0;
   /// The samples still to retire at that peak, by what keeps them (each counted once, by the first
-  /// that applies): a cell around them not final yet (of those, how many have such a cell with a
-  /// scaffolding vertex), a final cell around them neither swept nor sealed, or else a facet
-  /// through them between a swept cell and another still undecided.
+  /// that applies): a cell around them neither final nor sealed (`scaffolding`: of those, how
+  /// many have such a cell with a scaffolding vertex), a final cell around them neither swept
+  /// nor sealed, or else a facet through them between a swept cell and another still undecided.
+  /// Counted at each new peak (in seconds.retirement).
   struct Holders {
     std::uint64_t cell_not_final = 0;
     std::uint64_t scaffolding = 0;
