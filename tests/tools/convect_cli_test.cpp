@@ -437,13 +437,23 @@ TEST(ConvectCliStream, PointOutsideTheGivenBoxIsNamed) {
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"sorted.xyz", "stderr.txt", "stdout.txt", "torus.xyz"}));
 }
 
-TEST(ConvectCliStream, StatsTellTheSort) {
+TEST(ConvectCliStream, StatsTellTheSortAndWhatHeldThePeak) {
   TempDir dir;
   const RunResult r = run_convect(torus_xyz(dir) + " " + dir.file("o.ply") + " --quiet --stream --stats " +
                                       dir.file("s.json"), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string s = file_text(dir.file("s.json"));
   EXPECT_NE(s.find("\"sorted_runs\": 1"), std::string::npos) << s;  // in memory: one run
+  auto figure = [&](const std::string& key) -> std::uint64_t {
+    const std::size_t at = s.find("\"" + key + "\": ");
+    return at == std::string::npos ? ~std::uint64_t{0} : std::stoull(s.substr(at + key.size() + 4));
+  };
+  // peak_band.held_by, as tools/bench-bounded.sh reads it: the three add up to unretired.
+  const std::uint64_t unretired = figure("unretired");
+  ASSERT_NE(unretired, ~std::uint64_t{0}) << s;
+  EXPECT_GT(unretired, 0u);
+  EXPECT_EQ(figure("cell_not_final") + figure("cell_unswept") + figure("facet_undecided"), unretired) << s;
+  EXPECT_LE(figure("of_them_scaffolding"), figure("cell_not_final")) << s;
 }
 
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
