@@ -37,7 +37,8 @@ core::ScratchFile write_run(const std::string& tmp_dir, const std::vector<Record
     done = left == 0;
   }
   ZSTD_freeCCtx(cctx);
-  if (!ok || std::fflush(f.get()) != 0) throw core::OutputError(tmp_dir, "cannot write a temporary sort file (disk full?)");
+  if (!ok || std::fflush(f.get()) != 0)
+    throw core::OutputError(tmp_dir, "cannot write a temporary sort file (disk full?)");
   std::rewind(f.get());
   return f;
 }

@@ -90,7 +90,8 @@ void MeshStreamWriter::add_triangle(const Triangle& triangle) {
 void MeshStreamWriter::finish() {
   if (std::fflush(vertex_file_.get()) != 0 || std::fflush(triangle_file_.get()) != 0)
     throw OutputError(path_, std::string("cannot write a temporary file: ") + std::strerror(errno));
-  io::write_mesh_data(path_, SpooledMesh(vertex_file_.get(), triangle_file_.get(), vertices_, triangles_, all_float_, normals_, path_), format_);
+  const SpooledMesh spooled(vertex_file_.get(), triangle_file_.get(), vertices_, triangles_, all_float_, normals_, path_);
+  io::write_mesh_data(path_, spooled, format_);
 }
 
 }  // namespace convect::core
