@@ -2,21 +2,23 @@
 
 #include <algorithm>
 
+#include "convect/core/bubble_sides.hpp"
+
 namespace convect::streaming {
 
-void HeldSheets::add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
-                          std::uint32_t newest_arrival) {
+void HeldSheets::add(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
+                     std::uint32_t newest_arrival, bool bubble) {
   core::IdTriangle t;
   for (int k = 0; k < 3; ++k) t[k] = static_cast<std::uint32_t>(vertices[k].id);
   std::uint32_t slot;
   if (free_slots_.empty()) {
     slot = static_cast<std::uint32_t>(facets_.size());
-    facets_.push_back({t, newest_arrival});
+    facets_.push_back({t, newest_arrival, bubble});
     parent_.push_back(slot);
   } else {
     slot = free_slots_.back();
     free_slots_.pop_back();
-    facets_[slot] = {t, newest_arrival};
+    facets_[slot] = {t, newest_arrival, bubble};
     parent_[slot] = slot;
   }
   members_[slot] = {slot};
@@ -109,17 +111,38 @@ std::uint64_t HeldSheets::take_complete(Patch& patch, std::size_t min_sheet, boo
 
 void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, std::size_t min_sheet,
                         const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count) {
-  std::vector<core::IdTriangle> thin;
-  for (std::uint32_t s : slots) thin.push_back(facets_[s].ids);
+  std::vector<core::IdTriangle> thin, bubbles;
+  std::vector<std::uint32_t> thin_slots, bubble_slots;
+  for (std::uint32_t s : slots) {
+    if (facets_[s].bubble) {
+      bubbles.push_back(facets_[s].ids);
+      bubble_slots.push_back(s);
+      continue;
+    }
+    thin.push_back(facets_[s].ids);
+    thin_slots.push_back(s);
+  }
+  const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = core::edge_uses(bubbles);
   std::vector<bool> survives = core::surviving_thin_facets(
-      thin, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
+      thin,
+      [&](std::uint32_t a, std::uint32_t b) {
+        const std::uint64_t key = core::edge_key(a, b);
+        const auto on = on_bubbles.find(key);
+        return thin_edges_.at(key) + (on == on_bubbles.end() ? 0 : on->second);
+      },
       [&](std::uint32_t id) { return vertices_.at(id).position; });
   core::keep_large_sheets(thin, survives, min_sheet);
   std::vector<core::IdTriangle> sheets;
   for (std::size_t i = 0; i < thin.size(); ++i) {
     if (!survives[i]) continue;
     sheets.push_back(thin[i]);
-    kept(facets_[slots[i]].arrival);
+    kept(facets_[thin_slots[i]].arrival);
+  }
+  kept_count += sheets.size();
+  for (std::uint32_t i : core::bubble_sides(sheets, bubbles)) {
+    sheets.push_back(bubbles[i]);
+    kept(facets_[bubble_slots[i]].arrival);
+    ++bubble_sides_;
   }
   core::orient_sheets(sheets);
   for (const core::IdTriangle& t : sheets) {
@@ -131,7 +154,6 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
     }
     patch.triangles.push_back({t[0], t[1], t[2]});
   }
-  kept_count += sheets.size();
   // The sheet's vertices have all retired: one that no other held facet uses leaves, and its
   // retirement, held back, is sent if it was announced.
   for (std::uint32_t s : slots) {

@@ -9,8 +9,9 @@
 // Held meanwhile: the incomplete sheets with their vertices' positions, for each of their edges
 // how many surface facets have it, the edges of the surface facets whose vertices have not
 // retired (a later thin facet may share them; one on a retired vertex cannot), and the
-// retirement of announced vertices that held facets use. Memory: the open sheets and the surface
-// edges of the active band.
+// retirement of announced vertices that held facets use. The facets of bubbles are held the same
+// way (a bubble touching a sheet joins its component), since a side of one may fill a sheet's
+// hole (core/bubble_sides.hpp). Memory: the open sheets and the surface edges of the active band.
 #include <cstdint>
 #include <functional>
 #include <unordered_map>
@@ -26,7 +27,15 @@ class HeldSheets {
   /// A thin facet, its vertices as (id, position), whether each was announced already, and the
   /// slice that brought the newest of them.
   void add_thin(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
-                std::uint32_t newest_arrival);
+                std::uint32_t newest_arrival) {
+    add(vertices, announced, newest_arrival, false);
+  }
+  /// The same for a facet of a bubble (core/bubbles.hpp), held with the sheets it may touch: a
+  /// side of it fills their hole (core/bubble_sides.hpp), the rest is dropped.
+  void add_bubble(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
+                  std::uint32_t newest_arrival) {
+    add(vertices, announced, newest_arrival, true);
+  }
   void add_surface(const std::array<std::uint64_t, 3>& ids);
   /// True when a held facet uses vertex `id`.
   bool holds(std::uint64_t id) const { return vertices_.count(id) != 0; }
@@ -39,9 +48,11 @@ class HeldSheets {
   /// The sheets complete so far (all of them at the end of the stream): their surviving facets,
   /// in sheets of at least `min_sheet` of them (core::keep_large_sheets), oriented, into `patch`
   /// (announcing their vertices), then the retirements held back for them; `kept` hears the
-  /// newest arrival of each facet kept. Returns the facets kept.
+  /// newest arrival of each facet kept. Returns the thin facets kept; bubble_sides() counts the
+  /// bubble facets written.
   std::uint64_t take_complete(Patch& patch, std::size_t min_sheet, bool all,
                               const std::function<void(std::uint32_t)>& kept);
+  std::uint64_t bubble_sides() const { return bubble_sides_; }
 
  private:
   struct Vertex {
@@ -52,7 +63,10 @@ class HeldSheets {
   struct Facet {
     core::IdTriangle ids;
     std::uint32_t arrival;
+    bool bubble;
   };
+  void add(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
+           std::uint32_t newest_arrival, bool bubble);
   std::uint32_t root(std::uint32_t slot);
   void decide(const std::vector<std::uint32_t>& sheet, Patch& patch, std::size_t min_sheet,
               const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count);
@@ -68,6 +82,7 @@ class HeldSheets {
   std::unordered_map<std::uint64_t, std::uint32_t> surface_edges_; // other surface edges, vertices not retired
   std::unordered_map<std::uint64_t, std::vector<std::uint64_t>> edges_of_;  // vertex: its surface_edges_
   std::unordered_map<std::uint64_t, Vertex> vertices_;
+  std::uint64_t bubble_sides_ = 0;
 };
 
 }  // namespace convect::streaming

@@ -127,6 +127,8 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void evict();
   void rebuild_without_evicted();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
+  /// Hands a thin facet, or a bubble's facet, to `held` (holding()).
+  void hold(const std::array<Vertex_handle, 3>& triangle, bool bubble);
   /// The held sheets complete now (all of them with `all`), decided into the patch.
   void take_sheets(bool all);
   /// Counts an emitted triangle whose newest vertex came with slice `newest_arrival`.
@@ -805,6 +807,7 @@ void StreamEngine::State::seal_cells(const std::vector<Cell_handle>& cells, bool
       if (!convection->swept(s)) continue;
       if (bubble) {
         ++stats.bubble_triangles;
+        if (holding()) hold(core::outward_facet(m, i), true);
       } else if (convection->rejected(s, s->index(m))) {
         emit(core::outward_facet(m, i), false);
       }
@@ -890,19 +893,27 @@ void StreamEngine::State::after_reject(const core::HalfFacet& h) {
   emit(from_here ? core::outward_facet(h.cell, h.index) : core::outward_facet(hidden, back), true);
 }
 
+void StreamEngine::State::hold(const std::array<Vertex_handle, 3>& triangle, bool bubble) {
+  std::array<PatchVertex, 3> vertices;
+  std::array<bool, 3> announced;
+  for (int k = 0; k < 3; ++k) {
+    const core::Point& p = triangle[k]->point();
+    vertices[k] = {triangle[k]->info().id, {p.x(), p.y(), p.z()}};
+    announced[k] = (triangle[k]->info().flags & kAnnounced) != 0;
+  }
+  const std::uint32_t newest = std::max({triangle[0]->info().slice, triangle[1]->info().slice, triangle[2]->info().slice});
+  if (bubble) {
+    held.add_bubble(vertices, announced, newest);
+  } else {
+    held.add_thin(vertices, announced, newest);
+  }
+}
+
 void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, bool thin) {
   if (thin) ++stats.thin_facets;
   const std::uint32_t newest = std::max({triangle[0]->info().slice, triangle[1]->info().slice, triangle[2]->info().slice});
   if (thin && options.mode != core::SurfaceMode::raw) {
-    if (!holding()) return;
-    std::array<PatchVertex, 3> vertices;
-    std::array<bool, 3> announced;
-    for (int k = 0; k < 3; ++k) {
-      const core::Point& p = triangle[k]->point();
-      vertices[k] = {triangle[k]->info().id, {p.x(), p.y(), p.z()}};
-      announced[k] = (triangle[k]->info().flags & kAnnounced) != 0;
-    }
-    held.add_thin(vertices, announced, newest);
+    if (holding()) hold(triangle, false);
     return;
   }
   std::array<std::uint64_t, 3> ids;
@@ -924,7 +935,8 @@ void StreamEngine::State::take_sheets(bool all) {
   const std::uint64_t kept = held.take_complete(patch, core::min_sheet_triangles(options.thin_parts), all,
                                                 [&](std::uint32_t arrival) { count_lag(arrival); });
   stats.thin_kept += kept;
-  stats.triangles += kept;
+  stats.triangles += kept + held.bubble_sides() - stats.bubble_sides;
+  stats.bubble_sides = held.bubble_sides();
 }
 
 void StreamEngine::State::count_lag(std::uint32_t newest_arrival) {
@@ -1315,6 +1327,7 @@ StreamStats StreamEngine::stats() const {
     const StreamStats n = s.nested->stats();
     out.triangles += n.triangles;
     out.bubble_triangles += n.bubble_triangles;
+    out.bubble_sides += n.bubble_sides;
     out.thin_kept += n.thin_kept;
     out.nested_passes += n.nested_passes + (s.nested->state_->convection ? 1 : 0);
     out.nested_points += n.nested_points;

@@ -1,7 +1,9 @@
 // The exact streaming regime: for every slicing, the union of the patches equals the in-core
 // reconstruction triangle for triangle; patches never repeat a triangle, announce every vertex
 // before or with its first use, and never use a retired vertex again.
+#include "convect/core/mesh_io.hpp"
 #include "stream_test_support.hpp"
+#include "surface_sampler.hpp"
 
 namespace convect::test {
 namespace {
@@ -100,6 +102,29 @@ TEST(ExactStream, SheetsEqualInCore) {
       }
     }
   }
+}
+
+TEST(ExactStream, BubbleSidesFillTheSheetAsInCore) {
+  // A 20k scan of the shark (open): the bubbles between the fronts of its two sides leave holes
+  // in the sheet, which one side of each fills (core/bubble_sides.hpp); the stream holds the
+  // bubbles' facets with the sheets and decides them together, as in-core.
+  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/mech-holes-shark.off");
+  tools::SampleOptions sampling;
+  sampling.points = 20000;
+  sampling.seed = 1;
+  const auto points = sorted_along(tools::sample_mesh(model, sampling, nullptr), Axis::x);
+  const auto thin = core::ThinParts::automatic;
+  const std::multiset<Triangle> expected =
+      in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio, nullptr, thin);
+  for (const auto& sizes : {equal_slices(points.size(), 10), random_slices(points.size(), 4)}) {
+    const PatchChecker got =
+        stream(points, sizes, Axis::x, core::SurfaceMode::surface, core::kDefaultPocketRatio, true, 0, thin);
+    EXPECT_GT(got.stats.bubble_sides, 10u);
+    EXPECT_LT(got.stats.bubble_sides, got.stats.bubble_triangles);
+    EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
+  }
+  const core::MeshQuality q = core::evaluate_mesh(mesh_of(expected));  // before the manifold split
+  EXPECT_EQ(q.inconsistent_edges, 0u);
 }
 
 TEST(BoundedStreamSheets, ASheetIsDecidedOnceAllItsVerticesRetired) {

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <string>
 
+#include "convect/core/bubble_sides.hpp"
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/error.hpp"
@@ -39,22 +40,22 @@ void check_points(const std::vector<Vec3>& points) {
 }
 
 /// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result; else without
-/// its bubbles, with the thin facets options.thin_parts says, and its tunnel plugs on both sides
+/// its bubbles (but the sides that fill a kept sheet's holes, bubble_sides.hpp), with the thin
+/// facets options.thin_parts says, and its tunnel plugs on both sides
 /// (options.plug_tunnels). `flip` reverses the triangles
 /// (a nested cavity's surface).
 void append_surface(const Convection& convection, const ReconstructionOptions& options, const std::vector<Vec3>& points,
                     bool flip, std::vector<IdTriangle>& out, ReconstructionStats& stats) {
   std::vector<Cell_handle> scratch;
-  std::vector<IdTriangle> surface, thin;
+  std::vector<IdTriangle> surface, thin, bubbles;
   convection.raw_surface([&](const RawTriangle& t) {
     stats.thin_facets += t.thin;
-    if (options.mode == SurfaceMode::surface && !t.thin && in_bubble(t.inside, convection, options.bubble_cells, scratch)) {
-      ++stats.bubble_triangles;
-      return;
-    }
+    const bool bubble = options.mode == SurfaceMode::surface && !t.thin &&
+                        in_bubble(t.inside, convection, options.bubble_cells, scratch);
+    stats.bubble_triangles += bubble;
     IdTriangle ids{t.vertices[0]->info().id, t.vertices[1]->info().id, t.vertices[2]->info().id};
     if (flip) std::swap(ids[1], ids[2]);
-    (t.thin ? thin : surface).push_back(ids);
+    (t.thin ? thin : bubble ? bubbles : surface).push_back(ids);
   });
   std::vector<IdTriangle> sheets, plugs;
   if (options.mode == SurfaceMode::raw) {
@@ -65,14 +66,23 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
     SurfaceOnEdges on_thin_edges{EdgeIndex(0), {}};
     if (options.thin_parts != ThinParts::drop || plugging) on_thin_edges = surface_on_edges(thin, surface);
     if (options.thin_parts != ThinParts::drop) {
+      const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = edge_uses(bubbles);
       kept = surviving_thin_facets(
-          thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); },
+          thin,
+          [&](std::uint32_t a, std::uint32_t b) {
+            const auto on = on_bubbles.find(edge_key(a, b));
+            return on_thin_edges.at(a, b) + (on == on_bubbles.end() ? 0 : on->second);
+          },
           [&](std::uint32_t id) { return points[id]; });
       keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
       for (std::size_t i = 0; i < thin.size(); ++i)
         if (kept[i]) sheets.push_back(thin[i]);
-      orient_sheets(sheets);
       stats.thin_kept += sheets.size();
+      for (std::uint32_t i : bubble_sides(sheets, bubbles)) {
+        sheets.push_back(bubbles[i]);
+        ++stats.bubble_sides;
+      }
+      orient_sheets(sheets);
     }
     if (plugging) {
       for (std::uint32_t i : tunnel_plugs(thin, kept, surface, on_thin_edges)) {

@@ -78,7 +78,8 @@ struct ReconstructionStats {
   std::uint64_t collapses = 0;
   std::uint64_t triangles = 0;
   std::uint64_t thin_facets = 0;     // thin facets of the raw results (all passes)
-  std::uint64_t bubble_triangles = 0;  // facets of bubbles, dropped (surface mode)
+  std::uint64_t bubble_triangles = 0;  // facets of bubbles (surface mode), dropped but bubble_sides
+  std::uint64_t bubble_sides = 0;      // of them, written where they fill a kept sheet's hole
   std::uint64_t thin_kept = 0;         // thin facets kept by the convection on thin parts
   std::uint64_t nested_passes = 0;     // SHRINK passes on unreached points (surface mode)
   std::uint64_t tunnel_plugs = 0;      // thin facets written on both sides (plug_tunnels)

@@ -100,7 +100,8 @@ struct StreamStats {
                                          // regime: an upper bound between two sealing searches)
   std::uint64_t triangles = 0;           // emitted
   std::uint64_t thin_facets = 0;         // emitted thin facets (raw mode)
-  std::uint64_t bubble_triangles = 0;    // facets of bubbles, dropped (surface mode)
+  std::uint64_t bubble_triangles = 0;    // facets of bubbles (surface mode), dropped but bubble_sides
+  std::uint64_t bubble_sides = 0;        // of them, written where they fill a kept sheet's hole
   std::uint64_t thin_kept = 0;           // thin facets kept by the convection on thin parts (--open)
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed

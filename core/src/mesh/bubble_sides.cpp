@@ -1,0 +1,93 @@
+#include "convect/core/bubble_sides.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace convect::core {
+namespace {
+
+/// Union-find over triangle indices.
+class Components {
+ public:
+  explicit Components(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
+  std::uint32_t root(std::uint32_t i) {
+    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+    return i;
+  }
+  void join(std::uint32_t a, std::uint32_t b) { parent_[root(a)] = root(b); }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
+IdTriangle sorted(IdTriangle t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> bubble_sides(const std::vector<IdTriangle>& sheets, const std::vector<IdTriangle>& bubbles) {
+  // The bubbles' edges and the triangles on each (two for a closed bubble).
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> on_edge;
+  for (std::uint32_t i = 0; i < bubbles.size(); ++i)
+    for (int k = 0; k < 3; ++k) on_edge[edge_key(bubbles[i][k], bubbles[i][(k + 1) % 3])].push_back(i);
+  std::unordered_set<std::uint64_t> rim;
+  for (const IdTriangle& t : sheets)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t key = edge_key(t[k], t[(k + 1) % 3]);
+      if (on_edge.count(key)) rim.insert(key);
+    }
+  if (rim.empty()) return {};
+  // Bubbles: joined across every edge; parts: across the edges off the rim.
+  Components bubble(bubbles.size()), part(bubbles.size());
+  std::vector<bool> closed(bubbles.size(), true);
+  for (const auto& [key, triangles] : on_edge) {
+    for (std::size_t j = 1; j < triangles.size(); ++j) bubble.join(triangles[0], triangles[j]);
+    if (triangles.size() != 2) {
+      for (std::uint32_t i : triangles) closed[i] = false;
+      continue;
+    }
+    if (!rim.count(key)) part.join(triangles[0], triangles[1]);
+  }
+  struct Part {
+    std::uint32_t root;
+    std::size_t size = 0;
+    IdTriangle smallest;
+  };
+  std::unordered_map<std::uint32_t, std::vector<Part>> parts_of;  // by bubble root
+  std::unordered_map<std::uint32_t, bool> bubble_closed;
+  for (std::uint32_t i = 0; i < bubbles.size(); ++i) {
+    const std::uint32_t b = bubble.root(i), p = part.root(i);
+    auto [is_closed, fresh] = bubble_closed.emplace(b, true);
+    is_closed->second = is_closed->second && closed[i];
+    std::vector<Part>& parts = parts_of[b];
+    auto at = std::find_if(parts.begin(), parts.end(), [&](const Part& q) { return q.root == p; });
+    if (at == parts.end()) at = parts.insert(parts.end(), Part{p, 0, sorted(bubbles[i])});
+    ++at->size;
+    at->smallest = std::min(at->smallest, sorted(bubbles[i]));
+  }
+  std::unordered_set<std::uint32_t> filling;  // part roots
+  for (const auto& [b, parts] : parts_of) {
+    if (parts.size() != 2 || !bubble_closed.at(b)) continue;
+    const Part& a = parts[0];
+    const Part& c = parts[1];
+    const bool first = a.size != c.size ? a.size < c.size : a.smallest < c.smallest;
+    filling.insert(first ? a.root : c.root);
+  }
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < bubbles.size(); ++i)
+    if (filling.count(part.root(i))) out.push_back(i);
+  return out;
+}
+
+std::unordered_map<std::uint64_t, std::uint32_t> edge_uses(const std::vector<IdTriangle>& triangles) {
+  std::unordered_map<std::uint64_t, std::uint32_t> uses;
+  for (const IdTriangle& t : triangles)
+    for (int k = 0; k < 3; ++k) ++uses[edge_key(t[k], t[(k + 1) % 3])];
+  return uses;
+}
+
+}  // namespace convect::core
