@@ -61,8 +61,8 @@ std::vector<std::uint32_t> bubble_sides(const std::vector<IdTriangle>& sheets, c
   std::unordered_map<std::uint32_t, bool> bubble_closed;
   for (std::uint32_t i = 0; i < bubbles.size(); ++i) {
     const std::uint32_t b = bubble.root(i), p = part.root(i);
-    auto [is_closed, fresh] = bubble_closed.emplace(b, true);
-    is_closed->second = is_closed->second && closed[i];
+    bool& is_closed = bubble_closed.try_emplace(b, true).first->second;
+    is_closed = is_closed && closed[i];
     std::vector<Part>& parts = parts_of[b];
     auto at = std::find_if(parts.begin(), parts.end(), [&](const Part& q) { return q.root == p; });
     if (at == parts.end()) at = parts.insert(parts.end(), Part{p, 0, sorted(bubbles[i])});

@@ -17,18 +17,14 @@
 
 namespace convect::core {
 
-/// The indices of the triangles of `bubbles` that fill the sheets' holes, increasing (the facets of the default surface's
-/// bubbles, as input ids). A bubble here is a component of those triangles joined across their
-/// edges, each edge of it on exactly two of them. Its rim is the set of its edges that `sheets`
-/// (the kept thin facets) have; when cutting it along the rim leaves exactly two parts, the one of
-/// fewer triangles fills the hole (on a tie, the one holding the smallest triangle by sorted
-/// ids). The triangles chosen do not depend on the order of `bubbles` or `sheets`; a bubble
-/// alone (no sheet on its edges) gives none.
+/// Which of `bubbles` (the facets of the default surface's bubbles, as input ids) fill the holes
+/// of `sheets` (the kept thin facets): their indices, increasing. A bubble here is a component of
+/// those triangles joined across their edges, each edge of it on exactly two of them; its rim is
+/// the set of its edges that `sheets` have. When cutting it along the rim leaves exactly two
+/// parts, the one of fewer triangles fills the hole (on a tie, the one holding the smallest
+/// triangle by sorted ids). The triangles chosen depend on neither the order of `bubbles` nor that
+/// of `sheets`; a bubble no sheet touches along an edge gives none.
 std::vector<std::uint32_t> bubble_sides(const std::vector<IdTriangle>& sheets, const std::vector<IdTriangle>& bubbles);
-
-}  // namespace convect::core
-
-namespace convect::core {
 
 /// How many of `triangles` have each of their edges, by edge_key.
 std::unordered_map<std::uint64_t, std::uint32_t> edge_uses(const std::vector<IdTriangle>& triangles);
