@@ -184,8 +184,7 @@ TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   // handles (measured on this input: 432 triangles differing from in-core, Euler -4 instead of
   // 2); small regions now wait.
   // (The engine's triangles come before the manifold split: in-core has 2 non-manifold edges.)
-  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
-  const auto points = sorted_along(core::sample_surface(model, 50000, 5), Axis::x);
+  const auto points = scan_along_x("triceratops.off", 50000, 5);
   const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
   streaming::StreamOptions o = defaults_along_x(points);
   o.horizon_depth = 0.02;

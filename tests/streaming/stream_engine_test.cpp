@@ -1,9 +1,7 @@
 // The exact streaming regime: for every slicing, the union of the patches equals the in-core
 // reconstruction triangle for triangle; patches never repeat a triangle, announce every vertex
 // before or with its first use, and never use a retired vertex again.
-#include "convect/core/mesh_io.hpp"
 #include "stream_test_support.hpp"
-#include "surface_sampler.hpp"
 
 namespace convect::test {
 namespace {
@@ -108,11 +106,7 @@ TEST(ExactStream, BubbleSidesFillTheSheetAsInCore) {
   // A 20k scan of the shark (open): the bubbles between the fronts of its two sides leave holes
   // in the sheet, which one side of each fills (core/bubble_sides.hpp); the stream holds the
   // bubbles' facets with the sheets and decides them together, as in-core.
-  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/mech-holes-shark.off");
-  tools::SampleOptions sampling;
-  sampling.points = 20000;
-  sampling.seed = 1;
-  const auto points = sorted_along(tools::sample_mesh(model, sampling, nullptr), Axis::x);
+  const auto points = scan_along_x("mech-holes-shark.off", 20000, 1);
   const auto thin = core::ThinParts::automatic;
   const std::multiset<Triangle> expected =
       in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio, nullptr, thin);

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "../core/engine/test_points.hpp"
+#include "convect/core/mesh_io.hpp"
 #include "convect/core/mesh_quality.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "convect/streaming/stream_engine.hpp"
@@ -124,6 +125,13 @@ inline std::vector<Vec3> sorted_along(std::vector<Vec3> points, Axis axis) {
   std::stable_sort(points.begin(), points.end(),
                    [axis](const Vec3& a, const Vec3& b) { return coord(a, axis) < coord(b, axis); });
   return points;
+}
+
+/// `count` area-weighted samples of the shared mesh `name` (core::sample_surface), as a scanner
+/// sweeping along x delivers them.
+inline std::vector<Vec3> scan_along_x(const std::string& name, std::size_t count, std::uint64_t seed) {
+  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/" + name);
+  return sorted_along(core::sample_surface(model, count, seed), Axis::x);
 }
 
 /// Streams `points` (sorted along o.axis, inside o.bounds) in slices of the given sizes (zero: an
