@@ -24,6 +24,7 @@ set(CONVECT_CORE_MESH_SOURCES
   src/mesh/manifold_split.cpp
   src/mesh/tunnel_plugs.cpp
   src/mesh/bubble_sides.cpp
+  src/mesh/hole_filling.cpp
   src/mesh/surface_normals.cpp
   src/mesh/surface_distance.cpp
 )

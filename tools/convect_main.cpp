@@ -56,7 +56,8 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
     << "  \"mode\": \"" << (o.mode == core::SurfaceMode::raw ? "raw" : "surface") << "\",\n"
     << "  \"pocket_ratio\": " << o.pocket_ratio << ",\n"
     << "  \"pocket_k\": " << o.pocket_k << ",\n"
-    << "  \"bubble_cells\": " << o.bubble_cells << ",\n";
+    << "  \"bubble_cells\": " << o.bubble_cells << ",\n"
+    << "  \"fill_holes\": " << o.fill_holes << ",\n";
 }
 
 void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, double read_s, double write_s,
@@ -76,6 +77,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, doub
     << "  \"thin_facets\": " << s.thin_facets << ",\n"
     << "  \"bubble_triangles\": " << s.bubble_triangles << ",\n"
     << "  \"bubble_sides\": " << s.bubble_sides << ",\n"
+    << "  \"hole_fillers\": " << s.hole_fillers << ",\n"
     << "  \"nested_passes\": " << s.nested_passes << ",\n"
     << "  \"tunnel_plugs\": " << s.tunnel_plugs << ",\n"
     << "  \"thin_kept\": " << s.thin_kept << ",\n"
@@ -120,6 +122,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"thin_facets\": " << s.engine.thin_facets << ",\n"
     << "  \"bubble_triangles\": " << s.engine.bubble_triangles << ",\n"
     << "  \"bubble_sides\": " << s.engine.bubble_sides << ",\n"
+    << "  \"hole_fillers\": " << s.engine.hole_fillers << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"

@@ -46,6 +46,10 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     const double n = parse_number(arg, args.value());
     if (n < 0 || n > 100 || n != std::floor(n)) throw UsageError("--bubble-cells must be an integer in [0, 100]");
     f.bubble_cells = static_cast<std::size_t>(n);
+  } else if (arg == "--fill-holes") {
+    const double n = parse_number(arg, args.value());
+    if (n < 0 || n > 1000 || n != std::floor(n)) throw UsageError("--fill-holes must be an integer in [0, 1000]");
+    f.fill_holes = static_cast<std::size_t>(n);
   } else if (arg == "--open" || arg == "--closed") {
     (arg == "--open" ? f.open : f.closed) = true;
     if (f.open && f.closed) throw UsageError("--open and --closed exclude each other");
@@ -109,6 +113,9 @@ std::string reconstruction_flags_help() {
   --bubble-cells K      default surface: drop the small closed components the convection leaves
                         beside the surface, unswept regions of at most K Delaunay cells
                         (default 8, at most 100; 0 keeps them; see README "Default mode")
+  --fill-holes K        default surface: close the holes of at most K edges in the thin sheets
+                        (open surfaces) with triangles of the hole's samples (default 24, at most
+                        1000; 0 leaves them; see README "Open surfaces")
   --open                default surface: the input samples surfaces with boundaries; keep every
                         thin sheet the convection on thin parts leaves (paper section 3.2),
                         oriented sheet by sheet (see README "Open surfaces"; with --stream each
@@ -171,6 +178,7 @@ Options surface_options(const SharedFlags& f) {
   o.pocket_ratio = f.pocket_ratio;
   o.pocket_k = f.pocket_k;
   o.bubble_cells = f.bubble_cells;
+  o.fill_holes = f.fill_holes;
   if (f.open) o.thin_parts = core::ThinParts::convect;
   if (f.closed) o.thin_parts = core::ThinParts::drop;
   return o;

@@ -20,6 +20,7 @@ struct SharedFlags {
   double pocket_ratio = core::kDefaultPocketRatio;
   int pocket_k = 4;
   std::size_t bubble_cells = core::kDefaultBubbleCells;
+  std::size_t fill_holes = core::kDefaultFilledHoleEdges;
   /// `--open`: keep every thin sheet the convection on thin parts leaves; `--closed`: keep none;
   /// neither: keep the large ones (core::ThinParts::automatic).
   bool open = false;

@@ -45,6 +45,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
     throw ProtocolError(BAD_PARAMETERS, "pocket_ratio must be in [0, 1e6]");
   if (p.pocket_k() > 64) throw ProtocolError(BAD_PARAMETERS, "pocket_k must be in [1, 64] (0: the default 4)");
   if (p.bubble_cells() > 100) throw ProtocolError(BAD_PARAMETERS, "bubble_cells must be in [0, 100]");
+  if (p.fill_holes() > 1000) throw ProtocolError(BAD_PARAMETERS, "fill_holes must be in [0, 1000]");
   if (p.max_lag() > 1000000) throw ProtocolError(BAD_PARAMETERS, "max_lag must be in [0, 1000000] (0: exact)");
   if (p.has_horizon_depth() && !(p.horizon_depth() >= 0 && p.horizon_depth() <= 1))
     throw ProtocolError(BAD_PARAMETERS, "horizon_depth must be in [0, 1] (a fraction of the diagonal)");
@@ -60,6 +61,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (p.has_max_lag()) o.max_lag = p.max_lag();
   if (p.has_horizon_depth()) o.horizon_depth = p.horizon_depth();
   if (p.has_bubble_cells()) o.bubble_cells = p.bubble_cells();
+  if (p.has_fill_holes()) o.fill_holes = p.fill_holes();
   if (p.open()) o.thin_parts = core::ThinParts::convect;
   if (p.closed()) o.thin_parts = core::ThinParts::drop;
   if (p.nested()) o.nested_passes = core::kMaxNestedPasses;
@@ -74,6 +76,7 @@ Parameters effective_parameters(const streaming::StreamOptions& o) {
   p.set_max_lag(o.max_lag);
   p.set_horizon_depth(o.horizon_depth);
   p.set_bubble_cells(static_cast<std::uint32_t>(o.bubble_cells));
+  p.set_fill_holes(static_cast<std::uint32_t>(o.fill_holes));
   p.set_open(o.thin_parts == core::ThinParts::convect);
   p.set_closed(o.thin_parts == core::ThinParts::drop);
   p.set_nested(o.nested_passes > 0);

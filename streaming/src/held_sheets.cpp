@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "convect/core/bubble_sides.hpp"
+#include "convect/core/hole_filling.hpp"
 
 namespace convect::streaming {
 
@@ -87,7 +88,7 @@ void HeldSheets::retired(std::uint64_t id) {
   }
 }
 
-std::uint64_t HeldSheets::take_complete(Patch& patch, std::size_t min_sheet, bool all,
+std::uint64_t HeldSheets::take_complete(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, bool all,
                                         const std::function<void(std::uint32_t)>& kept) {
   std::vector<std::uint32_t> roots;
   if (all) {
@@ -104,13 +105,14 @@ std::uint64_t HeldSheets::take_complete(Patch& patch, std::size_t min_sheet, boo
     const std::vector<std::uint32_t> slots = std::move(sheet->second);
     members_.erase(sheet);
     open_corners_.erase(r);
-    decide(slots, patch, min_sheet, kept, count);
+    decide(slots, patch, min_sheet, fill_holes, kept, count);
   }
   return count;
 }
 
 void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, std::size_t min_sheet,
-                        const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count) {
+                        std::size_t fill_holes, const std::function<void(std::uint32_t)>& kept,
+                        std::uint64_t& kept_count) {
   std::vector<core::IdTriangle> thin, bubbles;
   std::vector<std::uint32_t> thin_slots, bubble_slots;
   for (std::uint32_t s : slots) {
@@ -144,6 +146,18 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
     kept(facets_[bubble_slots[i]].arrival);
     ++bubble_sides_;
   }
+  const std::vector<core::IdTriangle> fillers = core::hole_fillers(
+      sheets, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
+      [&](std::uint32_t id) { return vertices_.at(id).position; }, fill_holes);
+  for (const core::IdTriangle& t : fillers) {
+    // A filler's lag is that of its newest vertex's facets: the newest arrival among them.
+    std::uint32_t arrival = 0;
+    for (std::uint32_t id : t)
+      for (std::uint32_t s : vertices_.at(id).facets) arrival = std::max(arrival, facets_[s].arrival);
+    kept(arrival);
+  }
+  hole_fillers_ += fillers.size();
+  sheets.insert(sheets.end(), fillers.begin(), fillers.end());
   core::orient_sheets(sheets);
   for (const core::IdTriangle& t : sheets) {
     for (std::uint32_t id : t) {

@@ -47,12 +47,15 @@ class HeldSheets {
   void retired(std::uint64_t id);
   /// The sheets complete so far (all of them at the end of the stream): their surviving facets,
   /// in sheets of at least `min_sheet` of them (core::keep_large_sheets), oriented, into `patch`
-  /// (announcing their vertices), then the retirements held back for them; `kept` hears the
+  /// (announcing their vertices) with their holes of at most `fill_holes` edges filled, then the
+  /// retirements held back for them; `kept` hears the
   /// newest arrival of each facet kept. Returns the thin facets kept; bubble_sides() counts the
   /// bubble facets written.
-  std::uint64_t take_complete(Patch& patch, std::size_t min_sheet, bool all,
+  std::uint64_t take_complete(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, bool all,
                               const std::function<void(std::uint32_t)>& kept);
   std::uint64_t bubble_sides() const { return bubble_sides_; }
+  /// Triangles closing small holes of the kept sheets (core/hole_filling.hpp), written so far.
+  std::uint64_t hole_fillers() const { return hole_fillers_; }
 
  private:
   struct Vertex {
@@ -68,7 +71,7 @@ class HeldSheets {
   void add(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
            std::uint32_t newest_arrival, bool bubble);
   std::uint32_t root(std::uint32_t slot);
-  void decide(const std::vector<std::uint32_t>& sheet, Patch& patch, std::size_t min_sheet,
+  void decide(const std::vector<std::uint32_t>& sheet, Patch& patch, std::size_t min_sheet, std::size_t fill_holes,
               const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count);
 
   std::vector<Facet> facets_;        // by slot; a decided sheet's slots are reused
@@ -83,6 +86,7 @@ class HeldSheets {
   std::unordered_map<std::uint64_t, std::vector<std::uint64_t>> edges_of_;  // vertex: its surface_edges_
   std::unordered_map<std::uint64_t, Vertex> vertices_;
   std::uint64_t bubble_sides_ = 0;
+  std::uint64_t hole_fillers_ = 0;
 };
 
 }  // namespace convect::streaming

@@ -932,11 +932,13 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
 }
 
 void StreamEngine::State::take_sheets(bool all) {
-  const std::uint64_t kept = held.take_complete(patch, core::min_sheet_triangles(options.thin_parts), all,
+  const std::uint64_t kept = held.take_complete(patch, core::min_sheet_triangles(options.thin_parts),
+                                                options.mode == core::SurfaceMode::surface ? options.fill_holes : 0, all,
                                                 [&](std::uint32_t arrival) { count_lag(arrival); });
   stats.thin_kept += kept;
-  stats.triangles += kept + held.bubble_sides() - stats.bubble_sides;
+  stats.triangles += kept + held.bubble_sides() - stats.bubble_sides + held.hole_fillers() - stats.hole_fillers;
   stats.bubble_sides = held.bubble_sides();
+  stats.hole_fillers = held.hole_fillers();
 }
 
 void StreamEngine::State::count_lag(std::uint32_t newest_arrival) {
@@ -1328,6 +1330,7 @@ StreamStats StreamEngine::stats() const {
     out.triangles += n.triangles;
     out.bubble_triangles += n.bubble_triangles;
     out.bubble_sides += n.bubble_sides;
+    out.hole_fillers += n.hole_fillers;
     out.thin_kept += n.thin_kept;
     out.nested_passes += n.nested_passes + (s.nested->state_->convection ? 1 : 0);
     out.nested_points += n.nested_points;

@@ -102,10 +102,11 @@ TEST(ExactStream, SheetsEqualInCore) {
   }
 }
 
-TEST(ExactStream, BubbleSidesFillTheSheetAsInCore) {
+TEST(ExactStream, SheetHolesAreFilledAsInCore) {
   // A 20k scan of the shark (open): the bubbles between the fronts of its two sides leave holes
-  // in the sheet, which one side of each fills (core/bubble_sides.hpp); the stream holds the
-  // bubbles' facets with the sheets and decides them together, as in-core.
+  // in the sheet, which one side of each fills (core/bubble_sides.hpp), and small holes are
+  // closed (core/hole_filling.hpp); the stream holds the bubbles' facets with the sheets and
+  // decides them together once complete, as in-core.
   const auto points = scan_along_x("mech-holes-shark.off", 20000, 1);
   const auto thin = core::ThinParts::automatic;
   const std::multiset<Triangle> expected =
@@ -115,6 +116,7 @@ TEST(ExactStream, BubbleSidesFillTheSheetAsInCore) {
         stream(points, sizes, Axis::x, core::SurfaceMode::surface, core::kDefaultPocketRatio, true, 0, thin);
     EXPECT_GT(got.stats.bubble_sides, 10u);
     EXPECT_LT(got.stats.bubble_sides, got.stats.bubble_triangles);
+    EXPECT_GT(got.stats.hole_fillers, 0u);
     EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
   }
   const core::MeshQuality q = core::evaluate_mesh(mesh_of(expected));  // before the manifold split

@@ -41,7 +41,7 @@ void check_points(const std::vector<Vec3>& points) {
 
 /// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result; else without
 /// its bubbles (but the sides that fill a kept sheet's holes, bubble_sides.hpp), with the thin
-/// facets options.thin_parts says, and its tunnel plugs on both sides
+/// facets options.thin_parts says and their small holes filled (hole_filling.hpp), and its tunnel plugs on both sides
 /// (options.plug_tunnels). `flip` reverses the triangles
 /// (a nested cavity's surface).
 void append_surface(const Convection& convection, const ReconstructionOptions& options, const std::vector<Vec3>& points,
@@ -64,7 +64,12 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
     std::vector<bool> kept(thin.size(), false);
     const bool plugging = options.plug_tunnels && options.thin_parts != ThinParts::convect;
     SurfaceOnEdges on_thin_edges{EdgeIndex(0), {}};
-    if (options.thin_parts != ThinParts::drop || plugging) on_thin_edges = surface_on_edges(thin, surface);
+    if (options.thin_parts != ThinParts::drop || plugging) {
+      // The edges of the bubbles too: a side that fills a hole may bound a hole in turn.
+      std::vector<IdTriangle> facets(thin);
+      facets.insert(facets.end(), bubbles.begin(), bubbles.end());
+      on_thin_edges = surface_on_edges(facets, surface);
+    }
     if (options.thin_parts != ThinParts::drop) {
       const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = edge_uses(bubbles);
       kept = surviving_thin_facets(
@@ -82,6 +87,11 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
         sheets.push_back(bubbles[i]);
         ++stats.bubble_sides;
       }
+      const std::vector<IdTriangle> fillers = hole_fillers(
+          sheets, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); },
+          [&](std::uint32_t id) { return points[id]; }, options.fill_holes);
+      stats.hole_fillers += fillers.size();
+      sheets.insert(sheets.end(), fillers.begin(), fillers.end());
       orient_sheets(sheets);
     }
     if (plugging) {

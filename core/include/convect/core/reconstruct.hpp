@@ -6,6 +6,7 @@
 
 #include "convect/core/bubbles.hpp"
 #include "convect/core/geometry_types.hpp"
+#include "convect/core/hole_filling.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "convect/core/progress.hpp"
 
@@ -57,6 +58,8 @@ struct ReconstructionOptions {
   /// Surface mode: unswept regions of at most this many cells are bubbles, dropped (bubbles.hpp);
   /// 0 keeps them.
   std::size_t bubble_cells = kDefaultBubbleCells;
+  /// Default surface: the largest hole of a kept sheet filled, in edges (hole_filling.hpp; 0: none).
+  std::size_t fill_holes = kDefaultFilledHoleEdges;
   /// Surface mode: repeat SHRINK on the points each pass leaves unreached (nested_passes.hpp).
   /// Off by default: on inputs with pockets it finds their insides as cavities.
   bool nested = false;
@@ -80,6 +83,7 @@ struct ReconstructionStats {
   std::uint64_t thin_facets = 0;     // thin facets of the raw results (all passes)
   std::uint64_t bubble_triangles = 0;  // facets of bubbles (surface mode), dropped but bubble_sides
   std::uint64_t bubble_sides = 0;      // of them, written where they fill a kept sheet's hole
+  std::uint64_t hole_fillers = 0;      // triangles closing small holes of kept sheets (fill_holes)
   std::uint64_t thin_kept = 0;         // thin facets kept by the convection on thin parts
   std::uint64_t nested_passes = 0;     // SHRINK passes on unreached points (surface mode)
   std::uint64_t tunnel_plugs = 0;      // thin facets written on both sides (plug_tunnels)

@@ -42,6 +42,8 @@ struct StreamOptions {
   core::ThinParts thin_parts = core::ThinParts::automatic;
   /// Surface mode: the largest bubble in cells (core/bubbles.hpp); 0 keeps bubbles.
   std::size_t bubble_cells = core::kDefaultBubbleCells;
+  /// Default surface: the largest hole of a kept sheet filled, in edges (core/hole_filling.hpp).
+  std::size_t fill_holes = core::kDefaultFilledHoleEdges;
   /// Free the vertices and cells no pending decision can reach (see README "Eviction") in the
   /// exact regime too: it saves memory at a cost in time that the exact regime, where a closed
   /// object stays until its end, does not repay yet. The bounded regime always evicts.
@@ -102,6 +104,7 @@ struct StreamStats {
   std::uint64_t thin_facets = 0;         // emitted thin facets (raw mode)
   std::uint64_t bubble_triangles = 0;    // facets of bubbles (surface mode), dropped but bubble_sides
   std::uint64_t bubble_sides = 0;        // of them, written where they fill a kept sheet's hole
+  std::uint64_t hole_fillers = 0;        // triangles closing small holes of kept sheets (fill_holes)
   std::uint64_t thin_kept = 0;           // thin facets kept by the convection on thin parts (--open)
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed

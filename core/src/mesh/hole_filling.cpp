@@ -1,0 +1,137 @@
+#include "convect/core/hole_filling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <unordered_set>
+
+#include "convect/core/bubble_sides.hpp"
+
+namespace convect::core {
+namespace {
+
+double area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 u = sub(b, a), v = sub(c, a);
+  const double x = u.y * v.z - u.z * v.y, y = u.z * v.x - u.x * v.z, z = u.x * v.y - u.y * v.x;
+  return 0.5 * std::sqrt(x * x + y * y + z * z);
+}
+
+/// The least-area triangulation of polygon `loop` whose diagonals avoid `existing` edges
+/// (O(n^3) over the polygon's chords); empty when there is none.
+std::vector<IdTriangle> triangulate(const std::vector<std::uint32_t>& loop,
+                                    const std::unordered_map<std::uint64_t, std::uint32_t>& existing,
+                                    const std::function<Vec3(std::uint32_t)>& position) {
+  const std::size_t n = loop.size();
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  auto chord_ok = [&](std::size_t i, std::size_t j) {
+    return j == i + 1 || (i == 0 && j == n - 1) || !existing.count(edge_key(loop[i], loop[j]));
+  };
+  std::vector<Vec3> p(n);
+  for (std::size_t i = 0; i < n; ++i) p[i] = position(loop[i]);
+  // cost[i][j]: the least area of the sub-polygon i..j (closed by chord (i, j)), split at split[i][j].
+  std::vector<std::vector<double>> cost(n, std::vector<double>(n, 0));
+  std::vector<std::vector<std::size_t>> split(n, std::vector<std::size_t>(n, 0));
+  for (std::size_t gap = 2; gap < n; ++gap)
+    for (std::size_t i = 0; i + gap < n; ++i) {
+      const std::size_t j = i + gap;
+      cost[i][j] = kNone;
+      if (!chord_ok(i, j)) continue;
+      for (std::size_t k = i + 1; k < j; ++k) {
+        const double c = cost[i][k] + cost[k][j] + area(p[i], p[k], p[j]);
+        if (c < cost[i][j]) cost[i][j] = c, split[i][j] = k;
+      }
+    }
+  if (!(cost[0][n - 1] < kNone)) return {};
+  std::vector<IdTriangle> out;
+  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, n - 1}};
+  while (!todo.empty()) {
+    const auto [i, j] = todo.back();
+    todo.pop_back();
+    if (j < i + 2) continue;
+    const std::size_t k = split[i][j];
+    out.push_back({loop[i], loop[k], loop[j]});
+    todo.emplace_back(i, k);
+    todo.emplace_back(k, j);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
+                                     const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
+                                     const std::function<Vec3(std::uint32_t)>& position, std::size_t max_edges) {
+  if (max_edges < 3) return {};
+  const std::unordered_map<std::uint64_t, std::uint32_t> uses = edge_uses(sheets);
+  // The sheets' components (joined across edges), and the triangle of each free edge.
+  std::vector<std::uint32_t> parent(sheets.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto root = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::unordered_map<std::uint64_t, std::uint32_t> triangle_on;  // edge: a triangle that has it
+  for (std::uint32_t i = 0; i < sheets.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const auto [at, fresh] = triangle_on.emplace(edge_key(sheets[i][k], sheets[i][(k + 1) % 3]), i);
+      if (!fresh) parent[root(i)] = root(at->second);
+    }
+  std::map<std::uint32_t, std::vector<std::uint32_t>> free_at;  // vertex: its free edges' other ends
+  for (const auto& [key, count] : uses) {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
+    if (count != 1 || others_on(a, b) != 0) continue;
+    free_at[a].push_back(b);
+    free_at[b].push_back(a);
+  }
+  // The free edges in connected pieces; a piece is a hole when it is a simple cycle and its
+  // component has a longer piece (the sheet's outer rim, which stays).
+  struct Piece {
+    std::vector<std::uint32_t> vertices;  // a simple cycle's in order, from its smallest
+    std::size_t edges = 0;
+    bool simple = true;
+    std::uint32_t component = 0;
+  };
+  std::vector<Piece> pieces;
+  std::unordered_set<std::uint32_t> seen;
+  for (const auto& [start, ends] : free_at) {  // by increasing id: a piece is met at its smallest
+    if (!seen.insert(start).second) continue;
+    Piece piece;
+    piece.component = root(triangle_on.at(edge_key(start, ends[0])));
+    std::vector<std::uint32_t> stack{start};
+    while (!stack.empty()) {
+      const std::uint32_t v = stack.back();
+      stack.pop_back();
+      const std::vector<std::uint32_t>& next = free_at.at(v);
+      piece.simple = piece.simple && next.size() == 2;
+      piece.edges += next.size();
+      for (std::uint32_t w : next)
+        if (seen.insert(w).second) stack.push_back(w);
+    }
+    piece.edges /= 2;
+    if (piece.simple) {  // in order, toward the smaller neighbour first
+      std::uint32_t previous = start, at = std::min(ends[0], ends[1]);
+      piece.vertices.push_back(start);
+      while (at != start) {
+        piece.vertices.push_back(at);
+        const std::vector<std::uint32_t>& next = free_at.at(at);
+        const std::uint32_t onward = next[0] == previous ? next[1] : next[0];
+        previous = at;
+        at = onward;
+      }
+    }
+    pieces.push_back(std::move(piece));
+  }
+  std::unordered_map<std::uint32_t, std::size_t> longest;  // by component
+  for (const Piece& p : pieces) longest[p.component] = std::max(longest[p.component], p.edges);
+  std::vector<IdTriangle> out;
+  for (const Piece& p : pieces) {
+    if (!p.simple || p.edges > max_edges || p.edges >= longest.at(p.component)) continue;
+    const std::vector<IdTriangle> fill = triangulate(p.vertices, uses, position);
+    out.insert(out.end(), fill.begin(), fill.end());
+  }
+  return out;
+}
+
+}  // namespace convect::core
