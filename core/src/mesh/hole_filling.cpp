@@ -5,7 +5,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <unordered_set>
+#include <set>
 
 #include "convect/core/bubble_sides.hpp"
 
@@ -18,15 +18,15 @@ double area(const Vec3& a, const Vec3& b, const Vec3& c) {
   return 0.5 * std::sqrt(x * x + y * y + z * z);
 }
 
-/// The least-area triangulation of polygon `loop` whose diagonals avoid `existing` edges
-/// (O(n^3) over the polygon's chords); empty when there is none.
+/// The least-area triangulation of polygon `loop` whose diagonals are no edges already
+/// (`is_edge`), over the polygon's chords in O(n^3); empty when there is none.
 std::vector<IdTriangle> triangulate(const std::vector<std::uint32_t>& loop,
-                                    const std::unordered_map<std::uint64_t, std::uint32_t>& existing,
+                                    const std::function<bool(std::uint32_t, std::uint32_t)>& is_edge,
                                     const std::function<Vec3(std::uint32_t)>& position) {
   const std::size_t n = loop.size();
   constexpr double kNone = std::numeric_limits<double>::infinity();
   auto chord_ok = [&](std::size_t i, std::size_t j) {
-    return j == i + 1 || (i == 0 && j == n - 1) || !existing.count(edge_key(loop[i], loop[j]));
+    return j == i + 1 || (i == 0 && j == n - 1) || !is_edge(loop[i], loop[j]);
   };
   std::vector<Vec3> p(n);
   for (std::size_t i = 0; i < n; ++i) p[i] = position(loop[i]);
@@ -64,58 +64,61 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
                                      const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
                                      const std::function<Vec3(std::uint32_t)>& position, std::size_t max_edges) {
   if (max_edges < 3) return {};
-  const std::unordered_map<std::uint64_t, std::uint32_t> uses = edge_uses(sheets);
-  // The sheets' components (joined across edges), and the triangle of each free edge.
+  // The sheets' components (joined across edges) and a triangle on each edge. Everything below
+  // stays inside one component (a vertex two of them share counts apart in each), so that the
+  // streaming engine, which decides components apart, finds the same holes.
   std::vector<std::uint32_t> parent(sheets.size());
   std::iota(parent.begin(), parent.end(), 0u);
   auto root = [&](std::uint32_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  std::unordered_map<std::uint64_t, std::uint32_t> triangle_on;  // edge: a triangle that has it
+  std::unordered_map<std::uint64_t, std::uint32_t> triangle_on;
   for (std::uint32_t i = 0; i < sheets.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const auto [at, fresh] = triangle_on.emplace(edge_key(sheets[i][k], sheets[i][(k + 1) % 3]), i);
       if (!fresh) parent[root(i)] = root(at->second);
     }
-  std::map<std::uint32_t, std::vector<std::uint32_t>> free_at;  // vertex: its free edges' other ends
+  const std::unordered_map<std::uint64_t, std::uint32_t> uses = edge_uses(sheets);
+  using Corner = std::pair<std::uint32_t, std::uint32_t>;  // component, vertex
+  std::map<Corner, std::vector<std::uint32_t>> free_at;    // the other ends of its free edges
   for (const auto& [key, count] : uses) {
     const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
     if (count != 1 || others_on(a, b) != 0) continue;
-    free_at[a].push_back(b);
-    free_at[b].push_back(a);
+    const std::uint32_t c = root(triangle_on.at(key));
+    free_at[{c, a}].push_back(b);
+    free_at[{c, b}].push_back(a);
   }
   // The free edges in connected pieces; a piece is a hole when it is a simple cycle and its
   // component has a longer piece (the sheet's outer rim, which stays).
   struct Piece {
-    std::vector<std::uint32_t> vertices;  // a simple cycle's in order, from its smallest
+    std::uint32_t component;
+    std::vector<std::uint32_t> cycle;  // a simple one's vertices in order, from its smallest
     std::size_t edges = 0;
     bool simple = true;
-    std::uint32_t component = 0;
   };
   std::vector<Piece> pieces;
-  std::unordered_set<std::uint32_t> seen;
-  for (const auto& [start, ends] : free_at) {  // by increasing id: a piece is met at its smallest
-    if (!seen.insert(start).second) continue;
-    Piece piece;
-    piece.component = root(triangle_on.at(edge_key(start, ends[0])));
+  std::set<Corner> seen;
+  for (const auto& [corner, ends] : free_at) {  // by increasing id in each component
+    if (!seen.insert(corner).second) continue;
+    const auto [c, start] = corner;
+    Piece piece{c, {}, 0, true};
     std::vector<std::uint32_t> stack{start};
     while (!stack.empty()) {
-      const std::uint32_t v = stack.back();
+      const std::vector<std::uint32_t>& next = free_at.at({c, stack.back()});
       stack.pop_back();
-      const std::vector<std::uint32_t>& next = free_at.at(v);
       piece.simple = piece.simple && next.size() == 2;
       piece.edges += next.size();
       for (std::uint32_t w : next)
-        if (seen.insert(w).second) stack.push_back(w);
+        if (seen.insert({c, w}).second) stack.push_back(w);
     }
     piece.edges /= 2;
-    if (piece.simple) {  // in order, toward the smaller neighbour first
+    if (piece.simple) {  // met at its smallest vertex: in order toward the smaller neighbour
       std::uint32_t previous = start, at = std::min(ends[0], ends[1]);
-      piece.vertices.push_back(start);
+      piece.cycle.push_back(start);
       while (at != start) {
-        piece.vertices.push_back(at);
-        const std::vector<std::uint32_t>& next = free_at.at(at);
+        piece.cycle.push_back(at);
+        const std::vector<std::uint32_t>& next = free_at.at({c, at});
         const std::uint32_t onward = next[0] == previous ? next[1] : next[0];
         previous = at;
         at = onward;
@@ -128,7 +131,11 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   std::vector<IdTriangle> out;
   for (const Piece& p : pieces) {
     if (!p.simple || p.edges > max_edges || p.edges >= longest.at(p.component)) continue;
-    const std::vector<IdTriangle> fill = triangulate(p.vertices, uses, position);
+    auto is_edge = [&](std::uint32_t a, std::uint32_t b) {
+      const auto t = triangle_on.find(edge_key(a, b));
+      return t != triangle_on.end() && root(t->second) == p.component;
+    };
+    const std::vector<IdTriangle> fill = triangulate(p.cycle, is_edge, position);
     out.insert(out.end(), fill.begin(), fill.end());
   }
   return out;

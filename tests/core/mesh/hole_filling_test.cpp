@@ -75,11 +75,16 @@ TEST(HoleFillers, NeitherOrderNorOrientationMatters) {
   }
 }
 
-TEST(HoleFillers, ADiagonalThatIsAnEdgeAlreadyIsNotUsed) {
-  // A closed tetrahedron on 1, 3, 11, 16 (another component, no free edge) has the edge (1, 3).
+TEST(HoleFillers, ADiagonalThatIsAnEdgeOfTheSheetIsNotUsed) {
+  // A closed tetrahedron on 1, 3, 11, 13, joined to the ring along (1, 13) (no new free edge), has
+  // the edge (1, 3): the hole takes (0, 2). The same tetrahedron as a sheet of its own (on 16
+  // instead of 13) does not count: components are taken apart.
   std::vector<IdTriangle> sheets = kRing;
-  sheets.insert(sheets.end(), {{1, 3, 11}, {3, 1, 16}, {1, 11, 16}, {3, 16, 11}});
+  sheets.insert(sheets.end(), {{1, 3, 11}, {3, 1, 13}, {1, 11, 13}, {3, 13, 11}});
   EXPECT_EQ(sorted_set(hole_fillers(sheets, none, position, 24)), kBy02);
+  sheets = kRing;
+  sheets.insert(sheets.end(), {{1, 3, 11}, {3, 1, 16}, {1, 11, 16}, {3, 16, 11}});
+  EXPECT_EQ(sorted_set(hole_fillers(sheets, none, position, 24)), kBy13);
 }
 
 TEST(HoleFillers, HolesLargerThanTheLimitStayOpen) {

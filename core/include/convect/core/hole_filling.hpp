@@ -24,8 +24,8 @@ inline constexpr std::size_t kDefaultFilledHoleEdges = 24;
 /// is a simple cycle (each of its vertices on exactly two) while the sheet it bounds (its
 /// component, joined across edges) has a longer piece, its outer rim: a sheet's rim is never
 /// closed, and neither loop of an annulus. One of 3 to `max_edges` edges is triangulated as a
-/// polygon, of least total area, without a diagonal that is an edge of `sheets` (none possible:
-/// left open). The
+/// polygon, of least total area, without a diagonal that is an edge of its sheet (none possible:
+/// left open). Each component is taken apart: a vertex two of them share counts in each. The
 /// polygon starts at its smallest id toward the smaller of its two neighbours and ties go to
 /// the first split, so the result depends on neither the order nor the orientation of `sheets`;
 /// the triangles' orientation is left to orient_sheets.
