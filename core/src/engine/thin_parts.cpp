@@ -1,10 +1,10 @@
 #include "convect/core/thin_parts.hpp"
 
 #include <algorithm>
-#include <numeric>
 #include <unordered_map>
 
 #include "convect/core/delaunay.hpp"
+#include "convect/core/union_find.hpp"
 
 namespace convect::core {
 bool opens_across(const std::array<Vec3, 3>& t, int k) {
@@ -123,17 +123,13 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
 
 void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles) {
   if (min_triangles <= 1) return;
-  std::vector<std::uint32_t> parent(thin.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
+  UnionFind sheets(thin.size());
+  auto find = [&](std::uint32_t i) { return sheets.root(i); };
   std::unordered_map<std::uint64_t, std::uint32_t> first_on;
   for (std::uint32_t i = 0; i < thin.size(); ++i)
     for (int k = 0; k < 3 && kept[i]; ++k) {
       const auto [e, fresh] = first_on.emplace(edge_key(thin[i][k], thin[i][(k + 1) % 3]), i);
-      if (!fresh) parent[find(i)] = find(e->second);
+      if (!fresh) sheets.join(i, e->second);
     }
   std::vector<std::size_t> size(thin.size(), 0);
   for (std::uint32_t i = 0; i < thin.size(); ++i) size[find(i)] += kept[i];

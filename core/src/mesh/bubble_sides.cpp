@@ -1,26 +1,13 @@
 #include "convect/core/bubble_sides.hpp"
 
 #include <algorithm>
-#include <numeric>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "convect/core/union_find.hpp"
+
 namespace convect::core {
 namespace {
-
-/// Union-find over triangle indices.
-class Components {
- public:
-  explicit Components(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  std::uint32_t root(std::uint32_t i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void join(std::uint32_t a, std::uint32_t b) { parent_[root(a)] = root(b); }
-
- private:
-  std::vector<std::uint32_t> parent_;
-};
 
 IdTriangle sorted(IdTriangle t) {
   std::sort(t.begin(), t.end());
@@ -42,7 +29,7 @@ std::vector<std::uint32_t> bubble_sides(const std::vector<IdTriangle>& sheets, c
     }
   if (rim.empty()) return {};
   // Bubbles: joined across every edge; parts: across the edges off the rim.
-  Components bubble(bubbles.size()), part(bubbles.size());
+  UnionFind bubble(bubbles.size()), part(bubbles.size());
   std::vector<bool> closed(bubbles.size(), true);
   for (const auto& [key, triangles] : on_edge) {
     for (std::size_t j = 1; j < triangles.size(); ++j) bubble.join(triangles[0], triangles[j]);

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <set>
 
 #include "convect/core/bubble_sides.hpp"
+#include "convect/core/union_find.hpp"
 
 namespace convect::core {
 namespace {
@@ -67,17 +67,13 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   // The sheets' components (joined across edges) and a triangle on each edge. Everything below
   // stays inside one component (a vertex two of them share counts apart in each), so that the
   // streaming engine, which decides components apart, finds the same holes.
-  std::vector<std::uint32_t> parent(sheets.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto root = [&](std::uint32_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
+  UnionFind components(sheets.size());
+  auto root = [&](std::uint32_t i) { return components.root(i); };
   std::unordered_map<std::uint64_t, std::uint32_t> triangle_on;
   for (std::uint32_t i = 0; i < sheets.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const auto [at, fresh] = triangle_on.emplace(edge_key(sheets[i][k], sheets[i][(k + 1) % 3]), i);
-      if (!fresh) parent[root(i)] = root(at->second);
+      if (!fresh) components.join(i, at->second);
     }
   const std::unordered_map<std::uint64_t, std::uint32_t> uses = edge_uses(sheets);
   using Corner = std::pair<std::uint32_t, std::uint32_t>;  // component, vertex
