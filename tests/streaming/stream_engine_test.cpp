@@ -105,22 +105,26 @@ TEST(ExactStream, SheetsEqualInCore) {
 TEST(ExactStream, SheetHolesAreFilledAsInCore) {
   // A 20k scan of the shark (open): the bubbles between the fronts of its two sides leave holes
   // in the sheet, which one side of each fills (core/bubble_sides.hpp), and small holes are
-  // closed (core/hole_filling.hpp); the stream holds the bubbles' facets with the sheets and
-  // decides them together once complete, as in-core.
-  const auto points = scan_along_x("mech-holes-shark.off", 20000, 1);
-  const auto thin = core::ThinParts::automatic;
-  const std::multiset<Triangle> expected =
-      in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio, nullptr, thin);
-  for (const auto& sizes : {equal_slices(points.size(), 10), random_slices(points.size(), 4)}) {
-    const PatchChecker got =
-        stream(points, sizes, Axis::x, core::SurfaceMode::surface, core::kDefaultPocketRatio, true, 0, thin);
-    EXPECT_GT(got.stats.bubble_sides, 10u);
-    EXPECT_LT(got.stats.bubble_sides, got.stats.bubble_triangles);
-    EXPECT_GT(got.stats.hole_fillers, 0u);
-    EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
+  // closed (core/hole_filling.hpp), with noise (0.05% of the diagonal) holes touching at vertices
+  // too; the stream holds the bubbles' facets with the sheets and decides them together once
+  // complete, as in-core.
+  for (double noise : {0.0, 0.0005}) {
+    const auto points = scan_along_x("mech-holes-shark.off", 20000, 1, noise);
+    const auto thin = core::ThinParts::automatic;
+    const std::multiset<Triangle> expected =
+        in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio, nullptr, thin);
+    for (const auto& sizes : {equal_slices(points.size(), 10), random_slices(points.size(), 4)}) {
+      const PatchChecker got =
+          stream(points, sizes, Axis::x, core::SurfaceMode::surface, core::kDefaultPocketRatio, true, 0, thin);
+      EXPECT_GT(got.stats.bubble_sides, 10u);
+      EXPECT_LT(got.stats.bubble_sides, got.stats.bubble_triangles);
+      EXPECT_GT(got.stats.hole_fillers, noise > 0 ? 100u : 0u);
+      EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
+    }
+    if (noise == 0) {  // before the manifold split
+      EXPECT_EQ(core::evaluate_mesh(mesh_of(expected)).inconsistent_edges, 0u);
+    }
   }
-  const core::MeshQuality q = core::evaluate_mesh(mesh_of(expected));  // before the manifold split
-  EXPECT_EQ(q.inconsistent_edges, 0u);
 }
 
 TEST(BoundedStreamSheets, ASheetIsDecidedOnceAllItsVerticesRetired) {

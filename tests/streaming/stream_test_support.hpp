@@ -127,11 +127,24 @@ inline std::vector<Vec3> sorted_along(std::vector<Vec3> points, Axis axis) {
   return points;
 }
 
-/// `count` area-weighted samples of the shared mesh `name` (core::sample_surface), as a scanner
-/// sweeping along x delivers them.
-inline std::vector<Vec3> scan_along_x(const std::string& name, std::size_t count, std::uint64_t seed) {
+/// `count` area-weighted samples of the shared mesh `name` (core::sample_surface), moved by
+/// Gaussian noise of deviation `noise` times their bounding-box diagonal, as a scanner sweeping
+/// along x delivers them.
+inline std::vector<Vec3> scan_along_x(const std::string& name, std::size_t count, std::uint64_t seed,
+                                      double noise = 0) {
   const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/" + name);
-  return sorted_along(core::sample_surface(model, count, seed), Axis::x);
+  std::vector<Vec3> points = core::sample_surface(model, count, seed);
+  if (noise > 0) {
+    Vec3 lo = points[0], hi = points[0];
+    for (const Vec3& p : points) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    std::mt19937_64 random(seed);
+    std::normal_distribution<double> offset(0, noise * norm(sub(hi, lo)));
+    for (Vec3& p : points) p = {p.x + offset(random), p.y + offset(random), p.z + offset(random)};
+  }
+  return sorted_along(points, Axis::x);
 }
 
 /// Streams `points` (sorted along o.axis, inside o.bounds) in slices of the given sizes (zero: an

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <set>
+#include <unordered_map>
+#include <unordered_set>
 
-#include "convect/core/bubble_sides.hpp"
 #include "convect/core/union_find.hpp"
 
 namespace convect::core {
@@ -58,80 +58,181 @@ std::vector<IdTriangle> triangulate(const std::vector<std::uint32_t>& loop,
   return out;
 }
 
+/// Each edge's sheet triangles (the first two met) and their count.
+struct OnEdge {
+  std::uint32_t first, second, count;
+};
+
+/// Whether each sheet triangle is to be read reversed, so that triangles across an edge of two
+/// go through it in opposite directions (breadth first from each component's first triangle;
+/// where a component is not orientable some edges stay inconsistent).
+std::vector<bool> orientation(const std::vector<IdTriangle>& sheets,
+                              const std::unordered_map<std::uint64_t, OnEdge>& on_edge) {
+  std::vector<bool> flipped(sheets.size(), false), seen(sheets.size(), false);
+  std::vector<std::uint32_t> queue;
+  for (std::uint32_t start = 0; start < sheets.size(); ++start) {
+    if (seen[start]) continue;
+    seen[start] = true;
+    queue.assign(1, start);
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::uint32_t t = queue[q];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = sheets[t][k], b = sheets[t][(k + 1) % 3];
+        const OnEdge& e = on_edge.at(edge_key(a, b));
+        const std::uint32_t u = e.first == t ? e.second : e.first;
+        if (e.count != 2 || seen[u]) continue;
+        // t goes a -> b (reversed: b -> a); u must go the other way.
+        const IdTriangle& n = sheets[u];
+        const bool u_goes_ab = (n[0] == a && n[1] == b) || (n[1] == a && n[2] == b) || (n[2] == a && n[0] == b);
+        flipped[u] = u_goes_ab != flipped[t];
+        seen[u] = true;
+        queue.push_back(u);
+      }
+    }
+  }
+  return flipped;
+}
+
+constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
+
 }  // namespace
 
 std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
                                      const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
                                      const std::function<Vec3(std::uint32_t)>& position, std::size_t max_edges) {
   if (max_edges < 3) return {};
-  // The sheets' components (joined across edges) and a triangle on each edge. Everything below
+  // The sheets' components (joined across edges) and the triangles on each edge. Everything below
   // stays inside one component (a vertex two of them share counts apart in each), so that the
   // streaming engine, which decides components apart, finds the same holes.
   UnionFind components(sheets.size());
-  auto root = [&](std::uint32_t i) { return components.root(i); };
-  std::unordered_map<std::uint64_t, std::uint32_t> triangle_on;
+  std::unordered_map<std::uint64_t, OnEdge> on_edge;
   for (std::uint32_t i = 0; i < sheets.size(); ++i)
     for (int k = 0; k < 3; ++k) {
-      const auto [at, fresh] = triangle_on.emplace(edge_key(sheets[i][k], sheets[i][(k + 1) % 3]), i);
-      if (!fresh) components.join(i, at->second);
+      const auto [at, fresh] = on_edge.emplace(edge_key(sheets[i][k], sheets[i][(k + 1) % 3]), OnEdge{i, i, 0});
+      if (!fresh) components.join(i, at->second.first);
+      if (at->second.count++ == 1) at->second.second = i;
     }
-  const std::unordered_map<std::uint64_t, std::uint32_t> uses = edge_uses(sheets);
+  auto root = [&](std::uint32_t i) { return components.root(i); };
   using Corner = std::pair<std::uint32_t, std::uint32_t>;  // component, vertex
   std::map<Corner, std::vector<std::uint32_t>> free_at;    // the other ends of its free edges
-  for (const auto& [key, count] : uses) {
+  for (const auto& [key, e] : on_edge) {
     const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
-    if (count != 1 || others_on(a, b) != 0) continue;
-    const std::uint32_t c = root(triangle_on.at(key));
+    if (e.count != 1 || others_on(a, b) != 0) continue;
+    const std::uint32_t c = root(e.first);
     free_at[{c, a}].push_back(b);
     free_at[{c, b}].push_back(a);
   }
-  // The free edges in connected pieces; a piece is a hole when it is a simple cycle and its
-  // component has a longer piece (the sheet's outer rim, which stays).
+  for (auto& [corner, ends] : free_at) std::sort(ends.begin(), ends.end());
+  const std::vector<bool> flipped = orientation(sheets, on_edge);
+
+  // How the free edges at a vertex continue one another along a hole. Where a vertex is on two,
+  // they join. Where two holes (or a hole and the rim) touch at a vertex, the sheet triangles
+  // around it form two fans, each ending on two free edges, one going into the vertex and one out
+  // of it (as the sheet is oriented): each hole is the gap between the fans, so a fan's incoming
+  // edge continues the other fan's outgoing one. Anything else (more fans, a fan ending on an edge
+  // that is not free) goes on nowhere: no hole passes there.
+  auto third = [&](std::uint32_t t, std::uint32_t v, std::uint32_t a) {
+    const IdTriangle& tri = sheets[t];
+    return tri[0] != v && tri[0] != a ? tri[0] : tri[1] != v && tri[1] != a ? tri[1] : tri[2];
+  };
+  auto fan_end = [&](std::uint32_t v, std::uint32_t a) {  // across the fan at v from free edge (v, a)
+    std::uint32_t t = on_edge.at(edge_key(v, a)).first, from = a;
+    for (;;) {
+      const std::uint32_t b = third(t, v, from);
+      const OnEdge& e = on_edge.at(edge_key(v, b));
+      if (e.count != 2) return e.count == 1 && others_on(v, b) == 0 ? b : kNoVertex;
+      t = e.first == t ? e.second : e.first;
+      from = b;
+    }
+  };
+  auto into = [&](std::uint32_t v, std::uint32_t a) {  // whether free edge (v, a) goes a -> v
+    const std::uint32_t t = on_edge.at(edge_key(v, a)).first;
+    const IdTriangle& n = sheets[t];
+    const bool forward = (n[0] == a && n[1] == v) || (n[1] == a && n[2] == v) || (n[2] == a && n[0] == v);
+    return forward != flipped[t];
+  };
+  std::map<std::pair<Corner, std::uint32_t>, std::uint32_t> onward;  // (corner, end) -> next end
+  for (const auto& [corner, ends] : free_at) {
+    if (ends.size() == 2) {
+      onward[{corner, ends[0]}] = ends[1];
+      onward[{corner, ends[1]}] = ends[0];
+      continue;
+    }
+    if (ends.size() != 4) continue;
+    const std::uint32_t v = corner.second, a = ends[0], b = fan_end(v, a);
+    if (b == kNoVertex || into(v, a) == into(v, b)) continue;
+    std::uint32_t c = kNoVertex, d = kNoVertex;  // the other fan's ends
+    for (std::uint32_t w : ends)
+      if (w != a && w != b) (c == kNoVertex ? c : d) = w;
+    if (fan_end(v, c) != d || into(v, c) == into(v, d)) continue;
+    const std::uint32_t a_mate = into(v, a) == into(v, c) ? d : c;  // the other fan's edge of the other way
+    const std::uint32_t b_mate = a_mate == c ? d : c;
+    onward[{corner, a}] = a_mate, onward[{corner, a_mate}] = a;
+    onward[{corner, b}] = b_mate, onward[{corner, b_mate}] = b;
+  }
+  auto next = [&](const Corner& corner, std::uint32_t from) {
+    const auto it = onward.find({corner, from});
+    return it == onward.end() ? kNoVertex : it->second;
+  };
+
+  // The free edges in pieces, each a cycle or a path of them; a piece is a hole when it is a
+  // cycle through distinct vertices and its component has a longer piece (the sheet's outer rim,
+  // which stays).
   struct Piece {
     std::uint32_t component;
-    std::vector<std::uint32_t> cycle;  // a simple one's vertices in order, from its smallest
+    std::vector<std::uint32_t> cycle;  // a hole's vertices in order, from its smallest
     std::size_t edges = 0;
-    bool simple = true;
+    bool hole = false;
   };
   std::vector<Piece> pieces;
-  std::set<Corner> seen;
-  for (const auto& [corner, ends] : free_at) {  // by increasing id in each component
-    if (!seen.insert(corner).second) continue;
-    const auto [c, start] = corner;
-    Piece piece{c, {}, 0, true};
-    std::vector<std::uint32_t> stack{start};
-    while (!stack.empty()) {
-      const std::vector<std::uint32_t>& next = free_at.at({c, stack.back()});
-      stack.pop_back();
-      piece.simple = piece.simple && next.size() == 2;
-      piece.edges += next.size();
-      for (std::uint32_t w : next)
-        if (seen.insert({c, w}).second) stack.push_back(w);
-    }
-    piece.edges /= 2;
-    if (piece.simple) {  // met at its smallest vertex: in order toward the smaller neighbour
-      std::uint32_t previous = start, at = std::min(ends[0], ends[1]);
-      piece.cycle.push_back(start);
-      while (at != start) {
+  std::unordered_set<std::uint64_t> traced;
+  for (const auto& [corner, ends] : free_at)  // by increasing id in each component
+    for (std::uint32_t first : ends) {
+      if (!traced.insert(edge_key(corner.second, first)).second) continue;
+      const std::uint32_t c = corner.first, start = corner.second;
+      Piece piece{c, {start}, 1, false};
+      // Forward from start through first until the piece closes or stops, then backward.
+      std::uint32_t from = start, at = first;
+      bool closed = false;
+      for (;;) {
+        const std::uint32_t to = next({c, at}, from);
+        if (to == kNoVertex) break;
+        if (!traced.insert(edge_key(at, to)).second) {
+          closed = true;
+          break;
+        }
         piece.cycle.push_back(at);
-        const std::vector<std::uint32_t>& next = free_at.at({c, at});
-        const std::uint32_t onward = next[0] == previous ? next[1] : next[0];
-        previous = at;
-        at = onward;
+        ++piece.edges;
+        from = at, at = to;
       }
+      if (closed) {
+        std::vector<std::uint32_t> sorted = piece.cycle;
+        std::sort(sorted.begin(), sorted.end());
+        piece.hole = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+        if (piece.cycle[1] > piece.cycle.back()) std::reverse(piece.cycle.begin() + 1, piece.cycle.end());
+      } else {
+        for (from = first, at = start;;) {
+          const std::uint32_t to = next({c, at}, from);
+          if (to == kNoVertex || !traced.insert(edge_key(at, to)).second) break;
+          ++piece.edges;
+          from = at, at = to;
+        }
+      }
+      pieces.push_back(std::move(piece));
     }
-    pieces.push_back(std::move(piece));
-  }
   std::unordered_map<std::uint32_t, std::size_t> longest;  // by component
   for (const Piece& p : pieces) longest[p.component] = std::max(longest[p.component], p.edges);
   std::vector<IdTriangle> out;
+  std::unordered_set<std::uint64_t> filled_edges;  // of the holes filled so far: touching holes share vertices
   for (const Piece& p : pieces) {
-    if (!p.simple || p.edges > max_edges || p.edges >= longest.at(p.component)) continue;
+    if (!p.hole || p.edges > max_edges || p.edges >= longest.at(p.component)) continue;
     auto is_edge = [&](std::uint32_t a, std::uint32_t b) {
-      const auto t = triangle_on.find(edge_key(a, b));
-      return t != triangle_on.end() && root(t->second) == p.component;
+      const auto t = on_edge.find(edge_key(a, b));
+      return (t != on_edge.end() && root(t->second.first) == p.component) || filled_edges.count(edge_key(a, b)) != 0;
     };
     const std::vector<IdTriangle> fill = triangulate(p.cycle, is_edge, position);
+    for (const IdTriangle& t : fill)
+      for (int k = 0; k < 3; ++k) filled_edges.insert(edge_key(t[k], t[(k + 1) % 3]));
     out.insert(out.end(), fill.begin(), fill.end());
   }
   return out;

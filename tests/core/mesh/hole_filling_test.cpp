@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <random>
 #include <set>
 
@@ -107,12 +108,93 @@ TEST(HoleFillers, AnEdgeWithAnotherTriangleIsNoFreeEdge) {
   EXPECT_TRUE(hole_fillers(kRing, others, position, 24).empty());
 }
 
-TEST(HoleFillers, AHoleTouchingTheRimStaysOpen) {
-  // Without the triangle (12, 1, 0) the hole reaches the outer rim at vertex 12: its four free
-  // edges join hole and rim into one piece, no simple cycle.
+TEST(HoleFillers, AHoleTouchingTheRimAtAVertexIsClosed) {
+  // Without the triangle (12, 1, 0) the hole 12 1 2 3 0 reaches the outer rim at vertex 12, where
+  // two fans of the sheet meet: its pentagon is closed by one of its five triangulations (each
+  // the fan of one corner) of least area, by brute force (two tie: four of its corners are flat).
   std::vector<IdTriangle> ring = kRing;
   ring.erase(std::find(ring.begin(), ring.end(), IdTriangle{12, 1, 0}));
-  EXPECT_TRUE(hole_fillers(ring, none, position, 24).empty());
+  const std::vector<std::uint32_t> pentagon{12, 1, 2, 3, 0};
+  std::vector<std::set<IdTriangle>> triangulations;
+  double least = 1e300;
+  for (std::size_t i = 0; i < 5; ++i) {
+    std::vector<IdTriangle> fan;
+    for (std::size_t k = 1; k < 4; ++k) fan.push_back({pentagon[i], pentagon[(i + k) % 5], pentagon[(i + k + 1) % 5]});
+    triangulations.push_back(sorted_set(fan));
+    least = std::min(least, total_area(triangulations.back()));
+  }
+  const std::set<IdTriangle> fill = sorted_set(hole_fillers(ring, none, position, 24));
+  EXPECT_NE(std::find(triangulations.begin(), triangulations.end(), fill), triangulations.end());
+  EXPECT_NEAR(total_area(fill), least, 1e-12);
+  EXPECT_TRUE(hole_fillers(ring, none, position, 4).empty());  // five edges: over the limit
+}
+
+// A 5 x 5 grid of unit squares (vertex 6 i + j at (i, j), slightly bent), each square cut along
+// alternate diagonals, so that the eight triangles around vertex 14 = (2, 2) each have an edge
+// with it, without the triangles `holes`.
+Vec3 grid_position(std::uint32_t id) { return {double(id / 6), double(id % 6), 0.01 * (id % 6) * (id / 6)}; }
+
+std::vector<IdTriangle> grid_without(const std::set<IdTriangle>& holes) {
+  std::vector<IdTriangle> out;
+  for (std::uint32_t i = 0; i < 5; ++i)
+    for (std::uint32_t j = 0; j < 5; ++j) {
+      const std::uint32_t a = 6 * i + j, b = a + 6, c = b + 1, d = a + 1;
+      const std::vector<IdTriangle> square = (i + j) % 2 == 0 ? std::vector<IdTriangle>{{a, b, c}, {a, c, d}}
+                                                               : std::vector<IdTriangle>{{a, b, d}, {b, c, d}};
+      for (const IdTriangle& t : square)
+        if (holes.count(t) == 0) out.push_back(t);
+    }
+  return out;
+}
+
+// The squares (1, 1) and (2, 2), touching at vertex 14.
+std::vector<IdTriangle> grid_with_touching_holes() {
+  return grid_without({{7, 13, 14}, {7, 14, 8}, {14, 20, 21}, {14, 21, 15}});
+}
+
+TEST(HoleFillers, TwoHolesTouchingAtAVertexAreBothClosed) {
+  // Each hole is closed by two triangles of its own corners, after which the only free edges left
+  // are the grid's 20 rim edges; shuffled and with triangles reversed, the same.
+  std::vector<IdTriangle> grid = grid_with_touching_holes();
+  const std::set<IdTriangle> fill = sorted_set(hole_fillers(grid, none, grid_position, 24));
+  ASSERT_EQ(fill.size(), 4u);
+  const std::set<std::uint32_t> first{7, 13, 14, 8}, second{14, 20, 21, 15};
+  int in_first = 0, in_second = 0;
+  for (const IdTriangle& t : fill) {
+    in_first += std::all_of(t.begin(), t.end(), [&](std::uint32_t v) { return first.count(v) != 0; });
+    in_second += std::all_of(t.begin(), t.end(), [&](std::uint32_t v) { return second.count(v) != 0; });
+  }
+  EXPECT_EQ(in_first, 2);
+  EXPECT_EQ(in_second, 2);
+  std::vector<IdTriangle> closed = grid;
+  closed.insert(closed.end(), fill.begin(), fill.end());
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+  for (const IdTriangle& t : closed)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+  int free_edges = 0;
+  for (const auto& [edge, count] : uses) {
+    const auto on_rim = [](std::uint32_t v) { return v / 6 == 0 || v / 6 == 5 || v % 6 == 0 || v % 6 == 5; };
+    EXPECT_TRUE(count == 2 || (count == 1 && on_rim(edge.first) && on_rim(edge.second)));
+    free_edges += count == 1;
+  }
+  EXPECT_EQ(free_edges, 20);
+  std::mt19937 random(5);
+  for (int round = 0; round < 4; ++round) {
+    std::shuffle(grid.begin(), grid.end(), random);
+    for (IdTriangle& t : grid)
+      if (random() % 2) std::swap(t[1], t[2]);
+    EXPECT_EQ(sorted_set(hole_fillers(grid, none, grid_position, 24)), fill);
+  }
+}
+
+TEST(HoleFillers, ThreeHolesAtAVertexStayOpen) {
+  // Triangles of the grid missing around vertex 14: two of them are two holes touching there,
+  // each closed by its own triangle; with a third, which gap is which hole is no longer told by
+  // the orientation, and none is closed.
+  const IdTriangle first{7, 14, 8}, second{14, 21, 15}, third{19, 20, 14};
+  EXPECT_EQ(sorted_set(hole_fillers(grid_without({first, second}), none, grid_position, 24)),
+            sorted_set({first, second}));
+  EXPECT_TRUE(hole_fillers(grid_without({first, second, third}), none, grid_position, 24).empty());
 }
 
 }  // namespace
