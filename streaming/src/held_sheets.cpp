@@ -134,6 +134,8 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
       },
       [&](std::uint32_t id) { return vertices_.at(id).position; });
   core::keep_large_sheets(thin, survives, min_sheet);
+  sheet_fins_ += core::drop_sheet_fins(
+      thin, survives, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); }, min_sheet);
   std::vector<core::IdTriangle> sheets;
   for (std::size_t i = 0; i < thin.size(); ++i) {
     if (!survives[i]) continue;

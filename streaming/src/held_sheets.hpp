@@ -54,6 +54,8 @@ class HeldSheets {
   std::uint64_t take_complete(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, bool all,
                               const std::function<void(std::uint32_t)>& kept);
   std::uint64_t bubble_sides() const { return bubble_sides_; }
+  /// Kept thin facets dropped as fins (core::drop_sheet_fins), so far.
+  std::uint64_t sheet_fins() const { return sheet_fins_; }
   /// Triangles closing small holes of the kept sheets (core/hole_filling.hpp), written so far.
   std::uint64_t hole_fillers() const { return hole_fillers_; }
 
@@ -86,6 +88,7 @@ class HeldSheets {
   std::unordered_map<std::uint64_t, std::vector<std::uint64_t>> edges_of_;  // vertex: its surface_edges_
   std::unordered_map<std::uint64_t, Vertex> vertices_;
   std::uint64_t bubble_sides_ = 0;
+  std::uint64_t sheet_fins_ = 0;
   std::uint64_t hole_fillers_ = 0;
 };
 

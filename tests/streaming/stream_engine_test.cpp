@@ -106,7 +106,7 @@ TEST(ExactStream, SheetHolesAreFilledAsInCore) {
   // A 20k scan of the shark (open): the bubbles between the fronts of its two sides leave holes
   // in the sheet, which one side of each fills (core/bubble_sides.hpp), and small holes are
   // closed (core/hole_filling.hpp), with noise (0.05% of the diagonal) holes touching at vertices
-  // too; the stream holds the bubbles' facets with the sheets and decides them together once
+  // too, and fins dropped; the stream holds the bubbles' facets with the sheets and decides them together once
   // complete, as in-core.
   for (double noise : {0.0, 0.0005}) {
     const auto points = scan_along_x("mech-holes-shark.off", 20000, 1, noise);
@@ -119,6 +119,9 @@ TEST(ExactStream, SheetHolesAreFilledAsInCore) {
       EXPECT_GT(got.stats.bubble_sides, 10u);
       EXPECT_LT(got.stats.bubble_sides, got.stats.bubble_triangles);
       EXPECT_GT(got.stats.hole_fillers, noise > 0 ? 100u : 0u);
+      if (noise > 0) {
+        EXPECT_GT(got.stats.sheet_fins, 10u);
+      }
       EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
     }
     if (noise == 0) {  // before the manifold split

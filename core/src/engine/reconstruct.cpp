@@ -80,6 +80,8 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
           },
           [&](std::uint32_t id) { return points[id]; });
       keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
+      stats.sheet_fins += drop_sheet_fins(thin, kept, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); },
+                      min_sheet_triangles(options.thin_parts));
       for (std::size_t i = 0; i < thin.size(); ++i)
         if (kept[i]) sheets.push_back(thin[i]);
       stats.thin_kept += sheets.size();

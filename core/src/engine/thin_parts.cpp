@@ -136,6 +136,64 @@ void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& k
   for (std::uint32_t i = 0; i < thin.size(); ++i) kept[i] = kept[i] && size[find(i)] >= min_triangles;
 }
 
+std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
+                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
+                            std::size_t min_triangles) {
+  if (min_triangles <= 1) return 0;
+  struct Uses {
+    std::uint32_t first, count;
+  };
+  std::unordered_map<std::uint64_t, Uses> uses;  // by the kept facets
+  for (std::uint32_t i = 0; i < thin.size(); ++i)
+    for (int k = 0; k < 3 && kept[i]; ++k) ++uses.emplace(edge_key(thin[i][k], thin[i][(k + 1) % 3]), Uses{i, 0}).first->second.count;
+  auto others = [&](std::uint64_t key) { return others_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)); };
+  UnionFind pieces(thin.size());
+  for (std::uint32_t i = 0; i < thin.size(); ++i)
+    for (int k = 0; k < 3 && kept[i]; ++k) {
+      const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
+      const Uses& u = uses.at(key);
+      if (u.count == 2 && u.first != i && others(key) == 0) pieces.join(i, u.first);
+    }
+  // An edge along which a piece meets the rest: neither free nor joining two of its facets.
+  auto meeting = [&](std::uint32_t i, std::uint64_t key) {
+    const Uses& u = uses.at(key);
+    return others(key) != 0 || u.count > 2 || (u.count == 2 && pieces.root(u.first) != pieces.root(i));
+  };
+  std::unordered_map<std::uint32_t, std::size_t> size;
+  std::unordered_map<std::uint32_t, bool> meets;
+  for (std::uint32_t i = 0; i < thin.size(); ++i) {
+    if (!kept[i]) continue;
+    const std::uint32_t r = pieces.root(i);
+    ++size[r];
+    for (int k = 0; k < 3; ++k) meets[r] = meets[r] || meeting(i, edge_key(thin[i][k], thin[i][(k + 1) % 3]));
+  }
+  auto candidate = [&](std::uint32_t i) {
+    const std::uint32_t r = pieces.root(i);
+    return kept[i] && size.at(r) < min_triangles && meets.at(r);
+  };
+  // The candidates' facets on each edge they meet the rest along; where fewer than two triangles
+  // would be left, the candidates there stay (two pieces standing for one another, say).
+  std::unordered_map<std::uint64_t, std::uint32_t> leaving;
+  for (std::uint32_t i = 0; i < thin.size(); ++i)
+    for (int k = 0; k < 3 && candidate(i); ++k) {
+      const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
+      if (meeting(i, key)) ++leaving[key];
+    }
+  std::unordered_map<std::uint32_t, bool> stays;
+  for (std::uint32_t i = 0; i < thin.size(); ++i)
+    for (int k = 0; k < 3 && candidate(i); ++k) {
+      const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
+      if (meeting(i, key) && uses.at(key).count + others(key) < leaving.at(key) + 2) stays[pieces.root(i)] = true;
+    }
+  std::size_t dropped = 0;
+  for (std::uint32_t i = 0; i < thin.size(); ++i) {
+    if (!candidate(i) || stays.count(pieces.root(i)) != 0) continue;
+    kept[i] = false;
+    ++dropped;
+  }
+  return dropped;
+}
+
 void orient_sheets(std::vector<IdTriangle>& sheets) {
   // In the order of sorted vertex ids, whatever order, rotation and orientation the facets come
   // in, so that the result depends on the facets' vertices only (the streaming engine gathers

@@ -205,6 +205,79 @@ TEST(ThinParts, SmallSheetsAreTheOnesDropped) {
   EXPECT_EQ(std::count(fewer.begin(), fewer.end(), true), 0);
 }
 
+// A 10 by 10 grid of squares, two facets each (200): grid(i, j) is its vertex (i, j).
+std::uint32_t grid(std::uint32_t i, std::uint32_t j) { return 10 + 11 * i + j; }
+
+std::vector<core::IdTriangle> grid_sheet() {
+  std::vector<core::IdTriangle> thin;
+  for (std::uint32_t i = 0; i < 10; ++i)
+    for (std::uint32_t j = 0; j < 10; ++j) {
+      thin.push_back({grid(i, j), grid(i + 1, j), grid(i + 1, j + 1)});
+      thin.push_back({grid(i, j), grid(i + 1, j + 1), grid(i, j + 1)});
+    }
+  return thin;
+}
+
+std::uint32_t no_others(std::uint32_t, std::uint32_t) { return 0; }
+
+/// How many of `extra`, added to the grid, drop_sheet_fins drops (none of the grid's).
+std::size_t fins_dropped(const std::vector<core::IdTriangle>& extra,
+                         const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others = no_others,
+                         std::size_t min_triangles = 100) {
+  std::vector<core::IdTriangle> thin = grid_sheet();
+  thin.insert(thin.end(), extra.begin(), extra.end());
+  std::vector<bool> kept(thin.size(), true);
+  const std::size_t dropped = core::drop_sheet_fins(thin, kept, others, min_triangles);
+  EXPECT_EQ(std::count(kept.begin(), kept.begin() + 200, false), 0);
+  EXPECT_EQ(std::count(kept.begin() + 200, kept.end(), false), static_cast<std::ptrdiff_t>(dropped));
+  return dropped;
+}
+
+TEST(ThinParts, FinsOfASheetAreDropped) {
+  // Off vertices 500, 501: a triangle on an inner edge of the grid, a strip of two, a triangle
+  // across two diagonals of it (two such edges and a free one), two on the same edge.
+  EXPECT_EQ(fins_dropped({{grid(4, 4), grid(5, 4), 500}}), 1u);
+  EXPECT_EQ(fins_dropped({{grid(4, 4), grid(5, 4), 500}, {500, grid(5, 4), 501}}), 2u);
+  EXPECT_EQ(fins_dropped({{grid(2, 2), grid(3, 3), grid(4, 4)}}), 1u);
+  EXPECT_EQ(fins_dropped({{grid(4, 4), grid(5, 4), 500}, {grid(5, 4), grid(4, 4), 501}}), 2u);
+  // Along the grid's rim the edge keeps one triangle without it: no fin, but part of the sheet.
+  EXPECT_EQ(fins_dropped({{grid(0, 0), grid(1, 0), 500}}), 0u);
+  // --open keeps every sheet whole (a minimum of 1 or 0).
+  EXPECT_EQ(fins_dropped({{grid(4, 4), grid(5, 4), 500}}, no_others, 1), 0u);
+}
+
+TEST(ThinParts, PiecesStandingForOneAnotherStay) {
+  // Three triangles on one edge and nothing else: dropping any two would leave it free, so none
+  // goes (keep_large_sheets drops such a sheet as a whole). A piece of 100 facets is a sheet.
+  std::vector<core::IdTriangle> thin = {{0, 1, 2}, {0, 1, 3}, {0, 1, 4}};
+  std::vector<bool> kept(3, true);
+  EXPECT_EQ(core::drop_sheet_fins(thin, kept, no_others, 100), 0u);
+  // A wing of `rows` by 10 squares off the grid's column 5, along its ten inner edges there.
+  auto wing = [](std::uint32_t rows) {
+    auto w = [](std::uint32_t r, std::uint32_t j) { return r == 0 ? grid(5, j) : 600 + 11 * r + j; };
+    std::vector<core::IdTriangle> out;
+    for (std::uint32_t r = 0; r < rows; ++r)
+      for (std::uint32_t j = 0; j < 10; ++j) {
+        out.push_back({w(r, j), w(r + 1, j), w(r + 1, j + 1)});
+        out.push_back({w(r, j), w(r + 1, j + 1), w(r, j + 1)});
+      }
+    return out;
+  };
+  EXPECT_EQ(fins_dropped(wing(1)), 20u);
+  EXPECT_EQ(fins_dropped(wing(4)), 80u);
+  EXPECT_EQ(fins_dropped(wing(5)), 0u);
+}
+
+TEST(ThinParts, AFinOnTheSurfaceCountsItsTriangles) {
+  // A sheet triangle whose edge (500, 501) the rest of the result has (others_on): dropped when
+  // two triangles are there, kept when one is (the edge would be left free).
+  auto on_hinge = [](std::uint32_t count) {
+    return [=](std::uint32_t a, std::uint32_t b) { return std::minmax(a, b) == std::minmax(500u, 501u) ? count : 0u; };
+  };
+  EXPECT_EQ(fins_dropped({{500, 501, 502}}, on_hinge(2)), 1u);
+  EXPECT_EQ(fins_dropped({{500, 501, 502}}, on_hinge(1)), 0u);
+}
+
 TEST(ThinParts, ANoisyClosedSurfaceLosesItsSliversByDefault) {
   // sphere_20k: a sphere with noise of 5% of its radius. The convection on thin parts leaves
   // small slivers (kept by --open); the default drops them, as --closed does.

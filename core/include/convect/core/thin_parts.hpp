@@ -90,6 +90,17 @@ inline constexpr std::size_t kMinSheetTriangles = 100;
 /// survived (surviving_thin_facets); those in smaller sheets are cleared.
 void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles);
 
+/// Fins (issue 3, noise): where samples scatter across a sheet, pieces of it stick out along an
+/// edge of three or more triangles, which the manifold split then cuts off as loose pieces (a
+/// 100k shark scan with 0.05% noise: 193 lone triangles and 20 pairs besides the sheet). The
+/// pieces of the kept facets, joined across edges of exactly two kept facets and no other
+/// triangle of the result (`others_on`), that have fewer than `min_triangles` facets and meet the
+/// rest of the result along one edge only, which keeps two triangles or more without them, are
+/// cleared from `kept`, as keep_large_sheets clears a sheet that small. Returns how many.
+std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
+                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
+                            std::size_t min_triangles);
+
 /// Sorts `sheets` by their sorted vertex ids and orients them consistently: across every edge
 /// exactly two of them share, the two traverse it in opposite directions where the sheet allows
 /// (a Moebius band does not). Each connected sheet takes the orientation of its first facet in
