@@ -2,8 +2,7 @@
 
 #include <algorithm>
 
-#include "convect/core/bubble_sides.hpp"
-#include "convect/core/hole_filling.hpp"
+#include "convect/core/sheet_decision.hpp"
 
 namespace convect::streaming {
 
@@ -124,44 +123,26 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
     thin.push_back(facets_[s].ids);
     thin_slots.push_back(s);
   }
-  const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = core::edge_uses(bubbles);
-  std::vector<bool> survives = core::surviving_thin_facets(
-      thin,
-      [&](std::uint32_t a, std::uint32_t b) {
-        const std::uint64_t key = core::edge_key(a, b);
-        const auto on = on_bubbles.find(key);
-        return thin_edges_.at(key) + (on == on_bubbles.end() ? 0 : on->second);
-      },
-      [&](std::uint32_t id) { return vertices_.at(id).position; });
-  core::keep_large_sheets(thin, survives, min_sheet);
-  sheet_fins_ += core::drop_sheet_fins(
-      thin, survives, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); }, min_sheet);
-  std::vector<core::IdTriangle> sheets;
+  const core::SheetDecision d = core::decide_sheets(
+      thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
+      [&](std::uint32_t id) { return vertices_.at(id).position; }, min_sheet, fill_holes);
   for (std::size_t i = 0; i < thin.size(); ++i) {
-    if (!survives[i]) continue;
-    sheets.push_back(thin[i]);
+    if (!d.kept[i]) continue;
     kept(facets_[thin_slots[i]].arrival);
+    ++kept_count;
   }
-  kept_count += sheets.size();
-  for (std::uint32_t i : core::bubble_sides(sheets, bubbles)) {
-    sheets.push_back(bubbles[i]);
-    kept(facets_[bubble_slots[i]].arrival);
-    ++bubble_sides_;
-  }
-  const std::vector<core::IdTriangle> fillers = core::hole_fillers(
-      sheets, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
-      [&](std::uint32_t id) { return vertices_.at(id).position; }, fill_holes);
-  for (const core::IdTriangle& t : fillers) {
+  for (std::uint32_t i : d.sides) kept(facets_[bubble_slots[i]].arrival);
+  for (const core::IdTriangle& t : d.fillers) {
     // A filler's lag is that of its newest vertex's facets: the newest arrival among them.
     std::uint32_t arrival = 0;
     for (std::uint32_t id : t)
       for (std::uint32_t s : vertices_.at(id).facets) arrival = std::max(arrival, facets_[s].arrival);
     kept(arrival);
   }
-  hole_fillers_ += fillers.size();
-  sheets.insert(sheets.end(), fillers.begin(), fillers.end());
-  core::orient_sheets(sheets);
-  for (const core::IdTriangle& t : sheets) {
+  sheet_fins_ += d.fins;
+  bubble_sides_ += d.sides.size();
+  hole_fillers_ += d.fillers.size();
+  for (const core::IdTriangle& t : d.sheets) {
     for (std::uint32_t id : t) {
       Vertex& v = vertices_.at(id);
       if (v.announced) continue;

@@ -8,13 +8,13 @@
 #include <numeric>
 #include <string>
 
-#include "convect/core/bubble_sides.hpp"
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/error.hpp"
 #include "convect/core/local_density.hpp"
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/nested_passes.hpp"
+#include "convect/core/sheet_decision.hpp"
 #include "convect/core/surface_normals.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "convect/core/tunnel_plugs.hpp"
@@ -40,9 +40,8 @@ void check_points(const std::vector<Vec3>& points) {
 }
 
 /// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result; else without
-/// its bubbles (but the sides that fill a kept sheet's holes, bubble_sides.hpp), with the thin
-/// facets options.thin_parts says and their small holes filled (hole_filling.hpp), and its tunnel plugs on both sides
-/// (options.plug_tunnels). `flip` reverses the triangles
+/// its bubbles (but the sides that fill a kept sheet's holes), with the sheets options.thin_parts
+/// says (sheet_decision.hpp), and its tunnel plugs on both sides (options.plug_tunnels). `flip` reverses the triangles
 /// (a nested cavity's surface).
 void append_surface(const Convection& convection, const ReconstructionOptions& options, const std::vector<Vec3>& points,
                     bool flip, std::vector<IdTriangle>& out, ReconstructionStats& stats) {
@@ -71,30 +70,15 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
       on_thin_edges = surface_on_edges(facets, surface);
     }
     if (options.thin_parts != ThinParts::drop) {
-      const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = edge_uses(bubbles);
-      kept = surviving_thin_facets(
-          thin,
-          [&](std::uint32_t a, std::uint32_t b) {
-            const auto on = on_bubbles.find(edge_key(a, b));
-            return on_thin_edges.at(a, b) + (on == on_bubbles.end() ? 0 : on->second);
-          },
-          [&](std::uint32_t id) { return points[id]; });
-      keep_large_sheets(thin, kept, min_sheet_triangles(options.thin_parts));
-      stats.sheet_fins += drop_sheet_fins(thin, kept, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); },
-                      min_sheet_triangles(options.thin_parts));
-      for (std::size_t i = 0; i < thin.size(); ++i)
-        if (kept[i]) sheets.push_back(thin[i]);
-      stats.thin_kept += sheets.size();
-      for (std::uint32_t i : bubble_sides(sheets, bubbles)) {
-        sheets.push_back(bubbles[i]);
-        ++stats.bubble_sides;
-      }
-      const std::vector<IdTriangle> fillers = hole_fillers(
-          sheets, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); },
-          [&](std::uint32_t id) { return points[id]; }, options.fill_holes);
-      stats.hole_fillers += fillers.size();
-      sheets.insert(sheets.end(), fillers.begin(), fillers.end());
-      orient_sheets(sheets);
+      SheetDecision d = decide_sheets(
+          thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); },
+          [&](std::uint32_t id) { return points[id]; }, min_sheet_triangles(options.thin_parts), options.fill_holes);
+      kept = std::move(d.kept);
+      stats.thin_kept += static_cast<std::uint64_t>(std::count(kept.begin(), kept.end(), true));
+      stats.sheet_fins += d.fins;
+      stats.bubble_sides += d.sides.size();
+      stats.hole_fillers += d.fillers.size();
+      sheets = std::move(d.sheets);
     }
     if (plugging) {
       for (std::uint32_t i : tunnel_plugs(thin, kept, surface, on_thin_edges)) {

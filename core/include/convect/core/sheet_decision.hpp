@@ -1,0 +1,33 @@
+#pragma once
+// The sheets of one surface, decided from its thin facets and bubbles (issue 3: thin parts and
+// open inputs; paper 000 section 3.2): the steps in-core reconstruction and the streaming engine
+// (which decides one sheet component at a time, once complete) share, so that both give the
+// same triangles.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "convect/core/thin_parts.hpp"
+
+namespace convect::core {
+
+struct SheetDecision {
+  std::vector<bool> kept;              // per thin facet: in a kept sheet
+  std::vector<std::uint32_t> sides;    // the bubble facets written into the sheets
+  std::vector<IdTriangle> fillers;     // the triangles closing their small holes
+  std::size_t fins = 0;                // thin facets dropped as fins of a sheet
+  std::vector<IdTriangle> sheets;      // the kept facets, sides and fillers, oriented
+};
+
+/// The convection on thin parts from the thin facets' free edges (surviving_thin_facets), the
+/// sheets of at least `min_sheet` facets (keep_large_sheets) without their fins
+/// (drop_sheet_fins), the bubble sides that fill their holes (bubble_sides), their holes of at
+/// most `fill_holes` edges closed (hole_fillers), all oriented (orient_sheets). `surface_on(a,
+/// b)` counts the result's other triangles on an edge of a thin facet or a bubble.
+SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& bubbles,
+                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
+                            const std::function<Vec3(std::uint32_t)>& position, std::size_t min_sheet,
+                            std::size_t fill_holes);
+
+}  // namespace convect::core

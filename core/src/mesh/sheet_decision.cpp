@@ -1,0 +1,36 @@
+#include "convect/core/sheet_decision.hpp"
+
+#include <unordered_map>
+
+#include "convect/core/bubble_sides.hpp"
+#include "convect/core/hole_filling.hpp"
+
+namespace convect::core {
+
+SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& bubbles,
+                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
+                            const std::function<Vec3(std::uint32_t)>& position, std::size_t min_sheet,
+                            std::size_t fill_holes) {
+  SheetDecision d;
+  // A bubble's facets hold the edges they share with thin facets (bubble_sides.hpp).
+  const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = edge_uses(bubbles);
+  d.kept = surviving_thin_facets(
+      thin,
+      [&](std::uint32_t a, std::uint32_t b) {
+        const auto on = on_bubbles.find(edge_key(a, b));
+        return surface_on(a, b) + (on == on_bubbles.end() ? 0 : on->second);
+      },
+      position);
+  keep_large_sheets(thin, d.kept, min_sheet);
+  d.fins = drop_sheet_fins(thin, d.kept, surface_on, min_sheet);
+  for (std::size_t i = 0; i < thin.size(); ++i)
+    if (d.kept[i]) d.sheets.push_back(thin[i]);
+  d.sides = bubble_sides(d.sheets, bubbles);
+  for (std::uint32_t i : d.sides) d.sheets.push_back(bubbles[i]);
+  d.fillers = hole_fillers(d.sheets, surface_on, position, fill_holes);
+  d.sheets.insert(d.sheets.end(), d.fillers.begin(), d.fillers.end());
+  orient_sheets(d.sheets);
+  return d;
+}
+
+}  // namespace convect::core
