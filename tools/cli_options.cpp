@@ -70,7 +70,6 @@ CliOptions parse_cli(int argc, char** argv) {
   }
   if (o.help || o.version) return o;
   if (positional.size() != 2) throw UsageError("expected INPUT and OUTPUT (see --help)");
-  if (o.min_spacing > 0 && !o.stream) throw UsageError("--min-spacing needs --stream");
   if (o.horizon_depth && !o.stream) throw UsageError("--horizon-depth needs --stream");
   if (!o.refine && (!o.stream || o.max_lag == 0))
     throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");

@@ -16,6 +16,7 @@
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "convect/streaming/file_stream.hpp"
+#include "convect/streaming/slice_source.hpp"
 #include "process_memory.hpp"
 #include "progress_printer.hpp"
 #include "convect/core/stopwatch.hpp"
@@ -27,10 +28,21 @@ using core::Clock;
 using core::seconds_since;
 
 
-/// Reads every point of the input in batches, reporting progress by bytes.
-core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress) {
-  auto reader = core::open_point_reader(o.input, o.input_format);
+/// Reads every point of the input in batches, reporting progress by bytes; with --min-spacing,
+/// those it keeps, taken in the order --stream takes them (sorted along --axis) so that in-core
+/// and streamed runs keep the same points. `dropped` counts the others.
+core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, std::uint64_t& dropped) {
   core::PointBatch all, batch;
+  dropped = 0;
+  if (o.min_spacing > 0) {
+    streaming::SliceSource source(tools::slice_source_options(o, o.input),
+                                  [&](const core::Progress& p) { progress.report(p, "bytes"); });
+    streaming::Slice slice;
+    while (source.next(slice)) all.points.insert(all.points.end(), slice.points.begin(), slice.points.end());
+    dropped = source.points_dropped();
+    return all;
+  }
+  auto reader = core::open_point_reader(o.input, o.input_format);
   while (reader->read(batch, 1u << 16) > 0) {
     all.points.insert(all.points.end(), batch.points.begin(), batch.points.end());
     progress.report({"read", reader->bytes_read(), reader->file_size()}, "bytes");
@@ -60,14 +72,15 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
     << "  \"fill_holes\": " << o.fill_holes << ",\n";
 }
 
-void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, double read_s, double write_s,
-                 double total_s) {
+void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, std::uint64_t dropped, double read_s,
+                 double write_s, double total_s) {
   const core::ReconstructionStats& s = r.stats;
   const core::Mesh& mesh = r.mesh;
   const core::EdgeCounts edges = core::count_edges(mesh);
   std::ostringstream j;
   start_stats(j, o);
-  j << "  \"points_read\": " << s.input_points << ",\n"
+  j << "  \"points_read\": " << s.input_points + dropped << ",\n"
+    << "  \"points_dropped\": " << dropped << ",\n"
     << "  \"duplicates_merged\": " << s.duplicates_merged << ",\n"
     << "  \"vertices\": " << s.vertices << ",\n"
     << "  \"cells\": " << s.finite_cells << ",\n"
@@ -211,7 +224,8 @@ int run(const tools::CliOptions& o) {
 
   tools::ProgressPrinter progress(!o.quiet);
   auto t0 = Clock::now();
-  core::PointBatch input = read_points(o, progress);
+  std::uint64_t dropped = 0;
+  core::PointBatch input = read_points(o, progress, dropped);
   const double read_s = seconds_since(t0);
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
@@ -225,7 +239,7 @@ int run(const tools::CliOptions& o) {
   t0 = Clock::now();
   core::write_mesh(o.output, result.mesh, format);
   const double write_s = seconds_since(t0);
-  if (!o.stats_path.empty()) write_stats(o, result, read_s, write_s, seconds_since(start));
+  if (!o.stats_path.empty()) write_stats(o, result, dropped, read_s, write_s, seconds_since(start));
   warn_if_open(o, result.stats.thin_facets - result.stats.thin_kept, result.stats.triangles);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %.2f s\n",

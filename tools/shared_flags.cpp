@@ -146,9 +146,10 @@ std::string slicing_flags_help() {
                         folder); the files have no name once open: none is left, however the
                         run ends
   --memory-limit MB     memory for one sorted run (default 1024)
-  --min-spacing S       drop a point closer than S to a point already kept (simplification while
-                        streaming; memory follows a band of width S); the output's vertex ids
-                        stay the points' positions in INPUT
+  --min-spacing S       drop a point closer than S to a point already kept, the points taken
+                        along the axis: simplification, for noise thicker than the sampling
+                        (about twice the noise's deviation); streamed, memory follows a band of
+                        width S and the output's vertex ids stay the points' positions in INPUT
 )";
 }
 

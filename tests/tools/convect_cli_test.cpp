@@ -312,6 +312,29 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   EXPECT_NE(s.find("\"slices\": 11"), std::string::npos) << s;  // 1000 points by 100, and finish
 }
 
+TEST(ConvectCliStream, MinSpacingKeepsTheSamePointsInCore) {
+  // In-core, --min-spacing keeps the points the stream keeps (taken along the axis): the same
+  // triangles as the exact stream, on the unsorted file (sorted out of core) and the sorted one;
+  // the statistics count the points dropped.
+  TempDir dir;
+  for (const std::string& in : {torus_xyz(dir), sorted_torus_xyz(dir)}) {
+    ASSERT_EQ(run_convect(in + " " + dir.file("core.ply") + " --quiet --min-spacing 0.12 --stats " + dir.file("c.json"), dir)
+                  .exit_code,
+              0);
+    const RunResult r = run_convect(
+        in + " " + dir.file("stream.ply") + " --quiet --stream --exact --slice-points 100 --min-spacing 0.12", dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto triangles = triangles_of(dir.file("core.ply"));
+    EXPECT_GT(triangles.size(), 100u);
+    EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles) << in;
+    const std::string s = file_text(dir.file("c.json"));
+    const std::size_t at = s.find("\"points_dropped\": ");
+    ASSERT_NE(at, std::string::npos) << s;
+    EXPECT_GT(std::stol(s.substr(at + 18)), 250) << s;
+    EXPECT_NE(s.find("\"points_read\": 1000,"), std::string::npos) << s;
+  }
+}
+
 TEST(ConvectCliStream, NestedSpheresStreamAsInCore) {
   // `--nested` streamed: the exact regime gives the in-core passes' triangles, the bounded one
   // two closed surfaces, the inner facing the cavity.
@@ -459,7 +482,7 @@ TEST(ConvectCliStream, StatsTellTheSortAndWhatHeldThePeak) {
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
   TempDir dir;
   for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
-                           "a b --stream --max-lag 0", "a b --stream --max-lag 1.5", "a b --min-spacing 0.1",
+                           "a b --stream --max-lag 0", "a b --stream --max-lag 1.5", "a b --min-spacing 0",
                            "a b --horizon-depth 0.01", "a b --stream --horizon-depth 1.5",
                            "a b --stream --horizon-depth -1", "a b --stream --exact --horizon-depth 0.01",
                            "a b --no-refinement", "a b --stream --exact --no-refinement",
