@@ -37,6 +37,7 @@ set(CONVECT_CORE_ENGINE_SOURCES
   src/engine/predicates.cpp
   src/engine/local_density.cpp
   src/engine/nested_passes.cpp
+  src/engine/delaunay_noise.cpp
   src/engine/bubbles.cpp
   src/engine/convection.cpp
   src/engine/pseudo_surface.cpp

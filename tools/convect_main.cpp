@@ -98,6 +98,8 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, std:
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
+    << "  \"noise\": {\"deviation\": " << s.noise.deviation << ", \"spacing\": " << s.noise.spacing
+    << ", \"samples\": " << s.noise.samples << "},\n"
     << "  \"components\": " << core::count_components(mesh) << ",\n"
     << "  \"boundary_edges\": " << edges.boundary << ",\n"
     << "  \"non_manifold_edges\": " << edges.non_manifold << ",\n"
@@ -177,6 +179,16 @@ void warn_if_open(const tools::CliOptions& o, std::uint64_t thin_dropped, std::u
                static_cast<unsigned long long>(thin_dropped), static_cast<unsigned long long>(triangles));
 }
 
+/// Warns when the noise is thicker than the sampling allows (core/noise_estimate.hpp).
+void warn_if_thick_noise(const core::NoiseEstimate& e) {
+  if (!core::thick_noise(e)) return;
+  std::fprintf(stderr,
+               "warning: the noise looks thicker than half the sample spacing (deviation about %.3g, spacing about "
+               "%.3g): the surface may have handles or tears the sampled one does not; try --min-spacing %.3g "
+               "(twice the deviation; more if handles remain)\n",
+               e.deviation, e.spacing, 2 * e.deviation);
+}
+
 int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   const auto start = Clock::now();
 #ifdef __GLIBC__
@@ -241,6 +253,7 @@ int run(const tools::CliOptions& o) {
   const double write_s = seconds_since(t0);
   if (!o.stats_path.empty()) write_stats(o, result, dropped, read_s, write_s, seconds_since(start));
   warn_if_open(o, result.stats.thin_facets - result.stats.thin_kept, result.stats.triangles);
+  warn_if_thick_noise(result.stats.noise);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %.2f s\n",
                  o.output.c_str(), static_cast<unsigned long long>(result.stats.input_points),

@@ -18,6 +18,7 @@ add_executable(core_engine_tests
   engine/convection_test.cpp
   engine/delaunay_insertion_test.cpp
   engine/degenerate_input_test.cpp
+  engine/delaunay_noise_test.cpp
   engine/local_density_test.cpp
   engine/nested_passes_test.cpp
   engine/pseudo_surface_test.cpp

@@ -14,6 +14,7 @@
 #include "convect/core/local_density.hpp"
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/nested_passes.hpp"
+#include "convect/core/delaunay_noise.hpp"
 #include "convect/core/sheet_decision.hpp"
 #include "convect/core/surface_normals.hpp"
 #include "convect/core/thin_parts.hpp"
@@ -114,6 +115,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   stats.duplicates_merged = insert_points(dt, points, nullptr, 0, nullptr, options.progress);
   stats.vertices = dt.number_of_vertices();
   require_dimension_3(dt);
+  stats.noise = estimate_noise(dt);
   stats.finite_cells = dt.number_of_finite_cells();
   stats.delaunay_seconds = seconds_since(t0);
 

@@ -6,6 +6,7 @@
 
 #include "convect/core/bubbles.hpp"
 #include "convect/core/geometry_types.hpp"
+#include "convect/core/noise_estimate.hpp"
 #include "convect/core/hole_filling.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "convect/core/progress.hpp"
@@ -85,6 +86,7 @@ struct ReconstructionStats {
   std::uint64_t bubble_sides = 0;      // of them, written where they fill a kept sheet's hole
   std::uint64_t sheet_fins = 0;        // kept thin facets dropped as fins of a sheet (drop_sheet_fins)
   std::uint64_t hole_fillers = 0;      // triangles closing small holes of kept sheets (fill_holes)
+  NoiseEstimate noise;                 // the noise against the sample spacing (noise_estimate.hpp)
   std::uint64_t thin_kept = 0;         // thin facets kept by the convection on thin parts
   std::uint64_t nested_passes = 0;     // SHRINK passes on unreached points (surface mode)
   std::uint64_t tunnel_plugs = 0;      // thin facets written on both sides (plug_tunnels)

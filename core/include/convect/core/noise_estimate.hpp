@@ -1,0 +1,28 @@
+#pragma once
+// How thick the sampling noise is against the sample spacing (issue 3, noise). Convection
+// interpolates the samples: where the noise is thicker than about half the spacing, the
+// samples of one side of the surface scatter across the other's and the result gains handles
+// and tears the sampled surface does not have (a 1M triceratops scan with noise of 0.05% of
+// the diagonal: Euler -8 instead of 2; thinned by --min-spacing to twice the noise's deviation,
+// 2). Both are measured on the k nearest neighbours of spread-out samples: the noise as the
+// deviation of the neighbours from their least-squares plane (the root of the covariance's least
+// eigenvalue), the spacing as that of k points spread evenly over the disc they cover; each the
+// median over the samples, so that curved and sharp places count little (delaunay_noise.hpp).
+#include <cstddef>
+
+namespace convect::core {
+
+struct NoiseEstimate {
+  double deviation = 0;  // of the samples across the surface
+  double spacing = 0;    // between neighbouring samples along it
+  std::size_t samples = 0;
+};
+
+/// The noise thicker than this fraction of the spacing makes handles (measured: README "Noise
+/// thicker than the sampling").
+inline constexpr double kThickNoise = 0.5;
+
+/// Whether the noise is that thick.
+inline bool thick_noise(const NoiseEstimate& e) { return e.samples > 0 && e.deviation > kThickNoise * e.spacing; }
+
+}  // namespace convect::core
