@@ -59,6 +59,14 @@ void save_text(const std::string& path, const std::string& text) {
   if (!out) throw core::OutputError(path, "cannot write the statistics file");
 }
 
+/// The statistics' line for the noise estimate.
+std::string noise_json(const core::NoiseEstimate& e) {
+  std::ostringstream j;
+  j << "  \"noise\": {\"deviation\": " << e.deviation << ", \"spacing\": " << e.spacing << ", \"samples\": " << e.samples
+    << "},\n";
+  return j.str();
+}
+
 /// The opening of a statistics file: what ran on what.
 void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
   j.precision(6);
@@ -98,8 +106,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, std:
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
-    << "  \"noise\": {\"deviation\": " << s.noise.deviation << ", \"spacing\": " << s.noise.spacing
-    << ", \"samples\": " << s.noise.samples << "},\n"
+    << noise_json(s.noise)
     << "  \"components\": " << core::count_components(mesh) << ",\n"
     << "  \"boundary_edges\": " << edges.boundary << ",\n"
     << "  \"non_manifold_edges\": " << edges.non_manifold << ",\n"
@@ -140,6 +147,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"bubble_sides\": " << s.engine.bubble_sides << ",\n"
     << "  \"sheet_fins\": " << s.engine.sheet_fins << ",\n"
     << "  \"hole_fillers\": " << s.engine.hole_fillers << ",\n"
+    << noise_json(s.engine.noise)
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
@@ -218,6 +226,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
       });
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
   warn_if_open(o, s.engine.thin_facets - s.engine.thin_kept, s.engine.triangles);
+  warn_if_thick_noise(s.engine.noise);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points in %llu slices -> %llu triangles in %llu patches, %.2f s\n", o.output.c_str(),
                  static_cast<unsigned long long>(s.engine.points), static_cast<unsigned long long>(s.engine.slices),

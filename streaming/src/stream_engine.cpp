@@ -18,6 +18,7 @@
 #include "convect/core/bubbles.hpp"
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
+#include "convect/core/delaunay_noise.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "cell_archive.hpp"
 #include "finality_queue.hpp"
@@ -31,6 +32,9 @@
 
 namespace convect::streaming {
 namespace {
+
+/// Samples the noise estimate waits for (StreamStats::noise).
+constexpr std::size_t kNoiseSamples = 20000;
 
 using core::Cell_handle;
 using core::Convection;
@@ -1265,6 +1269,10 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
   });
   s.stats.points += points.size();
   ++s.stats.slices;
+  // The noise against the spacing, on the first slices' samples (the same figures everywhere
+  // along a scan): measured once they number kNoiseSamples, or at the end.
+  if (s.stats.noise.samples == 0 && s.dt.dimension() == 3 && s.dt.number_of_vertices() >= kNoiseSamples)
+    s.stats.noise = core::estimate_noise(s.dt);
   const std::vector<Vertex_handle> fresh(s.created.begin() + known, s.created.end());
   for (Vertex_handle v : fresh) v->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(s.stats.slices, UINT32_MAX));
   if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing();
@@ -1287,6 +1295,7 @@ Patch StreamEngine::finish() {
     return s.take_patch();
   }
   core::require_dimension_3(s.dt);
+  if (s.stats.noise.samples == 0) s.stats.noise = core::estimate_noise(s.dt);
   s.finished = true;
   ++s.stats.slices;
   s.future.close();

@@ -71,7 +71,8 @@ std::string torus_xyz(const TempDir& dir, std::vector<core::Vec3>* points = null
 
 TEST(ConvectCli, WarnsOfNoiseThickerThanTheSampling) {
   // sphere_20k's noise (5% of the radius) is about as thick as its sample spacing: warned, with
-  // the --min-spacing to try, and measured in the statistics; the kitten's is not.
+  // the --min-spacing to try, and measured in the statistics, in-core and streamed; the kitten's
+  // is not.
   TempDir dir;
   const std::string datasets = std::string(CONVECT_DATASETS_DIR) + "/";
   RunResult r = run_convect(datasets + "sphere_20k.xyz " + dir.file("o.ply") + " --quiet --stats " + dir.file("s.json"), dir);
@@ -79,6 +80,10 @@ TEST(ConvectCli, WarnsOfNoiseThickerThanTheSampling) {
   EXPECT_NE(r.err.find("noise looks thicker than half the sample spacing"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("try --min-spacing 0.0"), std::string::npos) << r.err;
   EXPECT_NE(file_text(dir.file("s.json")).find("\"noise\": {\"deviation\": 0.02"), std::string::npos);
+  // Streamed, measured on the first 20,000 samples (here in slices of 5,000).
+  r = run_convect(datasets + "sphere_20k.xyz " + dir.file("o.ply") + " --quiet --stream --slice-points 5000", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("noise looks thicker than half the sample spacing"), std::string::npos) << r.err;
   r = run_convect(datasets + "kitten.xyz " + dir.file("o.ply") + " --quiet", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("noise"), std::string::npos) << r.err;

@@ -41,7 +41,7 @@ NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples, int k) {
   std::vector<double> deviations, spacings;
   std::size_t index = 0;
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v, ++index) {
-    if (index % step != 0 || deviations.size() == samples) continue;
+    if (index % step != 0 || deviations.size() == samples || v->info().scaffold) continue;
     int found = 0;
     const double squared_radius = nearest.kth_other_squared_distance(v, k, found);
     if (found < k) continue;

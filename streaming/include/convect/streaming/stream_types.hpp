@@ -106,6 +106,7 @@ struct StreamStats {
   std::uint64_t bubble_sides = 0;        // of them, written where they fill a kept sheet's hole
   std::uint64_t sheet_fins = 0;          // kept thin facets dropped as fins of a sheet (drop_sheet_fins)
   std::uint64_t hole_fillers = 0;        // triangles closing small holes of kept sheets (fill_holes)
+  core::NoiseEstimate noise;             // on the first kNoiseSamples samples (noise_estimate.hpp)
   std::uint64_t thin_kept = 0;           // thin facets kept by the convection on thin parts (--open)
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed
