@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -63,28 +64,40 @@ struct OnEdge {
   std::uint32_t first, second, count;
 };
 
+/// Whether triangle t goes from a to b.
+bool goes(const IdTriangle& t, std::uint32_t a, std::uint32_t b) {
+  return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
+}
+
 /// Whether each sheet triangle is to be read reversed, so that triangles across an edge of two
-/// go through it in opposite directions (breadth first from each component's first triangle;
-/// where a component is not orientable some edges stay inconsistent).
+/// go through it in opposite directions: breadth first from each component's triangle of least
+/// sorted ids, across its edges in sorted order, so that where a component is not orientable the
+/// edges left inconsistent depend on neither the order nor the rotation of `sheets`.
 std::vector<bool> orientation(const std::vector<IdTriangle>& sheets,
                               const std::unordered_map<std::uint64_t, OnEdge>& on_edge) {
+  auto sorted = [&](std::uint32_t i) {
+    IdTriangle t = sheets[i];
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::vector<std::uint32_t> order(sheets.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t i, std::uint32_t j) { return sorted(i) < sorted(j); });
   std::vector<bool> flipped(sheets.size(), false), seen(sheets.size(), false);
   std::vector<std::uint32_t> queue;
-  for (std::uint32_t start = 0; start < sheets.size(); ++start) {
+  for (std::uint32_t start : order) {
     if (seen[start]) continue;
     seen[start] = true;
     queue.assign(1, start);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const std::uint32_t t = queue[q];
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = sheets[t][k], b = sheets[t][(k + 1) % 3];
+      const IdTriangle s = sorted(t);
+      for (const auto& [a, b] : {std::pair{s[0], s[1]}, std::pair{s[0], s[2]}, std::pair{s[1], s[2]}}) {
         const OnEdge& e = on_edge.at(edge_key(a, b));
         const std::uint32_t u = e.first == t ? e.second : e.first;
         if (e.count != 2 || seen[u]) continue;
-        // t goes a -> b (reversed: b -> a); u must go the other way.
-        const IdTriangle& n = sheets[u];
-        const bool u_goes_ab = (n[0] == a && n[1] == b) || (n[1] == a && n[2] == b) || (n[2] == a && n[0] == b);
-        flipped[u] = u_goes_ab != flipped[t];
+        // u is read reversed when it goes through the edge as t is read.
+        flipped[u] = goes(sheets[u], a, b) == (goes(sheets[t], a, b) != flipped[t]);
         seen[u] = true;
         queue.push_back(u);
       }
@@ -147,9 +160,7 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   };
   auto into = [&](std::uint32_t v, std::uint32_t a) {  // whether free edge (v, a) goes a -> v
     const std::uint32_t t = on_edge.at(edge_key(v, a)).first;
-    const IdTriangle& n = sheets[t];
-    const bool forward = (n[0] == a && n[1] == v) || (n[1] == a && n[2] == v) || (n[2] == a && n[0] == v);
-    return forward != flipped[t];
+    return goes(sheets[t], a, v) != flipped[t];
   };
   std::map<std::pair<Corner, std::uint32_t>, std::uint32_t> onward;  // (corner, end) -> next end
   for (const auto& [corner, ends] : free_at) {
