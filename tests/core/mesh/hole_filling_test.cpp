@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <set>
@@ -184,6 +185,42 @@ TEST(HoleFillers, TwoHolesTouchingAtAVertexAreBothClosed) {
     for (IdTriangle& t : grid)
       if (random() % 2) std::swap(t[1], t[2]);
     EXPECT_EQ(sorted_set(hole_fillers(grid, none, grid_position, 24)), fill);
+  }
+}
+
+// A Moebius band of 12 columns by 4 rows of squares (vertex 5 c + r, r from 0 to 4 across it;
+// column 12 is column 0 turned over), without two inner squares that touch at vertex 5 * 3 + 2.
+Vec3 band_position(std::uint32_t id) {
+  const double u = 2 * M_PI * (id / 5) / 12, v = (id % 5) / 4.0 - 0.5;
+  return {(1 + v / 2 * std::cos(u / 2)) * std::cos(u), (1 + v / 2 * std::cos(u / 2)) * std::sin(u), v / 2 * std::sin(u / 2)};
+}
+
+std::vector<IdTriangle> moebius_band_with_touching_holes() {
+  auto id = [](std::uint32_t c, std::uint32_t r) { return c < 12 ? 5 * c + r : 4 - r; };
+  std::vector<IdTriangle> out;
+  for (std::uint32_t c = 0; c < 12; ++c)
+    for (std::uint32_t r = 0; r < 4; ++r) {
+      if ((c == 2 && r == 1) || (c == 3 && r == 2)) continue;
+      out.push_back({id(c, r), id(c + 1, r), id(c + 1, r + 1)});
+      out.push_back({id(c, r), id(c + 1, r + 1), id(c, r + 1)});
+    }
+  return out;
+}
+
+TEST(HoleFillers, ABandThatCannotBeOrientedGivesTheSameFillersInAnyOrder) {
+  // Touching holes are told apart by the sheet's orientation, which a Moebius band has only
+  // away from one seam: where that seam falls must depend on the triangles alone.
+  std::vector<IdTriangle> band = moebius_band_with_touching_holes();
+  const std::set<IdTriangle> fill = sorted_set(hole_fillers(band, none, band_position, 24));
+  EXPECT_EQ(fill.size(), 4u);
+  std::mt19937 random(9);
+  for (int round = 0; round < 8; ++round) {
+    std::shuffle(band.begin(), band.end(), random);
+    for (IdTriangle& t : band) {
+      std::rotate(t.begin(), t.begin() + random() % 3, t.end());
+      if (random() % 2) std::swap(t[1], t[2]);
+    }
+    EXPECT_EQ(sorted_set(hole_fillers(band, none, band_position, 24)), fill) << round;
   }
 }
 
