@@ -9,6 +9,7 @@
 #include <malloc.h>
 #endif
 
+#include "automatic_spacing.hpp"
 #include "cli_options.hpp"
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
@@ -77,7 +78,8 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
     << "  \"pocket_ratio\": " << o.pocket_ratio << ",\n"
     << "  \"pocket_k\": " << o.pocket_k << ",\n"
     << "  \"bubble_cells\": " << o.bubble_cells << ",\n"
-    << "  \"fill_holes\": " << o.fill_holes << ",\n";
+    << "  \"fill_holes\": " << o.fill_holes << ",\n"
+    << "  \"min_spacing\": " << o.min_spacing << ",\n";
 }
 
 void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, std::uint64_t dropped, double read_s,
@@ -187,9 +189,11 @@ void warn_if_open(const tools::CliOptions& o, std::uint64_t thin_dropped, std::u
                static_cast<unsigned long long>(thin_dropped), static_cast<unsigned long long>(triangles));
 }
 
-/// Warns when the noise is thicker than the sampling allows (core/noise_estimate.hpp).
-void warn_if_thick_noise(const core::NoiseEstimate& e) {
-  if (!core::thick_noise(e)) return;
+/// Warns when the noise is thicker than the sampling allows (core/noise_estimate.hpp), unless the
+/// points were thinned: thinning a noise slab keeps points far apart across it as well, and the
+/// deviation measured then is no guide.
+void warn_if_thick_noise(const tools::CliOptions& o, const core::NoiseEstimate& e) {
+  if (o.min_spacing > 0 || !core::thick_noise(e)) return;
   std::fprintf(stderr,
                "warning: the noise looks thicker than half the sample spacing (deviation about %.3g, spacing about "
                "%.3g): the surface may have handles or tears the sampled one does not; try --min-spacing %.3g "
@@ -226,7 +230,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
       });
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
   warn_if_open(o, s.engine.thin_facets - s.engine.thin_kept, s.engine.triangles);
-  warn_if_thick_noise(s.engine.noise);
+  warn_if_thick_noise(o, s.engine.noise);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points in %llu slices -> %llu triangles in %llu patches, %.2f s\n", o.output.c_str(),
                  static_cast<unsigned long long>(s.engine.points), static_cast<unsigned long long>(s.engine.slices),
@@ -235,8 +239,24 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   return 0;
 }
 
-int run(const tools::CliOptions& o) {
+/// `o` with `--min-spacing auto` resolved to a spacing (tools/automatic_spacing.hpp).
+tools::CliOptions with_spacing(const tools::CliOptions& o) {
+  if (!o.min_spacing_auto) return o;
+  tools::ProgressPrinter progress(!o.quiet);
+  core::NoiseEstimate estimate;
+  tools::CliOptions resolved = o;
+  resolved.min_spacing = tools::automatic_min_spacing(o, o.input, [&](const core::Progress& p) { progress.report(p, "bytes"); },
+                                                      estimate);
+  char line[200];
+  std::snprintf(line, sizeof line, "--min-spacing auto: %.4g (noise deviation about %.3g, spacing about %.3g)",
+                resolved.min_spacing, estimate.deviation, estimate.spacing);
+  if (!o.quiet) std::fprintf(stderr, "%s\n", line);
+  return resolved;
+}
+
+int run(const tools::CliOptions& given) {
   const auto start = Clock::now();
+  const tools::CliOptions o = with_spacing(given);
   const core::MeshFormat format = o.output_format ? *o.output_format : core::mesh_format_for_path(o.output);
   const auto out_dir = std::filesystem::absolute(o.output).parent_path();
   if (!std::filesystem::is_directory(out_dir))
@@ -262,7 +282,7 @@ int run(const tools::CliOptions& o) {
   const double write_s = seconds_since(t0);
   if (!o.stats_path.empty()) write_stats(o, result, dropped, read_s, write_s, seconds_since(start));
   warn_if_open(o, result.stats.thin_facets - result.stats.thin_kept, result.stats.triangles);
-  warn_if_thick_noise(result.stats.noise);
+  warn_if_thick_noise(o, result.stats.noise);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %.2f s\n",
                  o.output.c_str(), static_cast<unsigned long long>(result.stats.input_points),

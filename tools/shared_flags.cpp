@@ -83,8 +83,10 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
   } else if (arg == "--bbox") {
     f.bounds = parse_box(args.value());
   } else if (arg == "--min-spacing") {
-    f.min_spacing = parse_number(arg, args.value());
-    if (!(f.min_spacing > 0)) throw UsageError("--min-spacing must be > 0");
+    const std::string value = args.value();
+    f.min_spacing_auto = value == "auto";
+    f.min_spacing = f.min_spacing_auto ? 0 : parse_number(arg, value);
+    if (!f.min_spacing_auto && !(f.min_spacing > 0)) throw UsageError("--min-spacing must be > 0 or auto");
   } else if (arg == "--exact") {
     f.max_lag = 0;
   } else if (arg == "--max-lag") {
@@ -146,10 +148,11 @@ std::string slicing_flags_help() {
                         folder); the files have no name once open: none is left, however the
                         run ends
   --memory-limit MB     memory for one sorted run (default 1024)
-  --min-spacing S       drop a point closer than S to a point already kept, the points taken
+  --min-spacing S|auto  drop a point closer than S to a point already kept, the points taken
                         along the axis: simplification, for noise thicker than the sampling
-                        (about twice the noise's deviation); streamed, memory follows a band of
-                        width S and the output's vertex ids stay the points' positions in INPUT
+                        (about twice the noise's deviation); auto: S from the noise measured on
+                        the first points (0 where it is thin enough); streamed, memory follows a
+                        band of width S and the output's vertex ids stay the points' positions
 )";
 }
 

@@ -34,6 +34,8 @@ struct SharedFlags {
   std::string tmp_dir;
   std::uint64_t memory_limit_mb = 1024;
   double min_spacing = 0;
+  /// `--min-spacing auto`: min_spacing chosen from the noise (automatic_min_spacing).
+  bool min_spacing_auto = false;
   /// The streaming regime: N > 0 bounded with a horizon of N slices (the default), 0 exact.
   unsigned max_lag = streaming::kDefaultMaxLag;
   /// `--horizon-depth F`: the bounded regime's least horizon depth (fraction of the diagonal).

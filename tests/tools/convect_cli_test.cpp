@@ -332,6 +332,31 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   EXPECT_NE(s.find("\"slices\": 11"), std::string::npos) << s;  // 1000 points by 100, and finish
 }
 
+TEST(ConvectCliStream, MinSpacingAutoThinsWhereTheNoiseIsThick) {
+  // sphere_20k: thinned to twice the measured deviation, in-core as streamed (the same points),
+  // closed with the sphere's Euler characteristic (its full sampling gives 0), and no warning
+  // left; the kitten: nothing dropped, the output of no --min-spacing at all.
+  TempDir dir;
+  const std::string datasets = std::string(CONVECT_DATASETS_DIR) + "/";
+  RunResult r = run_convect(datasets + "sphere_20k.xyz " + dir.file("core.ply") + " --min-spacing auto --stats " +
+                                dir.file("s.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("--min-spacing auto: 0.0"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const std::string s = file_text(dir.file("s.json"));
+  EXPECT_EQ(s.find("\"min_spacing\": 0,"), std::string::npos) << s;
+  EXPECT_EQ(s.find("\"points_dropped\": 0,"), std::string::npos) << s;
+  const core::MeshQuality q = core::evaluate_mesh(core::read_mesh(dir.file("core.ply")));
+  EXPECT_EQ(q.boundary_edges, 0u);
+  EXPECT_EQ(q.euler_characteristic, 2);
+  r = run_convect(datasets + "sphere_20k.xyz " + dir.file("stream.ply") + " --quiet --min-spacing auto --stream --exact", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file("core.ply")));
+  ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("auto.ply") + " --quiet --min-spacing auto", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("all.ply") + " --quiet", dir).exit_code, 0);
+  EXPECT_EQ(triangles_of(dir.file("auto.ply")), triangles_of(dir.file("all.ply")));
+}
+
 TEST(ConvectCliStream, MinSpacingKeepsTheSamePointsInCore) {
   // In-core, --min-spacing keeps the points the stream keeps (taken along the axis): the same
   // triangles as the exact stream, on the unsorted file (sorted out of core) and the sorted one;

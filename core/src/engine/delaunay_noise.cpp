@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/delaunay_k_nearest.hpp"
 
 namespace convect::core {
@@ -23,6 +24,54 @@ double least_eigenvalue(double a, double b, double c, double d, double e, double
   const double r = std::clamp(det / 2, -1.0, 1.0);
   const double phi = std::acos(r) / 3;
   return q + 2 * p * std::cos(phi + 2 * M_PI / 3);
+}
+
+/// A unit vector spanning the kernel of the symmetric matrix [a b c; b d e; c e f] - lambda I:
+/// the largest cross product of two of its rows.
+Vec3 eigenvector(double a, double b, double c, double d, double e, double f, double lambda) {
+  const Vec3 r0{a - lambda, b, c}, r1{b, d - lambda, e}, r2{c, e, f - lambda};
+  auto cross = [](const Vec3& u, const Vec3& v) {
+    return Vec3{u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
+  };
+  Vec3 best = cross(r0, r1);
+  for (const Vec3& c2 : {cross(r0, r2), cross(r1, r2)})
+    if (norm(c2) > norm(best)) best = c2;
+  const double n = norm(best);
+  return n > 0 ? Vec3{best.x / n, best.y / n, best.z / n} : Vec3{0, 0, 1};
+}
+
+/// The root mean square residual of the least-squares quadric height h = a x^2 + b x y + c y^2
+/// + d x + e y + f over `local` (x, y along the plane, h across it), over its degrees of freedom.
+double quadric_deviation(const std::vector<Vec3>& local) {
+  constexpr int kTerms = 6;
+  double m[kTerms][kTerms + 1] = {};
+  for (const Vec3& p : local) {
+    const double t[kTerms] = {p.x * p.x, p.x * p.y, p.y * p.y, p.x, p.y, 1};
+    for (int i = 0; i < kTerms; ++i) {
+      for (int j = 0; j < kTerms; ++j) m[i][j] += t[i] * t[j];
+      m[i][kTerms] += t[i] * p.z;
+    }
+  }
+  for (int col = 0; col < kTerms; ++col) {  // Gaussian elimination, partial pivoting
+    int pivot = col;
+    for (int r = col + 1; r < kTerms; ++r)
+      if (std::abs(m[r][col]) > std::abs(m[pivot][col])) pivot = r;
+    if (std::abs(m[pivot][col]) < 1e-300) return -1;
+    std::swap(m[col], m[pivot]);
+    for (int r = 0; r < kTerms; ++r) {
+      if (r == col) continue;
+      const double factor = m[r][col] / m[col][col];
+      for (int j = col; j <= kTerms; ++j) m[r][j] -= factor * m[col][j];
+    }
+  }
+  double squares = 0;
+  for (const Vec3& p : local) {
+    const double t[kTerms] = {p.x * p.x, p.x * p.y, p.y * p.y, p.x, p.y, 1};
+    double h = 0;
+    for (int i = 0; i < kTerms; ++i) h += t[i] * m[i][kTerms] / m[i][i];
+    squares += (p.z - h) * (p.z - h);
+  }
+  return std::sqrt(squares / static_cast<double>(local.size() - kTerms));
 }
 
 double median(std::vector<double>& v) {
@@ -56,7 +105,22 @@ NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples, int k) {
       const double x = p.x() - cx, y = p.y() - cy, z = p.z() - cz;
       xx += x * x, xy += x * y, xz += x * z, yy += y * y, yz += y * z, zz += z * z;
     }
-    deviations.push_back(std::sqrt(std::max(0.0, least_eigenvalue(xx, xy, xz, yy, yz, zz) / m)));
+    // The neighbours in the frame of their least-squares plane, the quadric's residual.
+    const Vec3 normal = eigenvector(xx, xy, xz, yy, yz, zz, least_eigenvalue(xx, xy, xz, yy, yz, zz));
+    const Vec3 seed = std::abs(normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const double along = dot(normal, seed);
+    Vec3 u = sub(seed, Vec3{normal.x * along, normal.y * along, normal.z * along});
+    const double un = norm(u);
+    u = {u.x / un, u.y / un, u.z / un};
+    const Vec3 w{normal.y * u.z - normal.z * u.y, normal.z * u.x - normal.x * u.z, normal.x * u.y - normal.y * u.x};
+    std::vector<Vec3> local;
+    for (const Point& p : around) {
+      const Vec3 d{p.x() - cx, p.y() - cy, p.z() - cz};
+      local.push_back({dot(d, u), dot(d, w), dot(d, normal)});
+    }
+    const double deviation = quadric_deviation(local);
+    if (deviation < 0) continue;
+    deviations.push_back(deviation);
     spacings.push_back(std::sqrt(M_PI * squared_radius / k));
   }
   if (deviations.empty()) return out;
@@ -64,6 +128,12 @@ NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples, int k) {
   out.deviation = median(deviations);
   out.spacing = median(spacings);
   return out;
+}
+
+NoiseEstimate estimate_noise(const std::vector<Vec3>& points) {
+  Delaunay dt;
+  insert_points(dt, points, nullptr, 0, nullptr, {});
+  return dt.dimension() == 3 ? estimate_noise(dt) : NoiseEstimate{};
 }
 
 }  // namespace convect::core

@@ -27,15 +27,12 @@ core::NoiseEstimate estimate_on_sphere(std::size_t n, double sigma) {
 TEST(NoiseEstimate, MeasuresTheNoiseAndTheSpacingOfASampledSphere) {
   const std::size_t n = 20000;
   const double spacing = std::sqrt(4 * M_PI / n);
-  // A plane through the 25 samples of a neighbourhood (radius sqrt(24 / pi) spacings) misses the
-  // unit sphere by a root mean square of r^2 / sqrt(48), about 0.00070 here.
-  const double r = std::sqrt(24 / M_PI) * spacing, curvature = r * r / std::sqrt(48.0);
+  // The quadric through a neighbourhood follows the sphere's curvature: what is left is the noise.
   for (double sigma : {0.0, 0.1 * spacing, 0.3 * spacing}) {
     const core::NoiseEstimate e = estimate_on_sphere(n, sigma);
     EXPECT_EQ(e.samples, 1000u);
     EXPECT_NEAR(e.spacing, spacing, 0.1 * spacing) << sigma;
-    const double expected = std::hypot(sigma, curvature);
-    EXPECT_NEAR(e.deviation, expected, 0.2 * expected) << sigma;
+    EXPECT_NEAR(e.deviation, sigma, 0.15 * sigma + 0.01 * spacing) << sigma;
     EXPECT_FALSE(core::thick_noise(e)) << sigma;
   }
   EXPECT_TRUE(core::thick_noise(estimate_on_sphere(n, spacing)));
