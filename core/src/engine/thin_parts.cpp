@@ -171,25 +171,42 @@ std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<boo
     const std::uint32_t r = pieces.root(i);
     return kept[i] && size.at(r) < min_triangles && meets.at(r);
   };
-  // The candidates' facets on each edge they meet the rest along; where fewer than two triangles
-  // would be left, the candidates there stay (two pieces standing for one another, say).
-  std::unordered_map<std::uint64_t, std::uint32_t> leaving;
+  // The candidates one at a time, in the order of their least facet by sorted ids (an order of
+  // the facets alone, so that the stream, which decides sheets apart, drops the same): one goes
+  // when every edge it meets the rest along keeps two triangles or more without it and the
+  // candidates gone before (of two standing for one another on an edge, the first goes).
+  auto sorted = [&](std::uint32_t i) {
+    IdTriangle t = thin[i];
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> members;
   for (std::uint32_t i = 0; i < thin.size(); ++i)
-    for (int k = 0; k < 3 && candidate(i); ++k) {
-      const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
-      if (meeting(i, key)) ++leaving[key];
-    }
-  std::unordered_map<std::uint32_t, bool> stays;
-  for (std::uint32_t i = 0; i < thin.size(); ++i)
-    for (int k = 0; k < 3 && candidate(i); ++k) {
-      const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
-      if (meeting(i, key) && uses.at(key).count + others(key) < leaving.at(key) + 2) stays[pieces.root(i)] = true;
-    }
+    if (candidate(i)) members[pieces.root(i)].push_back(i);
+  std::vector<std::pair<IdTriangle, std::uint32_t>> order;  // least facet, root
+  for (const auto& [r, facets] : members) {
+    IdTriangle least = sorted(facets[0]);
+    for (std::uint32_t i : facets) least = std::min(least, sorted(i));
+    order.emplace_back(least, r);
+  }
+  std::sort(order.begin(), order.end());
+  std::unordered_map<std::uint64_t, std::uint32_t> gone;  // triangles dropped on an edge so far
   std::size_t dropped = 0;
-  for (std::uint32_t i = 0; i < thin.size(); ++i) {
-    if (!candidate(i) || stays.count(pieces.root(i)) != 0) continue;
-    kept[i] = false;
-    ++dropped;
+  for (const auto& [least, r] : order) {
+    std::unordered_map<std::uint64_t, std::uint32_t> on;  // the piece's facets on its meeting edges
+    for (std::uint32_t i : members.at(r))
+      for (int k = 0; k < 3; ++k) {
+        const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
+        if (meeting(i, key)) ++on[key];
+      }
+    const bool goes = std::all_of(on.begin(), on.end(), [&](const auto& e) {
+      const auto before = gone.find(e.first);
+      return uses.at(e.first).count + others(e.first) >= e.second + (before == gone.end() ? 0 : before->second) + 2;
+    });
+    if (!goes) continue;
+    for (const auto& [key, count] : on) gone[key] += count;
+    for (std::uint32_t i : members.at(r)) kept[i] = false;
+    dropped += members.at(r).size();
   }
   return dropped;
 }

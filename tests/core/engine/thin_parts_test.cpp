@@ -246,12 +246,15 @@ TEST(ThinParts, FinsOfASheetAreDropped) {
   EXPECT_EQ(fins_dropped({{grid(4, 4), grid(5, 4), 500}}, no_others, 1), 0u);
 }
 
-TEST(ThinParts, PiecesStandingForOneAnotherStay) {
-  // Three triangles on one edge and nothing else: dropping any two would leave it free, so none
-  // goes (keep_large_sheets drops such a sheet as a whole). A piece of 100 facets is a sheet.
-  std::vector<core::IdTriangle> thin = {{0, 1, 2}, {0, 1, 3}, {0, 1, 4}};
+TEST(ThinParts, OfPiecesStandingForOneAnotherTheFirstGoes) {
+  // Three triangles on one edge and nothing else: the first by sorted ids goes, and the other two
+  // keep the edge (keep_large_sheets drops such a sheet as a whole). Two on the grid's rim: one
+  // goes, the other continues the rim. A piece of 100 facets is a sheet.
+  std::vector<core::IdTriangle> thin = {{0, 1, 4}, {1, 0, 2}, {0, 1, 3}};
   std::vector<bool> kept(3, true);
-  EXPECT_EQ(core::drop_sheet_fins(thin, kept, no_others, 100), 0u);
+  EXPECT_EQ(core::drop_sheet_fins(thin, kept, no_others, 100), 1u);
+  EXPECT_EQ(kept, (std::vector<bool>{true, false, true}));
+  EXPECT_EQ(fins_dropped({{grid(0, 0), grid(1, 0), 500}, {grid(1, 0), grid(0, 0), 501}}), 1u);
   // A wing of `rows` by 10 squares off the grid's column 5, along its ten inner edges there.
   auto wing = [](std::uint32_t rows) {
     auto w = [](std::uint32_t r, std::uint32_t j) { return r == 0 ? grid(5, j) : 600 + 11 * r + j; };

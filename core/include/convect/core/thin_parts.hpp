@@ -95,8 +95,10 @@ void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& k
 /// 100k shark scan with 0.05% noise: 193 lone triangles and 20 pairs besides the sheet). The
 /// pieces of the kept facets, joined across edges of exactly two kept facets and no other
 /// triangle of the result (`others_on`), that have fewer than `min_triangles` facets and meet the
-/// rest of the result along one edge only, which keeps two triangles or more without them, are
-/// cleared from `kept`, as keep_large_sheets clears a sheet that small. Returns how many.
+/// rest of the result along some edge are cleared from `kept`, as keep_large_sheets clears a
+/// sheet that small, one at a time in the order of their least facet by sorted ids, each when
+/// every edge it meets the rest along keeps two triangles or more without it and those before.
+/// Returns how many facets.
 std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
                             const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
                             std::size_t min_triangles);
