@@ -175,18 +175,13 @@ std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<boo
   // the facets alone, so that the stream, which decides sheets apart, drops the same): one goes
   // when every edge it meets the rest along keeps two triangles or more without it and the
   // candidates gone before (of two standing for one another on an edge, the first goes).
-  auto sorted = [&](std::uint32_t i) {
-    IdTriangle t = thin[i];
-    std::sort(t.begin(), t.end());
-    return t;
-  };
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> members;
   for (std::uint32_t i = 0; i < thin.size(); ++i)
     if (candidate(i)) members[pieces.root(i)].push_back(i);
   std::vector<std::pair<IdTriangle, std::uint32_t>> order;  // least facet, root
   for (const auto& [r, facets] : members) {
-    IdTriangle least = sorted(facets[0]);
-    for (std::uint32_t i : facets) least = std::min(least, sorted(i));
+    IdTriangle least = sorted_ids(thin[facets[0]]);
+    for (std::uint32_t i : facets) least = std::min(least, sorted_ids(thin[i]));
     order.emplace_back(least, r);
   }
   std::sort(order.begin(), order.end());
@@ -215,26 +210,17 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
   // In the order of sorted vertex ids, whatever order, rotation and orientation the facets come
   // in, so that the result depends on the facets' vertices only (the streaming engine gathers
   // them in another order, and in the bounded regime from cells with scaffolding behind them).
-  auto sorted = [](IdTriangle t) {
-    std::sort(t.begin(), t.end());
-    return t;
-  };
-  std::sort(sheets.begin(), sheets.end(), [&](const IdTriangle& a, const IdTriangle& b) { return sorted(a) < sorted(b); });
+  std::sort(sheets.begin(), sheets.end(), [&](const IdTriangle& a, const IdTriangle& b) { return sorted_ids(a) < sorted_ids(b); });
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
   edges.reserve(3 * sheets.size());
   for (std::uint32_t i = 0; i < sheets.size(); ++i)
     for (int k = 0; k < 3; ++k) edges[edge_key(sheets[i][k], sheets[i][(k + 1) % 3])].push_back(i);
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
-  auto traverses = [](const IdTriangle& t, std::uint32_t a, std::uint32_t b) {
-    for (int k = 0; k < 3; ++k)
-      if (t[k] == a && t[(k + 1) % 3] == b) return true;
-    return false;
-  };
   for (std::uint32_t root = 0; root < sheets.size(); ++root) {
     if (done[root]) continue;
     done[root] = true;
-    sheets[root] = sorted(sheets[root]);
+    sheets[root] = sorted_ids(sheets[root]);
     queue.assign(1, root);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const IdTriangle t = sheets[queue[q]];

@@ -7,15 +7,6 @@
 #include "convect/core/union_find.hpp"
 
 namespace convect::core {
-namespace {
-
-IdTriangle sorted(IdTriangle t) {
-  std::sort(t.begin(), t.end());
-  return t;
-}
-
-}  // namespace
-
 std::vector<std::uint32_t> bubble_sides(const std::vector<IdTriangle>& sheets, const std::vector<IdTriangle>& bubbles) {
   // The bubbles' edges and the triangles on each (two for a closed bubble).
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> on_edge;
@@ -52,9 +43,9 @@ std::vector<std::uint32_t> bubble_sides(const std::vector<IdTriangle>& sheets, c
     is_closed = is_closed && closed[i];
     std::vector<Part>& parts = parts_of[b];
     auto at = std::find_if(parts.begin(), parts.end(), [&](const Part& q) { return q.root == p; });
-    if (at == parts.end()) at = parts.insert(parts.end(), Part{p, 0, sorted(bubbles[i])});
+    if (at == parts.end()) at = parts.insert(parts.end(), Part{p, 0, sorted_ids(bubbles[i])});
     ++at->size;
-    at->smallest = std::min(at->smallest, sorted(bubbles[i]));
+    at->smallest = std::min(at->smallest, sorted_ids(bubbles[i]));
   }
   std::unordered_set<std::uint32_t> filling;  // part roots
   for (const auto& [b, parts] : parts_of) {

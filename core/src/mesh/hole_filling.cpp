@@ -64,25 +64,15 @@ struct OnEdge {
   std::uint32_t first, second, count;
 };
 
-/// Whether triangle t goes from a to b.
-bool goes(const IdTriangle& t, std::uint32_t a, std::uint32_t b) {
-  return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
-}
-
 /// Whether each sheet triangle is to be read reversed, so that triangles across an edge of two
 /// go through it in opposite directions: breadth first from each component's triangle of least
 /// sorted ids, across its edges in sorted order, so that where a component is not orientable the
 /// edges left inconsistent depend on neither the order nor the rotation of `sheets`.
 std::vector<bool> orientation(const std::vector<IdTriangle>& sheets,
                               const std::unordered_map<std::uint64_t, OnEdge>& on_edge) {
-  auto sorted = [&](std::uint32_t i) {
-    IdTriangle t = sheets[i];
-    std::sort(t.begin(), t.end());
-    return t;
-  };
   std::vector<std::uint32_t> order(sheets.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t i, std::uint32_t j) { return sorted(i) < sorted(j); });
+  std::sort(order.begin(), order.end(), [&](std::uint32_t i, std::uint32_t j) { return sorted_ids(sheets[i]) < sorted_ids(sheets[j]); });
   std::vector<bool> flipped(sheets.size(), false), seen(sheets.size(), false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t start : order) {
@@ -91,13 +81,13 @@ std::vector<bool> orientation(const std::vector<IdTriangle>& sheets,
     queue.assign(1, start);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const std::uint32_t t = queue[q];
-      const IdTriangle s = sorted(t);
+      const IdTriangle s = sorted_ids(sheets[t]);
       for (const auto& [a, b] : {std::pair{s[0], s[1]}, std::pair{s[0], s[2]}, std::pair{s[1], s[2]}}) {
         const OnEdge& e = on_edge.at(edge_key(a, b));
         const std::uint32_t u = e.first == t ? e.second : e.first;
         if (e.count != 2 || seen[u]) continue;
         // u is read reversed when it goes through the edge as t is read.
-        flipped[u] = goes(sheets[u], a, b) == (goes(sheets[t], a, b) != flipped[t]);
+        flipped[u] = traverses(sheets[u], a, b) == (traverses(sheets[t], a, b) != flipped[t]);
         seen[u] = true;
         queue.push_back(u);
       }
@@ -160,7 +150,7 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   };
   auto into = [&](std::uint32_t v, std::uint32_t a) {  // whether free edge (v, a) goes a -> v
     const std::uint32_t t = on_edge.at(edge_key(v, a)).first;
-    return goes(sheets[t], a, v) != flipped[t];
+    return traverses(sheets[t], a, v) != flipped[t];
   };
   std::map<std::pair<Corner, std::uint32_t>, std::uint32_t> onward;  // (corner, end) -> next end
   for (const auto& [corner, ends] : free_at) {

@@ -88,11 +88,6 @@ bool joined_around(const Incidence& incidence, const std::vector<IdTriangle>& su
   return false;
 }
 
-IdTriangle sorted(IdTriangle t) {
-  std::sort(t.begin(), t.end());
-  return t;
-}
-
 }  // namespace
 
 std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, const std::vector<bool>& kept,
@@ -125,7 +120,7 @@ std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, con
   // tunnel would cut a shell off it), and with two fans at their vertices (a candidate on one is
   // left).
   std::sort(candidates.begin(), candidates.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return sorted(thin[a]) < sorted(thin[b]); });
+            [&](std::uint32_t a, std::uint32_t b) { return sorted_ids(thin[a]) < sorted_ids(thin[b]); });
   std::vector<IdTriangle> others(surface);
   others.insert(others.end(), sheets.begin(), sheets.end());
   const Incidence incidence(others);

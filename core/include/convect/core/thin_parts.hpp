@@ -13,6 +13,7 @@
 // The result is a closure (opening only frees edges), so it does not depend on the order in which
 // the facets are opened. The streaming engine runs the same functions on each sheet once it is
 // complete (streaming/src/held_sheets.hpp).
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -24,9 +25,21 @@ namespace convect::core {
 
 using IdTriangle = std::array<std::uint32_t, 3>;
 
+/// t's ids in increasing order: the triangle whatever its rotation and orientation, the key the
+/// sheet steps order by so that their results depend on neither.
+inline IdTriangle sorted_ids(IdTriangle t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
 /// True when thin facet t opens across its edge (t[k], t[k+1]): the third vertex lies strictly
 /// inside the circle of diameter that edge (exact predicate).
 bool opens_across(const std::array<Vec3, 3>& t, int k);
+
+/// Whether triangle t goes through its edge from a to b (else from b to a).
+inline bool traverses(const IdTriangle& t, std::uint32_t a, std::uint32_t b) {
+  return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
+}
 
 /// The key of the undirected edge (a, b).
 inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
