@@ -8,6 +8,7 @@ add_library(convect_streaming STATIC
   src/nested_candidates.cpp
   src/held_sheets.cpp
   src/stream_engine.cpp
+  src/automatic_spacing.cpp
   src/slice_source.cpp
   src/spacing_filter.cpp
   src/patch_writer.cpp

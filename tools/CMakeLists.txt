@@ -2,7 +2,7 @@
 add_library(convect_tools_support STATIC surface_sampler.cpp)
 target_link_libraries(convect_tools_support PUBLIC convect_core)
 
-add_executable(convect convect_main.cpp cli_options.cpp shared_flags.cpp automatic_spacing.cpp)
+add_executable(convect convect_main.cpp cli_options.cpp shared_flags.cpp)
 target_link_libraries(convect PRIVATE convect_streaming)
 
 add_executable(convect-sample convect_sample_main.cpp)
@@ -15,7 +15,7 @@ target_precompile_headers(convect-bench REUSE_FROM convect_core)
 add_executable(convectd convectd_main.cpp)
 target_link_libraries(convectd PRIVATE convect_server)
 
-add_executable(convect-replay replay_main.cpp replay_client.cpp shared_flags.cpp automatic_spacing.cpp)
+add_executable(convect-replay replay_main.cpp replay_client.cpp shared_flags.cpp)
 target_link_libraries(convect-replay PRIVATE convect_proto)
 
 add_executable(convect-eval convect_eval_main.cpp)

@@ -9,7 +9,6 @@
 #include <malloc.h>
 #endif
 
-#include "automatic_spacing.hpp"
 #include "cli_options.hpp"
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
@@ -29,20 +28,32 @@ using core::Clock;
 using core::seconds_since;
 
 
-/// Reads every point of the input in batches, reporting progress by bytes; with --min-spacing,
-/// those it keeps, taken in the order --stream takes them (sorted along --axis) so that in-core
-/// and streamed runs keep the same points. `dropped` counts the others.
-core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, std::uint64_t& dropped) {
-  core::PointBatch all, batch;
-  dropped = 0;
-  if (o.min_spacing > 0) {
-    streaming::SliceSource source(tools::slice_source_options(o, o.input),
-                                  [&](const core::Progress& p) { progress.report(p, "bytes"); });
+/// The points thinning dropped, and the spacing it took (0: none), decided from the noise or given.
+struct Thinning {
+  double spacing = 0;
+  std::optional<streaming::AutomaticSpacing> decision;
+  std::uint64_t dropped = 0;
+};
+
+/// Reads every point of the input in batches, reporting progress by bytes; thinned (--min-spacing,
+/// or as the noise decides), those it keeps, taken in the order --stream takes them (sorted along
+/// --axis) so that in-core and streamed runs keep the same points.
+core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, Thinning& thinning) {
+  auto bytes = [&](const core::Progress& p) { progress.report(p, "bytes"); };
+  auto read_thinned = [&](double spacing) {
+    streaming::SliceSourceOptions so = tools::slice_source_options(o, o.input);
+    so.automatic_spacing = false;
+    so.min_spacing = spacing;
+    streaming::SliceSource source(so, bytes);
+    core::PointBatch kept;
     streaming::Slice slice;
-    while (source.next(slice)) all.points.insert(all.points.end(), slice.points.begin(), slice.points.end());
-    dropped = source.points_dropped();
-    return all;
-  }
+    while (source.next(slice)) kept.points.insert(kept.points.end(), slice.points.begin(), slice.points.end());
+    thinning.spacing = spacing;
+    thinning.dropped = source.points_dropped();
+    return kept;
+  };
+  if (!tools::automatic_spacing(o) && o.min_spacing.value_or(0) > 0) return read_thinned(*o.min_spacing);
+  core::PointBatch all, batch;
   auto reader = core::open_point_reader(o.input, o.input_format);
   while (reader->read(batch, 1u << 16) > 0) {
     all.points.insert(all.points.end(), batch.points.begin(), batch.points.end());
@@ -50,7 +61,22 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
   }
   progress.report({"read", reader->file_size(), reader->file_size()}, "bytes");
   if (all.points.empty()) throw core::InputError(o.input, "", "no points");
-  return all;
+  if (!tools::automatic_spacing(o)) return all;
+  // The stream decides on its first points along the axis (SliceSource): the same ones here.
+  thinning.decision = streaming::automatic_spacing(streaming::first_along(all.points, o.axis));
+  if (thinning.decision->spacing == 0) return all;
+  all = {};
+  return read_thinned(thinning.decision->spacing);
+}
+
+/// Says so when the points were thinned because the noise is thick (streaming/automatic_spacing.hpp).
+void report_thinning(const tools::CliOptions& o, const Thinning& t) {
+  if (o.quiet || !t.decision || t.spacing == 0) return;
+  const core::NoiseEstimate& e = t.decision->estimate;
+  std::fprintf(stderr,
+               "the noise looks thicker than half the sample spacing (deviation about %.3g, spacing about %.3g): "
+               "points thinned to --min-spacing %.4g, %llu dropped (--min-spacing 0 keeps every point)\n",
+               e.deviation, e.spacing, t.spacing, static_cast<unsigned long long>(t.dropped));
 }
 
 void save_text(const std::string& path, const std::string& text) {
@@ -60,16 +86,16 @@ void save_text(const std::string& path, const std::string& text) {
   if (!out) throw core::OutputError(path, "cannot write the statistics file");
 }
 
-/// The statistics' line for the noise estimate.
-std::string noise_json(const core::NoiseEstimate& e) {
+/// The statistics' line for a noise estimate.
+std::string noise_json(const char* name, const core::NoiseEstimate& e) {
   std::ostringstream j;
-  j << "  \"noise\": {\"deviation\": " << e.deviation << ", \"spacing\": " << e.spacing << ", \"samples\": " << e.samples
+  j << "  \"" << name << "\": {\"deviation\": " << e.deviation << ", \"spacing\": " << e.spacing << ", \"samples\": " << e.samples
     << "},\n";
   return j.str();
 }
 
 /// The opening of a statistics file: what ran on what.
-void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
+void start_stats(std::ostringstream& j, const tools::CliOptions& o, const Thinning& thinning) {
   j.precision(6);
   j << "{\n"
     << "  \"input\": \"" << o.input << "\",\n"
@@ -79,18 +105,20 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o) {
     << "  \"pocket_k\": " << o.pocket_k << ",\n"
     << "  \"bubble_cells\": " << o.bubble_cells << ",\n"
     << "  \"fill_holes\": " << o.fill_holes << ",\n"
-    << "  \"min_spacing\": " << o.min_spacing << ",\n";
+    << "  \"min_spacing\": " << thinning.spacing << ",\n"
+    << "  \"min_spacing_auto\": " << (thinning.decision ? "true" : "false") << ",\n";
+  if (thinning.decision) j << noise_json("spacing_decision_noise", thinning.decision->estimate);
 }
 
-void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, std::uint64_t dropped, double read_s,
+void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, const Thinning& thinning, double read_s,
                  double write_s, double total_s) {
   const core::ReconstructionStats& s = r.stats;
   const core::Mesh& mesh = r.mesh;
   const core::EdgeCounts edges = core::count_edges(mesh);
   std::ostringstream j;
-  start_stats(j, o);
-  j << "  \"points_read\": " << s.input_points + dropped << ",\n"
-    << "  \"points_dropped\": " << dropped << ",\n"
+  start_stats(j, o, thinning);
+  j << "  \"points_read\": " << s.input_points + thinning.dropped << ",\n"
+    << "  \"points_dropped\": " << thinning.dropped << ",\n"
     << "  \"duplicates_merged\": " << s.duplicates_merged << ",\n"
     << "  \"vertices\": " << s.vertices << ",\n"
     << "  \"cells\": " << s.finite_cells << ",\n"
@@ -108,7 +136,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, std:
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
-    << noise_json(s.noise)
+    << noise_json("noise", s.noise)
     << "  \"components\": " << core::count_components(mesh) << ",\n"
     << "  \"boundary_edges\": " << edges.boundary << ",\n"
     << "  \"non_manifold_edges\": " << edges.non_manifold << ",\n"
@@ -120,9 +148,12 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, std:
   save_text(o.stats_path, j.str());
 }
 
+/// The thinning a stream took.
+Thinning thinning_of(const streaming::FileStreamStats& s) { return {s.min_spacing, s.spacing_decision, s.points_dropped}; }
+
 void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamStats& s, double total_s) {
   std::ostringstream j;
-  start_stats(j, o);
+  start_stats(j, o, thinning_of(s));
   j << "  \"regime\": \"" << (o.max_lag == 0 ? "exact" : "bounded") << "\",\n"
     << "  \"max_lag\": " << o.max_lag << ",\n"
     << "  \"horizon_depth\": " << o.horizon_depth.value_or(streaming::kDefaultHorizonDepth) << ",\n"
@@ -149,7 +180,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"bubble_sides\": " << s.engine.bubble_sides << ",\n"
     << "  \"sheet_fins\": " << s.engine.sheet_fins << ",\n"
     << "  \"hole_fillers\": " << s.engine.hole_fillers << ",\n"
-    << noise_json(s.engine.noise)
+    << noise_json("noise", s.engine.noise)
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
@@ -192,8 +223,8 @@ void warn_if_open(const tools::CliOptions& o, std::uint64_t thin_dropped, std::u
 /// Warns when the noise is thicker than the sampling allows (core/noise_estimate.hpp), unless the
 /// points were thinned: thinning a noise slab keeps points far apart across it as well, and the
 /// deviation measured then is no guide.
-void warn_if_thick_noise(const tools::CliOptions& o, const core::NoiseEstimate& e) {
-  if (o.min_spacing > 0 || !core::thick_noise(e)) return;
+void warn_if_thick_noise(const Thinning& thinning, const core::NoiseEstimate& e) {
+  if (thinning.spacing > 0 || !core::thick_noise(e)) return;
   std::fprintf(stderr,
                "warning: the noise looks thicker than half the sample spacing (deviation about %.3g, spacing about "
                "%.3g): the surface may have handles or tears the sampled one does not; try --min-spacing %.3g "
@@ -230,7 +261,8 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
       });
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
   warn_if_open(o, s.engine.thin_facets - s.engine.thin_kept, s.engine.triangles);
-  warn_if_thick_noise(o, s.engine.noise);
+  report_thinning(o, thinning_of(s));
+  warn_if_thick_noise(thinning_of(s), s.engine.noise);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points in %llu slices -> %llu triangles in %llu patches, %.2f s\n", o.output.c_str(),
                  static_cast<unsigned long long>(s.engine.points), static_cast<unsigned long long>(s.engine.slices),
@@ -239,24 +271,8 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   return 0;
 }
 
-/// `o` with `--min-spacing auto` resolved to a spacing (tools/automatic_spacing.hpp).
-tools::CliOptions with_spacing(const tools::CliOptions& o) {
-  if (!o.min_spacing_auto) return o;
-  tools::ProgressPrinter progress(!o.quiet);
-  core::NoiseEstimate estimate;
-  tools::CliOptions resolved = o;
-  resolved.min_spacing = tools::automatic_min_spacing(o, o.input, [&](const core::Progress& p) { progress.report(p, "bytes"); },
-                                                      estimate);
-  char line[200];
-  std::snprintf(line, sizeof line, "--min-spacing auto: %.4g (noise deviation about %.3g, spacing about %.3g)",
-                resolved.min_spacing, estimate.deviation, estimate.spacing);
-  if (!o.quiet) std::fprintf(stderr, "%s\n", line);
-  return resolved;
-}
-
-int run(const tools::CliOptions& given) {
+int run(const tools::CliOptions& o) {
   const auto start = Clock::now();
-  const tools::CliOptions o = with_spacing(given);
   const core::MeshFormat format = o.output_format ? *o.output_format : core::mesh_format_for_path(o.output);
   const auto out_dir = std::filesystem::absolute(o.output).parent_path();
   if (!std::filesystem::is_directory(out_dir))
@@ -265,8 +281,9 @@ int run(const tools::CliOptions& given) {
 
   tools::ProgressPrinter progress(!o.quiet);
   auto t0 = Clock::now();
-  std::uint64_t dropped = 0;
-  core::PointBatch input = read_points(o, progress, dropped);
+  Thinning thinning;
+  core::PointBatch input = read_points(o, progress, thinning);
+  report_thinning(o, thinning);
   const double read_s = seconds_since(t0);
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
@@ -280,9 +297,9 @@ int run(const tools::CliOptions& given) {
   t0 = Clock::now();
   core::write_mesh(o.output, result.mesh, format);
   const double write_s = seconds_since(t0);
-  if (!o.stats_path.empty()) write_stats(o, result, dropped, read_s, write_s, seconds_since(start));
+  if (!o.stats_path.empty()) write_stats(o, result, thinning, read_s, write_s, seconds_since(start));
   warn_if_open(o, result.stats.thin_facets - result.stats.thin_kept, result.stats.triangles);
-  warn_if_thick_noise(o, result.stats.noise);
+  warn_if_thick_noise(thinning, result.stats.noise);
   if (!o.quiet)
     std::fprintf(stderr, "%s: %llu points (%llu duplicates merged) -> %llu triangles, %.2f s\n",
                  o.output.c_str(), static_cast<unsigned long long>(result.stats.input_points),

@@ -5,7 +5,6 @@
 #include <mutex>
 #include <thread>
 
-#include "automatic_spacing.hpp"
 #include "convect/proto/connection.hpp"
 #include "convect/proto/patch_messages.hpp"
 #include "convect/streaming/patch_writer.hpp"
@@ -118,12 +117,7 @@ double percentile(std::vector<double> v, double q) {
 ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progress) {
   ReplayStats stats;
   auto t0 = Clock::now();
-  SharedFlags flags = o.flags;
-  if (flags.min_spacing_auto) {
-    core::NoiseEstimate estimate;
-    flags.min_spacing = automatic_min_spacing(o.flags, o.input, progress, estimate);
-  }
-  streaming::SliceSource source(slice_source_options(flags, o.input), progress);
+  streaming::SliceSource source(slice_source_options(o.flags, o.input), progress);
   stats.prepare_seconds = seconds_since(t0);
 
   streaming::StreamOptions so = stream_options(o.flags);

@@ -84,9 +84,14 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     f.bounds = parse_box(args.value());
   } else if (arg == "--min-spacing") {
     const std::string value = args.value();
-    f.min_spacing_auto = value == "auto";
-    f.min_spacing = f.min_spacing_auto ? 0 : parse_number(arg, value);
-    if (!f.min_spacing_auto && !(f.min_spacing > 0)) throw UsageError("--min-spacing must be > 0 or auto");
+    if (value == "auto") {
+      f.min_spacing_auto = true;
+      f.min_spacing.reset();
+    } else {
+      f.min_spacing_auto = false;
+      f.min_spacing = parse_number(arg, value);
+      if (!(*f.min_spacing >= 0)) throw UsageError("--min-spacing must be >= 0 (0 keeps every point) or auto");
+    }
   } else if (arg == "--exact") {
     f.max_lag = 0;
   } else if (arg == "--max-lag") {
@@ -149,10 +154,12 @@ std::string slicing_flags_help() {
                         run ends
   --memory-limit MB     memory for one sorted run (default 1024)
   --min-spacing S|auto  drop a point closer than S to a point already kept, the points taken
-                        along the axis: simplification, for noise thicker than the sampling
-                        (about twice the noise's deviation); auto: S from the noise measured on
-                        the first points (0 where it is thin enough); streamed, memory follows a
-                        band of width S and the output's vertex ids stay the points' positions
+                        along the axis: simplification, for noise thicker than the sampling;
+                        0 keeps every point; auto (the default, but for --raw): where the
+                        noise measured on the first 20000 points along the axis is thicker than
+                        half their spacing, S is twice its deviation, else 0; streamed, memory
+                        follows a band of width S and the output's vertex ids stay the points'
+                        positions
 )";
 }
 
@@ -214,6 +221,10 @@ streaming::StreamOptions stream_options(const SharedFlags& f) {
   return o;
 }
 
+bool automatic_spacing(const SharedFlags& f) {
+  return f.min_spacing_auto || (!f.min_spacing && f.mode != core::SurfaceMode::raw);
+}
+
 streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const std::string& input) {
   streaming::SliceSourceOptions o;
   o.input = input;
@@ -224,7 +235,8 @@ streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const s
   o.bounds = f.bounds;
   o.tmp_dir = f.tmp_dir;
   o.memory_limit_bytes = f.memory_limit_mb << 20;
-  o.min_spacing = f.min_spacing;
+  o.automatic_spacing = automatic_spacing(f);
+  o.min_spacing = o.automatic_spacing ? 0 : f.min_spacing.value_or(0);
   return o;
 }
 

@@ -33,8 +33,10 @@ struct SharedFlags {
   std::optional<streaming::Box> bounds;
   std::string tmp_dir;
   std::uint64_t memory_limit_mb = 1024;
-  double min_spacing = 0;
-  /// `--min-spacing auto`: min_spacing chosen from the noise (automatic_min_spacing).
+  /// `--min-spacing S`: thin the points to S (0: keep every point). Without it the default
+  /// surface thins them as streaming/automatic_spacing.hpp decides, `--raw` keeps every point.
+  std::optional<double> min_spacing;
+  /// `--min-spacing auto`, given.
   bool min_spacing_auto = false;
   /// The streaming regime: N > 0 bounded with a horizon of N slices (the default), 0 exact.
   unsigned max_lag = streaming::kDefaultMaxLag;
@@ -63,6 +65,10 @@ core::ReconstructionOptions reconstruction_options(const SharedFlags& f);
 
 /// The engine's options under these flags (the bounds are left to the caller).
 streaming::StreamOptions stream_options(const SharedFlags& f);
+
+/// Whether the spacing is decided from the noise (`--min-spacing auto`, the default surface's
+/// default).
+bool automatic_spacing(const SharedFlags& f);
 
 /// How `input` is cut into slices under these flags.
 streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const std::string& input);

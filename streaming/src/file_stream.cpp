@@ -22,6 +22,8 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   stats.first_pass_seconds = source.first_pass_seconds();
   stats.sort_seconds = source.sort_seconds();
   stats.sorted_runs = source.sorted_runs();
+  stats.min_spacing = source.min_spacing();
+  stats.spacing_decision = source.spacing_decision();
 
   auto t0 = Clock::now();
   StreamOptions so = o.stream;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -66,12 +67,48 @@ struct SliceSource::State {
   double last = -INFINITY;               // the previous point's coordinate, to catch an unsorted file
   bool done = false;
   std::optional<SpacingFilter> spacing;  // min_spacing > 0
+  double min_spacing = 0;
+  std::optional<AutomaticSpacing> decision;
   std::uint64_t dropped = 0;
+  /// Batches read ahead to decide the spacing, with their positions.
+  std::deque<std::pair<std::vector<core::Vec3>, std::vector<std::uint32_t>>> ahead;
 
+  /// The next batch of the file (or of its sort) into `points` (and `at_positions` when sorted).
+  bool next_batch(std::vector<core::Vec3>& points, std::vector<std::uint32_t>& at_positions) {
+    if (sorter) return sorter->read(points, at_positions, kBatch) > 0;
+    if (reader->read(batch, kBatch) == 0) return false;
+    if (&points != &batch.points) points.swap(batch.points);
+    return true;
+  }
   bool refill() {
     at = 0;
-    const std::size_t n = sorter ? sorter->read(batch.points, positions, kBatch) : reader->read(batch, kBatch);
-    return n > 0;
+    if (ahead.empty()) return next_batch(batch.points, positions);
+    batch.points = std::move(ahead.front().first);
+    positions = std::move(ahead.front().second);
+    ahead.pop_front();
+    return true;
+  }
+  /// Reads the first kAutomaticSpacingSamples points along the axis, and the ties of the last,
+  /// into `ahead` and decides the spacing on them.
+  void decide_spacing(Axis axis) {
+    std::vector<core::Vec3> first;
+    std::vector<core::Vec3> points;
+    std::vector<std::uint32_t> at_positions;
+    bool past = false;  // a point above the last one of the first points was read
+    while (!past && next_batch(points, at_positions)) {
+      for (const core::Vec3& p : points) {
+        if (first.size() >= kAutomaticSpacingSamples && coord(p, axis) > coord(first[kAutomaticSpacingSamples - 1], axis)) {
+          past = true;
+          break;
+        }
+        first.push_back(p);
+      }
+      ahead.emplace_back(std::move(points), std::move(at_positions));
+      points = {};
+      at_positions = {};
+    }
+    decision = automatic_spacing(std::move(first));
+    min_spacing = decision->spacing;
   }
 };
 
@@ -83,8 +120,9 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
   if (!(o.min_spacing >= 0) || !std::isfinite(o.min_spacing))
     throw core::InvalidInput("min spacing must be a finite number >= 0");
   State& s = *state_;
+  if (o.automatic_spacing && o.min_spacing != 0) throw core::InvalidInput("min spacing is both given and automatic");
   s.options = o;
-  if (o.min_spacing > 0) s.spacing.emplace(o.min_spacing, o.axis);
+  s.min_spacing = o.min_spacing;
   auto t0 = Clock::now();
   bool sorted = true;
   s.bounds = o.bounds ? *o.bounds : scan(o, s.total, sorted, progress);
@@ -99,6 +137,8 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
     s.runs = s.sorter->runs();
   }
   s.sort_seconds = seconds_since(t0);
+  if (o.automatic_spacing) s.decide_spacing(o.axis);
+  if (s.min_spacing > 0) s.spacing.emplace(s.min_spacing, o.axis);
 }
 
 SliceSource::~SliceSource() = default;
@@ -152,6 +192,8 @@ const Box& SliceSource::bounds() const { return state_->bounds; }
 std::uint64_t SliceSource::total_points() const { return state_->total; }
 std::uint64_t SliceSource::points_read() const { return state_->read; }
 std::uint64_t SliceSource::points_dropped() const { return state_->dropped; }
+double SliceSource::min_spacing() const { return state_->min_spacing; }
+const std::optional<AutomaticSpacing>& SliceSource::spacing_decision() const { return state_->decision; }
 std::uint64_t SliceSource::sorted_runs() const { return state_->runs; }
 double SliceSource::first_pass_seconds() const { return state_->first_pass_seconds; }
 double SliceSource::sort_seconds() const { return state_->sort_seconds; }

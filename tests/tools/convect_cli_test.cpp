@@ -70,23 +70,29 @@ std::string torus_xyz(const TempDir& dir, std::vector<core::Vec3>* points = null
 }
 
 TEST(ConvectCli, WarnsOfNoiseThickerThanTheSampling) {
-  // sphere_20k's noise (5% of the radius) is about as thick as its sample spacing: warned, with
-  // the --min-spacing to try, and measured in the statistics, in-core and streamed; the kitten's
-  // is not.
+  // sphere_20k's noise (5% of the radius) is about as thick as its sample spacing: with every
+  // point kept (--min-spacing 0), warned, with the --min-spacing to try, and measured in the
+  // statistics, in-core and streamed; the kitten's is not.
   TempDir dir;
   const std::string datasets = std::string(CONVECT_DATASETS_DIR) + "/";
-  RunResult r = run_convect(datasets + "sphere_20k.xyz " + dir.file("o.ply") + " --quiet --stats " + dir.file("s.json"), dir);
+  RunResult r = run_convect(datasets + "sphere_20k.xyz " + dir.file("o.ply") + " --quiet --min-spacing 0 --stats " +
+                                dir.file("s.json"),
+                            dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("noise looks thicker than half the sample spacing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: the noise looks thicker than half the sample spacing"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("try --min-spacing 0.0"), std::string::npos) << r.err;
   EXPECT_NE(file_text(dir.file("s.json")).find("\"noise\": {\"deviation\": 0.02"), std::string::npos);
+  EXPECT_NE(file_text(dir.file("s.json")).find("\"points_dropped\": 0,"), std::string::npos);
   // Streamed, measured on the first 20,000 samples (here in slices of 5,000).
-  r = run_convect(datasets + "sphere_20k.xyz " + dir.file("o.ply") + " --quiet --stream --slice-points 5000", dir);
+  r = run_convect(datasets + "sphere_20k.xyz " + dir.file("o.ply") + " --quiet --min-spacing 0 --stream --slice-points 5000",
+                  dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("noise looks thicker than half the sample spacing"), std::string::npos) << r.err;
-  r = run_convect(datasets + "kitten.xyz " + dir.file("o.ply") + " --quiet", dir);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.err.find("noise"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: the noise looks thicker than half the sample spacing"), std::string::npos) << r.err;
+  for (const char* flags : {"", " --min-spacing 0"}) {
+    r = run_convect(datasets + "kitten.xyz " + dir.file("o.ply") + " --quiet" + flags, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err.find("noise"), std::string::npos) << r.err;
+  }
 }
 
 TEST(ConvectCli, HelpDocumentsEveryFlag) {
@@ -332,28 +338,34 @@ TEST(ConvectCliStream, StreamedOutputEqualsInCore) {
   EXPECT_NE(s.find("\"slices\": 11"), std::string::npos) << s;  // 1000 points by 100, and finish
 }
 
-TEST(ConvectCliStream, MinSpacingAutoThinsWhereTheNoiseIsThick) {
-  // sphere_20k: thinned to twice the measured deviation, in-core as streamed (the same points),
-  // closed with the sphere's Euler characteristic (its full sampling gives 0), and no warning
-  // left; the kitten: nothing dropped, the output of no --min-spacing at all.
+TEST(ConvectCliStream, ThinsByDefaultWhereTheNoiseIsThick) {
+  // sphere_20k: by default (as with --min-spacing auto) thinned to twice the measured deviation,
+  // said so, in-core as streamed (the same points), closed with the sphere's Euler
+  // characteristic (its full sampling gives 0), and no warning left; --raw keeps every point;
+  // the kitten: nothing dropped, the output of --min-spacing 0.
   TempDir dir;
   const std::string datasets = std::string(CONVECT_DATASETS_DIR) + "/";
-  RunResult r = run_convect(datasets + "sphere_20k.xyz " + dir.file("core.ply") + " --min-spacing auto --stats " +
-                                dir.file("s.json"), dir);
+  RunResult r = run_convect(datasets + "sphere_20k.xyz " + dir.file("core.ply") + " --stats " + dir.file("s.json"), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("--min-spacing auto: 0.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("points thinned to --min-spacing 0.0"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   const std::string s = file_text(dir.file("s.json"));
   EXPECT_EQ(s.find("\"min_spacing\": 0,"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"min_spacing_auto\": true,"), std::string::npos) << s;
   EXPECT_EQ(s.find("\"points_dropped\": 0,"), std::string::npos) << s;
   const core::MeshQuality q = core::evaluate_mesh(core::read_mesh(dir.file("core.ply")));
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.euler_characteristic, 2);
-  r = run_convect(datasets + "sphere_20k.xyz " + dir.file("stream.ply") + " --quiet --min-spacing auto --stream --exact", dir);
+  for (const char* flags : {" --stream --exact", " --stream --exact --slice-points 700", " --min-spacing auto"}) {
+    r = run_convect(datasets + "sphere_20k.xyz " + dir.file("other.ply") + " --quiet" + flags, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(triangles_of(dir.file("other.ply")), triangles_of(dir.file("core.ply"))) << flags;
+  }
+  r = run_convect(datasets + "sphere_20k.xyz " + dir.file("raw.ply") + " --quiet --raw --stats " + dir.file("r.json"), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file("core.ply")));
-  ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("auto.ply") + " --quiet --min-spacing auto", dir).exit_code, 0);
-  ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("all.ply") + " --quiet", dir).exit_code, 0);
+  EXPECT_NE(file_text(dir.file("r.json")).find("\"points_dropped\": 0,"), std::string::npos);
+  ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("auto.ply") + " --quiet", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("all.ply") + " --quiet --min-spacing 0", dir).exit_code, 0);
   EXPECT_EQ(triangles_of(dir.file("auto.ply")), triangles_of(dir.file("all.ply")));
 }
 
@@ -527,7 +539,7 @@ TEST(ConvectCliStream, StatsTellTheSortAndWhatHeldThePeak) {
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
   TempDir dir;
   for (const char* args : {"a b --stream --axis w", "a b --slice-points 0", "a b --slice-thickness -1", "a b --bbox 1,2,3",
-                           "a b --stream --max-lag 0", "a b --stream --max-lag 1.5", "a b --min-spacing 0",
+                           "a b --stream --max-lag 0", "a b --stream --max-lag 1.5", "a b --min-spacing x",
                            "a b --horizon-depth 0.01", "a b --stream --horizon-depth 1.5",
                            "a b --stream --horizon-depth -1", "a b --stream --exact --horizon-depth 0.01",
                            "a b --no-refinement", "a b --stream --exact --no-refinement",

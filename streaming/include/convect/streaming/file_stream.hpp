@@ -4,6 +4,7 @@
 // arrive.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "convect/core/mesh_io.hpp"
@@ -38,6 +39,8 @@ struct FileStreamStats {
   std::uint64_t untangled_edges = 0;    // edges the split paired another way (core::split_non_manifold)
   std::uint64_t sorted_runs = 0;  // 0: the file was already sorted
   std::uint64_t points_dropped = 0;  // by --min-spacing
+  double min_spacing = 0;            // given or decided (SliceSource::min_spacing)
+  std::optional<AutomaticSpacing> spacing_decision;
   double first_pass_seconds = 0;
   double sort_seconds = 0;
   double stream_seconds = 0;

@@ -11,6 +11,7 @@
 
 #include "convect/core/point_reader.hpp"
 #include "convect/core/progress.hpp"
+#include "convect/streaming/automatic_spacing.hpp"
 #include "convect/streaming/stream_types.hpp"
 
 namespace convect::streaming {
@@ -32,6 +33,9 @@ struct SliceSourceOptions {
   /// When > 0, a point closer than this to a point already sent is dropped (paper 001,
   /// introduction: simplification while streaming); memory follows a band of this width.
   double min_spacing = 0;
+  /// Instead of min_spacing (which must then be 0): the spacing automatic_spacing() decides on
+  /// the first points along the axis, read ahead before the first slice.
+  bool automatic_spacing = false;
 };
 
 /// One slice: its points, their ids (positions in the file, given only when the file was
@@ -64,6 +68,10 @@ class SliceSource {
   std::uint64_t points_read() const;
   /// Points dropped by min_spacing so far.
   std::uint64_t points_dropped() const;
+  /// The spacing points are thinned to (0: none dropped), given or decided.
+  double min_spacing() const;
+  /// With automatic_spacing: the decision and the estimate it rests on.
+  const std::optional<AutomaticSpacing>& spacing_decision() const;
   /// 0 when the file was already sorted.
   std::uint64_t sorted_runs() const;
   double first_pass_seconds() const;

@@ -1,0 +1,34 @@
+#include "convect/streaming/automatic_spacing.hpp"
+
+#include <algorithm>
+#include <tuple>
+
+namespace convect::streaming {
+
+AutomaticSpacing automatic_spacing(std::vector<core::Vec3> first) {
+  // In one order whatever order they came in: the estimate's samples follow the triangulation's
+  // vertex order, which follows the input's.
+  std::sort(first.begin(), first.end(),
+            [](const core::Vec3& a, const core::Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
+  AutomaticSpacing out;
+  out.estimate = core::estimate_noise(first);
+  if (core::thick_noise(out.estimate)) out.spacing = 2 * out.estimate.deviation;
+  return out;
+}
+
+std::vector<core::Vec3> first_along(const std::vector<core::Vec3>& points, Axis axis) {
+  if (points.size() <= kAutomaticSpacingSamples) return points;
+  auto along = [axis](const core::Vec3& p) { return axis == Axis::x ? p.x : axis == Axis::y ? p.y : p.z; };
+  std::vector<double> coordinates(points.size());
+  std::transform(points.begin(), points.end(), coordinates.begin(), along);
+  const auto last = coordinates.begin() + (kAutomaticSpacingSamples - 1);
+  std::nth_element(coordinates.begin(), last, coordinates.end());
+  const double highest = *last;
+  std::vector<core::Vec3> out;
+  out.reserve(kAutomaticSpacingSamples);
+  for (const core::Vec3& p : points)
+    if (along(p) <= highest) out.push_back(p);
+  return out;
+}
+
+}  // namespace convect::streaming

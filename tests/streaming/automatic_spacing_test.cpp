@@ -1,0 +1,121 @@
+// The default thinning (streaming/automatic_spacing.hpp): decided on the first points along the
+// axis, the same in memory as in a stream that reads them ahead, and nothing lost by reading ahead.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <random>
+
+#include "convect/streaming/automatic_spacing.hpp"
+#include "convect/streaming/slice_source.hpp"
+#include "core/io/io_test_support.hpp"
+#include "stream_test_support.hpp"
+
+namespace convect::streaming {
+namespace {
+
+using core::Vec3;
+using test::bounding_box;
+using test::scan_along_x;
+
+std::string write_xyz(const core::test::TempDir& dir, const std::string& name, const std::vector<Vec3>& points) {
+  std::ofstream xyz(dir.file(name));
+  xyz.precision(17);
+  for (const Vec3& p : points) xyz << p.x << ' ' << p.y << ' ' << p.z << '\n';
+  return dir.file(name);
+}
+
+/// Every slice's points and ids, in order.
+struct Sliced {
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> ids;
+};
+Sliced read_all(SliceSource& source) {
+  Sliced out;
+  Slice slice;
+  while (source.next(slice)) {
+    out.points.insert(out.points.end(), slice.points.begin(), slice.points.end());
+    out.ids.insert(out.ids.end(), slice.ids.begin(), slice.ids.end());
+  }
+  return out;
+}
+
+TEST(AutomaticSpacing, FirstPointsAlongTheAxisKeepTheTiesOfTheLast) {
+  // 30 planes x = 0 .. 29 of 1,500 points each: the 20,000th lowest lies on plane 13, whose
+  // points all count (in any order of the input); fewer points than that: all of them.
+  std::vector<Vec3> points;
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int plane = 0; plane < 30; ++plane)
+    for (int k = 0; k < 1500; ++k) points.push_back({double(plane), unit(random), unit(random)});
+  std::shuffle(points.begin(), points.end(), random);
+  const std::vector<Vec3> first = first_along(points, Axis::x);
+  EXPECT_EQ(first.size(), 21000u);
+  EXPECT_TRUE(std::all_of(first.begin(), first.end(), [](const Vec3& p) { return p.x <= 13; }));
+  EXPECT_EQ(first_along(points, Axis::y).size(), kAutomaticSpacingSamples);
+  points.resize(12000);
+  EXPECT_EQ(first_along(points, Axis::x).size(), 12000u);
+}
+
+TEST(AutomaticSpacing, AStreamDecidesAsInMemoryAndLosesNothingReadAhead) {
+  // A triceratops scan of 30,000 points (and the mesh's vertices) with noise of 0.4% of the diagonal (thick at this
+  // density), sorted and given its box (the file read as it is), and shuffled (sorted out of
+  // core): the spacing decided on the first points equals the one decided in memory, and the
+  // slices are those of that spacing given.
+  core::test::TempDir dir;
+  const std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7, 0.004);
+  const AutomaticSpacing in_memory = automatic_spacing(first_along(scan, Axis::x));
+  ASSERT_GT(in_memory.spacing, 0);
+  std::vector<Vec3> shuffled = scan;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
+  for (bool sorted : {true, false}) {
+    SliceSourceOptions o;
+    o.input = write_xyz(dir, sorted ? "sorted.xyz" : "shuffled.xyz", sorted ? scan : shuffled);
+    o.axis = Axis::x;
+    o.slice_points = 700;
+    if (sorted) o.bounds = bounding_box(scan);
+    o.automatic_spacing = true;
+    SliceSource decided(o, {});
+    ASSERT_TRUE(decided.spacing_decision());
+    EXPECT_EQ(decided.spacing_decision()->spacing, in_memory.spacing) << sorted;
+    EXPECT_EQ(decided.min_spacing(), in_memory.spacing);
+    EXPECT_EQ(decided.spacing_decision()->estimate.deviation, in_memory.estimate.deviation);
+    o.automatic_spacing = false;
+    o.min_spacing = in_memory.spacing;
+    SliceSource given(o, {});
+    const Sliced a = read_all(decided), b = read_all(given);
+    EXPECT_EQ(a.points, b.points) << sorted;
+    EXPECT_EQ(a.ids, b.ids) << sorted;
+    EXPECT_EQ(decided.points_dropped(), given.points_dropped());
+    EXPECT_GT(decided.points_dropped(), 3000u);
+    EXPECT_EQ(decided.points_read(), scan.size());
+  }
+}
+
+TEST(AutomaticSpacing, ThinNoiseKeepsEveryPoint) {
+  core::test::TempDir dir;
+  const std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7);
+  SliceSourceOptions o;
+  o.input = write_xyz(dir, "scan.xyz", scan);
+  o.axis = Axis::x;
+  o.slice_points = 700;
+  o.automatic_spacing = true;
+  SliceSource source(o, {});
+  ASSERT_TRUE(source.spacing_decision());
+  EXPECT_EQ(source.min_spacing(), 0);
+  EXPECT_LT(source.spacing_decision()->estimate.deviation, 0.1 * source.spacing_decision()->estimate.spacing);
+  EXPECT_EQ(read_all(source).points, scan);
+  EXPECT_EQ(source.points_dropped(), 0u);
+}
+
+TEST(AutomaticSpacing, ASpacingBothGivenAndAutomaticIsRefused) {
+  core::test::TempDir dir;
+  SliceSourceOptions o;
+  o.input = write_xyz(dir, "scan.xyz", scan_along_x("triceratops.off", 100, 7));
+  o.automatic_spacing = true;
+  o.min_spacing = 0.1;
+  EXPECT_THROW(SliceSource(o, {}), core::InvalidInput);
+}
+
+}  // namespace
+}  // namespace convect::streaming
