@@ -129,6 +129,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, cons
     << "  \"bubble_triangles\": " << s.bubble_triangles << ",\n"
     << "  \"bubble_sides\": " << s.bubble_sides << ",\n"
     << "  \"sheet_fins\": " << s.sheet_fins << ",\n"
+    << "  \"rim_samples\": " << s.rim_samples << ",\n"
     << "  \"hole_fillers\": " << s.hole_fillers << ",\n"
     << "  \"nested_passes\": " << s.nested_passes << ",\n"
     << "  \"tunnel_plugs\": " << s.tunnel_plugs << ",\n"
@@ -179,6 +180,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"bubble_triangles\": " << s.engine.bubble_triangles << ",\n"
     << "  \"bubble_sides\": " << s.engine.bubble_sides << ",\n"
     << "  \"sheet_fins\": " << s.engine.sheet_fins << ",\n"
+    << "  \"rim_samples\": " << s.engine.rim_samples << ",\n"
     << "  \"hole_fillers\": " << s.engine.hole_fillers << ",\n"
     << noise_json("noise", s.engine.noise)
     << "  \"split_vertices\": " << s.split_vertices << ",\n"

@@ -140,6 +140,7 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
     kept(arrival);
   }
   sheet_fins_ += d.fins;
+  rim_samples_ += d.rim_samples;
   bubble_sides_ += d.sides.size();
   hole_fillers_ += d.fillers.size();
   for (const core::IdTriangle& t : d.sheets) {

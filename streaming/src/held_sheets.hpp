@@ -56,6 +56,8 @@ class HeldSheets {
   std::uint64_t bubble_sides() const { return bubble_sides_; }
   /// Kept thin facets dropped as fins (core::drop_sheet_fins), so far.
   std::uint64_t sheet_fins() const { return sheet_fins_; }
+  /// Thin facets kept again for the rim samples they alone hold (core::restore_rim_samples), so far.
+  std::uint64_t rim_samples() const { return rim_samples_; }
   /// Triangles closing small holes of the kept sheets (core/hole_filling.hpp), written so far.
   std::uint64_t hole_fillers() const { return hole_fillers_; }
 
@@ -89,6 +91,7 @@ class HeldSheets {
   std::unordered_map<std::uint64_t, Vertex> vertices_;
   std::uint64_t bubble_sides_ = 0;
   std::uint64_t sheet_fins_ = 0;
+  std::uint64_t rim_samples_ = 0;
   std::uint64_t hole_fillers_ = 0;
 };
 

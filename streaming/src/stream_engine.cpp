@@ -944,6 +944,7 @@ void StreamEngine::State::take_sheets(bool all) {
   stats.bubble_sides = held.bubble_sides();
   stats.hole_fillers = held.hole_fillers();
   stats.sheet_fins = held.sheet_fins();
+  stats.rim_samples = held.rim_samples();
 }
 
 void StreamEngine::State::count_lag(std::uint32_t newest_arrival) {
@@ -1342,6 +1343,7 @@ StreamStats StreamEngine::stats() const {
     out.bubble_sides += n.bubble_sides;
     out.hole_fillers += n.hole_fillers;
     out.sheet_fins += n.sheet_fins;
+    out.rim_samples += n.rim_samples;
     out.thin_kept += n.thin_kept;
     out.nested_passes += n.nested_passes + (s.nested->state_->convection ? 1 : 0);
     out.nested_points += n.nested_points;

@@ -77,6 +77,7 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
       kept = std::move(d.kept);
       stats.thin_kept += static_cast<std::uint64_t>(std::count(kept.begin(), kept.end(), true));
       stats.sheet_fins += d.fins;
+      stats.rim_samples += d.rim_samples;
       stats.bubble_sides += d.sides.size();
       stats.hole_fillers += d.fillers.size();
       sheets = std::move(d.sheets);

@@ -241,4 +241,64 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
   }
 }
 
+std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
+                                const std::vector<IdTriangle>& also,
+                                const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on) {
+  // The facets and `also` joined across their edges: a sample counts as held within its piece
+  // only, as the stream, deciding one piece at a time, sees it.
+  const std::size_t n = thin.size();
+  auto triangle = [&](std::uint32_t i) -> const IdTriangle& { return i < n ? thin[i] : also[i - n]; };
+  UnionFind pieces(n + also.size());
+  {
+    std::unordered_map<std::uint64_t, std::uint32_t> first_on;
+    for (std::uint32_t i = 0; i < n + also.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const auto [e, fresh] = first_on.emplace(edge_key(triangle(i)[k], triangle(i)[(k + 1) % 3]), i);
+        if (!fresh) pieces.join(i, e->second);
+      }
+  }
+  std::unordered_map<std::uint64_t, std::uint32_t> kept_on;  // kept facets and `also` per edge
+  std::unordered_map<std::uint64_t, std::uint32_t> kept_at;  // the same per vertex of each piece
+  auto at = [&](std::uint32_t i, std::uint32_t v) { return std::uint64_t(pieces.root(i)) << 32 | v; };
+  std::vector<std::uint32_t> dropped;
+  auto count = [&](std::uint32_t i) {
+    const IdTriangle& t = triangle(i);
+    for (int k = 0; k < 3; ++k) {
+      ++kept_on[edge_key(t[k], t[(k + 1) % 3])];
+      ++kept_at[at(i, t[k])];
+    }
+  };
+  for (std::uint32_t i = 0; i < n + also.size(); ++i) {
+    if (i >= n || kept[i]) count(i);
+    else dropped.push_back(i);
+  }
+  if (kept_at.empty()) return 0;
+  std::sort(dropped.begin(), dropped.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return sorted_ids(thin[a]) < sorted_ids(thin[b]); });
+  auto on = [&](const auto& map, auto key) {
+    const auto found = map.find(key);
+    return found == map.end() ? 0u : found->second;
+  };
+  // The facet's edge (t[k], t[k + 1]) joins it to the rim and t[k + 2] is a sample it alone holds.
+  auto ear = [&](std::uint32_t i, int k) {
+    const IdTriangle& t = thin[i];
+    const std::uint32_t a = t[k], b = t[(k + 1) % 3], w = t[(k + 2) % 3];
+    return on(kept_on, edge_key(a, b)) == 1 && others_on(a, b) == 0 && on(kept_at, at(i, w)) == 0 &&
+           others_on(b, w) == 0 && others_on(w, a) == 0;
+  };
+  std::size_t restored = 0;
+  for (bool again = true; again;) {
+    again = false;
+    for (std::uint32_t i : dropped) {
+      if (kept[i]) continue;
+      if (!ear(i, 0) && !ear(i, 1) && !ear(i, 2)) continue;
+      kept[i] = true;
+      count(i);
+      ++restored;
+      again = true;
+    }
+  }
+  return restored;
+}
+
 }  // namespace convect::core

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <tuple>
 
 #include "convect/core/convection.hpp"
 #include "convect/core/delaunay_insertion.hpp"
+#include "convect/core/mesh_io.hpp"
 #include "convect/core/mesh_quality.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "convect/core/thin_parts.hpp"
@@ -279,6 +281,108 @@ TEST(ThinParts, AFinOnTheSurfaceCountsItsTriangles) {
   };
   EXPECT_EQ(fins_dropped({{500, 501, 502}}, on_hinge(2)), 1u);
   EXPECT_EQ(fins_dropped({{500, 501, 502}}, on_hinge(1)), 0u);
+}
+
+/// The facets of `extra` (none kept), added to the grid (all kept), that restore_rim_samples keeps again.
+std::vector<core::IdTriangle> rim_restored(const std::vector<core::IdTriangle>& extra,
+                                           const std::vector<core::IdTriangle>& also = {},
+                                           const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others = no_others) {
+  std::vector<core::IdTriangle> thin = grid_sheet();
+  thin.insert(thin.end(), extra.begin(), extra.end());
+  std::vector<bool> kept(thin.size(), false);
+  std::fill(kept.begin(), kept.begin() + 200, true);
+  const std::size_t restored = core::restore_rim_samples(thin, kept, also, others);
+  EXPECT_EQ(std::count(kept.begin(), kept.begin() + 200, false), 0);
+  std::vector<core::IdTriangle> out;
+  for (std::size_t i = 200; i < thin.size(); ++i)
+    if (kept[i]) out.push_back(thin[i]);
+  EXPECT_EQ(out.size(), restored);
+  return out;
+}
+
+TEST(ThinParts, AFacetAloneHoldingARimSampleIsKeptAgain) {
+  const core::IdTriangle ear{grid(1, 0), grid(0, 0), 500};  // on the rim edge (0,0)-(1,0), apex 500
+  EXPECT_EQ(rim_restored({ear}), std::vector<core::IdTriangle>{ear});
+  // A chain: the facet on the ear's edge (1,0)-500 holding sample 3 sorts first, so it is kept in
+  // the sweep after the ear's.
+  const core::IdTriangle next{500, grid(1, 0), 3};
+  EXPECT_EQ(rim_restored({next, ear}), (std::vector<core::IdTriangle>{next, ear}));
+  // Not an ear: on an inner edge of the grid; an apex the grid has; two edges of the rim; an edge
+  // the rest of the result has; an edge or an apex on a triangle kept besides, in its piece.
+  EXPECT_TRUE(rim_restored({{grid(4, 4), grid(5, 4), 500}}).empty());
+  EXPECT_TRUE(rim_restored({{grid(1, 0), grid(0, 0), grid(5, 5)}}).empty());
+  EXPECT_TRUE(rim_restored({{grid(0, 0), grid(1, 0), grid(2, 0)}}).empty());
+  auto on_rim_edge = [](std::uint32_t a, std::uint32_t b) {
+    return std::minmax(a, b) == std::minmax(grid(0, 0), grid(1, 0)) ? 1u : 0u;
+  };
+  EXPECT_TRUE(rim_restored({ear}, {}, on_rim_edge).empty());
+  EXPECT_TRUE(rim_restored({ear}, {{grid(0, 0), grid(1, 0), 700}}).empty());
+  EXPECT_TRUE(rim_restored({ear}, {{grid(0, 0), 500, 900}}).empty());
+  // A triangle meeting the ear at its apex alone is another piece's: the sample is the ear's.
+  EXPECT_EQ(rim_restored({ear}, {{500, 900, 901}}), std::vector<core::IdTriangle>{ear});
+  // Of two facets for one sample, the first by sorted ids.
+  const core::IdTriangle other{grid(2, 0), grid(1, 0), 500};
+  EXPECT_EQ(rim_restored({other, ear}), std::vector<core::IdTriangle>{ear});
+}
+
+TEST(ThinParts, RimSamplesComeBackWhateverTheFacetOrder) {
+  // The grid's four rims with an ear on every edge, and a second facet on each ear's apex: the
+  // same facets kept again under shuffles, rotations and flips of the input.
+  std::vector<core::IdTriangle> extra;
+  std::uint32_t apex = 1000;
+  for (std::uint32_t k = 0; k < 10; ++k) {
+    for (const auto& [a, b] : {std::pair{grid(k, 0), grid(k + 1, 0)}, std::pair{grid(10, k), grid(10, k + 1)},
+                               std::pair{grid(k + 1, 10), grid(k, 10)}, std::pair{grid(0, k + 1), grid(0, k)}}) {
+      extra.push_back({b, a, apex});
+      extra.push_back({a, apex, apex + 1});  // holds apex + 1 once the ear is back
+      apex += 2;
+    }
+  }
+  const std::vector<core::IdTriangle> expected = rim_restored(extra);
+  EXPECT_EQ(expected.size(), 80u);
+  std::mt19937 random(11);
+  for (int round = 0; round < 5; ++round) {
+    std::vector<core::IdTriangle> shuffled = extra;
+    std::shuffle(shuffled.begin(), shuffled.end(), random);
+    for (core::IdTriangle& t : shuffled) {
+      std::rotate(t.begin(), t.begin() + random() % 3, t.end());
+      if (random() % 2) std::swap(t[0], t[1]);
+    }
+    std::vector<core::IdTriangle> got = rim_restored(shuffled);
+    for (core::IdTriangle& t : got) t = core::sorted_ids(t);
+    std::vector<core::IdTriangle> want = expected;
+    for (core::IdTriangle& t : want) t = core::sorted_ids(t);
+    std::sort(got.begin(), got.end());
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(got, want);
+  }
+}
+
+TEST(ThinParts, EverySampleOfAnOpenScanIsOnItsSurface) {
+  // A 20k scan of the shark (open, no noise): the convection on thin parts opened facets at the
+  // sheet's rim that alone held 13 of its samples, kept again now. With --open every sample is a
+  // vertex of the output; by default all but those of the fins dropped (here one, at a rim
+  // corner: a lone triangle on an edge of three); the output stays manifold.
+  const core::Mesh shark = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/mech-holes-shark.off");
+  const std::vector<Vec3> points = core::sample_surface(shark, 20000, 1);
+  for (core::ThinParts thin : {core::ThinParts::convect, core::ThinParts::automatic}) {
+    core::ReconstructionOptions o;
+    o.thin_parts = thin;
+    const core::Reconstruction r = core::reconstruct(points, o);
+    EXPECT_GT(r.stats.rim_samples, 0u);
+    std::vector<Vec3> vertices = r.mesh.vertices;
+    auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
+    std::sort(vertices.begin(), vertices.end(), less);
+    std::size_t missing = 0;
+    for (const Vec3& p : points) missing += !std::binary_search(vertices.begin(), vertices.end(), p, less);
+    EXPECT_LE(missing, r.stats.sheet_fins);
+    if (thin == core::ThinParts::convect) {
+      EXPECT_EQ(missing, 0u);
+    }
+    const core::MeshQuality q = core::evaluate_mesh(r.mesh);
+    EXPECT_EQ(q.non_manifold_edges, 0u);
+    EXPECT_EQ(q.non_manifold_vertices, 0u);
+  }
 }
 
 TEST(ThinParts, ANoisyClosedSurfaceLosesItsSliversByDefault) {

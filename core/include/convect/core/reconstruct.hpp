@@ -85,6 +85,7 @@ struct ReconstructionStats {
   std::uint64_t bubble_triangles = 0;  // facets of bubbles (surface mode), dropped but bubble_sides
   std::uint64_t bubble_sides = 0;      // of them, written where they fill a kept sheet's hole
   std::uint64_t sheet_fins = 0;        // kept thin facets dropped as fins of a sheet (drop_sheet_fins)
+  std::uint64_t rim_samples = 0;       // thin facets kept again for a rim sample (restore_rim_samples)
   std::uint64_t hole_fillers = 0;      // triangles closing small holes of kept sheets (fill_holes)
   NoiseEstimate noise;                 // the noise against the sample spacing (noise_estimate.hpp)
   std::uint64_t thin_kept = 0;         // thin facets kept by the convection on thin parts

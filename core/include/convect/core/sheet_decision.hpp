@@ -17,13 +17,15 @@ struct SheetDecision {
   std::vector<std::uint32_t> sides;    // the bubble facets written into the sheets
   std::vector<IdTriangle> fillers;     // the triangles closing their small holes
   std::size_t fins = 0;                // thin facets dropped as fins of a sheet
+  std::size_t rim_samples = 0;         // thin facets kept again for the rim samples they alone hold
   std::vector<IdTriangle> sheets;      // the kept facets, sides and fillers, oriented
 };
 
 /// The convection on thin parts from the thin facets' free edges (surviving_thin_facets), the
 /// sheets of at least `min_sheet` facets (keep_large_sheets) without their fins
 /// (drop_sheet_fins), the bubble sides that fill their holes (bubble_sides), their holes of at
-/// most `fill_holes` edges closed (hole_fillers), all oriented (orient_sheets). `surface_on(a,
+/// most `fill_holes` edges closed (hole_fillers), the facets that alone hold a sample at the rim
+/// left (restore_rim_samples), all oriented (orient_sheets). `surface_on(a,
 /// b)` counts the result's other triangles on an edge of a thin facet or a bubble.
 SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& bubbles,
                             const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,

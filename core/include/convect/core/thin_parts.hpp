@@ -116,6 +116,20 @@ std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<boo
                             const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
                             std::size_t min_triangles);
 
+/// Rim samples (issue 3: holes at a sheet's boundary): the convection on thin parts opens a thin
+/// facet whose third vertex lies inside the circle on its free edge, and at a kept sheet's rim
+/// that can leave a sample on no triangle at all (the 100k shark scan: 41 samples, and its worst
+/// distance from the reference to the output at such a rim corner). With `also` the triangles
+/// kept besides (bubble sides, hole fillers): a facet not kept whose edge (a, b) is a free edge of
+/// those and the kept facets (one of them on it and no other triangle of the result,
+/// `others_on`), and whose third vertex lies on none of them in its piece (the facets and `also`
+/// joined across edges: the stream decides one piece at a time) and on no other triangle along
+/// its two other edges, is kept again; in sweeps over the facets in the order of their sorted ids,
+/// until none is. Returns how many facets.
+std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
+                                const std::vector<IdTriangle>& also,
+                                const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on);
+
 /// Sorts `sheets` by their sorted vertex ids and orients them consistently: across every edge
 /// exactly two of them share, the two traverse it in opposite directions where the sheet allows
 /// (a Moebius band does not). Each connected sheet takes the orientation of its first facet in
