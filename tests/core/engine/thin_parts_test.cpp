@@ -303,8 +303,8 @@ std::vector<core::IdTriangle> rim_restored(const std::vector<core::IdTriangle>& 
 TEST(ThinParts, AFacetAloneHoldingARimSampleIsKeptAgain) {
   const core::IdTriangle ear{grid(1, 0), grid(0, 0), 500};  // on the rim edge (0,0)-(1,0), apex 500
   EXPECT_EQ(rim_restored({ear}), std::vector<core::IdTriangle>{ear});
-  // A chain: the facet on the ear's edge (1,0)-500 holding sample 3 sorts first, so it is kept in
-  // the sweep after the ear's.
+  // A chain: the facet on the ear's edge (1,0)-500 holding sample 3 sorts first, and is kept
+  // once the ear is.
   const core::IdTriangle next{500, grid(1, 0), 3};
   EXPECT_EQ(rim_restored({next, ear}), (std::vector<core::IdTriangle>{next, ear}));
   // Not an ear: on an inner edge of the grid; an apex the grid has; two edges of the rim; an edge

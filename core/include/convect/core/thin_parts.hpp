@@ -124,8 +124,8 @@ std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<boo
 /// those and the kept facets (one of them on it and no other triangle of the result,
 /// `others_on`), and whose third vertex lies on none of them in its piece (the facets and `also`
 /// joined across edges: the stream decides one piece at a time) and on no other triangle along
-/// its two other edges, is kept again; in sweeps over the facets in the order of their sorted ids,
-/// until none is. Returns how many facets.
+/// its two other edges, is kept again: one at a time, the first by sorted ids of those that
+/// qualify, until none does. Returns how many facets.
 std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
                                 const std::vector<IdTriangle>& also,
                                 const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on);
