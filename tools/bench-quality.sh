@@ -5,8 +5,8 @@
 # 0.2% of the diagonal), measured against the mesh turned by the same rotation; and the shared
 # point sets as they are, measured against their own points. Prints one markdown row per input
 # and method: convect-eval's figures, total time and peak RSS from the tool's --stats file, and
-# for convect its Delaunay time and total / Delaunay. The open model (mech-holes-shark) runs with
-# `convect --open`, the closed ones with the defaults.
+# for convect its Delaunay time and total / Delaunay. Every model runs with the defaults (until
+# the nineteenth session the open one, mech-holes-shark, ran with `--open`).
 #
 #   tools/bench-quality.sh [POINTS...]     (default 100000)
 #
@@ -61,8 +61,7 @@ echo "| input | points | noise | method | triangles | boundary edges | non-manif
   "components | Euler | out->ref mean / max | ref->out mean / max | total s | Delaunay s | peak RSS MB |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for model in triceratops knot2 mech-holes-shark; do
-  flags=""
-  [ "$model" = mech-holes-shark ] && flags="--open"  # a surface with boundaries (304 boundary edges)
+  flags=""  # the default tells the open model (mech-holes-shark, 304 boundary edges) by its sheet
   for n in "${points[@]}"; do
     for noise in 0 0.0005 0.002; do
       "$bin/convect-sample" "$datasets/$model.off" "$work/scan.ply" --points "$n" --noise "$noise" --rotate \
