@@ -70,6 +70,18 @@ SurfaceOnEdges surface_on_edges(const std::vector<IdTriangle>& facets, const std
   return out;
 }
 
+TriangleEdges::TriangleEdges(const std::vector<IdTriangle>& triangles)
+    : index(3 * triangles.size()), edge_of(3 * triangles.size()) {
+  for (std::uint32_t i = 0; i < triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) edge_of[3 * i + k] = index.insert(edge_key(triangles[i][k], triangles[i][(k + 1) % 3]));
+  start.assign(index.size() + 1, 0);
+  for (std::uint32_t e : edge_of) ++start[e + 1];
+  for (std::size_t e = 0; e < index.size(); ++e) start[e + 1] += start[e];
+  on.resize(start.back());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::uint32_t u = 0; u < edge_of.size(); ++u) on[fill[edge_of[u]]++] = u / 3;
+}
+
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
                                         const std::function<Vec3(std::uint32_t)>& position) {
   const SurfaceOnEdges on_thin_edges = surface_on_edges(thin, surface);
@@ -82,19 +94,15 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
                                         const std::function<Vec3(std::uint32_t)>& position) {
   // The edges of the thin facets, numbered; for each, how many facets are left on it, and which
   // thin ones (a list per edge, in one array).
-  EdgeIndex index(3 * thin.size());
-  std::vector<std::uint32_t> edge_of(3 * thin.size());  // facet i's edge k: edge_of[3i + k]
-  for (std::uint32_t i = 0; i < thin.size(); ++i)
-    for (int k = 0; k < 3; ++k) edge_of[3 * i + k] = index.insert(edge_key(thin[i][k], thin[i][(k + 1) % 3]));
-  const std::size_t n = index.size();
-  std::vector<std::uint32_t> left(n, 0), start(n + 1, 0);
-  for (std::uint32_t e : edge_of) ++start[e + 1];
-  for (std::size_t e = 0; e < n; ++e) start[e + 1] += start[e];
-  std::vector<std::uint32_t> on(start[n]), fill(start.begin(), start.end() - 1);
-  for (std::uint32_t u = 0; u < edge_of.size(); ++u) on[fill[edge_of[u]]++] = u / 3;
+  const TriangleEdges edges(thin);
+  const std::vector<std::uint32_t>& edge_of = edges.edge_of;
+  const std::vector<std::uint32_t>& start = edges.start;
+  const std::vector<std::uint32_t>& on = edges.on;
+  const std::size_t n = edges.size();
+  std::vector<std::uint32_t> left(n, 0);
   for (std::uint32_t e = 0; e < n; ++e) {
-    const std::uint64_t key = index.key(e);
-    left[e] = start[e + 1] - start[e] + surface_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
+    const std::uint64_t key = edges.index.key(e);
+    left[e] = edges.count(e) + surface_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
   }
   std::vector<bool> kept(thin.size(), true);
   auto corners = [&](std::uint32_t i) {
@@ -124,85 +132,110 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
 
 void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles) {
   if (min_triangles <= 1) return;
+  const TriangleEdges edges(thin);
   UnionFind sheets(thin.size());
-  auto find = [&](std::uint32_t i) { return sheets.root(i); };
-  std::unordered_map<std::uint64_t, std::uint32_t> first_on;
+  std::vector<std::uint32_t> first_on(edges.size(), EdgeIndex::kNone);  // by edge: its first kept facet
   for (std::uint32_t i = 0; i < thin.size(); ++i)
     for (int k = 0; k < 3 && kept[i]; ++k) {
-      const auto [e, fresh] = first_on.emplace(edge_key(thin[i][k], thin[i][(k + 1) % 3]), i);
-      if (!fresh) sheets.join(i, e->second);
+      std::uint32_t& first = first_on[edges.edge_of[3 * i + k]];
+      if (first == EdgeIndex::kNone) {
+        first = i;
+      } else {
+        sheets.join(i, first);
+      }
     }
   std::vector<std::size_t> size(thin.size(), 0);
-  for (std::uint32_t i = 0; i < thin.size(); ++i) size[find(i)] += kept[i];
-  for (std::uint32_t i = 0; i < thin.size(); ++i) kept[i] = kept[i] && size[find(i)] >= min_triangles;
+  for (std::uint32_t i = 0; i < thin.size(); ++i) size[sheets.root(i)] += kept[i];
+  for (std::uint32_t i = 0; i < thin.size(); ++i) kept[i] = kept[i] && size[sheets.root(i)] >= min_triangles;
 }
 
 std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
                             const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
                             std::size_t min_triangles) {
   if (min_triangles <= 1) return 0;
-  struct Uses {
-    std::uint32_t first, count;
-  };
-  std::unordered_map<std::uint64_t, Uses> uses;  // by the kept facets
+  const TriangleEdges edges(thin);
+  const std::vector<std::uint32_t>& edge_of = edges.edge_of;
+  // By edge: the kept facets on it, the first of them, and the other triangles of the result.
+  std::vector<std::uint32_t> uses(edges.size(), 0), first(edges.size(), EdgeIndex::kNone), others(edges.size(), 0);
   for (std::uint32_t i = 0; i < thin.size(); ++i)
-    for (int k = 0; k < 3 && kept[i]; ++k) ++uses.emplace(edge_key(thin[i][k], thin[i][(k + 1) % 3]), Uses{i, 0}).first->second.count;
-  auto others = [&](std::uint64_t key) { return others_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)); };
+    for (int k = 0; k < 3 && kept[i]; ++k) {
+      const std::uint32_t e = edge_of[3 * i + k];
+      if (uses[e]++ == 0) {
+        first[e] = i;
+        const std::uint64_t key = edges.index.key(e);
+        others[e] = others_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
+      }
+    }
   UnionFind pieces(thin.size());
   for (std::uint32_t i = 0; i < thin.size(); ++i)
     for (int k = 0; k < 3 && kept[i]; ++k) {
-      const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
-      const Uses& u = uses.at(key);
-      if (u.count == 2 && u.first != i && others(key) == 0) pieces.join(i, u.first);
+      const std::uint32_t e = edge_of[3 * i + k];
+      if (uses[e] == 2 && first[e] != i && others[e] == 0) pieces.join(i, first[e]);
     }
   // An edge along which a piece meets the rest: neither free nor joining two of its facets.
-  auto meeting = [&](std::uint32_t i, std::uint64_t key) {
-    const Uses& u = uses.at(key);
-    return others(key) != 0 || u.count > 2 || (u.count == 2 && pieces.root(u.first) != pieces.root(i));
+  auto meeting = [&](std::uint32_t i, std::uint32_t e) {
+    return others[e] != 0 || uses[e] > 2 || (uses[e] == 2 && pieces.root(first[e]) != pieces.root(i));
   };
-  std::unordered_map<std::uint32_t, std::size_t> size;
-  std::unordered_map<std::uint32_t, bool> meets;
+  std::vector<std::uint32_t> size(thin.size(), 0);
+  std::vector<bool> meets(thin.size(), false);
   for (std::uint32_t i = 0; i < thin.size(); ++i) {
     if (!kept[i]) continue;
     const std::uint32_t r = pieces.root(i);
     ++size[r];
-    for (int k = 0; k < 3; ++k) meets[r] = meets[r] || meeting(i, edge_key(thin[i][k], thin[i][(k + 1) % 3]));
+    for (int k = 0; k < 3; ++k) meets[r] = meets[r] || meeting(i, edge_of[3 * i + k]);
   }
-  auto candidate = [&](std::uint32_t i) {
-    const std::uint32_t r = pieces.root(i);
-    return kept[i] && size.at(r) < min_triangles && meets.at(r);
-  };
   // The candidates one at a time, in the order of their least facet by sorted ids (an order of
   // the facets alone, so that the stream, which decides sheets apart, drops the same): one goes
   // when every edge it meets the rest along keeps two triangles or more without it and the
   // candidates gone before (of two standing for one another on an edge, the first goes).
-  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> members;
-  for (std::uint32_t i = 0; i < thin.size(); ++i)
-    if (candidate(i)) members[pieces.root(i)].push_back(i);
-  std::vector<std::pair<IdTriangle, std::uint32_t>> order;  // least facet, root
-  for (const auto& [r, facets] : members) {
-    IdTriangle least = sorted_ids(thin[facets[0]]);
-    for (std::uint32_t i : facets) least = std::min(least, sorted_ids(thin[i]));
-    order.emplace_back(least, r);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> members;  // root, facet
+  for (std::uint32_t i = 0; i < thin.size(); ++i) {
+    if (!kept[i]) continue;
+    const std::uint32_t r = pieces.root(i);
+    if (size[r] < min_triangles && meets[r]) members.emplace_back(r, i);
+  }
+  std::sort(members.begin(), members.end());
+  struct Piece {
+    IdTriangle least;
+    std::size_t begin, end;  // its facets in `members`
+    bool operator<(const Piece& o) const { return least < o.least; }
+  };
+  std::vector<Piece> order;
+  for (std::size_t b = 0; b < members.size();) {
+    std::size_t e = b;
+    IdTriangle least = sorted_ids(thin[members[b].second]);
+    for (; e < members.size() && members[e].first == members[b].first; ++e) least = std::min(least, sorted_ids(thin[members[e].second]));
+    order.push_back({least, b, e});
+    b = e;
   }
   std::sort(order.begin(), order.end());
-  std::unordered_map<std::uint64_t, std::uint32_t> gone;  // triangles dropped on an edge so far
+  std::vector<std::uint32_t> gone(edges.size(), 0);  // triangles dropped on an edge so far
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> on;  // the piece's facets on its meeting edges
   std::size_t dropped = 0;
-  for (const auto& [least, r] : order) {
-    std::unordered_map<std::uint64_t, std::uint32_t> on;  // the piece's facets on its meeting edges
-    for (std::uint32_t i : members.at(r))
-      for (int k = 0; k < 3; ++k) {
-        const std::uint64_t key = edge_key(thin[i][k], thin[i][(k + 1) % 3]);
-        if (meeting(i, key)) ++on[key];
+  for (const Piece& p : order) {
+    on.clear();
+    for (std::size_t m = p.begin; m < p.end; ++m) {
+      const std::uint32_t i = members[m].second;
+      for (int k = 0; k < 3; ++k)
+        if (meeting(i, edge_of[3 * i + k])) on.emplace_back(edge_of[3 * i + k], 1);
+    }
+    std::sort(on.begin(), on.end());
+    std::size_t distinct = 0;
+    for (std::size_t u = 0; u < on.size(); ++u) {
+      if (distinct > 0 && on[distinct - 1].first == on[u].first) {
+        ++on[distinct - 1].second;
+      } else {
+        on[distinct++] = on[u];
       }
+    }
+    on.resize(distinct);
     const bool goes = std::all_of(on.begin(), on.end(), [&](const auto& e) {
-      const auto before = gone.find(e.first);
-      return uses.at(e.first).count + others(e.first) >= e.second + (before == gone.end() ? 0 : before->second) + 2;
+      return uses[e.first] + others[e.first] >= e.second + gone[e.first] + 2;
     });
     if (!goes) continue;
-    for (const auto& [key, count] : on) gone[key] += count;
-    for (std::uint32_t i : members.at(r)) kept[i] = false;
-    dropped += members.at(r).size();
+    for (const auto& [e, count] : on) gone[e] += count;
+    for (std::size_t m = p.begin; m < p.end; ++m) kept[members[m].second] = false;
+    dropped += p.end - p.begin;
   }
   return dropped;
 }
@@ -211,11 +244,14 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
   // In the order of sorted vertex ids, whatever order, rotation and orientation the facets come
   // in, so that the result depends on the facets' vertices only (the streaming engine gathers
   // them in another order, and in the bounded regime from cells with scaffolding behind them).
-  std::sort(sheets.begin(), sheets.end(), [&](const IdTriangle& a, const IdTriangle& b) { return sorted_ids(a) < sorted_ids(b); });
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
-  edges.reserve(3 * sheets.size());
-  for (std::uint32_t i = 0; i < sheets.size(); ++i)
-    for (int k = 0; k < 3; ++k) edges[edge_key(sheets[i][k], sheets[i][(k + 1) % 3])].push_back(i);
+  {
+    std::vector<std::pair<IdTriangle, IdTriangle>> by_ids;
+    by_ids.reserve(sheets.size());
+    for (const IdTriangle& t : sheets) by_ids.emplace_back(sorted_ids(t), t);
+    std::sort(by_ids.begin(), by_ids.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t i = 0; i < sheets.size(); ++i) sheets[i] = by_ids[i].second;
+  }
+  const TriangleEdges edges(sheets);
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t root = 0; root < sheets.size(); ++root) {
@@ -226,9 +262,12 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const IdTriangle t = sheets[queue[q]];
       for (int k = 0; k < 3; ++k) {
-        const std::vector<std::uint32_t>& on = edges.at(edge_key(t[k], t[(k + 1) % 3]));
-        if (on.size() != 2) continue;
-        const std::uint32_t n = on[0] == queue[q] ? on[1] : on[0];
+        // The edge of t's k-th side: t was rotated, so find the side by its key.
+        const std::uint64_t key = edge_key(t[k], t[(k + 1) % 3]);
+        std::uint32_t e = edges.edge_of[3 * queue[q]];
+        for (int m = 1; m < 3 && edges.index.key(e) != key; ++m) e = edges.edge_of[3 * queue[q] + m];
+        if (edges.count(e) != 2) continue;
+        const std::uint32_t n = edges.on[edges.start[e]] == queue[q] ? edges.on[edges.start[e] + 1] : edges.on[edges.start[e]];
         if (done[n]) continue;
         done[n] = true;
         // t traverses (t[k], t[k+1]); its neighbour must traverse it backward. Rotated to start

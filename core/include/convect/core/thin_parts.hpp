@@ -69,6 +69,17 @@ class EdgeIndex {
   std::vector<std::uint64_t> keys_;  // by number
 };
 
+/// The edges of some triangles, numbered, and the triangles on each (in increasing order).
+struct TriangleEdges {
+  explicit TriangleEdges(const std::vector<IdTriangle>& triangles);
+  EdgeIndex index;
+  std::vector<std::uint32_t> edge_of;  // triangle i's edge (t[k], t[k + 1]): edge_of[3i + k]
+  std::vector<std::uint32_t> start;    // the triangles on edge e: on[start[e]] .. on[start[e + 1] - 1]
+  std::vector<std::uint32_t> on;
+  std::size_t size() const { return index.size(); }
+  std::uint32_t count(std::uint32_t e) const { return start[e + 1] - start[e]; }
+};
+
 /// How many triangles of a surface have each edge of some facets (surface_on_edges).
 struct SurfaceOnEdges {
   EdgeIndex edges;
