@@ -59,23 +59,27 @@ std::vector<IdTriangle> triangulate(const std::vector<std::uint32_t>& loop,
   return out;
 }
 
-/// Each edge's sheet triangles (the first two met) and their count.
+/// Each edge's sheet triangles (the first two, by index) and their count.
 struct OnEdge {
   std::uint32_t first, second, count;
 };
+OnEdge on_edge_of(const TriangleEdges& edges, std::uint32_t e) {
+  const std::uint32_t count = edges.count(e), first = edges.on[edges.start[e]];
+  return {first, count > 1 ? edges.on[edges.start[e] + 1] : first, count};
+}
 
 /// Whether each sheet triangle is to be read reversed, so that triangles across an edge of two
 /// go through it in opposite directions: breadth first from each component's triangle of least
 /// sorted ids, across its edges in sorted order, so that where a component is not orientable the
 /// edges left inconsistent depend on neither the order nor the rotation of `sheets`.
-std::vector<bool> orientation(const std::vector<IdTriangle>& sheets,
-                              const std::unordered_map<std::uint64_t, OnEdge>& on_edge) {
-  std::vector<std::uint32_t> order(sheets.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t i, std::uint32_t j) { return sorted_ids(sheets[i]) < sorted_ids(sheets[j]); });
+std::vector<bool> orientation(const std::vector<IdTriangle>& sheets, const TriangleEdges& edges) {
+  std::vector<std::pair<IdTriangle, std::uint32_t>> order;
+  order.reserve(sheets.size());
+  for (std::uint32_t i = 0; i < sheets.size(); ++i) order.emplace_back(sorted_ids(sheets[i]), i);
+  std::sort(order.begin(), order.end());
   std::vector<bool> flipped(sheets.size(), false), seen(sheets.size(), false);
   std::vector<std::uint32_t> queue;
-  for (std::uint32_t start : order) {
+  for (const auto& [ids, start] : order) {
     if (seen[start]) continue;
     seen[start] = true;
     queue.assign(1, start);
@@ -83,7 +87,7 @@ std::vector<bool> orientation(const std::vector<IdTriangle>& sheets,
       const std::uint32_t t = queue[q];
       const IdTriangle s = sorted_ids(sheets[t]);
       for (const auto& [a, b] : {std::pair{s[0], s[1]}, std::pair{s[0], s[2]}, std::pair{s[1], s[2]}}) {
-        const OnEdge& e = on_edge.at(edge_key(a, b));
+        const OnEdge e = on_edge_of(edges, edges.index.find(edge_key(a, b)));
         const std::uint32_t u = e.first == t ? e.second : e.first;
         if (e.count != 2 || seen[u]) continue;
         // u is read reversed when it goes through the edge as t is read.
@@ -108,17 +112,19 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   // stays inside one component (a vertex two of them share counts apart in each), so that the
   // streaming engine, which decides components apart, finds the same holes.
   UnionFind components(sheets.size());
-  std::unordered_map<std::uint64_t, OnEdge> on_edge;
+  const TriangleEdges edges(sheets);
   for (std::uint32_t i = 0; i < sheets.size(); ++i)
     for (int k = 0; k < 3; ++k) {
-      const auto [at, fresh] = on_edge.emplace(edge_key(sheets[i][k], sheets[i][(k + 1) % 3]), OnEdge{i, i, 0});
-      if (!fresh) components.join(i, at->second.first);
-      if (at->second.count++ == 1) at->second.second = i;
+      const std::uint32_t first = edges.on[edges.start[edges.edge_of[3 * i + k]]];
+      if (first != i) components.join(i, first);
     }
+  auto on_edge = [&](std::uint32_t a, std::uint32_t b) { return on_edge_of(edges, edges.index.find(edge_key(a, b))); };
   auto root = [&](std::uint32_t i) { return components.root(i); };
   using Corner = std::pair<std::uint32_t, std::uint32_t>;  // component, vertex
   std::map<Corner, std::vector<std::uint32_t>> free_at;    // the other ends of its free edges
-  for (const auto& [key, e] : on_edge) {
+  for (std::uint32_t n = 0; n < edges.size(); ++n) {
+    const std::uint64_t key = edges.index.key(n);
+    const OnEdge e = on_edge_of(edges, n);
     const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
     if (e.count != 1 || others_on(a, b) != 0) continue;
     const std::uint32_t c = root(e.first);
@@ -126,7 +132,7 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
     free_at[{c, b}].push_back(a);
   }
   for (auto& [corner, ends] : free_at) std::sort(ends.begin(), ends.end());
-  const std::vector<bool> flipped = orientation(sheets, on_edge);
+  const std::vector<bool> flipped = orientation(sheets, edges);
 
   // How the free edges at a vertex continue one another along a hole. Where a vertex is on two,
   // they join. Where two holes (or a hole and the rim) touch at a vertex, the sheet triangles
@@ -139,17 +145,17 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
     return tri[0] != v && tri[0] != a ? tri[0] : tri[1] != v && tri[1] != a ? tri[1] : tri[2];
   };
   auto fan_end = [&](std::uint32_t v, std::uint32_t a) {  // across the fan at v from free edge (v, a)
-    std::uint32_t t = on_edge.at(edge_key(v, a)).first, from = a;
+    std::uint32_t t = on_edge(v, a).first, from = a;
     for (;;) {
       const std::uint32_t b = third(t, v, from);
-      const OnEdge& e = on_edge.at(edge_key(v, b));
+      const OnEdge e = on_edge(v, b);
       if (e.count != 2) return e.count == 1 && others_on(v, b) == 0 ? b : kNoVertex;
       t = e.first == t ? e.second : e.first;
       from = b;
     }
   };
   auto into = [&](std::uint32_t v, std::uint32_t a) {  // whether free edge (v, a) goes a -> v
-    const std::uint32_t t = on_edge.at(edge_key(v, a)).first;
+    const std::uint32_t t = on_edge(v, a).first;
     return traverses(sheets[t], a, v) != flipped[t];
   };
   std::map<std::pair<Corner, std::uint32_t>, std::uint32_t> onward;  // (corner, end) -> next end
@@ -228,8 +234,8 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   for (const Piece& p : pieces) {
     if (!p.hole || p.edges > max_edges || p.edges >= longest.at(p.component)) continue;
     auto is_edge = [&](std::uint32_t a, std::uint32_t b) {
-      const auto t = on_edge.find(edge_key(a, b));
-      return (t != on_edge.end() && root(t->second.first) == p.component) || filled_edges.count(edge_key(a, b)) != 0;
+      const std::uint32_t e = edges.index.find(edge_key(a, b));
+      return (e != EdgeIndex::kNone && root(edges.on[edges.start[e]]) == p.component) || filled_edges.count(edge_key(a, b)) != 0;
     };
     const std::vector<IdTriangle> fill = triangulate(p.cycle, is_edge, position);
     for (const IdTriangle& t : fill)
