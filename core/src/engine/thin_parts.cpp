@@ -71,7 +71,7 @@ SurfaceOnEdges surface_on_edges(const std::vector<IdTriangle>& facets, const std
 }
 
 TriangleEdges::TriangleEdges(const std::vector<IdTriangle>& triangles)
-    : index(3 * triangles.size()), edge_of(3 * triangles.size()) {
+    : index(3 * triangles.size() / 2 + 16), edge_of(3 * triangles.size()) {  // about 1.5 edges per triangle
   for (std::uint32_t i = 0; i < triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) edge_of[3 * i + k] = index.insert(edge_key(triangles[i][k], triangles[i][(k + 1) % 3]));
   start.assign(index.size() + 1, 0);
@@ -289,7 +289,7 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
   if (std::none_of(kept.begin(), kept.end(), [](bool k) { return k; }) && also.empty()) return 0;
   // The edges, numbered, and the pieces: the facets and `also` joined across their edges. A sample
   // counts as held within its piece only, as the stream, deciding one piece at a time, sees it.
-  EdgeIndex edges(3 * std::size_t{all});
+  EdgeIndex edges(3 * std::size_t{all} / 2 + 16);  // a sheet has about 1.5 edges per triangle (it grows if not)
   std::vector<std::uint32_t> edge_of(3 * std::size_t{all});  // triangle i's edge k: edge_of[3i + k]
   std::vector<std::uint32_t> first;                          // by edge: its first triangle
   UnionFind pieces(all);
@@ -304,7 +304,7 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
       }
     }
   // A vertex of a piece, numbered (the key of the pair, offset so that it is never 0).
-  EdgeIndex piece_vertices(3 * std::size_t{all});
+  EdgeIndex piece_vertices(std::size_t{all} / 2 + 16);  // and half a vertex
   std::vector<std::uint32_t> vertex_of(3 * std::size_t{all});
   for (std::uint32_t i = 0; i < all; ++i)
     for (int k = 0; k < 3; ++k)
