@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <queue>
-#include <unordered_map>
 
 #include "convect/core/delaunay.hpp"
 #include "convect/core/union_find.hpp"
@@ -284,37 +283,31 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
 std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
                                 const std::vector<IdTriangle>& also,
                                 const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on) {
-  const std::uint32_t n = static_cast<std::uint32_t>(thin.size()), all = n + static_cast<std::uint32_t>(also.size());
-  auto triangle = [&](std::uint32_t i) -> const IdTriangle& { return i < n ? thin[i] : also[i - n]; };
   if (std::none_of(kept.begin(), kept.end(), [](bool k) { return k; }) && also.empty()) return 0;
-  // The edges, numbered, and the pieces: the facets and `also` joined across their edges. A sample
-  // counts as held within its piece only, as the stream, deciding one piece at a time, sees it.
-  EdgeIndex edges(3 * std::size_t{all} / 2 + 16);  // a sheet has about 1.5 edges per triangle (it grows if not)
-  std::vector<std::uint32_t> edge_of(3 * std::size_t{all});  // triangle i's edge k: edge_of[3i + k]
-  std::vector<std::uint32_t> first;                          // by edge: its first triangle
-  UnionFind pieces(all);
-  for (std::uint32_t i = 0; i < all; ++i)
+  const std::uint32_t n = static_cast<std::uint32_t>(thin.size());
+  std::vector<IdTriangle> all(thin);  // the facets, then `also`
+  all.insert(all.end(), also.begin(), also.end());
+  // The edges and the pieces: the facets and `also` joined across their edges. A sample counts as
+  // held within its piece only, as the stream, deciding one piece at a time, sees it.
+  const TriangleEdges edges(all);
+  UnionFind pieces(all.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i)
     for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = edges.insert(edge_key(triangle(i)[k], triangle(i)[(k + 1) % 3]));
-      edge_of[3 * i + k] = e;
-      if (e == first.size()) {
-        first.push_back(i);
-      } else {
-        pieces.join(i, first[e]);
-      }
+      const std::uint32_t first = edges.on[edges.start[edges.edge_of[3 * i + k]]];
+      if (first != i) pieces.join(i, first);
     }
   // A vertex of a piece, numbered (the key of the pair, offset so that it is never 0).
-  EdgeIndex piece_vertices(std::size_t{all} / 2 + 16);  // and half a vertex
-  std::vector<std::uint32_t> vertex_of(3 * std::size_t{all});
-  for (std::uint32_t i = 0; i < all; ++i)
+  EdgeIndex piece_vertices(all.size() / 2 + 16);  // about half a vertex per triangle (it grows if not)
+  std::vector<std::uint32_t> vertex_of(3 * all.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i)
     for (int k = 0; k < 3; ++k)
-      vertex_of[3 * i + k] = piece_vertices.insert((std::uint64_t(pieces.root(i)) + 1) << 32 | triangle(i)[k]);
+      vertex_of[3 * i + k] = piece_vertices.insert((std::uint64_t(pieces.root(i)) + 1) << 32 | all[i][k]);
   std::vector<std::uint32_t> kept_on(edges.size(), 0), kept_at(piece_vertices.size(), 0);  // kept and `also`
   auto count = [&](std::uint32_t i) {
-    for (int k = 0; k < 3; ++k) ++kept_on[edge_of[3 * i + k]], ++kept_at[vertex_of[3 * i + k]];
+    for (int k = 0; k < 3; ++k) ++kept_on[edges.edge_of[3 * i + k]], ++kept_at[vertex_of[3 * i + k]];
   };
   std::vector<std::pair<IdTriangle, std::uint32_t>> order;  // the dropped facets by sorted ids
-  for (std::uint32_t i = 0; i < all; ++i) {
+  for (std::uint32_t i = 0; i < all.size(); ++i) {
     if (i >= n || kept[i]) {
       count(i);
     } else {
@@ -322,42 +315,33 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
     }
   }
   std::sort(order.begin(), order.end());
+  std::vector<std::uint32_t> rank_of(n, EdgeIndex::kNone);  // a dropped facet's place in `order`
+  for (std::uint32_t r = 0; r < order.size(); ++r) rank_of[order[r].second] = r;
   // Facet i's edge k joins it to the rim and its opposite vertex is a sample it alone holds.
   auto ear = [&](std::uint32_t i, int k) {
     const IdTriangle& t = thin[i];
     const std::uint32_t a = t[k], b = t[(k + 1) % 3], w = t[(k + 2) % 3];
-    return kept_on[edge_of[3 * i + k]] == 1 && kept_at[vertex_of[3 * i + (k + 2) % 3]] == 0 && others_on(a, b) == 0 &&
-           others_on(b, w) == 0 && others_on(w, a) == 0;
+    return kept_on[edges.edge_of[3 * i + k]] == 1 && kept_at[vertex_of[3 * i + (k + 2) % 3]] == 0 &&
+           others_on(a, b) == 0 && others_on(b, w) == 0 && others_on(w, a) == 0;
   };
-  auto qualifies = [&](std::uint32_t rank) {
-    const std::uint32_t i = order[rank].second;
-    return !kept[i] && (ear(i, 0) || ear(i, 1) || ear(i, 2));
-  };
-  // The dropped facets on each edge, by rank: a facet qualifies only from the start or once a
-  // facet on one of its edges is kept again; the first that qualifies is taken each time.
-  std::vector<std::uint32_t> start(edges.size() + 1, 0);
-  for (const auto& [ids, i] : order)
-    for (int k = 0; k < 3; ++k) ++start[edge_of[3 * i + k] + 1];
-  for (std::size_t e = 0; e < edges.size(); ++e) start[e + 1] += start[e];
-  std::vector<std::uint32_t> on_edge(start.back()), fill(start.begin(), start.end() - 1);
-  for (std::uint32_t r = 0; r < order.size(); ++r)
-    for (int k = 0; k < 3; ++k) on_edge[fill[edge_of[3 * order[r].second + k]]++] = r;
+  auto qualifies = [&](std::uint32_t i) { return i < n && !kept[i] && (ear(i, 0) || ear(i, 1) || ear(i, 2)); };
+  // A facet qualifies only from the start or once a facet on one of its edges is kept again; the
+  // first that qualifies, by rank, is taken each time.
   std::priority_queue<std::uint32_t, std::vector<std::uint32_t>, std::greater<>> next;
   for (std::uint32_t r = 0; r < order.size(); ++r)
-    if (qualifies(r)) next.push(r);
+    if (qualifies(order[r].second)) next.push(r);
   std::size_t restored = 0;
   while (!next.empty()) {
-    const std::uint32_t r = next.top();
+    const std::uint32_t i = order[next.top()].second;
     next.pop();
-    if (!qualifies(r)) continue;
-    const std::uint32_t i = order[r].second;
+    if (!qualifies(i)) continue;
     kept[i] = true;
     count(i);
     ++restored;
     for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = edge_of[3 * i + k];
-      for (std::uint32_t u = start[e]; u < start[e + 1]; ++u)
-        if (qualifies(on_edge[u])) next.push(on_edge[u]);
+      const std::uint32_t e = edges.edge_of[3 * i + k];
+      for (std::uint32_t u = edges.start[e]; u < edges.start[e + 1]; ++u)
+        if (qualifies(edges.on[u])) next.push(rank_of[edges.on[u]]);
     }
   }
   return restored;

@@ -25,14 +25,13 @@ SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vect
   d.fins = drop_sheet_fins(thin, d.kept, surface_on, min_sheet);
   for (std::size_t i = 0; i < thin.size(); ++i)
     if (d.kept[i]) d.sheets.push_back(thin[i]);
+  const std::size_t kept_facets = d.sheets.size();
   d.sides = bubble_sides(d.sheets, bubbles);
   for (std::uint32_t i : d.sides) d.sheets.push_back(bubbles[i]);
   d.fillers = hole_fillers(d.sheets, surface_on, position, fill_holes);
   d.sheets.insert(d.sheets.end(), d.fillers.begin(), d.fillers.end());
   // The rim once the holes are closed: a facet of a hole's inside is not a rim's.
-  std::vector<IdTriangle> also;
-  for (std::uint32_t i : d.sides) also.push_back(bubbles[i]);
-  also.insert(also.end(), d.fillers.begin(), d.fillers.end());
+  const std::vector<IdTriangle> also(d.sheets.begin() + kept_facets, d.sheets.end());  // sides, fillers
   const std::vector<bool> before = d.kept;
   d.rim_samples = restore_rim_samples(thin, d.kept, also, surface_on);
   for (std::size_t i = 0; i < thin.size(); ++i)
