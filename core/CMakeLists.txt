@@ -27,6 +27,7 @@ set(CONVECT_CORE_MESH_SOURCES
   src/mesh/hole_filling.cpp
   src/mesh/sheet_decision.cpp
   src/mesh/surface_normals.cpp
+  src/mesh/surface_smoothing.cpp
   src/mesh/surface_distance.cpp
 )
 

@@ -133,6 +133,9 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, cons
     << "  \"hole_fillers\": " << s.hole_fillers << ",\n"
     << "  \"nested_passes\": " << s.nested_passes << ",\n"
     << "  \"tunnel_plugs\": " << s.tunnel_plugs << ",\n"
+    << "  \"smooth\": " << o.smooth << ",\n"
+    << "  \"smoothed_vertices\": " << s.smoothed_vertices << ",\n"
+    << "  \"smoothing_held\": " << s.smoothing_held << ",\n"
     << "  \"thin_kept\": " << s.thin_kept << ",\n"
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"paired_edges\": " << s.paired_edges << ",\n"
@@ -290,6 +293,7 @@ int run(const tools::CliOptions& o) {
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.plug_tunnels = o.plug_tunnels;
+  options.smoothing_neighbours = o.smooth;
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

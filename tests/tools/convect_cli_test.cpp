@@ -13,6 +13,7 @@
 
 #include "convect/core/mesh_io.hpp"
 #include "convect/core/mesh_quality.hpp"
+#include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
 #include "core/io/io_test_support.hpp"
 #include "tools_test_config.hpp"
@@ -102,7 +103,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
                            "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--exact", "--max-lag", "--horizon-depth", "--min-spacing", "--bubble-cells", "--nested", "--open",
-                           "--closed", "--plug-tunnels"})
+                           "--closed", "--plug-tunnels", "--smooth"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -207,6 +208,41 @@ TEST(ConvectCli, PluggingANoiseTunnelRemovesAHandle) {
   EXPECT_EQ(with.duplicate_triangles, 0u);
 }
 
+TEST(ConvectCli, SmoothingMovesTheVerticesOfTheSameTriangles) {
+  // sphere_20k (thinned by default, its noise about a sample spacing thick): --smooth 24 keeps
+  // the triangles and the topology and brings the vertices closer to the sphere the samples'
+  // middle lies on, said in the statistics.
+  TempDir dir;
+  const std::string in = std::string(CONVECT_DATASETS_DIR) + "/sphere_20k.xyz ";
+  ASSERT_EQ(run_convect(in + dir.file("a.ply") + " --quiet", dir).exit_code, 0);
+  const RunResult r = run_convect(in + dir.file("b.ply") + " --quiet --smooth 24 --stats " + dir.file("s.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const core::Mesh a = core::read_mesh(dir.file("a.ply")), b = core::read_mesh(dir.file("b.ply"));
+  ASSERT_EQ(a.triangles, b.triangles);
+  const std::string s = file_text(dir.file("s.json"));
+  EXPECT_NE(s.find("\"smooth\": 24,"), std::string::npos) << s;
+  EXPECT_EQ(s.find("\"smoothed_vertices\": 0,"), std::string::npos) << s;
+  // The sphere's center and radius from the samples: their mean and mean distance to it.
+  const core::PointBatch points = core::read_all_points(in.substr(0, in.size() - 1));
+  core::Vec3 center;
+  for (const core::Vec3& p : points.points) center = core::add(center, p);
+  center = core::scale(center, 1.0 / points.points.size());
+  double radius = 0;
+  for (const core::Vec3& p : points.points) radius += core::norm(core::sub(p, center));
+  radius /= points.points.size();
+  auto off = [&](const core::Mesh& m) {
+    double sum = 0;
+    for (const core::Vec3& v : m.vertices) sum += std::abs(core::norm(core::sub(v, center)) - radius);
+    return sum / m.vertices.size();
+  };
+  EXPECT_LT(off(b), 0.8 * off(a));
+  const core::MeshQuality qa = core::evaluate_mesh(a), qb = core::evaluate_mesh(b);
+  EXPECT_EQ(qb.euler_characteristic, qa.euler_characteristic);
+  EXPECT_EQ(qb.boundary_edges, 0u);
+  EXPECT_EQ(qb.inconsistent_edges, 0u);
+  EXPECT_GT(qb.signed_volume, 0);
+}
+
 TEST(ConvectCli, FormatFlagChoosesTheOutputFormat) {
   TempDir dir;
   const std::string in = torus_xyz(dir);
@@ -276,7 +312,9 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
                            "a.xyz b.ply --bubble-cells -1", "a.xyz b.ply --bubble-cells 2.5",
                            "a.xyz b.ply --nested --raw",
                            "a.xyz b.ply --open --raw", "a.xyz b.ply --plug-tunnels --stream",
-                           "a.xyz b.ply --plug-tunnels --raw", "a.xyz b.ply --plug-tunnels --open"}) {
+                           "a.xyz b.ply --plug-tunnels --raw", "a.xyz b.ply --plug-tunnels --open",
+                           "a.xyz b.ply --smooth 2", "a.xyz b.ply --smooth 65", "a.xyz b.ply --smooth 2.5",
+                           "a.xyz b.ply --smooth 24 --stream", "a.xyz b.ply --smooth 24 --raw"}) {
     const RunResult r = run_convect(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;

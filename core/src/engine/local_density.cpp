@@ -10,22 +10,30 @@ constexpr std::size_t kLeafSize = 8;
 
 }  // namespace
 
-/// The m smallest squared distances seen so far, sorted ascending.
+/// The m nearest points seen so far (their squared distances and tree positions), nearest first;
+/// of two at one distance, the lexicographically smaller first.
 struct KNearest::Best {
-  explicit Best(int m) : capacity(m) {}
+  Best(int m, const std::vector<Coords>& points) : capacity(m), points(points) {}
   int capacity;
+  const std::vector<Coords>& points;
   int size = 0;
   double d[65];
+  std::size_t at[65];
   bool full() const { return size == capacity; }
   double worst() const { return d[size - 1]; }
-  void offer(double x) {
-    if (full() && x >= worst()) return;
-    int i = full() ? size - 1 : size++;
-    while (i > 0 && d[i - 1] > x) {
-      d[i] = d[i - 1];
-      --i;
+  bool before(double x, std::size_t i, int slot) const {
+    return x < d[slot] || (x == d[slot] && points[i] < points[at[slot]]);
+  }
+  void offer(double x, std::size_t i) {
+    if (full() && !before(x, i, size - 1)) return;
+    int slot = full() ? size - 1 : size++;
+    while (slot > 0 && before(x, i, slot - 1)) {
+      d[slot] = d[slot - 1];
+      at[slot] = at[slot - 1];
+      --slot;
     }
-    d[i] = x;
+    d[slot] = x;
+    at[slot] = i;
   }
 };
 
@@ -54,23 +62,32 @@ void KNearest::build(std::size_t lo, std::size_t hi) {
 
 void KNearest::search(const Coords& q, std::size_t lo, std::size_t hi, Best& best) const {
   if (hi - lo <= kLeafSize) {
-    for (std::size_t i = lo; i < hi; ++i) best.offer(squared_distance(q, points_[i]));
+    for (std::size_t i = lo; i < hi; ++i) best.offer(squared_distance(q, points_[i]), i);
     return;
   }
   const std::size_t mid = lo + (hi - lo) / 2;
-  best.offer(squared_distance(q, points_[mid]));
+  best.offer(squared_distance(q, points_[mid]), mid);
   const int axis = axis_[mid];
   const double diff = q[axis] - points_[mid][axis];
   const bool left_first = diff < 0;
   search(q, left_first ? lo : mid + 1, left_first ? mid : hi, best);
-  if (!best.full() || diff * diff < best.worst()) search(q, left_first ? mid + 1 : lo, left_first ? hi : mid, best);
+  if (!best.full() || diff * diff <= best.worst()) search(q, left_first ? mid + 1 : lo, left_first ? hi : mid, best);
 }
 
 double KNearest::kth_other_squared_distance(const Coords& q, int k) const {
   // q itself is in the tree at distance 0: look for k + 1 points.
-  Best best(std::min<int>(k + 1, static_cast<int>(points_.size())));
+  Best best(std::min<int>(k + 1, static_cast<int>(points_.size())), points_);
   search(q, 0, points_.size(), best);
   return best.worst();
+}
+
+std::vector<KNearest::Coords> KNearest::nearest(const Coords& q, int k) const {
+  Best best(std::min<int>(k, static_cast<int>(points_.size())), points_);
+  if (best.capacity > 0) search(q, 0, points_.size(), best);
+  std::vector<Coords> found;
+  found.reserve(best.size);
+  for (int n = 0; n < best.size; ++n) found.push_back(points_[best.at[n]]);
+  return found;
 }
 
 std::vector<double> squared_rho_of_points(const std::vector<Vec3>& points, int k) {

@@ -17,6 +17,7 @@
 #include "convect/core/delaunay_noise.hpp"
 #include "convect/core/sheet_decision.hpp"
 #include "convect/core/surface_normals.hpp"
+#include "convect/core/surface_smoothing.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "convect/core/tunnel_plugs.hpp"
 #include "convect/core/stopwatch.hpp"
@@ -99,6 +100,25 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
   out.insert(out.end(), sheets.begin(), sheets.end());
 }
 
+/// The smoothing (surface_smoothing.hpp) of the surface `triangles` (input ids into
+/// `positions`), each vertex onto the plane of its k nearest samples, the triangulation's
+/// vertices (each point once).
+SmoothingCounts smooth_onto_samples(const Delaunay& dt, const std::vector<IdTriangle>& triangles, int k,
+                                    std::vector<Vec3>& positions) {
+  std::vector<KNearest::Coords> samples;
+  samples.reserve(dt.number_of_vertices());
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    samples.push_back({v->point().x(), v->point().y(), v->point().z()});
+  const KNearest tree(std::move(samples));
+  auto target = [&](std::uint32_t id) {
+    const Vec3& p = positions[id];
+    std::vector<Vec3> nearest;
+    for (const KNearest::Coords& c : tree.nearest({p.x, p.y, p.z}, k)) nearest.push_back({c[0], c[1], c[2]});
+    return plane_fit_projection(p, nearest);
+  };
+  return smooth_vertices(triangles, target, positions);
+}
+
 }  // namespace
 
 Reconstruction reconstruct(const std::vector<Vec3>& points, const ReconstructionOptions& options) {
@@ -152,12 +172,22 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
       rest = nested_points(nested, pass, options.pocket_k);
     }
   }
+  // The output's positions by input id: the samples', or smoothed (after the split, which tells
+  // the sheets at an edge apart by the samples' positions, as the stream does).
+  std::vector<Vec3> smoothed;
+  if (options.mode == SurfaceMode::surface && options.smoothing_neighbours > 0) {
+    smoothed = points;
+    const SmoothingCounts counts = smooth_onto_samples(dt, triangles, options.smoothing_neighbours, smoothed);
+    stats.smoothed_vertices = counts.moved;
+    stats.smoothing_held = counts.held;
+  }
+  const std::vector<Vec3>& positions = smoothed.empty() ? points : smoothed;
   // The split changes only the fans of the vertices it copies: the normals of the surface before
   // it are computed meanwhile, on another thread and on the input ids, and those of the copied
   // vertices again after.
   std::future<std::vector<Vec3>> normals_by_id;
   if (options.mode == SurfaceMode::surface)
-    normals_by_id = std::async(std::launch::async, [&] { return vertex_normals(points, triangles); });
+    normals_by_id = std::async(std::launch::async, [&] { return vertex_normals(positions, triangles); });
   // Output vertices: those used by a kept triangle, in input order.
   std::vector<std::uint32_t> slot(points.size(), std::numeric_limits<std::uint32_t>::max());
   for (const IdTriangle& t : triangles)
@@ -177,6 +207,8 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
     const std::uint32_t unsplit_vertices = static_cast<std::uint32_t>(result.mesh.vertices.size());
     const SplitCounts split = split_non_manifold(result.mesh);
     for (std::uint32_t v : split.copies_of) result.input_index.push_back(result.input_index[v]);
+    if (!smoothed.empty())
+      for (std::size_t v = 0; v < result.mesh.vertices.size(); ++v) result.mesh.vertices[v] = smoothed[result.input_index[v]];
     stats.split_vertices = split.added_vertices;
     stats.paired_edges = split.paired_edges;
     stats.untangled_edges = split.untangled_edges;

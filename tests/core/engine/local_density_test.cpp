@@ -37,6 +37,28 @@ TEST(LocalDensity, FewerPointsThanKGivesTheFarthest) {
   expect_exact_kth_neighbor({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}}, 10);
 }
 
+/// The k nearest points to each point by an all-pairs sort on (distance, coordinates).
+void expect_exact_nearest(const std::vector<Vec3>& input, int k) {
+  std::vector<core::KNearest::Coords> pts;
+  for (const Vec3& p : input) pts.push_back({p.x, p.y, p.z});
+  const core::KNearest tree(pts);
+  for (const auto& q : pts) {
+    std::vector<std::pair<double, core::KNearest::Coords>> all;
+    for (const auto& w : pts) all.emplace_back(core::squared_distance(q, w), w);
+    std::sort(all.begin(), all.end());
+    std::vector<core::KNearest::Coords> expected;
+    for (std::size_t n = 0; n < std::min<std::size_t>(k, all.size()); ++n) expected.push_back(all[n].second);
+    ASSERT_EQ(tree.nearest(q, k), expected);
+  }
+}
+
+TEST(LocalDensity, NearestPointsAreExactAndTiesGoToTheSmallerCoordinates) {
+  expect_exact_nearest(random_in_cube(500, 5), 24);
+  expect_exact_nearest(grid(6), 24);  // ties at every distance
+  expect_exact_nearest(grid(3), 64);  // fewer points than k: all of them
+  EXPECT_TRUE(core::KNearest({{0, 0, 0}}).nearest({1, 1, 1}, 0).empty());
+}
+
 TEST(LocalDensity, RhoOfPointsCountsCopiesOnce) {
   // Points with copies (in scattered positions): each gets the k-th distance to the other
   // distinct points, by an all-pairs scan.

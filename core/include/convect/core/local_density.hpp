@@ -27,6 +27,9 @@ class KNearest {
   /// The squared distance from `q`, one of the points, to its k-th nearest other point; when
   /// fewer than k other points exist, to the farthest one. k is in [1, 64].
   double kth_other_squared_distance(const Coords& q, int k) const;
+  /// The k nearest points to `q` (q itself first when it is one of them), nearest first; of two
+  /// at one distance, the lexicographically smaller first. All of them when fewer. k is in [0, 64].
+  std::vector<Coords> nearest(const Coords& q, int k) const;
 
  private:
   void build(std::size_t lo, std::size_t hi);

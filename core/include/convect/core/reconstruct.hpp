@@ -69,6 +69,10 @@ struct ReconstructionOptions {
   /// that plug a tunnel thinner than the sampling on both sides (tunnel_plugs.hpp). In-core only
   /// for now, so off by default (the streamed default surface equals the in-core one).
   bool plug_tunnels = false;
+  /// Surface mode: each output vertex moved onto the plane of its this many nearest samples where
+  /// no triangle can turn over (surface_smoothing.hpp), for noise thicker than the sampling; 0:
+  /// the samples' own positions. In-core only for now, so off by default.
+  int smoothing_neighbours = 0;
   ProgressCallback progress;
 };
 
@@ -94,6 +98,8 @@ struct ReconstructionStats {
   std::uint64_t split_vertices = 0;  // copies made by the manifold split (surface mode)
   std::uint64_t paired_edges = 0;    // edges of 3+ triangles whose sheets the split paired
   std::uint64_t untangled_edges = 0; // of those, paired another way to pass their fans fewer times
+  std::uint64_t smoothed_vertices = 0;  // vertices moved by the smoothing (smoothing_neighbours)
+  std::uint64_t smoothing_held = 0;     // vertices it left in place: their move could turn a triangle over
   double delaunay_seconds = 0;
   double convection_seconds = 0;
   double extraction_seconds = 0;

@@ -1,0 +1,56 @@
+#pragma once
+// Smoothing where the noise is thicker than the sampling (issue 3, "Noise"). The convection stops
+// at the first Gabriel facets it meets, so on a noise band several samples thick the surface runs
+// over the band's outer samples: out->ref distances of about 1.4 deviations against the 0.8 of a
+// surface through the band's middle. Each vertex goes instead to the least-squares plane of its k
+// nearest samples (the band's middle there), unless that could turn one of its triangles over.
+//
+// Both steps are local, so that a stream can take them vertex by vertex as the in-core run does:
+// a vertex's target needs its k nearest samples, its move the targets of its neighbours and, in
+// the second pass, their first-pass answers.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "convect/core/geometry_types.hpp"
+
+namespace convect::core {
+
+/// k for the smoothing's planes when it is on (measured: 24 of the thinned samples, see README
+/// "Noise thicker than the sampling").
+constexpr int kDefaultSmoothingNeighbours = 24;
+
+/// The point of the least-squares plane through `nearest` (their centroid and the direction in
+/// which they spread least) nearest to `v`; `v` itself when there are fewer than three or they
+/// span no single plane (collinear, or spread alike in every direction).
+Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest);
+
+/// Where a vertex may be while a move is decided.
+enum class Corner : std::uint8_t {
+  before,  // at its position
+  target,  // at its target
+  either,  // either one: not known yet
+};
+
+/// True when moving vertex `v` from before(v) to target(v) turns none of `fan`, the triangles
+/// around it (each containing v, in its oriented order), over against its normal with every
+/// corner at its position: its normal then has a positive dot product with that one, whatever
+/// the corners `where` calls `either` do. A triangle without area before never allows it.
+bool may_move(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,
+              const std::function<Vec3(std::uint32_t)>& target, const std::function<Corner(std::uint32_t)>& where);
+
+struct SmoothingCounts {
+  std::uint64_t moved = 0;  // vertices at their targets
+  std::uint64_t held = 0;   // vertices left where they were: a move could have turned a triangle over
+};
+
+/// Moves the vertices of `triangles` (ids into `positions`) to their targets: in a first pass
+/// those whose move is safe whatever their neighbours do (may_move with every other corner
+/// `either`), then of the others those whose move is safe with the first pass's movers at their
+/// targets and the rest `either`. No triangle turns over (each that has a mover was checked by it
+/// in the configuration that results). `target(id)` is asked once per vertex.
+SmoothingCounts smooth_vertices(const std::vector<Triangle>& triangles, const std::function<Vec3(std::uint32_t)>& target,
+                                std::vector<Vec3>& positions);
+
+}  // namespace convect::core
