@@ -15,6 +15,7 @@
 #include "convect/core/mesh_topology.hpp"
 #include "convect/core/point_reader.hpp"
 #include "convect/core/reconstruct.hpp"
+#include "convect/core/surface_smoothing.hpp"
 #include "convect/streaming/file_stream.hpp"
 #include "convect/streaming/slice_source.hpp"
 #include "process_memory.hpp"
@@ -38,6 +39,16 @@ struct Thinning {
 /// Reads every point of the input in batches, reporting progress by bytes; thinned (--min-spacing,
 /// or as the noise decides), those it keeps, taken in the order --stream takes them (sorted along
 /// --axis) so that in-core and streamed runs keep the same points.
+/// The smoothing's radius (core/surface_smoothing.hpp): a number of thinning spacings, so
+/// --smooth needs thinned points.
+double smoothing_radius(const tools::CliOptions& o, double spacing) {
+  if (o.smooth && spacing == 0)
+    throw core::InvalidInput("--smooth fits planes within " + std::to_string(int(core::kSmoothingRadiusSpacings)) +
+                             " thinning spacings: it needs the points thinned (here the noise is thin and none "
+                             "were; --min-spacing S thins them)");
+  return core::kSmoothingRadiusSpacings * spacing;
+}
+
 core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, Thinning& thinning) {
   auto bytes = [&](const core::Progress& p) { progress.report(p, "bytes"); };
   auto read_thinned = [&](double spacing) {
@@ -294,6 +305,7 @@ int run(const tools::CliOptions& o) {
   core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.plug_tunnels = o.plug_tunnels;
   options.smoothing_neighbours = o.smooth;
+  options.smoothing_radius = smoothing_radius(o, thinning.spacing);
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

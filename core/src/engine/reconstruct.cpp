@@ -101,9 +101,9 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
 }
 
 /// The smoothing (surface_smoothing.hpp) of the surface `triangles` (input ids into
-/// `positions`), each vertex onto the plane of its k nearest samples, the triangulation's
-/// vertices (each point once).
-SmoothingCounts smooth_onto_samples(const Delaunay& dt, const std::vector<IdTriangle>& triangles, int k,
+/// `positions`), each vertex onto the plane of its k nearest samples within `radius`, the
+/// triangulation's vertices (each point once).
+SmoothingCounts smooth_onto_samples(const Delaunay& dt, const std::vector<IdTriangle>& triangles, int k, double radius,
                                     std::vector<Vec3>& positions) {
   std::vector<KNearest::Coords> samples;
   samples.reserve(dt.number_of_vertices());
@@ -112,9 +112,7 @@ SmoothingCounts smooth_onto_samples(const Delaunay& dt, const std::vector<IdTria
   const KNearest tree(std::move(samples));
   auto target = [&](std::uint32_t id) {
     const Vec3& p = positions[id];
-    std::vector<Vec3> nearest;
-    for (const KNearest::Coords& c : tree.nearest({p.x, p.y, p.z}, k)) nearest.push_back({c[0], c[1], c[2]});
-    return plane_fit_projection(p, nearest);
+    return plane_fit_projection(p, nearest_within(tree, p, k, radius));
   };
   return smooth_vertices(triangles, target, positions);
 }
@@ -177,7 +175,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   std::vector<Vec3> smoothed;
   if (options.mode == SurfaceMode::surface && options.smoothing_neighbours > 0) {
     smoothed = points;
-    const SmoothingCounts counts = smooth_onto_samples(dt, triangles, options.smoothing_neighbours, smoothed);
+    const SmoothingCounts counts = smooth_onto_samples(dt, triangles, options.smoothing_neighbours, options.smoothing_radius, smoothed);
     stats.smoothed_vertices = counts.moved;
     stats.smoothing_held = counts.held;
   }

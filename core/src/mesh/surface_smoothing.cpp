@@ -78,6 +78,16 @@ Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest) {
   return sub(v, scale(n, dot(sub(v, centroid), n)));
 }
 
+std::vector<Vec3> nearest_within(const KNearest& samples, const Vec3& v, int k, double radius) {
+  const KNearest::Coords q{v.x, v.y, v.z};
+  std::vector<Vec3> found;
+  for (const KNearest::Coords& c : samples.nearest(q, k)) {
+    if (squared_distance(q, c) > radius * radius) break;
+    found.push_back({c[0], c[1], c[2]});
+  }
+  return found;
+}
+
 bool may_move(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,
               const std::function<Vec3(std::uint32_t)>& target, const std::function<Corner(std::uint32_t)>& where) {
   const Vec3 moved = target(v);

@@ -31,6 +31,7 @@ TEST(ReconstructSmoothing, ANoisySphereComesCloserWithTheSameTriangles) {
   core::ReconstructionOptions plain;
   core::ReconstructionOptions smoothed = plain;
   smoothed.smoothing_neighbours = core::kDefaultSmoothingNeighbours;
+  smoothed.smoothing_radius = 0.3;  // about 5 spacings
   const core::Reconstruction a = core::reconstruct(points, plain);
   const core::Reconstruction b = core::reconstruct(points, smoothed);
 

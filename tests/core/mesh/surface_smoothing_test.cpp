@@ -47,6 +47,15 @@ TEST(SurfaceSmoothing, PlaneFitLeavesAVertexWhereNoPlaneIsDefined) {
   EXPECT_EQ(plane_fit_projection(v, {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}), v);  // a ball
 }
 
+TEST(SurfaceSmoothing, NearestWithinStopsAtTheRadius) {
+  std::vector<KNearest::Coords> line;
+  for (int i = 0; i < 10; ++i) line.push_back({double(i), 0, 0});
+  const KNearest tree(line);
+  EXPECT_EQ(nearest_within(tree, {4, 0, 0}, 5, 1.0), (std::vector<Vec3>{{4, 0, 0}, {3, 0, 0}, {5, 0, 0}}));  // 1 included
+  EXPECT_EQ(nearest_within(tree, {4, 0, 0}, 2, 9.0).size(), 2u);  // k first
+  EXPECT_TRUE(nearest_within(tree, {4, 0, 0.5}, 5, 0.4).empty());
+}
+
 /// Vertex 0 at the origin and 1-4 around it in the plane z = 0, four triangles facing +z.
 struct Pyramid {
   std::vector<Vec3> before{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};

@@ -69,10 +69,11 @@ struct ReconstructionOptions {
   /// that plug a tunnel thinner than the sampling on both sides (tunnel_plugs.hpp). In-core only
   /// for now, so off by default (the streamed default surface equals the in-core one).
   bool plug_tunnels = false;
-  /// Surface mode: each output vertex moved onto the plane of its this many nearest samples where
-  /// no triangle can turn over (surface_smoothing.hpp), for noise thicker than the sampling; 0:
-  /// the samples' own positions. In-core only for now, so off by default.
+  /// Surface mode: each output vertex moved onto the plane of its this many nearest samples within
+  /// smoothing_radius where no triangle can turn over (surface_smoothing.hpp), for noise thicker
+  /// than the sampling; 0: the samples' own positions.
   int smoothing_neighbours = 0;
+  double smoothing_radius = 0;
   ProgressCallback progress;
 };
 

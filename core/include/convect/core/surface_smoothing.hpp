@@ -6,25 +6,34 @@
 // nearest samples (the band's middle there), unless that could turn one of its triangles over.
 //
 // Both steps are local, so that a stream can take them vertex by vertex as the in-core run does:
-// a vertex's target needs its k nearest samples, its move the targets of its neighbours and, in
-// the second pass, their first-pass answers.
+// a vertex's target needs its k nearest samples within a radius, its move the targets of its
+// neighbours and, in the second pass, their first-pass answers.
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
 
 #include "convect/core/geometry_types.hpp"
+#include "convect/core/local_density.hpp"
 
 namespace convect::core {
 
 /// k for the smoothing's planes when it is on (measured: 24 of the thinned samples, see README
 /// "Noise thicker than the sampling").
 constexpr int kDefaultSmoothingNeighbours = 24;
+/// The planes take the k nearest samples within this many thinning spacings (--min-spacing) of
+/// the vertex: 24 thinned samples lie within about 3. A bound known ahead, so that a stream knows
+/// when a vertex's samples have all arrived and which ones it may forget.
+constexpr double kSmoothingRadiusSpacings = 5;
 
 /// The point of the least-squares plane through `nearest` (their centroid and the direction in
 /// which they spread least) nearest to `v`; `v` itself when there are fewer than three or they
 /// span no single plane (collinear, or spread alike in every direction).
 Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest);
+
+/// The k nearest of `samples` to `v` within `radius` (those at that distance included), nearest
+/// first as KNearest::nearest orders them: the points a vertex's plane is fitted to.
+std::vector<Vec3> nearest_within(const KNearest& samples, const Vec3& v, int k, double radius);
 
 /// Where a vertex may be while a move is decided.
 enum class Corner : std::uint8_t {
