@@ -7,6 +7,7 @@ add_library(convect_streaming STATIC
   src/streaming_density.cpp
   src/nested_candidates.cpp
   src/held_sheets.cpp
+  src/sample_window.cpp
   src/stream_engine.cpp
   src/automatic_spacing.cpp
   src/slice_source.cpp

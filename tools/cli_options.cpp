@@ -20,10 +20,11 @@ flags:
                         that noise digs through a closed surface (a thin facet spanning a
                         tunnel's mouth is written on both sides; README "Tunnel plugs"); off by
                         default until the streaming engine does it too
-  --smooth K            default surface, in-core: move each vertex onto the plane of its K
-                        nearest samples (3 to 64; 24 measured best) unless a triangle could
-                        turn over, for noise thicker than the sampling (README "Noise thicker
-                        than the sampling"); off by default until the streaming engine does it
+  --smooth K            default surface: move each vertex onto the plane of its K nearest
+                        samples within 5 thinning spacings (3 to 64; 24 measured best) unless
+                        a triangle could turn over, for noise thicker than the sampling
+                        (README "Noise thicker than the sampling"); needs thinned points;
+                        streamed too (the same positions); not yet in convect-replay
   --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
 
 streaming (paper 001):
@@ -86,7 +87,6 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.plug_tunnels && (o.mode == core::SurfaceMode::raw || o.open))
     throw UsageError(std::string("--plug-tunnels applies to the default surface with its thin facets dropped, not to ") +
                      (o.open ? "--open" : "--raw"));
-  if (o.smooth && o.stream) throw UsageError("--smooth is in-core only for now (it cannot be used with --stream)");
   if (o.smooth && o.mode == core::SurfaceMode::raw) throw UsageError("--smooth applies to the default surface, not to --raw");
   check_shared_flags(o);
   o.input = positional[0];

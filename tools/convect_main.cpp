@@ -39,16 +39,6 @@ struct Thinning {
 /// Reads every point of the input in batches, reporting progress by bytes; thinned (--min-spacing,
 /// or as the noise decides), those it keeps, taken in the order --stream takes them (sorted along
 /// --axis) so that in-core and streamed runs keep the same points.
-/// The smoothing's radius (core/surface_smoothing.hpp): a number of thinning spacings, so
-/// --smooth needs thinned points.
-double smoothing_radius(const tools::CliOptions& o, double spacing) {
-  if (o.smooth && spacing == 0)
-    throw core::InvalidInput("--smooth fits planes within " + std::to_string(int(core::kSmoothingRadiusSpacings)) +
-                             " thinning spacings: it needs the points thinned (here the noise is thin and none "
-                             "were; --min-spacing S thins them)");
-  return core::kSmoothingRadiusSpacings * spacing;
-}
-
 core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, Thinning& thinning) {
   auto bytes = [&](const core::Progress& p) { progress.report(p, "bytes"); };
   auto read_thinned = [&](double spacing) {
@@ -117,7 +107,8 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o, const Thinni
     << "  \"bubble_cells\": " << o.bubble_cells << ",\n"
     << "  \"fill_holes\": " << o.fill_holes << ",\n"
     << "  \"min_spacing\": " << thinning.spacing << ",\n"
-    << "  \"min_spacing_auto\": " << (thinning.decision ? "true" : "false") << ",\n";
+    << "  \"min_spacing_auto\": " << (thinning.decision ? "true" : "false") << ",\n"
+    << "  \"smooth\": " << o.smooth << ",\n";
   if (thinning.decision) j << noise_json("spacing_decision_noise", thinning.decision->estimate);
 }
 
@@ -144,7 +135,6 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, cons
     << "  \"hole_fillers\": " << s.hole_fillers << ",\n"
     << "  \"nested_passes\": " << s.nested_passes << ",\n"
     << "  \"tunnel_plugs\": " << s.tunnel_plugs << ",\n"
-    << "  \"smooth\": " << o.smooth << ",\n"
     << "  \"smoothed_vertices\": " << s.smoothed_vertices << ",\n"
     << "  \"smoothing_held\": " << s.smoothing_held << ",\n"
     << "  \"thin_kept\": " << s.thin_kept << ",\n"
@@ -199,6 +189,9 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << noise_json("noise", s.engine.noise)
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
+    << "  \"smoothed_vertices\": " << s.smoothed_vertices << ",\n"
+    << "  \"smoothing_held\": " << s.smoothing_held << ",\n"
+    << "  \"smoothing_max_samples\": " << s.max_samples << ",\n"
     << "  \"retired_vertices\": " << s.engine.retired_vertices << ",\n"
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
     << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"
@@ -264,6 +257,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
   so.stream.refine = o.refine;
+  so.smoothing_neighbours = o.smooth;
   const streaming::FileStreamStats s = streaming::stream_file(
       so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort
       [&](const streaming::SliceProgress& p) {
@@ -305,7 +299,7 @@ int run(const tools::CliOptions& o) {
   core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.plug_tunnels = o.plug_tunnels;
   options.smoothing_neighbours = o.smooth;
-  options.smoothing_radius = smoothing_radius(o, thinning.spacing);
+  if (o.smooth) options.smoothing_radius = core::smoothing_radius(thinning.spacing);
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

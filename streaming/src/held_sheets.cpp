@@ -1,6 +1,7 @@
 #include "held_sheets.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "convect/core/sheet_decision.hpp"
 
@@ -169,6 +170,13 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
     }
     free_slots_.push_back(s);
   }
+}
+
+double HeldSheets::lowest_unannounced(const std::function<double(const core::Vec3&)>& coordinate) const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& [id, v] : vertices_)
+    if (!v.announced) lowest = std::min(lowest, coordinate(v.position));
+  return lowest;
 }
 
 }  // namespace convect::streaming

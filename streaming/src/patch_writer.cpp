@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 #include "convect/core/error.hpp"
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/surface_normals.hpp"
+#include "convect/core/surface_smoothing.hpp"
+#include "sample_window.hpp"
 
 namespace convect::streaming {
 namespace {
@@ -15,11 +18,28 @@ constexpr std::uint32_t kUnset = std::numeric_limits<std::uint32_t>::max();
 
 }  // namespace
 
+PatchWriter::PatchWriter(const std::string& path, core::MeshFormat format, bool split)
+    : writer_(path, format, split), split_(split) {}
+
+PatchWriter::~PatchWriter() = default;
+
+void PatchWriter::smooth(Axis axis, int k, double radius) {
+  if (!split_) throw std::logic_error("PatchWriter::smooth: the smoothing is the default surface's (split mode)");
+  window_ = std::make_unique<SampleWindow>(axis, k, radius);
+  axis_ = axis;
+}
+
+void PatchWriter::take_samples(const std::vector<core::Vec3>& points, double next_lower_bound) {
+  window_->add(points, next_lower_bound);
+  max_samples_ = std::max<std::uint64_t>(max_samples_, window_->size());
+}
+
 void PatchWriter::take(const Patch& p) {
   ++patches_;
+  floor_ = p.announce_floor;
   const std::string where = "patch " + std::to_string(patches_) + ": ";
   for (const PatchVertex& v : p.new_vertices) {
-    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0, {}, {}, {}}).second
+    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0, {}, {}, {}, {}, {}, false}).second
                               : index_.emplace(v.id, writer_.add_vertex(v.position)).second;
     if (!fresh) throw core::InvalidInput(where + "vertex " + std::to_string(v.id) + " announced twice");
   }
@@ -49,7 +69,7 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
     writer_.add_triangle(tri);
     return;
   }
-  Waiting w{t, {}, {kUnset, kUnset, kUnset}};
+  Waiting w{t, {}, {}, {kUnset, kUnset, kUnset}};
   std::array<Open*, 3> ends{};
   for (int k = 0; k < 3; ++k) {
     auto it = open_.find(t[k]);
@@ -57,6 +77,7 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
     ends[k] = &it->second;
     w.positions[k] = it->second.position;
   }
+  w.output = w.positions;  // its corners are placed once retired, after it arrived
   std::uint32_t slot;
   if (free_slots_.empty()) {
     slot = static_cast<std::uint32_t>(waiting_.size());
@@ -206,20 +227,92 @@ void PatchWriter::retire(std::uint64_t id) {
   }
   std::sort(waited.begin(), waited.end());
   v.unanswered = static_cast<std::size_t>(std::unique(waited.begin(), waited.end()) - waited.begin());
-  if (v.unanswered == 0 && v.knots.empty()) {
+  if (v.unanswered == 0 && v.knots.empty() && !window_) {
     write_fans(id, pinched ? fans(id, v) : fan);
   } else {
     unsettled_.push_back(id);  // written by settle()
   }
 }
 
+std::vector<std::uint64_t> PatchWriter::neighbours(std::uint64_t id, const Open& v) const {
+  std::vector<std::uint64_t> near;
+  for (std::uint32_t slot : v.star)
+    for (std::uint64_t other : waiting_[slot].ids)
+      if (other != id) near.push_back(other);
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+  return near;
+}
+
+bool PatchWriter::ready(std::uint64_t id, const Open& v) const {
+  if (!v.placed) return false;
+  for (std::uint64_t other : neighbours(id, v)) {
+    auto o = open_.find(other);
+    if (o != open_.end() && !o->second.placed) return false;  // one no longer open is written: placed
+  }
+  return true;
+}
+
+void PatchWriter::place_vertices() {
+  // core::smooth_vertices, a vertex at a time: its target once its samples are in, its first
+  // pass once it retired and its neighbours' targets are known, its place once its neighbours'
+  // first passes are too (where its own did not let it move). Neighbours stay open meanwhile:
+  // a vertex is written only once its neighbours are placed.
+  for (auto& [id, v] : open_)
+    if (!v.target) v.target = window_->target(v.position);
+  auto move_allowed = [&](std::uint64_t id, const Open& v, const std::vector<std::uint64_t>& near, bool second) {
+    // Local numbers: v is 0, its neighbours 1, 2, ... in `near`'s order.
+    std::vector<const Open*> corner{&v};
+    for (std::uint64_t other : near) corner.push_back(&open_.at(other));
+    auto local = [&](std::uint64_t other) {
+      return other == id ? 0u : static_cast<std::uint32_t>(std::lower_bound(near.begin(), near.end(), other) - near.begin() + 1);
+    };
+    std::vector<core::Triangle> fan;
+    for (std::uint32_t slot : v.star) {
+      const auto& t = waiting_[slot].ids;
+      fan.push_back({local(t[0]), local(t[1]), local(t[2])});
+    }
+    return core::may_move(
+        0, fan, [&](std::uint32_t n) { return corner[n]->position; }, [&](std::uint32_t n) { return *corner[n]->target; },
+        [&](std::uint32_t n) {
+          return second && *corner[n]->first_pass ? core::Corner::target : core::Corner::either;
+        });
+  };
+  for (auto& [id, v] : open_) {
+    if (v.first_pass || !v.retired || !v.target) continue;
+    const std::vector<std::uint64_t> near = neighbours(id, v);
+    if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).target; })) continue;
+    v.first_pass = *v.target != v.position && move_allowed(id, v, near, false);
+  }
+  for (auto& [id, v] : open_) {
+    if (v.placed || !v.first_pass) continue;
+    bool moves = *v.first_pass;
+    if (!moves && *v.target != v.position) {
+      const std::vector<std::uint64_t> near = neighbours(id, v);
+      if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).first_pass; })) continue;
+      moves = move_allowed(id, v, near, true);
+      smoothing_held_ += !moves;
+    }
+    smoothed_ += moves;
+    v.placed = true;
+    const core::Vec3 at = moves ? *v.target : v.position;
+    for (std::uint32_t slot : v.star) waiting_[slot].output[corner_of(id, slot)] = at;
+  }
+  // A vertex still to come lies above the floor; one waiting for its target may lie below.
+  double floor = floor_;
+  for (const auto& [id, v] : open_)
+    if (!v.target) floor = std::min(floor, axis_ == Axis::x ? v.position.x : axis_ == Axis::y ? v.position.y : v.position.z);
+  window_->forget_below(floor);
+}
+
 void PatchWriter::settle() {
+  if (window_) place_vertices();
   for (bool progress = true; progress;) {
     progress = false;
     for (std::size_t n = 0; n < unsettled_.size(); ++n) {
       const std::uint64_t id = unsettled_[n];
       Open& v = open_.at(id);
-      if (v.unanswered > 0) continue;
+      if (v.unanswered > 0 || (window_ && !ready(id, v))) continue;
       v.knots.erase(std::remove_if(v.knots.begin(), v.knots.end(), [&](std::uint64_t other) { return untangle(id, other); }),
                     v.knots.end());
       if (!v.knots.empty()) continue;
@@ -325,14 +418,14 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
   const std::vector<std::uint32_t>& star = v.star;
   auto corner = [&](std::uint32_t slot) { return corner_of(id, slot); };
   std::vector<std::vector<std::array<core::Vec3, 3>>> triangles(star.size());
-  for (std::uint32_t i = 0; i < star.size(); ++i) triangles[fan[i]].push_back(waiting_[star[i]].positions);
+  for (std::uint32_t i = 0; i < star.size(); ++i) triangles[fan[i]].push_back(waiting_[star[i]].output);
   std::vector<std::uint32_t> fan_vertex(star.size(), kUnset);
   bool first = true;
   for (std::uint32_t i = 0; i < star.size(); ++i) {
     std::uint32_t& out = fan_vertex[fan[i]];
     if (out == kUnset) {
       const core::Vec3 normal = core::fan_normal(triangles[fan[i]]);
-      out = writer_.add_vertex(v.position, &normal);
+      out = writer_.add_vertex(waiting_[star[i]].output[corner(star[i])], &normal);
       added_vertices_ += !first;
       first = false;
     }
@@ -347,6 +440,7 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
 }
 
 void PatchWriter::finish() {
+  if (window_) window_->finish();
   if (split_) settle();
   if (!open_.empty())
     throw core::InvalidInput(std::to_string(open_.size()) +

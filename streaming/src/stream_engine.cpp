@@ -144,6 +144,8 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void after_collapse(const core::HalfFacet& h) override { touch_facet(h); }
   void after_open(const core::HalfFacet& h) override { touch_facet(h); }
   Patch take_patch();
+  /// Patch::announce_floor now.
+  double announce_floor() const;
   /// Nested passes: the status of a sample for NestedCandidates, the samples it decided handed
   /// on, and the next pass fed them (with `last`, fed and finished), its patch joined to ours.
   NestedCandidates::Status nested_status(Vertex_handle v);
@@ -192,6 +194,7 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   bool nested_pass = false;                 // this stream is a nested pass: too few points is no error
   std::vector<std::pair<std::uint32_t, core::Vec3>> to_hand_on;  // by id: decided, not yet fed to the next pass
   double nested_bound = -std::numeric_limits<double>::infinity();  // the last promise to the next pass
+  double nested_floor = -std::numeric_limits<double>::infinity();  // the next pass's last announce_floor
   /// By id, the slice that brought each point handed on and not yet retired by the next pass:
   /// the emission lag of its triangles counts from there.
   std::unordered_map<std::uint64_t, std::uint32_t> nested_arrival;
@@ -1222,6 +1225,7 @@ void StreamEngine::State::feed_nested(bool last) {
   }
   to_hand_on.clear();
   auto join = [&](Patch&& p) {
+    nested_floor = p.announce_floor;
     patch.new_vertices.insert(patch.new_vertices.end(), p.new_vertices.begin(), p.new_vertices.end());
     for (std::array<std::uint64_t, 3> t : p.triangles) {
       std::swap(t[1], t[2]);  // the next pass's surfaces face the other way (twice over: as they were)
@@ -1237,8 +1241,24 @@ void StreamEngine::State::feed_nested(bool last) {
   if (last) join(nested->finish());
 }
 
+double StreamEngine::State::announce_floor() const {
+  // What may still be announced: a sample neither announced nor retired, one retired unreached
+  // that a nested pass may take (kNestedWait), a held sheet's vertex, the next pass's.
+  double floor = std::numeric_limits<double>::infinity();
+  if (finished) return floor;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    const std::uint8_t f = v->info().flags;
+    if (v->info().scaffold || (f & kAnnounced) || ((f & kRetired) && !(f & kNestedWait))) continue;
+    floor = std::min(floor, coord(v->point(), options.axis));
+  }
+  if (holding()) floor = std::min(floor, held.lowest_unannounced([&](const core::Vec3& p) { return coord(p, options.axis); }));
+  if (nested) floor = std::min(floor, nested_floor);
+  return floor;
+}
+
 Patch StreamEngine::State::take_patch() {
   patch.slices = stats.slices;
+  if (options.announce_floor) patch.announce_floor = announce_floor();
   Patch out = std::move(patch);
   patch = Patch{};
   return out;

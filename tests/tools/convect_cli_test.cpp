@@ -314,7 +314,7 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
                            "a.xyz b.ply --open --raw", "a.xyz b.ply --plug-tunnels --stream",
                            "a.xyz b.ply --plug-tunnels --raw", "a.xyz b.ply --plug-tunnels --open",
                            "a.xyz b.ply --smooth 2", "a.xyz b.ply --smooth 65", "a.xyz b.ply --smooth 2.5",
-                           "a.xyz b.ply --smooth 24 --stream", "a.xyz b.ply --smooth 24 --raw"}) {
+                           "a.xyz b.ply --smooth 24 --raw"}) {
     const RunResult r = run_convect(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;
@@ -405,6 +405,46 @@ TEST(ConvectCliStream, ThinsByDefaultWhereTheNoiseIsThick) {
   ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("auto.ply") + " --quiet", dir).exit_code, 0);
   ASSERT_EQ(run_convect(datasets + "kitten.xyz " + dir.file("all.ply") + " --quiet --min-spacing 0", dir).exit_code, 0);
   EXPECT_EQ(triangles_of(dir.file("auto.ply")), triangles_of(dir.file("all.ply")));
+}
+
+/// The mesh's vertices with their normals, as a multiset (the stream numbers them otherwise).
+std::multiset<std::array<double, 6>> vertices_of(const std::string& path) {
+  const core::Mesh m = core::read_mesh(path);
+  std::multiset<std::array<double, 6>> out;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    const core::Vec3 n = m.normals.empty() ? core::Vec3{} : m.normals[v];
+    out.insert({m.vertices[v].x, m.vertices[v].y, m.vertices[v].z, n.x, n.y, n.z});
+  }
+  return out;
+}
+
+TEST(ConvectCliStream, SmoothingStreamsAsInCore) {
+  // sphere_20k (thinned by default) with --smooth 24: the stream writes the same triangles at
+  // the same positions with the same normals as in-core, in either regime and slicing, and
+  // smooths as many vertices.
+  TempDir dir;
+  const std::string in = std::string(CONVECT_DATASETS_DIR) + "/sphere_20k.xyz ";
+  ASSERT_EQ(run_convect(in + dir.file("core.ply") + " --quiet --smooth 24 --stats " + dir.file("c.json"), dir).exit_code, 0);
+  ASSERT_EQ(run_convect(in + dir.file("plain.ply") + " --quiet", dir).exit_code, 0);
+  ASSERT_NE(vertices_of(dir.file("core.ply")), vertices_of(dir.file("plain.ply")));
+  auto smoothed = [&](const std::string& json) {
+    const std::string s = file_text(json);
+    const std::size_t at = s.find("\"smoothed_vertices\": ");
+    return at == std::string::npos ? -1L : std::stol(s.substr(at + 21));
+  };
+  ASSERT_GT(smoothed(dir.file("c.json")), 1000);
+  for (const char* flags : {" --stream --exact", " --stream --exact --slice-points 700", " --stream --slice-points 3000"}) {
+    const RunResult r =
+        run_convect(in + dir.file("stream.ply") + " --quiet --smooth 24 --stats " + dir.file("s.json") + flags, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file("core.ply"))) << flags;
+    EXPECT_EQ(vertices_of(dir.file("stream.ply")), vertices_of(dir.file("core.ply"))) << flags;
+    EXPECT_EQ(smoothed(dir.file("s.json")), smoothed(dir.file("c.json"))) << flags;
+  }
+  // Points not thinned leave nothing to measure the planes' radius by.
+  const RunResult r = run_convect(std::string(CONVECT_DATASETS_DIR) + "/kitten.xyz " + dir.file("k.ply") + " --smooth 24", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("needs the points thinned"), std::string::npos) << r.err;
 }
 
 TEST(ConvectCliStream, MinSpacingKeepsTheSamePointsInCore) {

@@ -1,7 +1,10 @@
 #include "convect/core/surface_smoothing.hpp"
 
+#include "convect/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 
 namespace convect::core {
@@ -76,6 +79,14 @@ Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest) {
   if (!(e.value[1] > kRelative * e.value[2]) || !(e.value[1] - e.value[0] > kRelative * e.value[1])) return v;
   const Vec3& n = e.vector[0];
   return sub(v, scale(n, dot(sub(v, centroid), n)));
+}
+
+double smoothing_radius(double spacing) {
+  if (!(spacing > 0))
+    throw InvalidInput("the smoothing fits planes within " + std::to_string(int(kSmoothingRadiusSpacings)) +
+                       " thinning spacings: it needs the points thinned (here the noise is thin and none were; "
+                       "--min-spacing S thins them)");
+  return kSmoothingRadiusSpacings * spacing;
 }
 
 std::vector<Vec3> nearest_within(const KNearest& samples, const Vec3& v, int k, double radius) {

@@ -31,6 +31,10 @@ constexpr double kSmoothingRadiusSpacings = 5;
 /// span no single plane (collinear, or spread alike in every direction).
 Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest);
 
+/// The planes' radius for samples thinned to `spacing` (kSmoothingRadiusSpacings of it). Throws
+/// InvalidInput when they were not thinned (spacing 0): there is nothing to measure it by.
+double smoothing_radius(double spacing);
+
 /// The k nearest of `samples` to `v` within `radius` (those at that distance included), nearest
 /// first as KNearest::nearest orders them: the points a vertex's plane is fitted to.
 std::vector<Vec3> nearest_within(const KNearest& samples, const Vec3& v, int k, double radius);

@@ -20,6 +20,9 @@ struct FileStreamOptions {
   core::MeshFormat output_format = core::MeshFormat::ply_binary;
   /// The engine's options; the bounds and the axis come from `source`.
   StreamOptions stream;
+  /// Default surface: the smoothing's k (core/surface_smoothing.hpp; 0: none), its radius from the
+  /// points' thinning (core::smoothing_radius).
+  int smoothing_neighbours = 0;
 };
 
 /// Where a stream stands after a slice, for progress reports.
@@ -35,6 +38,9 @@ struct FileStreamStats {
   StreamStats engine;
   std::uint64_t patches = 0;
   std::uint64_t max_open_vertices = 0;  // announced, not yet retired: the writer's map
+  std::uint64_t smoothed_vertices = 0;  // the smoothing's (core::SmoothingCounts)
+  std::uint64_t smoothing_held = 0;
+  std::uint64_t max_samples = 0;        // the most samples the smoothing held at once
   std::uint64_t split_vertices = 0;     // copies made by the manifold split (default mode)
   std::uint64_t untangled_edges = 0;    // edges the split paired another way (core::split_non_manifold)
   std::uint64_t sorted_runs = 0;  // 0: the file was already sorted

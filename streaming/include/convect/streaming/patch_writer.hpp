@@ -9,8 +9,15 @@
 // vertices have retired. Each fan vertex gets the normal of its fan (core/surface_normals.hpp).
 // The rules that need more than one vertex's triangles wait for them: a pinched edge for its
 // other end, a tangled edge for its other end and the far ends of the shared edges at both.
+// Smoothing (core/surface_smoothing.hpp, split mode): a vertex is written at the position the
+// in-core smoothing gives it, once that is known for it and its neighbours (their targets, their
+// fans and their neighbours' first-pass answers); the split and the rules above still read the
+// samples' positions, as in-core.
 #include <array>
+#include <limits>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -21,13 +28,22 @@
 
 namespace convect::streaming {
 
+class SampleWindow;
+
 class PatchWriter {
  public:
   /// Throws core::OutputError when the temporary files beside `path` cannot be created.
   /// Split mode writes per-vertex normals too (core::fan_normal of each fan, as the in-core
   /// default mode does).
-  PatchWriter(const std::string& path, core::MeshFormat format, bool split = false)
-      : writer_(path, format, split), split_(split) {}
+  PatchWriter(const std::string& path, core::MeshFormat format, bool split = false);
+  ~PatchWriter();
+
+  /// Split mode: writes the vertices smoothed, each onto the plane of its k nearest samples
+  /// within `radius` (core/surface_smoothing.hpp). Every sample then comes through
+  /// take_samples(), and every patch carries its announce_floor (StreamOptions::announce_floor).
+  void smooth(Axis axis, int k, double radius);
+  /// Smoothing: a slice's samples, before the patch the engine gave for that slice.
+  void take_samples(const std::vector<core::Vec3>& points, double next_lower_bound);
 
   /// Throws core::InvalidInput for a triangle on a vertex never announced or already retired, or
   /// a vertex announced twice (a patch stream that breaks its own rules, e.g. from a peer).
@@ -45,12 +61,18 @@ class PatchWriter {
   std::uint64_t added_vertices() const { return added_vertices_; }
   /// Split mode: edges paired another way to untangle them (core::split_non_manifold).
   std::uint64_t untangled_edges() const { return untangled_edges_; }
+  /// Smoothing: vertices written at their targets, and left where they were (core::SmoothingCounts).
+  std::uint64_t smoothed_vertices() const { return smoothed_; }
+  std::uint64_t smoothing_held() const { return smoothing_held_; }
+  /// Smoothing: the most samples held at once.
+  std::uint64_t max_samples() const { return max_samples_; }
 
  private:
   /// A triangle waiting for its vertices' fans (split mode).
   struct Waiting {
     std::array<std::uint64_t, 3> ids;
     std::array<core::Vec3, 3> positions;
+    std::array<core::Vec3, 3> output;  // where its corners are written (smoothed, once placed)
     std::array<std::uint32_t, 3> out;  // output vertex of each corner, once its vertex retired
   };
   /// A group of an edge's triangles (slots, ascending) that are all of one fan at this end.
@@ -74,6 +96,11 @@ class PatchWriter {
     std::vector<std::uint64_t> knots;
     /// The pairs of its untangled edges, which replace the rules' pairs there.
     std::vector<SlotPairs> untangled;
+    /// Smoothing: its target once known, the first pass's answer once known (retired, its
+    /// neighbours' targets known), and whether it is placed (its output position known).
+    std::optional<core::Vec3> target;
+    std::optional<bool> first_pass;
+    bool placed = false;
   };
   /// What fans() also finds or assumes.
   struct FanQuery {
@@ -97,6 +124,13 @@ class PatchWriter {
   /// Decides knot (a, b) as core::split_non_manifold does; false while something it needs to
   /// know has not retired.
   bool untangle(std::uint64_t a, std::uint64_t b);
+  /// Smoothing: takes every step the samples and retirements so far allow (targets, first
+  /// passes, placements), forgetting the samples no vertex to come can reach.
+  void place_vertices();
+  /// Smoothing: vertex `id` and the other corners of its triangles are placed.
+  bool ready(std::uint64_t id, const Open& v) const;
+  /// The other corners of v's triangles, each once.
+  std::vector<std::uint64_t> neighbours(std::uint64_t id, const Open& v) const;
   /// Writes vertex id once per fan (`fan`, from fans()) and the triangles this completes.
   void write_fans(std::uint64_t id, const std::vector<std::uint32_t>& fan);
 
@@ -108,6 +142,10 @@ class PatchWriter {
   std::vector<std::uint32_t> free_slots_;
   std::vector<std::uint64_t> unsettled_;  // retired, not written: waiting for pinches or knots
   std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0, untangled_edges_ = 0;
+  std::unique_ptr<SampleWindow> window_;  // smoothing
+  double floor_ = -std::numeric_limits<double>::infinity();  // the last patch's announce_floor
+  Axis axis_ = Axis::x;
+  std::uint64_t smoothed_ = 0, smoothing_held_ = 0, max_samples_ = 0;
 };
 
 }  // namespace convect::streaming

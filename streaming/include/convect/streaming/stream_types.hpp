@@ -3,6 +3,7 @@
 // promise on the sweep coordinate, and patches of certain triangles.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,10 @@ struct StreamOptions {
   /// core::kMaxNestedPasses). Each pass is a stream of its own, fed the unreached points as
   /// they are decided; its triangles come in the same patches, reversed on odd passes.
   unsigned nested_passes = 0;
+  /// Give each patch its announce_floor (a look at every vertex held, once a slice): for a
+  /// writer that smooths the surface (core/surface_smoothing.hpp), to know which samples it may
+  /// forget.
+  bool announce_floor = false;
 };
 
 /// A vertex announced by a patch: its id is the index of its point in the stream (the first
@@ -82,6 +87,9 @@ struct Patch {
   std::vector<std::array<std::uint64_t, 3>> triangles;
   /// Ids of announced vertices that no later triangle will use.
   std::vector<std::uint64_t> retired;
+  /// With StreamOptions::announce_floor: no later patch announces a vertex whose sweep
+  /// coordinate lies below this (infinity after the last; minus infinity when not asked for).
+  double announce_floor = -std::numeric_limits<double>::infinity();
 };
 
 /// A slice the stream refuses; the stream stays usable, as if the slice had not been sent.
