@@ -1,6 +1,5 @@
 #include "cli_options.hpp"
 
-#include <cmath>
 #include <vector>
 
 namespace convect::tools {
@@ -20,11 +19,6 @@ flags:
                         that noise digs through a closed surface (a thin facet spanning a
                         tunnel's mouth is written on both sides; README "Tunnel plugs"); off by
                         default until the streaming engine does it too
-  --smooth K            default surface: move each vertex onto the plane of its K nearest
-                        samples within 5 thinning spacings (3 to 64; 24 measured best) unless
-                        a triangle could turn over, for noise thicker than the sampling
-                        (README "Noise thicker than the sampling"); needs thinned points;
-                        streamed too (the same positions); not yet in convect-replay
   --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
 
 streaming (paper 001):
@@ -68,10 +62,6 @@ CliOptions parse_cli(int argc, char** argv) {
       o.refine = false;
     } else if (arg == "--plug-tunnels") {
       o.plug_tunnels = true;
-    } else if (arg == "--smooth") {
-      const double k = parse_number(arg, value());
-      if (k < 3 || k > 64 || k != std::floor(k)) throw UsageError("--smooth must be an integer in [3, 64] (24: the measured best)");
-      o.smooth = static_cast<int>(k);
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown flag " + arg + " (see --help)");
     } else {
@@ -87,7 +77,6 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.plug_tunnels && (o.mode == core::SurfaceMode::raw || o.open))
     throw UsageError(std::string("--plug-tunnels applies to the default surface with its thin facets dropped, not to ") +
                      (o.open ? "--open" : "--raw"));
-  if (o.smooth && o.mode == core::SurfaceMode::raw) throw UsageError("--smooth applies to the default surface, not to --raw");
   check_shared_flags(o);
   o.input = positional[0];
   o.output = positional[1];

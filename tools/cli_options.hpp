@@ -16,7 +16,6 @@ struct CliOptions : SharedFlags {
   bool evict = false;
   bool refine = true;  // --no-refinement clears it (to measure what refinement buys)
   bool plug_tunnels = false;
-  int smooth = 0;  // --smooth K: the smoothing's K (0: off)
   bool quiet = false;
   bool help = false;
   bool version = false;

@@ -96,7 +96,7 @@ std::string noise_json(const char* name, const core::NoiseEstimate& e) {
 }
 
 /// The opening of a statistics file: what ran on what.
-void start_stats(std::ostringstream& j, const tools::CliOptions& o, const Thinning& thinning) {
+void start_stats(std::ostringstream& j, const tools::CliOptions& o, const Thinning& thinning, int smooth) {
   j.precision(6);
   j << "{\n"
     << "  \"input\": \"" << o.input << "\",\n"
@@ -108,7 +108,7 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o, const Thinni
     << "  \"fill_holes\": " << o.fill_holes << ",\n"
     << "  \"min_spacing\": " << thinning.spacing << ",\n"
     << "  \"min_spacing_auto\": " << (thinning.decision ? "true" : "false") << ",\n"
-    << "  \"smooth\": " << o.smooth << ",\n";
+    << "  \"smooth\": " << smooth << ",\n";
   if (thinning.decision) j << noise_json("spacing_decision_noise", thinning.decision->estimate);
 }
 
@@ -118,7 +118,7 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, cons
   const core::Mesh& mesh = r.mesh;
   const core::EdgeCounts edges = core::count_edges(mesh);
   std::ostringstream j;
-  start_stats(j, o, thinning);
+  start_stats(j, o, thinning, r.smoothing_neighbours);
   j << "  \"points_read\": " << s.input_points + thinning.dropped << ",\n"
     << "  \"points_dropped\": " << thinning.dropped << ",\n"
     << "  \"duplicates_merged\": " << s.duplicates_merged << ",\n"
@@ -158,7 +158,7 @@ Thinning thinning_of(const streaming::FileStreamStats& s) { return {s.min_spacin
 
 void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamStats& s, double total_s) {
   std::ostringstream j;
-  start_stats(j, o, thinning_of(s));
+  start_stats(j, o, thinning_of(s), s.smoothing_neighbours);
   j << "  \"regime\": \"" << (o.max_lag == 0 ? "exact" : "bounded") << "\",\n"
     << "  \"max_lag\": " << o.max_lag << ",\n"
     << "  \"horizon_depth\": " << o.horizon_depth.value_or(streaming::kDefaultHorizonDepth) << ",\n"
@@ -257,7 +257,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
   so.stream.refine = o.refine;
-  so.smoothing_neighbours = o.smooth;
+  so.smooth = o.smooth;
   const streaming::FileStreamStats s = streaming::stream_file(
       so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort
       [&](const streaming::SliceProgress& p) {
@@ -298,8 +298,8 @@ int run(const tools::CliOptions& o) {
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.plug_tunnels = o.plug_tunnels;
-  options.smoothing_neighbours = o.smooth;
-  if (o.smooth) options.smoothing_radius = core::smoothing_radius(thinning.spacing);
+  if (o.mode == core::SurfaceMode::surface) options.smoothing_neighbours = streaming::smoothing_neighbours(o.smooth, thinning.decision);
+  if (options.smoothing_neighbours > 0) options.smoothing_radius = core::smoothing_radius(thinning.spacing);
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };

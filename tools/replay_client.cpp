@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <mutex>
 #include <thread>
 
 #include "convect/proto/connection.hpp"
 #include "convect/proto/patch_messages.hpp"
+#include "convect/core/surface_smoothing.hpp"
+#include "convect/streaming/automatic_spacing.hpp"
 #include "convect/streaming/patch_writer.hpp"
 #include "convect/core/stopwatch.hpp"
 
@@ -27,9 +30,11 @@ class Receiver {
  public:
   Receiver(proto::Connection& c, streaming::PatchWriter& w, ReplayStats& s) : connection_(c), writer_(w), stats_(s) {}
 
-  void slice_sent() {
+  /// Slice `sent_.size()` goes out; with smoothing, its samples wait for its patch.
+  void slice_sent(const std::vector<core::Vec3>* samples, double next_lower_bound) {
     std::lock_guard<std::mutex> lock(mutex_);
     sent_.push_back(Clock::now());
+    if (samples) unfed_.push_back({*samples, next_lower_bound});
   }
 
   void run() {
@@ -68,6 +73,7 @@ class Receiver {
     switch (m.kind_case()) {
       case proto::ServerMessage::kPatch: {
         const streaming::Patch p = proto::from_message(m.patch());
+        feed_samples(p.slices);
         writer_.take(p);
         stats_.triangles += p.triangles.size();
         ++stats_.patches;
@@ -95,11 +101,24 @@ class Receiver {
     }
   }
 
+  /// The samples of slices 0 .. completed (all of them after Finish) into the writer, before
+  /// the patch that follows them.
+  void feed_samples(std::uint64_t completed) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    while (!unfed_.empty() && fed_ <= completed) {
+      writer_.take_samples(unfed_.front().first, unfed_.front().second);
+      unfed_.pop_front();
+      ++fed_;
+    }
+  }
+
   proto::Connection& connection_;
   streaming::PatchWriter& writer_;
   ReplayStats& stats_;
   std::mutex mutex_;
   std::vector<Clock::time_point> sent_;
+  std::deque<std::pair<std::vector<core::Vec3>, double>> unfed_;  // smoothing: samples sent, not yet fed
+  std::uint64_t fed_ = 0;
   std::vector<double> lags_;
   std::uint64_t patches_ = 0;
   std::string error_;
@@ -124,6 +143,15 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
   so.bounds = source.bounds();
   const core::MeshFormat format = o.flags.output_format ? *o.flags.output_format : core::mesh_format_for_path(o.output);
   streaming::PatchWriter writer(o.output, format, o.flags.mode == core::SurfaceMode::surface);
+  // The smoothing, as `convect --stream` chooses it: the writer places the vertices from the
+  // samples it sends and the floors the server gives.
+  const int smooth = o.flags.mode == core::SurfaceMode::surface
+                         ? streaming::smoothing_neighbours(o.flags.smooth, source.spacing_decision())
+                         : 0;
+  if (smooth > 0) {
+    writer.smooth(so.axis, smooth, core::smoothing_radius(source.min_spacing()));
+    so.announce_floor = true;
+  }
 
   t0 = Clock::now();
   proto::Connection connection(o.address);
@@ -163,7 +191,7 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
         s.add_coordinates(p.z);
       }
       s.mutable_ids()->Add(slice.ids.begin(), slice.ids.end());
-      receiver.slice_sent();
+      receiver.slice_sent(smooth > 0 ? &slice.points : nullptr, slice.next_lower_bound);
       connection.send(m);
       stats.points += slice.points.size();
       ++stats.slices;

@@ -35,6 +35,14 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
   const std::string arg = args.current();
   if (arg == "--raw") {
     f.mode = core::SurfaceMode::raw;
+  } else if (arg == "--smooth") {
+    const std::string value = args.value();
+    if (value != "auto") {
+      const double k = parse_number(arg, value);
+      if ((k != 0 && (k < 3 || k > 64)) || k != std::floor(k))
+        throw UsageError("--smooth must be auto, 0 or an integer in [3, 64] (24: the measured best)");
+      f.smooth = static_cast<int>(k);
+    }
   } else if (arg == "--pocket-ratio") {
     f.pocket_ratio = parse_number(arg, args.value());
     if (f.pocket_ratio < 0) throw UsageError("--pocket-ratio must be >= 0");
@@ -136,6 +144,11 @@ std::string reconstruction_flags_help() {
                         cavity; streamed, each pass is a stream fed the points as they are
                         decided); off by default: it also closes the pockets the first pass
                         leaves as cavities (see README "Nested components")
+  --smooth K            default surface: move each vertex onto the plane of its K nearest
+                        samples within 5 thinning spacings unless a triangle could turn over
+                        (3 to 64, 0: none; needs thinned points); by default (auto) K = 24 where
+                        the points were thinned for noise thicker than the sampling, none
+                        elsewhere (README "Noise thicker than the sampling")
   --format F            output format: ply (binary), ply-ascii, off, obj (default: from OUTPUT's
                         extension)
   --input-format F      input format: ply, xyz, off, obj (default: from INPUT's extension/content)
@@ -201,6 +214,7 @@ void check_shared_flags(const SharedFlags& f) {
   if (f.horizon_depth && f.max_lag == 0) throw UsageError("--horizon-depth applies to the bounded regime, not to --exact");
   if (f.mode != core::SurfaceMode::raw) return;
   if (f.nested) throw UsageError("--nested applies to the default surface, not to --raw");
+  if (f.smooth.value_or(0) > 0) throw UsageError("--smooth applies to the default surface, not to --raw");
   if (f.open || f.closed)
     throw UsageError(std::string(f.open ? "--open" : "--closed") +
                      " applies to the default surface, not to --raw (which keeps every thin facet)");

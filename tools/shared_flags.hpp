@@ -38,6 +38,9 @@ struct SharedFlags {
   std::optional<double> min_spacing;
   /// `--min-spacing auto`, given.
   bool min_spacing_auto = false;
+  /// `--smooth K` (0: none); without it the default surface smooths where the automatic
+  /// thinning thinned (streaming::smoothing_neighbours).
+  std::optional<int> smooth;
   /// The streaming regime: N > 0 bounded with a horizon of N slices (the default), 0 exact.
   unsigned max_lag = streaming::kDefaultMaxLag;
   /// `--horizon-depth F`: the bounded regime's least horizon depth (fraction of the diagonal).

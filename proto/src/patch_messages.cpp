@@ -65,6 +65,7 @@ streaming::StreamOptions stream_options(const OpenStream& open) {
   if (p.open()) o.thin_parts = core::ThinParts::convect;
   if (p.closed()) o.thin_parts = core::ThinParts::drop;
   if (p.nested()) o.nested_passes = core::kMaxNestedPasses;
+  o.announce_floor = p.announce_floor();
   return o;
 }
 
@@ -80,6 +81,7 @@ Parameters effective_parameters(const streaming::StreamOptions& o) {
   p.set_open(o.thin_parts == core::ThinParts::convect);
   p.set_closed(o.thin_parts == core::ThinParts::drop);
   p.set_nested(o.nested_passes > 0);
+  p.set_announce_floor(o.announce_floor);
   return p;
 }
 
@@ -98,6 +100,7 @@ void to_message(const streaming::Patch& patch, std::uint64_t completed_sequence,
   for (const auto& t : patch.triangles)
     for (std::uint64_t id : t) out.add_triangles(id);
   for (std::uint64_t id : patch.retired) out.add_retired(id);
+  out.set_announce_floor(patch.announce_floor);
 }
 
 streaming::Patch from_message(const Patch& m) {
@@ -115,6 +118,7 @@ streaming::Patch from_message(const Patch& m) {
   p.triangles.reserve(m.triangles_size() / 3);
   for (int i = 0; i < m.triangles_size(); i += 3) p.triangles.push_back({m.triangles(i), m.triangles(i + 1), m.triangles(i + 2)});
   p.retired.assign(m.retired().begin(), m.retired().end());
+  p.announce_floor = m.announce_floor();
   return p;
 }
 

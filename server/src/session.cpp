@@ -33,6 +33,7 @@ std::vector<streaming::Patch> split(streaming::Patch patch, std::size_t max_entr
                             patch.triangles.begin() + std::min(patch.triangles.size(), i + max_entries));
   for (std::size_t i = 0; i < patch.retired.size(); i += max_entries)
     part().retired.assign(patch.retired.begin() + i, patch.retired.begin() + std::min(patch.retired.size(), i + max_entries));
+  parts.back().announce_floor = patch.announce_floor;  // the others' stay at minus infinity: more may come
   return parts;
 }
 

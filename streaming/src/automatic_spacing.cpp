@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <tuple>
 
+#include "convect/core/surface_smoothing.hpp"
+
 namespace convect::streaming {
 
 AutomaticSpacing automatic_spacing(std::vector<core::Vec3> first) {
@@ -29,6 +31,11 @@ std::vector<core::Vec3> first_along(const std::vector<core::Vec3>& points, Axis 
   for (const core::Vec3& p : points)
     if (along(p) <= highest) out.push_back(p);
   return out;
+}
+
+int smoothing_neighbours(const std::optional<int>& given, const std::optional<AutomaticSpacing>& decision) {
+  if (given) return *given;
+  return decision && decision->spacing > 0 ? core::kDefaultSmoothingNeighbours : 0;
 }
 
 }  // namespace convect::streaming

@@ -4,6 +4,7 @@
 #include <future>
 #include <limits>
 
+#include "convect/streaming/automatic_spacing.hpp"
 #include "convect/streaming/patch_writer.hpp"
 #include "convect/streaming/stream_engine.hpp"
 #include "convect/core/stopwatch.hpp"
@@ -31,12 +32,14 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   StreamOptions so = o.stream;
   so.bounds = source.bounds();
   so.axis = o.source.axis;
-  const bool smoothing = o.smoothing_neighbours > 0;
+  stats.smoothing_neighbours =
+      so.mode == core::SurfaceMode::surface ? smoothing_neighbours(o.smooth, source.spacing_decision()) : 0;
+  const bool smoothing = stats.smoothing_neighbours > 0;
   so.announce_floor = smoothing;
   const double radius = smoothing ? core::smoothing_radius(source.min_spacing()) : 0;
   StreamEngine engine(so);
   PatchWriter writer(o.output, o.output_format, so.mode == core::SurfaceMode::surface);
-  if (smoothing) writer.smooth(so.axis, o.smoothing_neighbours, radius);
+  if (smoothing) writer.smooth(so.axis, stats.smoothing_neighbours, radius);
   // Three stages on two cores: while the engine takes a slice, the next one is read and the
   // previous patch written, one of each at a time (memory: one slice and one patch more). The
   // futures wait for their work when destroyed, before what it uses goes (an error midway).

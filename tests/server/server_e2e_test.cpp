@@ -214,7 +214,9 @@ TEST_F(Convectd, ReplayOutputEqualsLocalStream) {
   const std::string blobby = dataset_path("blobby.xyz");
   const std::string torus = write_xyz(dir_, "torus.xyz", random_on_torus(3000, 1, 1.0, 0.35, 0.002));
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {blobby, "--slice-points 300"},
+      {blobby, "--slice-points 300"},  // thinned and smoothed by default: the smoothing in the client
+      {blobby, "--smooth 0 --slice-points 300"},
+      {dataset_path("sphere_20k.xyz"), "--smooth 24 --slice-points 3000 --compress"},
       {blobby, "--raw --pocket-ratio 2 --slice-points 1000"},
       {torus, "--axis x --slice-thickness 0.1"},
       {torus, "--compress --raw --slice-points 250 --name compressed-torus"},

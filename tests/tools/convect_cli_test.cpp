@@ -209,16 +209,18 @@ TEST(ConvectCli, PluggingANoiseTunnelRemovesAHandle) {
 }
 
 TEST(ConvectCli, SmoothingMovesTheVerticesOfTheSameTriangles) {
-  // sphere_20k (thinned by default, its noise about a sample spacing thick): --smooth 24 keeps
-  // the triangles and the topology and brings the vertices closer to the sphere the samples'
-  // middle lies on, said in the statistics.
+  // sphere_20k (thinned by default, its noise about a sample spacing thick): smoothed by default
+  // as with --smooth 24, which keeps the triangles and the topology of --smooth 0 and brings the
+  // vertices closer to the sphere the samples' middle lies on, said in the statistics.
   TempDir dir;
   const std::string in = std::string(CONVECT_DATASETS_DIR) + "/sphere_20k.xyz ";
-  ASSERT_EQ(run_convect(in + dir.file("a.ply") + " --quiet", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(in + dir.file("a.ply") + " --quiet --smooth 0", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(in + dir.file("d.ply") + " --quiet", dir).exit_code, 0);
   const RunResult r = run_convect(in + dir.file("b.ply") + " --quiet --smooth 24 --stats " + dir.file("s.json"), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const core::Mesh a = core::read_mesh(dir.file("a.ply")), b = core::read_mesh(dir.file("b.ply"));
   ASSERT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(b.vertices, core::read_mesh(dir.file("d.ply")).vertices);
   const std::string s = file_text(dir.file("s.json"));
   EXPECT_NE(s.find("\"smooth\": 24,"), std::string::npos) << s;
   EXPECT_EQ(s.find("\"smoothed_vertices\": 0,"), std::string::npos) << s;
@@ -314,6 +316,7 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
                            "a.xyz b.ply --open --raw", "a.xyz b.ply --plug-tunnels --stream",
                            "a.xyz b.ply --plug-tunnels --raw", "a.xyz b.ply --plug-tunnels --open",
                            "a.xyz b.ply --smooth 2", "a.xyz b.ply --smooth 65", "a.xyz b.ply --smooth 2.5",
+                           "a.xyz b.ply --smooth x",
                            "a.xyz b.ply --smooth 24 --raw"}) {
     const RunResult r = run_convect(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
@@ -425,7 +428,7 @@ TEST(ConvectCliStream, SmoothingStreamsAsInCore) {
   TempDir dir;
   const std::string in = std::string(CONVECT_DATASETS_DIR) + "/sphere_20k.xyz ";
   ASSERT_EQ(run_convect(in + dir.file("core.ply") + " --quiet --smooth 24 --stats " + dir.file("c.json"), dir).exit_code, 0);
-  ASSERT_EQ(run_convect(in + dir.file("plain.ply") + " --quiet", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(in + dir.file("plain.ply") + " --quiet --smooth 0", dir).exit_code, 0);
   ASSERT_NE(vertices_of(dir.file("core.ply")), vertices_of(dir.file("plain.ply")));
   auto smoothed = [&](const std::string& json) {
     const std::string s = file_text(json);

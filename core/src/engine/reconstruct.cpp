@@ -175,6 +175,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   std::vector<Vec3> smoothed;
   if (options.mode == SurfaceMode::surface && options.smoothing_neighbours > 0) {
     smoothed = points;
+    result.smoothing_neighbours = options.smoothing_neighbours;
     const SmoothingCounts counts = smooth_onto_samples(dt, triangles, options.smoothing_neighbours, options.smoothing_radius, smoothed);
     stats.smoothed_vertices = counts.moved;
     stats.smoothing_held = counts.held;

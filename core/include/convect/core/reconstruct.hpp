@@ -112,6 +112,8 @@ struct Reconstruction {
   Mesh mesh;
   /// For each output vertex, the index of its point in the input.
   std::vector<std::uint32_t> input_index;
+  /// The smoothing's k (ReconstructionOptions::smoothing_neighbours) in surface mode, else 0.
+  int smoothing_neighbours = 0;
   ReconstructionStats stats;
 };
 

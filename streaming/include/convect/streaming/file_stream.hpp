@@ -20,9 +20,10 @@ struct FileStreamOptions {
   core::MeshFormat output_format = core::MeshFormat::ply_binary;
   /// The engine's options; the bounds and the axis come from `source`.
   StreamOptions stream;
-  /// Default surface: the smoothing's k (core/surface_smoothing.hpp; 0: none), its radius from the
-  /// points' thinning (core::smoothing_radius).
-  int smoothing_neighbours = 0;
+  /// Default surface: `--smooth K` (0: none), or the automatic choice when not given
+  /// (smoothing_neighbours in automatic_spacing.hpp); the radius comes from the points' thinning
+  /// (core::smoothing_radius).
+  std::optional<int> smooth;
 };
 
 /// Where a stream stands after a slice, for progress reports.
@@ -38,6 +39,7 @@ struct FileStreamStats {
   StreamStats engine;
   std::uint64_t patches = 0;
   std::uint64_t max_open_vertices = 0;  // announced, not yet retired: the writer's map
+  int smoothing_neighbours = 0;         // the smoothing's k (0: none)
   std::uint64_t smoothed_vertices = 0;  // the smoothing's (core::SmoothingCounts)
   std::uint64_t smoothing_held = 0;
   std::uint64_t max_samples = 0;        // the most samples the smoothing held at once
