@@ -13,32 +13,34 @@ double SampleWindow::coordinate(const core::Vec3& p) const {
 void SampleWindow::add(const std::vector<core::Vec3>& points, double next_lower_bound) {
   bound_ = next_lower_bound;
   if (points.empty()) return;
-  double top = coordinate(points.front());
-  for (const core::Vec3& p : points) top = std::max(top, coordinate(p));
-  slices_.push_back({top, points});
+  Slice slice{coordinate(points.front()), coordinate(points.front()), points.size(), nullptr};
+  std::vector<core::KNearest::Coords> coords;
+  coords.reserve(points.size());
+  for (const core::Vec3& p : points) {
+    slice.bottom = std::min(slice.bottom, coordinate(p));
+    slice.top = std::max(slice.top, coordinate(p));
+    coords.push_back({p.x, p.y, p.z});
+  }
+  slice.tree = std::make_unique<core::KNearest>(std::move(coords));
   held_ += points.size();
-  tree_.reset();
+  slices_.push_back(std::move(slice));
 }
 
 void SampleWindow::finish() { bound_ = std::numeric_limits<double>::infinity(); }
 
 std::optional<core::Vec3> SampleWindow::target(const core::Vec3& v) {
-  if (!(coordinate(v) + radius_ < bound_)) return std::nullopt;
-  if (!tree_) {
-    std::vector<core::KNearest::Coords> all;
-    all.reserve(held_);
-    for (const Slice& s : slices_)
-      for (const core::Vec3& p : s.points) all.push_back({p.x, p.y, p.z});
-    tree_ = std::make_unique<core::KNearest>(std::move(all));
-  }
-  return core::plane_fit_projection(v, core::nearest_within(*tree_, v, k_, radius_));
+  const double c = coordinate(v);
+  if (!(c + radius_ < bound_)) return std::nullopt;
+  std::vector<const core::KNearest*> near;  // the slices within reach
+  for (const Slice& s : slices_)
+    if (s.top >= c - radius_ && s.bottom <= c + radius_) near.push_back(s.tree.get());
+  return core::plane_fit_projection(v, core::nearest_within(near, v, k_, radius_));
 }
 
 void SampleWindow::forget_below(double floor) {
   while (!slices_.empty() && slices_.front().top < floor - radius_) {
-    held_ -= slices_.front().points.size();
+    held_ -= slices_.front().size;
     slices_.pop_front();
-    tree_.reset();
   }
 }
 

@@ -6,6 +6,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <limits>
 #include <vector>
 
 #include "convect/core/local_density.hpp"
@@ -37,13 +38,15 @@ class SampleWindow {
   int k_;
   double radius_;
   double bound_ = -std::numeric_limits<double>::infinity();
+  /// A slice's samples in a tree of their own: a vertex's samples lie in the few slices whose
+  /// range along the axis comes within the radius of it.
   struct Slice {
-    double top;  // the largest coordinate along the axis
-    std::vector<core::Vec3> points;
+    double bottom, top;  // the least and largest coordinate along the axis
+    std::size_t size;
+    std::unique_ptr<core::KNearest> tree;
   };
   std::deque<Slice> slices_;
   std::size_t held_ = 0;
-  std::unique_ptr<core::KNearest> tree_;  // over every sample held; null once they change
 };
 
 }  // namespace convect::streaming

@@ -112,7 +112,7 @@ SmoothingCounts smooth_onto_samples(const Delaunay& dt, const std::vector<IdTria
   const KNearest tree(std::move(samples));
   auto target = [&](std::uint32_t id) {
     const Vec3& p = positions[id];
-    return plane_fit_projection(p, nearest_within(tree, p, k, radius));
+    return plane_fit_projection(p, nearest_within({&tree}, p, k, radius));
   };
   return smooth_vertices(triangles, target, positions);
 }

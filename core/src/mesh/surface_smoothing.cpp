@@ -89,14 +89,19 @@ double smoothing_radius(double spacing) {
   return kSmoothingRadiusSpacings * spacing;
 }
 
-std::vector<Vec3> nearest_within(const KNearest& samples, const Vec3& v, int k, double radius) {
+std::vector<Vec3> nearest_within(const std::vector<const KNearest*>& trees, const Vec3& v, int k, double radius) {
+  // The k nearest of all are among the k nearest of each tree.
   const KNearest::Coords q{v.x, v.y, v.z};
-  std::vector<Vec3> found;
-  for (const KNearest::Coords& c : samples.nearest(q, k)) {
-    if (squared_distance(q, c) > radius * radius) break;
-    found.push_back({c[0], c[1], c[2]});
+  std::vector<std::pair<double, KNearest::Coords>> found;
+  for (const KNearest* tree : trees)
+    for (const KNearest::Coords& p : tree->nearest(q, k)) found.emplace_back(squared_distance(q, p), p);
+  std::sort(found.begin(), found.end());
+  std::vector<Vec3> nearest;
+  for (std::size_t n = 0; n < found.size() && n < static_cast<std::size_t>(k); ++n) {
+    if (found[n].first > radius * radius) break;
+    nearest.push_back({found[n].second[0], found[n].second[1], found[n].second[2]});
   }
-  return found;
+  return nearest;
 }
 
 bool may_move(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,

@@ -2,6 +2,7 @@
 // definition: no triangle turns over, whatever the targets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -51,9 +52,29 @@ TEST(SurfaceSmoothing, NearestWithinStopsAtTheRadius) {
   std::vector<KNearest::Coords> line;
   for (int i = 0; i < 10; ++i) line.push_back({double(i), 0, 0});
   const KNearest tree(line);
-  EXPECT_EQ(nearest_within(tree, {4, 0, 0}, 5, 1.0), (std::vector<Vec3>{{4, 0, 0}, {3, 0, 0}, {5, 0, 0}}));  // 1 included
-  EXPECT_EQ(nearest_within(tree, {4, 0, 0}, 2, 9.0).size(), 2u);  // k first
-  EXPECT_TRUE(nearest_within(tree, {4, 0, 0.5}, 5, 0.4).empty());
+  EXPECT_EQ(nearest_within({&tree}, {4, 0, 0}, 5, 1.0), (std::vector<Vec3>{{4, 0, 0}, {3, 0, 0}, {5, 0, 0}}));  // 1 included
+  EXPECT_EQ(nearest_within({&tree}, {4, 0, 0}, 2, 9.0).size(), 2u);  // k first
+  EXPECT_TRUE(nearest_within({&tree}, {4, 0, 0.5}, 5, 0.4).empty());
+}
+
+TEST(SurfaceSmoothing, NearestWithinSeveralTreesIsThatOfTheirUnion) {
+  // Random points split into three trees, ties included (a grid): the same points, in the same
+  // order, as from one tree of them all.
+  std::mt19937 random(3);
+  std::uniform_int_distribution<int> cell(0, 6);
+  std::vector<std::vector<KNearest::Coords>> parts(3);
+  std::vector<KNearest::Coords> all;
+  for (int i = 0; i < 300; ++i) {
+    const KNearest::Coords p{double(cell(random)), double(cell(random)), double(i % 3 == 0 ? cell(random) : i)};
+    if (std::find(all.begin(), all.end(), p) != all.end()) continue;
+    all.push_back(p);
+    parts[i % 3].push_back(p);
+  }
+  const KNearest one(all), a(parts[0]), b(parts[1]), c(parts[2]);
+  for (const KNearest::Coords& p : all) {
+    const Vec3 v{p[0] + 0.25, p[1], p[2]};
+    EXPECT_EQ(nearest_within({&a, &b, &c}, v, 24, 3.0), nearest_within({&one}, v, 24, 3.0));
+  }
 }
 
 /// Vertex 0 at the origin and 1-4 around it in the plane z = 0, four triangles facing +z.

@@ -35,9 +35,10 @@ Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest);
 /// InvalidInput when they were not thinned (spacing 0): there is nothing to measure it by.
 double smoothing_radius(double spacing);
 
-/// The k nearest of `samples` to `v` within `radius` (those at that distance included), nearest
-/// first as KNearest::nearest orders them: the points a vertex's plane is fitted to.
-std::vector<Vec3> nearest_within(const KNearest& samples, const Vec3& v, int k, double radius);
+/// The k nearest samples to `v` within `radius` (those at that distance included), nearest first
+/// as KNearest::nearest orders them: the points a vertex's plane is fitted to. The samples are
+/// the points of `trees`, disjoint sets (a stream's slices; in-core, one tree).
+std::vector<Vec3> nearest_within(const std::vector<const KNearest*>& trees, const Vec3& v, int k, double radius);
 
 /// Where a vertex may be while a move is decided.
 enum class Corner : std::uint8_t {
