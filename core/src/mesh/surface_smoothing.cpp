@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <string>
 #include <utility>
 
@@ -19,9 +20,11 @@ struct Eigen3 {
 
 Eigen3 symmetric_eigen(std::array<std::array<double, 3>, 3> a) {
   std::array<std::array<double, 3>, 3> v{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  const double scale = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2] + 2 * (a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2]);
   for (int sweep = 0; sweep < 50; ++sweep) {
+    // Converged once what is left off the diagonal is below rounding (quadratic: a few sweeps).
     const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-    if (off == 0) break;
+    if (off <= 1e-30 * scale) break;
     for (int p = 0; p < 2; ++p)
       for (int q = p + 1; q < 3; ++q) {
         if (a[p][q] == 0) continue;
@@ -156,11 +159,16 @@ SmoothingCounts smooth_vertices(const std::vector<Triangle>& triangles, const st
 
   std::vector<Vec3> goal(positions);
   std::vector<std::uint32_t> used;
-  for (std::uint32_t v = 0; v < n; ++v) {
-    if (start[v] == start[v + 1]) continue;
-    used.push_back(v);
-    goal[v] = target(v);
-  }
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (start[v] != start[v + 1]) used.push_back(v);
+  // The targets, on two threads: half of them on another.
+  const std::size_t half = used.size() / 2;
+  auto aim = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) goal[used[i]] = target(used[i]);
+  };
+  std::future<void> other = std::async(std::launch::async, aim, half, used.size());
+  aim(0, half);
+  other.get();
   auto before = [&](std::uint32_t v) { return positions[v]; };
   auto at_goal = [&](std::uint32_t v) { return goal[v]; };
   std::vector<char> first(n, 0);

@@ -63,7 +63,8 @@ struct SmoothingCounts {
 /// those whose move is safe whatever their neighbours do (may_move with every other corner
 /// `either`), then of the others those whose move is safe with the first pass's movers at their
 /// targets and the rest `either`. No triangle turns over (each that has a mover was checked by it
-/// in the configuration that results). `target(id)` is asked once per vertex.
+/// in the configuration that results). `target(id)` is asked once per vertex, from two threads
+/// at once.
 SmoothingCounts smooth_vertices(const std::vector<Triangle>& triangles, const std::function<Vec3(std::uint32_t)>& target,
                                 std::vector<Vec3>& positions);
 
