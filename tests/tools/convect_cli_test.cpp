@@ -444,6 +444,21 @@ TEST(ConvectCliStream, SmoothingStreamsAsInCore) {
     EXPECT_EQ(vertices_of(dir.file("stream.ply")), vertices_of(dir.file("core.ply"))) << flags;
     EXPECT_EQ(smoothed(dir.file("s.json")), smoothed(dir.file("c.json"))) << flags;
   }
+  // A scan sorted along x, streamed in thin slices: the writer forgets samples behind the
+  // engine's floor (it holds fewer than were kept) and still places every vertex as in-core.
+  const std::string scan = sampled_scan(dir, "t.ply", "triceratops.off", "--points 40000 --noise 0.003 --seed 3 --sort x");
+  ASSERT_EQ(run_convect(scan + " " + dir.file("tc.ply") + " --quiet --axis x --stats " + dir.file("tc.json"), dir).exit_code, 0);
+  ASSERT_EQ(run_convect(scan + " " + dir.file("ts.ply") + " --quiet --axis x --stream --exact --slice-points 1000 --stats " +
+                            dir.file("ts.json"),
+                        dir)
+                .exit_code,
+            0);
+  EXPECT_EQ(triangles_of(dir.file("ts.ply")), triangles_of(dir.file("tc.ply")));
+  EXPECT_EQ(vertices_of(dir.file("ts.ply")), vertices_of(dir.file("tc.ply")));
+  const std::string ts = file_text(dir.file("ts.json"));
+  auto number = [&](const std::string& key) { return std::stol(ts.substr(ts.find("\"" + key + "\": ") + key.size() + 4)); };
+  EXPECT_GT(number("smoothed_vertices"), 5000);
+  EXPECT_LT(number("smoothing_max_samples"), number("points_read") - number("points_dropped"));
   // Points not thinned leave nothing to measure the planes' radius by.
   const RunResult r = run_convect(std::string(CONVECT_DATASETS_DIR) + "/kitten.xyz " + dir.file("k.ply") + " --smooth 24", dir);
   EXPECT_EQ(r.exit_code, 1);
