@@ -69,7 +69,7 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
     writer_.add_triangle(tri);
     return;
   }
-  Waiting w{t, {}, {}, {kUnset, kUnset, kUnset}};
+  Waiting w{t, {}, {kUnset, kUnset, kUnset}};
   std::array<Open*, 3> ends{};
   for (int k = 0; k < 3; ++k) {
     auto it = open_.find(t[k]);
@@ -77,7 +77,6 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
     ends[k] = &it->second;
     w.positions[k] = it->second.position;
   }
-  w.output = w.positions;  // its corners are placed once retired, after it arrived
   std::uint32_t slot;
   if (free_slots_.empty()) {
     slot = static_cast<std::uint32_t>(waiting_.size());
@@ -88,6 +87,10 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
     waiting_[slot] = w;
   }
   for (Open* o : ends) o->star.push_back(slot);
+  if (window_) {  // its corners are placed once retired, after it arrived
+    if (slot >= output_.size()) output_.resize(slot + 1);
+    output_[slot] = w.positions;
+  }
 }
 
 int PatchWriter::corner_of(std::uint64_t id, std::uint32_t slot) const {
@@ -296,7 +299,7 @@ void PatchWriter::place_vertices() {
     smoothed_ += moves;
     v.placed = true;
     const core::Vec3 at = moves ? *v.target : v.position;
-    for (std::uint32_t slot : v.star) waiting_[slot].output[corner_of(id, slot)] = at;
+    for (std::uint32_t slot : v.star) output_[slot][corner_of(id, slot)] = at;
   }
   // A vertex still to come lies above the floor; one waiting for its target may lie below.
   double floor = floor_;
@@ -418,14 +421,14 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
   const std::vector<std::uint32_t>& star = v.star;
   auto corner = [&](std::uint32_t slot) { return corner_of(id, slot); };
   std::vector<std::vector<std::array<core::Vec3, 3>>> triangles(star.size());
-  for (std::uint32_t i = 0; i < star.size(); ++i) triangles[fan[i]].push_back(waiting_[star[i]].output);
+  for (std::uint32_t i = 0; i < star.size(); ++i) triangles[fan[i]].push_back(output(star[i]));
   std::vector<std::uint32_t> fan_vertex(star.size(), kUnset);
   bool first = true;
   for (std::uint32_t i = 0; i < star.size(); ++i) {
     std::uint32_t& out = fan_vertex[fan[i]];
     if (out == kUnset) {
       const core::Vec3 normal = core::fan_normal(triangles[fan[i]]);
-      out = writer_.add_vertex(waiting_[star[i]].output[corner(star[i])], &normal);
+      out = writer_.add_vertex(output(star[i])[corner(star[i])], &normal);
       added_vertices_ += !first;
       first = false;
     }

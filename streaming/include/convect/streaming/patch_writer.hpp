@@ -72,7 +72,6 @@ class PatchWriter {
   struct Waiting {
     std::array<std::uint64_t, 3> ids;
     std::array<core::Vec3, 3> positions;
-    std::array<core::Vec3, 3> output;  // where its corners are written (smoothed, once placed)
     std::array<std::uint32_t, 3> out;  // output vertex of each corner, once its vertex retired
   };
   /// A group of an edge's triangles (slots, ascending) that are all of one fan at this end.
@@ -143,6 +142,12 @@ class PatchWriter {
   std::vector<std::uint64_t> unsettled_;  // retired, not written: waiting for pinches or knots
   std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0, untangled_edges_ = 0;
   std::unique_ptr<SampleWindow> window_;  // smoothing
+  /// Smoothing: by slot of waiting_, where the triangle's corners are written (moved once placed).
+  std::vector<std::array<core::Vec3, 3>> output_;
+  /// Where the corners of waiting triangle `slot` are written.
+  const std::array<core::Vec3, 3>& output(std::uint32_t slot) const {
+    return window_ ? output_[slot] : waiting_[slot].positions;
+  }
   double floor_ = -std::numeric_limits<double>::infinity();  // the last patch's announce_floor
   Axis axis_ = Axis::x;
   std::uint64_t smoothed_ = 0, smoothing_held_ = 0, max_samples_ = 0;
