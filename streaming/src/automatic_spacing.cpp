@@ -20,7 +20,7 @@ AutomaticSpacing automatic_spacing(std::vector<core::Vec3> first) {
 
 std::vector<core::Vec3> first_along(const std::vector<core::Vec3>& points, Axis axis) {
   if (points.size() <= kAutomaticSpacingSamples) return points;
-  auto along = [axis](const core::Vec3& p) { return axis == Axis::x ? p.x : axis == Axis::y ? p.y : p.z; };
+  auto along = [axis](const core::Vec3& p) { return coordinate(p, axis); };
   std::vector<double> coordinates(points.size());
   std::transform(points.begin(), points.end(), coordinates.begin(), along);
   const auto last = coordinates.begin() + (kAutomaticSpacingSamples - 1);

@@ -19,7 +19,7 @@ struct Record {
   std::uint64_t position;
 };
 
-double key(const Record& r, Axis a) { return a == Axis::x ? r.point.x : a == Axis::y ? r.point.y : r.point.z; }
+double key(const Record& r, Axis a) { return coordinate(r.point, a); }
 
 /// Writes records to a new zstd-compressed scratch file in `tmp_dir` (core/scratch_file.hpp:
 /// nameless, so no run outlives the process) and returns it, rewound.

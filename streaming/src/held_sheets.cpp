@@ -172,10 +172,10 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
   }
 }
 
-double HeldSheets::lowest_unannounced(const std::function<double(const core::Vec3&)>& coordinate) const {
+double HeldSheets::lowest_unannounced(Axis axis) const {
   double lowest = std::numeric_limits<double>::infinity();
   for (const auto& [id, v] : vertices_)
-    if (!v.announced) lowest = std::min(lowest, coordinate(v.position));
+    if (!v.announced) lowest = std::min(lowest, coordinate(v.position, axis));
   return lowest;
 }
 

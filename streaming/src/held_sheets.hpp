@@ -39,8 +39,8 @@ class HeldSheets {
   void add_surface(const std::array<std::uint64_t, 3>& ids);
   /// True when a held facet uses vertex `id`.
   bool holds(std::uint64_t id) const { return vertices_.count(id) != 0; }
-  /// The least `coordinate` of the held vertices not announced yet (infinity when none).
-  double lowest_unannounced(const std::function<double(const core::Vec3&)>& coordinate) const;
+  /// The least coordinate along `axis` of the held vertices not announced yet (infinity when none).
+  double lowest_unannounced(Axis axis) const;
   /// Vertex `id`, held, was announced by a surface facet.
   void announced(std::uint64_t id) { vertices_.at(id).announced = true; }
   /// No later facet uses vertex `id`: its surface edges are forgotten, and the sheets it

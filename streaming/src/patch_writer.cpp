@@ -304,7 +304,7 @@ void PatchWriter::place_vertices() {
   // A vertex still to come lies above the floor; one waiting for its target may lie below.
   double floor = floor_;
   for (const auto& [id, v] : open_)
-    if (!v.target) floor = std::min(floor, axis_ == Axis::x ? v.position.x : axis_ == Axis::y ? v.position.y : v.position.z);
+    if (!v.target) floor = std::min(floor, coordinate(v.position, axis_));
   window_->forget_below(floor);
 }
 

@@ -6,19 +6,15 @@
 
 namespace convect::streaming {
 
-double SampleWindow::coordinate(const core::Vec3& p) const {
-  return axis_ == Axis::x ? p.x : axis_ == Axis::y ? p.y : p.z;
-}
-
 void SampleWindow::add(const std::vector<core::Vec3>& points, double next_lower_bound) {
   bound_ = next_lower_bound;
   if (points.empty()) return;
-  Slice slice{coordinate(points.front()), coordinate(points.front()), points.size(), nullptr};
+  Slice slice{coordinate(points.front(), axis_), coordinate(points.front(), axis_), points.size(), nullptr};
   std::vector<core::KNearest::Coords> coords;
   coords.reserve(points.size());
   for (const core::Vec3& p : points) {
-    slice.bottom = std::min(slice.bottom, coordinate(p));
-    slice.top = std::max(slice.top, coordinate(p));
+    slice.bottom = std::min(slice.bottom, coordinate(p, axis_));
+    slice.top = std::max(slice.top, coordinate(p, axis_));
     coords.push_back({p.x, p.y, p.z});
   }
   slice.tree = std::make_unique<core::KNearest>(std::move(coords));
@@ -29,7 +25,7 @@ void SampleWindow::add(const std::vector<core::Vec3>& points, double next_lower_
 void SampleWindow::finish() { bound_ = std::numeric_limits<double>::infinity(); }
 
 std::optional<core::Vec3> SampleWindow::target(const core::Vec3& v) {
-  const double c = coordinate(v);
+  const double c = coordinate(v, axis_);
   if (!(c + radius_ < bound_)) return std::nullopt;
   std::vector<const core::KNearest*> near;  // the slices within reach
   for (const Slice& s : slices_)

@@ -32,8 +32,6 @@ class SampleWindow {
   std::size_t size() const { return held_; }
 
  private:
-  double coordinate(const core::Vec3& p) const;
-
   Axis axis_;
   int k_;
   double radius_;

@@ -19,7 +19,6 @@ using core::Clock;
 using core::seconds_since;
 constexpr std::size_t kBatch = 1u << 16;
 
-double coord(const core::Vec3& p, Axis a) { return a == Axis::x ? p.x : a == Axis::y ? p.y : p.z; }
 const char* axis_name(Axis a) { return a == Axis::x ? "x" : a == Axis::y ? "y" : "z"; }
 
 std::string format(double v) {
@@ -38,7 +37,7 @@ Box scan(const SliceSourceOptions& o, std::uint64_t& count, bool& sorted, const 
   sorted = true;
   while (reader->read(batch, kBatch) > 0) {
     for (const core::Vec3& p : batch.points) {
-      const double c = coord(p, o.axis);
+      const double c = coordinate(p, o.axis);
       sorted = sorted && c >= last;
       last = c;
       b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
@@ -97,7 +96,7 @@ struct SliceSource::State {
     bool past = false;  // a point above the last one of the first points was read
     while (!past && next_batch(points, at_positions)) {
       for (const core::Vec3& p : points) {
-        if (first.size() >= kAutomaticSpacingSamples && coord(p, axis) > coord(first[kAutomaticSpacingSamples - 1], axis)) {
+        if (first.size() >= kAutomaticSpacingSamples && coordinate(p, axis) > coordinate(first[kAutomaticSpacingSamples - 1], axis)) {
           past = true;
           break;
         }
@@ -152,7 +151,7 @@ bool SliceSource::next(Slice& out) {
   for (;;) {
     if (s.at == s.batch.points.size() && !s.refill()) break;
     const core::Vec3& p = s.batch.points[s.at];
-    const double c = coord(p, o.axis);
+    const double c = coordinate(p, o.axis);
     if (c < s.last)
       throw core::InputError(o.input, "point " + std::to_string(s.read),
                              std::string("not sorted along ") + axis_name(o.axis) + ": " + format(c) + " follows " +
@@ -184,7 +183,7 @@ bool SliceSource::next(Slice& out) {
   s.done = true;
   if (s.read == 0) throw core::InputError(o.input, "", "no points");
   if (out.points.empty()) return false;
-  out.next_lower_bound = coord(out.points.back(), o.axis);
+  out.next_lower_bound = coordinate(out.points.back(), o.axis);
   return true;
 }
 

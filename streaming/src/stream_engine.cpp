@@ -55,7 +55,6 @@ constexpr std::uint8_t kCorner = 16;    // a scaffolding corner of the box: stay
 constexpr std::uint8_t kRemoving = 32;  // scratch: scaffolding removed together (remove_scaffold_above)
 constexpr std::uint8_t kNestedWait = 64;  // retired unreached, waiting in `nested_candidates` (kept from eviction)
 
-double coord(const core::Vec3& v, Axis a) { return a == Axis::x ? v.x : a == Axis::y ? v.y : v.z; }
 
 std::string describe(const core::Vec3& p) {
   std::ostringstream s;
@@ -82,7 +81,7 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
       : options(o),
         future(o.bounds, o.axis),
         density(dt, o.pocket_k, future, o.axis),
-        waiting(coord(o.bounds.min, o.axis), coord(o.bounds.max, o.axis)),
+        waiting(coordinate(o.bounds.min, o.axis), coordinate(o.bounds.max, o.axis)),
         nested_candidates(dt, o.pocket_k, future),
         scaffold_box(scaffolding_box(o.bounds)) {}
 
@@ -245,7 +244,7 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
     if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y || p.z > b.max.z)
       throw SliceError(where + describe(p) + " lies outside the bounding box " + describe(b.min) + " - " +
                        describe(b.max));
-    if (coord(p, options.axis) < bound)
+    if (coordinate(p, options.axis) < bound)
       throw SliceError(where + describe(p) + " lies below the bound " + std::to_string(bound) +
                        " promised by the previous slice");
   }
@@ -1210,7 +1209,7 @@ void StreamEngine::State::feed_nested(bool last) {
   // The promise to the next pass: every point it will still get is a sample not retired yet, one
   // waiting for its test, or a later point. In id order, so that the pass does not depend on the
   // order the tests came in.
-  double promise = last ? std::max(nested_bound, coord(options.bounds.max, options.axis)) : bound;
+  double promise = last ? std::max(nested_bound, coordinate(options.bounds.max, options.axis)) : bound;
   if (!last)
     for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
       if ((!v->info().scaffold && !(v->info().flags & kRetired)) || (v->info().flags & kNestedWait))
@@ -1251,7 +1250,7 @@ double StreamEngine::State::announce_floor() const {
     if (v->info().scaffold || (f & kAnnounced) || ((f & kRetired) && !(f & kNestedWait))) continue;
     floor = std::min(floor, coord(v->point(), options.axis));
   }
-  if (holding()) floor = std::min(floor, held.lowest_unannounced([&](const core::Vec3& p) { return coord(p, options.axis); }));
+  if (holding()) floor = std::min(floor, held.lowest_unannounced(options.axis));
   if (nested) floor = std::min(floor, nested_floor);
   return floor;
 }

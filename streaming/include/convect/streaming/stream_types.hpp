@@ -15,6 +15,9 @@ namespace convect::streaming {
 
 enum class Axis { x = 0, y = 1, z = 2 };
 
+/// The coordinate of `p` along `a`.
+inline double coordinate(const core::Vec3& p, Axis a) { return a == Axis::x ? p.x : a == Axis::y ? p.y : p.z; }
+
 
 /// A closed axis-aligned box.
 struct Box {
