@@ -263,29 +263,30 @@ void PatchWriter::place_vertices() {
   // a vertex is written only once its neighbours are placed.
   for (auto& [id, v] : open_)
     if (!v.target) v.target = window_->target(v.position);
-  auto move_allowed = [&](std::uint64_t id, const Open& v, const std::vector<std::uint64_t>& near, bool second) {
-    // Local numbers: v is 0, its neighbours 1, 2, ... in `near`'s order.
-    std::vector<const Open*> corner{&v};
-    for (std::uint64_t other : near) corner.push_back(&open_.at(other));
-    auto local = [&](std::uint64_t other) {
+  // The fan of v with local numbers: v is 0, its neighbours 1, 2, ... in `near`'s order.
+  struct Local {
+    std::vector<const Open*> corner;
+    std::vector<core::Triangle> fan;
+  };
+  auto local = [&](std::uint64_t id, const Open& v, const std::vector<std::uint64_t>& near) {
+    Local l{{&v}, {}};
+    for (std::uint64_t other : near) l.corner.push_back(&open_.at(other));
+    auto number = [&](std::uint64_t other) {
       return other == id ? 0u : static_cast<std::uint32_t>(std::lower_bound(near.begin(), near.end(), other) - near.begin() + 1);
     };
-    std::vector<core::Triangle> fan;
     for (std::uint32_t slot : v.star) {
       const auto& t = waiting_[slot].ids;
-      fan.push_back({local(t[0]), local(t[1]), local(t[2])});
+      l.fan.push_back({number(t[0]), number(t[1]), number(t[2])});
     }
-    return core::may_move(
-        0, fan, [&](std::uint32_t n) { return corner[n]->position; }, [&](std::uint32_t n) { return *corner[n]->target; },
-        [&](std::uint32_t n) {
-          return second && *corner[n]->first_pass ? core::Corner::target : core::Corner::either;
-        });
+    return l;
   };
   for (auto& [id, v] : open_) {
     if (v.first_pass || !v.retired || !v.target) continue;
     const std::vector<std::uint64_t> near = neighbours(id, v);
     if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).target; })) continue;
-    v.first_pass = *v.target != v.position && move_allowed(id, v, near, false);
+    const Local l = local(id, v, near);
+    v.first_pass = core::moves_in_first_pass(
+        0, l.fan, [&](std::uint32_t n) { return l.corner[n]->position; }, [&](std::uint32_t n) { return *l.corner[n]->target; });
   }
   for (auto& [id, v] : open_) {
     if (v.placed || !v.first_pass) continue;
@@ -293,7 +294,10 @@ void PatchWriter::place_vertices() {
     if (!moves && *v.target != v.position) {
       const std::vector<std::uint64_t> near = neighbours(id, v);
       if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).first_pass; })) continue;
-      moves = move_allowed(id, v, near, true);
+      const Local l = local(id, v, near);
+      moves = core::moves_in_second_pass(
+          0, l.fan, [&](std::uint32_t n) { return l.corner[n]->position; }, [&](std::uint32_t n) { return *l.corner[n]->target; },
+          [&](std::uint32_t n) { return *l.corner[n]->first_pass; });
       smoothing_held_ += !moves;
     }
     smoothed_ += moves;

@@ -139,6 +139,17 @@ bool may_move(std::uint32_t v, const std::vector<Triangle>& fan, const std::func
   return true;
 }
 
+bool moves_in_first_pass(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,
+                         const std::function<Vec3(std::uint32_t)>& target) {
+  return target(v) != before(v) && may_move(v, fan, before, target, [](std::uint32_t) { return Corner::either; });
+}
+
+bool moves_in_second_pass(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,
+                          const std::function<Vec3(std::uint32_t)>& target, const std::function<bool(std::uint32_t)>& first) {
+  return target(v) != before(v) &&
+         may_move(v, fan, before, target, [&](std::uint32_t u) { return first(u) ? Corner::target : Corner::either; });
+}
+
 SmoothingCounts smooth_vertices(const std::vector<Triangle>& triangles, const std::function<Vec3(std::uint32_t)>& target,
                                 std::vector<Vec3>& positions) {
   // The triangles around each vertex, as offsets into one list.
@@ -172,14 +183,13 @@ SmoothingCounts smooth_vertices(const std::vector<Triangle>& triangles, const st
   auto before = [&](std::uint32_t v) { return positions[v]; };
   auto at_goal = [&](std::uint32_t v) { return goal[v]; };
   std::vector<char> first(n, 0);
-  for (std::uint32_t v : used)
-    first[v] = goal[v] != positions[v] && may_move(v, fan(v), before, at_goal, [](std::uint32_t) { return Corner::either; });
-  auto after_first = [&](std::uint32_t u) { return first[u] ? Corner::target : Corner::either; };
+  for (std::uint32_t v : used) first[v] = moves_in_first_pass(v, fan(v), before, at_goal);
+  auto moved_first = [&](std::uint32_t u) { return first[u] != 0; };
   SmoothingCounts counts;
   std::vector<std::uint32_t> movers;
   for (std::uint32_t v : used) {
     if (goal[v] == positions[v]) continue;
-    if (first[v] || may_move(v, fan(v), before, at_goal, after_first)) {
+    if (first[v] || moves_in_second_pass(v, fan(v), before, at_goal, moved_first)) {
       movers.push_back(v);
     } else {
       ++counts.held;

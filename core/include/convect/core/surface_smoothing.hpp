@@ -19,7 +19,7 @@
 namespace convect::core {
 
 /// k for the smoothing's planes when it is on (measured: 24 of the thinned samples, see README
-/// "Noise thicker than the sampling").
+/// "Smoothing").
 constexpr int kDefaultSmoothingNeighbours = 24;
 /// The planes take the k nearest samples within this many thinning spacings (--min-spacing) of
 /// the vertex: 24 thinned samples lie within about 3. A bound known ahead, so that a stream knows
@@ -54,15 +54,22 @@ enum class Corner : std::uint8_t {
 bool may_move(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,
               const std::function<Vec3(std::uint32_t)>& target, const std::function<Corner(std::uint32_t)>& where);
 
+/// The smoothing's two passes for one vertex `v` (its triangles `fan`). First: v moves whatever
+/// its neighbours do. Second, for a vertex the first did not move: v moves with the first pass's
+/// movers (`first(u)`) at their targets and the others either way. A vertex already at its
+/// target moves in neither.
+bool moves_in_first_pass(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,
+                         const std::function<Vec3(std::uint32_t)>& target);
+bool moves_in_second_pass(std::uint32_t v, const std::vector<Triangle>& fan, const std::function<Vec3(std::uint32_t)>& before,
+                          const std::function<Vec3(std::uint32_t)>& target, const std::function<bool(std::uint32_t)>& first);
+
 struct SmoothingCounts {
   std::uint64_t moved = 0;  // vertices at their targets
   std::uint64_t held = 0;   // vertices left where they were: a move could have turned a triangle over
 };
 
-/// Moves the vertices of `triangles` (ids into `positions`) to their targets: in a first pass
-/// those whose move is safe whatever their neighbours do (may_move with every other corner
-/// `either`), then of the others those whose move is safe with the first pass's movers at their
-/// targets and the rest `either`. No triangle turns over (each that has a mover was checked by it
+/// Moves the vertices of `triangles` (ids into `positions`) to their targets, those the first
+/// pass moves and then those the second does. No triangle turns over (each that has a mover was checked by it
 /// in the configuration that results). `target(id)` is asked once per vertex, from two threads
 /// at once.
 SmoothingCounts smooth_vertices(const std::vector<Triangle>& triangles, const std::function<Vec3(std::uint32_t)>& target,
