@@ -298,7 +298,7 @@ int run(const tools::CliOptions& o) {
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.plug_tunnels = o.plug_tunnels;
-  if (o.mode == core::SurfaceMode::surface) options.smoothing_neighbours = streaming::smoothing_neighbours(o.smooth, thinning.decision);
+  options.smoothing_neighbours = streaming::smoothing_neighbours(o.mode, o.smooth, thinning.decision);
   if (options.smoothing_neighbours > 0) options.smoothing_radius = core::smoothing_radius(thinning.spacing);
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");

@@ -145,9 +145,7 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
   streaming::PatchWriter writer(o.output, format, o.flags.mode == core::SurfaceMode::surface);
   // The smoothing, as `convect --stream` chooses it: the writer places the vertices from the
   // samples it sends and the floors the server gives.
-  const int smooth = o.flags.mode == core::SurfaceMode::surface
-                         ? streaming::smoothing_neighbours(o.flags.smooth, source.spacing_decision())
-                         : 0;
+  const int smooth = streaming::smoothing_neighbours(o.flags.mode, o.flags.smooth, source.spacing_decision());
   if (smooth > 0) {
     writer.smooth(so.axis, smooth, core::smoothing_radius(source.min_spacing()));
     so.announce_floor = true;

@@ -33,7 +33,9 @@ std::vector<core::Vec3> first_along(const std::vector<core::Vec3>& points, Axis 
   return out;
 }
 
-int smoothing_neighbours(const std::optional<int>& given, const std::optional<AutomaticSpacing>& decision) {
+int smoothing_neighbours(core::SurfaceMode mode, const std::optional<int>& given,
+                         const std::optional<AutomaticSpacing>& decision) {
+  if (mode != core::SurfaceMode::surface) return 0;
   if (given) return *given;
   return decision && decision->spacing > 0 ? core::kDefaultSmoothingNeighbours : 0;
 }

@@ -32,8 +32,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   StreamOptions so = o.stream;
   so.bounds = source.bounds();
   so.axis = o.source.axis;
-  stats.smoothing_neighbours =
-      so.mode == core::SurfaceMode::surface ? smoothing_neighbours(o.smooth, source.spacing_decision()) : 0;
+  stats.smoothing_neighbours = smoothing_neighbours(so.mode, o.smooth, source.spacing_decision());
   const bool smoothing = stats.smoothing_neighbours > 0;
   so.announce_floor = smoothing;
   const double radius = smoothing ? core::smoothing_radius(source.min_spacing()) : 0;

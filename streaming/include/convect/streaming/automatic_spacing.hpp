@@ -31,9 +31,11 @@ AutomaticSpacing automatic_spacing(std::vector<core::Vec3> first);
 /// Those points of `points`.
 std::vector<core::Vec3> first_along(const std::vector<core::Vec3>& points, Axis axis);
 
-/// The smoothing's k (core/surface_smoothing.hpp) for the default surface: `given` (`--smooth
-/// K`, 0 for none) or, when not given, core::kDefaultSmoothingNeighbours where the points were
-/// thinned by the automatic decision (`decision` with a spacing: thick noise), none elsewhere.
-int smoothing_neighbours(const std::optional<int>& given, const std::optional<AutomaticSpacing>& decision);
+/// The smoothing's k (core/surface_smoothing.hpp): none for `--raw`; for the default surface
+/// `given` (`--smooth K`, 0 for none) or, when not given, core::kDefaultSmoothingNeighbours where
+/// the points were thinned by the automatic decision (`decision` with a spacing: thick noise),
+/// none elsewhere.
+int smoothing_neighbours(core::SurfaceMode mode, const std::optional<int>& given,
+                         const std::optional<AutomaticSpacing>& decision);
 
 }  // namespace convect::streaming
