@@ -104,12 +104,15 @@ class Receiver {
   /// The samples of slices 0 .. completed (all of them after Finish) into the writer, before
   /// the patch that follows them.
   void feed_samples(std::uint64_t completed) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    while (!unfed_.empty() && fed_ <= completed) {
-      writer_.take_samples(unfed_.front().first, unfed_.front().second);
-      unfed_.pop_front();
-      ++fed_;
+    std::vector<std::pair<std::vector<core::Vec3>, double>> due;  // taken under the lock, fed outside it
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (; !unfed_.empty() && fed_ <= completed; ++fed_) {
+        due.push_back(std::move(unfed_.front()));
+        unfed_.pop_front();
+      }
     }
+    for (const auto& [samples, bound] : due) writer_.take_samples(samples, bound);
   }
 
   proto::Connection& connection_;
