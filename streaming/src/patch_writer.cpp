@@ -197,13 +197,7 @@ void PatchWriter::retire(std::uint64_t id) {
   const std::vector<std::uint32_t> fan = fans(id, v, {&candidates, &knots, nullptr});
   v.knots = std::move(knots);
   bool pinched = false;
-  std::vector<std::uint64_t> neighbours;
-  for (std::uint32_t slot : v.star)
-    for (std::uint64_t other : waiting_[slot].ids)
-      if (other != id) neighbours.push_back(other);
-  std::sort(neighbours.begin(), neighbours.end());
-  neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
-  for (std::uint64_t other : neighbours) {
+  for (std::uint64_t other : neighbours(id, v)) {
     auto o = open_.find(other);
     if (o == open_.end() || !o->second.retired) continue;
     std::vector<Candidate>& theirs = o->second.candidates;
