@@ -1,5 +1,9 @@
 #include "cell_archive.hpp"
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
@@ -28,19 +32,86 @@ std::uint16_t reindex(std::uint16_t bits, const std::array<int, 4>& where) {
 
 }  // namespace
 
-CellArchive::CellArchive(const core::Delaunay& dt, const std::function<bool(Vertex_handle)>& keep,
-                         std::uint16_t filler)
+void return_free_memory() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
+
+CellArchive::CellArchive(core::Delaunay& dt, const std::vector<Vertex_handle>& going, std::uint8_t flag,
+                         std::uint16_t mark, std::uint16_t filler)
     : filler_(filler) {
-  kept_.reserve(dt.number_of_vertices());
+  // The refill's plan numbers vertices too: it goes first. Its own triangulation is gone by
+  // then, and its memory goes back before the archive takes its own.
+  const HoleRefill refill(dt, going, flag, mark);
+  return_free_memory();
+  number_kept(dt, flag);
+  if (refill.possible()) {
+    archive_copy(dt, refill);
+  } else {
+    archive_by_key(dt);
+  }
+}
+
+void CellArchive::number_kept(const core::Delaunay& dt, std::uint8_t flag) {
+  std::vector<core::Point> points;
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
-    if (!keep(v)) {
+    if (v->info().flags & flag) {
       v->info().archive_number = kNotKept;
       continue;
     }
-    v->info().archive_number = static_cast<std::uint32_t>(kept_.size());
-    kept_.emplace_back(v->point(), v->info());
+    vertex_.push_back(v);
+    points.push_back(v->point());
   }
-  dt.infinite_vertex()->info().archive_number = static_cast<std::uint32_t>(kept_.size());
+  std::vector<std::size_t> order(vertex_.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  auto by_index = CGAL::make_property_map(points);
+  CGAL::spatial_sort(order.begin(), order.end(), CGAL::Spatial_sort_traits_adapter_3<core::Kernel, decltype(by_index)>(by_index));
+  std::vector<Vertex_handle> by_number;
+  by_number.reserve(vertex_.size() + 1);
+  for (std::size_t k : order) {
+    vertex_[k]->info().archive_number = static_cast<std::uint32_t>(by_number.size());
+    by_number.push_back(vertex_[k]);
+  }
+  dt.infinite_vertex()->info().archive_number = static_cast<std::uint32_t>(by_number.size());
+  by_number.push_back(dt.infinite_vertex());
+  vertex_ = std::move(by_number);
+}
+
+void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refill) {
+  // The cells that stay are those of kept vertices alone (outside the hole); each takes its
+  // entry's position as its scratch number, so that its neighbours find it.
+  constexpr std::uint32_t kGoes = ~std::uint32_t{0};
+  const std::vector<HoleRefill::Filler>& fillers = refill.fillers();
+  entries_.reserve(dt.number_of_cells() - refill.hole_cells() + fillers.size());
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    const Key key{number(c->vertex(0)), number(c->vertex(1)), number(c->vertex(2)), number(c->vertex(3))};
+    if (std::find(key.begin(), key.end(), kNotKept) != key.end()) {
+      c->info().set_scratch(kGoes);
+      continue;
+    }
+    c->info().set_scratch(static_cast<std::uint32_t>(entries_.size()));
+    entries_.push_back({key, c->info().bits, false});
+  }
+  const auto first_filler = static_cast<std::uint32_t>(entries_.size());
+  neighbour_.resize(first_filler + fillers.size());
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    if (c->info().scratch() == kGoes) continue;
+    for (int i = 0; i < 4; ++i) neighbour_[c->info().scratch()][i] = c->neighbor(i)->info().scratch();  // a hole's: below
+  }
+  for (const HoleRefill::Filler& f : fillers) {
+    const auto at = static_cast<std::uint32_t>(entries_.size());
+    entries_.push_back({{number(f.vertex[0]), number(f.vertex[1]), number(f.vertex[2]), number(f.vertex[3])}, filler_, false});
+    for (int i = 0; i < 4; ++i)
+      if (f.neighbour[i] != HoleRefill::kBoundary) neighbour_[at][i] = first_filler + f.neighbour[i];
+  }
+  for (const HoleRefill::Boundary& b : refill.boundary()) {
+    neighbour_[b.kept->info().scratch()][b.kept_index] = first_filler + b.filler;
+    neighbour_[first_filler + b.filler][b.filler_index] = b.kept->info().scratch();
+  }
+}
+
+void CellArchive::archive_by_key(const core::Delaunay& dt) {
   // Two passes, so that the archive is allocated once at its size.
   auto archived = [&](Cell_handle c) {
     if (c->info().bits == filler_) return false;
@@ -55,7 +126,7 @@ CellArchive::CellArchive(const core::Delaunay& dt, const std::function<bool(Vert
     if (!archived(c)) continue;
     std::array<int, 4> position;
     const Key key = sorted(c, position);
-    entries_.push_back({key, reindex(c->info().bits, position), kNoTicket});
+    entries_.push_back({key, reindex(c->info().bits, position), false});
   }
   std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
 }
@@ -72,65 +143,105 @@ CellArchive::Key CellArchive::sorted(Cell_handle c, std::array<int, 4>& position
   return k;
 }
 
-std::vector<CellArchive::Entry>::iterator CellArchive::find(const Key& k) {
+std::size_t CellArchive::find(const Key& k) const {
   auto e = std::lower_bound(entries_.begin(), entries_.end(), k, [](const Entry& a, const Key& b) { return a.key < b; });
-  return e != entries_.end() && e->key == k ? e : entries_.end();
+  return static_cast<std::size_t>((e != entries_.end() && e->key == k ? e : entries_.end()) - entries_.begin());
 }
 
 std::uint32_t CellArchive::name(Cell_handle c) {
-  std::array<int, 4> position;
-  auto e = find(sorted(c, position));
-  if (e == entries_.end()) throw std::logic_error("CellArchive::name: the cell was not archived");
-  if (e->ticket == kNoTicket) {
-    e->ticket = static_cast<std::uint32_t>(named_.size());
+  for (int i = 0; i < 4; ++i)
+    if (number(c->vertex(i)) == kNotKept) throw std::logic_error("CellArchive::name: the cell does not stay");
+  std::size_t e = c->info().scratch();
+  if (!copies()) {
+    std::array<int, 4> position;
+    e = find(sorted(c, position));
+    if (e == entries_.size()) throw std::logic_error("CellArchive::name: the cell was not archived");
+  }
+  const auto [it, added] = ticket_.emplace(static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(named_.size()));
+  if (added) {
+    entries_[e].named = true;
     named_.emplace_back();
   }
-  return e->ticket;
+  return it->second;
 }
 
 bool CellArchive::spans_three_dimensions() const {
   // Four affinely independent points among the kept ones: a second point, a third off their
   // line, a fourth off their plane.
-  const auto n = kept_.size();
+  const std::size_t n = vertex_.size() - 1;  // the infinite vertex is last
+  auto p = [&](std::size_t k) -> const core::Point& { return vertex_[k]->point(); };
   std::size_t i = 1, j, k;
-  while (i < n && kept_[i].first == kept_[0].first) ++i;
-  for (j = i + 1; j < n && CGAL::collinear(kept_[0].first, kept_[i].first, kept_[j].first); ++j) {}
-  for (k = j + 1; k < n && CGAL::coplanar(kept_[0].first, kept_[i].first, kept_[j].first, kept_[k].first); ++k) {}
+  while (i < n && p(i) == p(0)) ++i;
+  for (j = i + 1; j < n && CGAL::collinear(p(0), p(i), p(j)); ++j) {}
+  for (k = j + 1; k < n && CGAL::coplanar(p(0), p(i), p(j), p(k)); ++k) {}
   return k < n;
 }
 
 void CellArchive::rebuild(core::Delaunay& dt) {
-  const Vertex_handle old_infinite = dt.infinite_vertex();
-  const std::uint32_t infinite = number(old_infinite);
+  if (copies()) {
+    copy_into(dt);
+  } else {
+    triangulate_into(dt);
+  }
+  entries_ = {};
+  neighbour_ = {};
+}
+
+void CellArchive::copy_into(core::Delaunay& dt) {
+  auto& tds = dt.tds();
+  tds.cells().clear();
+  for (auto v = tds.vertices().begin(); v != tds.vertices().end();) {
+    const Vertex_handle going = v++;
+    if (going->info().archive_number == kNotKept) tds.delete_vertex(going);
+  }
+  // The cells in the order of their lowest vertex number, which is spatial (a counting sort).
+  std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
+  auto lowest = [](const Key& k) { return std::min(std::min(k[0], k[1]), std::min(k[2], k[3])); };
+  for (const Entry& e : entries_) ++start[lowest(e.key) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> order(entries_.size());
+  for (std::uint32_t e = 0; e < entries_.size(); ++e) order[start[lowest(entries_[e].key)]++] = e;
+  std::vector<Cell_handle> cells(entries_.size());
+  for (std::uint32_t e : order) {
+    const Key& k = entries_[e].key;
+    cells[e] = tds.create_cell(vertex_[k[0]], vertex_[k[1]], vertex_[k[2]], vertex_[k[3]]);
+    cells[e]->info().bits = entries_[e].bits;
+  }
+  for (std::uint32_t e = 0; e < entries_.size(); ++e) {
+    for (int i = 0; i < 4; ++i) {
+      cells[e]->set_neighbor(i, cells[neighbour_[e][i]]);
+      vertex_[entries_[e].key[i]]->set_cell(cells[e]);
+    }
+    made(e, cells[e]);
+  }
+}
+
+void CellArchive::triangulate_into(core::Delaunay& dt) {
+  std::vector<std::pair<core::Point, core::VertexInfo>> kept;  // by number, the infinite vertex excluded
+  kept.reserve(vertex_.size() - 1);
+  for (std::size_t n = 0; n + 1 < vertex_.size(); ++n) kept.emplace_back(vertex_[n]->point(), vertex_[n]->info());
   dt.clear();
-  std::vector<core::Point> points(kept_.size());
-  for (std::size_t n = 0; n < kept_.size(); ++n) points[n] = kept_[n].first;
-  std::vector<std::size_t> order(kept_.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  auto by_index = CGAL::make_property_map(points);
-  CGAL::spatial_sort(order.begin(), order.end(), CGAL::Spatial_sort_traits_adapter_3<core::Kernel, decltype(by_index)>(by_index));
-  vertex_.assign(kept_.size() + 1, Vertex_handle());
   Cell_handle hint;
-  for (std::size_t n : order) {
-    Vertex_handle v = dt.insert(points[n], hint);
-    v->info() = kept_[n].second;
-    v->info().archive_number = static_cast<std::uint32_t>(n);
+  for (std::size_t n = 0; n < kept.size(); ++n) {  // numbered in spatial order
+    Vertex_handle v = dt.insert(kept[n].first, hint);
+    v->info() = kept[n].second;
     vertex_[n] = v;
     hint = v->cell();
   }
-  vertex_[infinite] = dt.infinite_vertex();
-  dt.infinite_vertex()->info().archive_number = infinite;
-  kept_ = {};
-}
-
-std::uint16_t CellArchive::adopt(Cell_handle c) {
-  std::array<int, 4> position;
-  auto e = find(sorted(c, position));
-  if (e == entries_.end()) return filler_;
-  if (e->ticket != kNoTicket) named_[e->ticket] = c;
-  std::array<int, 4> index;  // of the vertex at each key position
-  for (int i = 0; i < 4; ++i) index[position[i]] = i;
-  return reindex(e->bits, index);
+  vertex_.back() = dt.infinite_vertex();
+  dt.infinite_vertex()->info().archive_number = static_cast<std::uint32_t>(kept.size());
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    std::array<int, 4> position;
+    const std::size_t e = find(sorted(c, position));
+    if (e == entries_.size()) {
+      c->info().bits = filler_;
+      continue;
+    }
+    made(e, c);
+    std::array<int, 4> index;  // of the vertex at each key position
+    for (int i = 0; i < 4; ++i) index[position[i]] = i;
+    c->info().bits = reindex(entries_[e].bits, index);
+  }
 }
 
 }  // namespace convect::streaming

@@ -1,69 +1,102 @@
 #pragma once
 // Eviction's rebuild (paper 001 section 3.2, memory follows the active band): the triangulation
-// is rebuilt on the vertices that stay, in place, and each cell of the new triangulation made of
-// the same vertices as a cell of the old one takes that cell's state back. The old states wait in
-// a compact archive while the old triangulation is freed, so that the two triangulations are
-// never held at once.
+// is rebuilt on the vertices that stay, in place, each cell of the new triangulation made of the
+// same vertices as a cell of the old one with that cell's state. The old cells wait in a compact
+// archive while the old triangulation is freed, so that the two triangulations are never held
+// at once.
+//
+// Two ways, the same result (the Delaunay triangulation of the kept vertices, unique under CGAL's
+// symbolic perturbation, cospherical points or not):
+// - copied: where the going vertices' stars can be refilled (hole_refill.hpp: the hole does not
+//   reach the hull), the archive holds every cell that stays with its neighbours, and the
+//   fillers; the new triangulation is made of them directly, with no geometric test;
+// - triangulated again: elsewhere the kept vertices are inserted afresh and each new cell finds
+//   its old state by its vertices.
+// Either way the new cells are laid out in the spatial order of their vertices (CGAL's Hilbert
+// sort), which later steps' memory accesses follow (the vertices too when triangulated again).
 #include <array>
 #include <cstdint>
-#include <functional>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "convect/core/delaunay.hpp"
+#include "hole_refill.hpp"
 
 namespace convect::streaming {
 
+/// Gives the memory freed so far back to the system (glibc's malloc_trim; nothing elsewhere), so
+/// that a later peak does not add to an earlier one.
+void return_free_memory();
+
 class CellArchive {
  public:
-  /// A cell by the numbers of its vertices, ascending (the infinite vertex is numbered last).
-  using Key = std::array<std::uint32_t, 4>;
+  /// Archives `dt` without the vertices `going`, those with the flag `flag` (VertexInfo::flags):
+  /// numbers the kept vertices and keeps the state of every cell made of them alone. A new cell
+  /// no old cell had the vertices of gets `filler`. `mark` is a scratch bit of the cells' state
+  /// (HoleRefill's). Writes the vertices' archive numbers and the cells' scratch numbers.
+  CellArchive(core::Delaunay& dt, const std::vector<core::Vertex_handle>& going, std::uint8_t flag,
+              std::uint16_t mark, std::uint16_t filler);
 
-  /// Numbers the vertices of `dt` for which keep(v) and archives the state of every cell made of
-  /// them alone, unless it is `filler`, the state of a new cell no old cell had the vertices of.
-  /// Only the vertices' archive numbers (core::VertexInfo) are written in `dt`.
-  CellArchive(const core::Delaunay& dt, const std::function<bool(core::Vertex_handle)>& keep, std::uint16_t filler);
+  /// True when the rebuild copies the cells that stay (the hole could be refilled), false when
+  /// it triangulates the kept vertices again.
+  bool copies() const { return !neighbour_.empty(); }
+  /// True when the kept vertices span three dimensions (a rebuild keeps the dimension).
+  bool spans_three_dimensions() const;
 
-  /// Before rebuild(): a ticket for archived cell `c` (made of kept vertices, not in the filler's
-  /// state), to find its successor with after rebuild(); the same cell named twice gets the same
-  /// ticket.
+  /// Before rebuild(): a ticket for a cell `c` made of kept vertices, to find its successor with
+  /// after rebuild(); the same cell named twice gets the same ticket.
   std::uint32_t name(core::Cell_handle c);
   /// The number of a kept vertex, in either triangulation.
   std::uint32_t number(core::Vertex_handle v) const { return v->info().archive_number; }
 
-  /// True when the kept vertices span three dimensions (a rebuild keeps the dimension).
-  bool spans_three_dimensions() const;
-
-  /// Clears `dt` and triangulates the kept vertices into it, each with its data.
+  /// Clears `dt` and makes the triangulation of the kept vertices in it, each vertex with its
+  /// data and each cell with its state: the old cell's with the same vertices, facet bits moved
+  /// with their opposite vertices, or the filler's.
   void rebuild(core::Delaunay& dt);
 
-  /// After rebuild(), once for every cell `c` of the new triangulation: the bits the old cell
-  /// with the vertices of `c` had, its facet bits moved with their opposite vertices (the
-  /// filler's when no old cell had those vertices); `c` answers that old cell's ticket.
-  std::uint16_t adopt(core::Cell_handle c);
-  /// After every cell was adopted: the successor of a named cell.
+  /// After rebuild(): the successor of a named cell.
   core::Cell_handle named(std::uint32_t ticket) const { return named_[ticket]; }
-  /// After rebuild(): the vertex with number `n`.
+  /// The vertex with number `n` (after rebuild(): its successor).
   core::Vertex_handle vertex(std::uint32_t n) const { return vertex_[n]; }
 
  private:
+  /// A cell by the numbers of its vertices: in the cell's own order when copied, ascending when
+  /// triangulated again (then its facet bits are in key order: bit m and 4 + m for the facet
+  /// opposite key[m]).
+  using Key = std::array<std::uint32_t, 4>;
   struct Entry {
     Key key;
-    std::uint16_t bits;  // facet bits in key order: bit m (and 4 + m) for the facet opposite key[m]
-    std::uint32_t ticket;
+    std::uint16_t bits;
+    bool named;  // has a ticket (in ticket_)
   };
-  static constexpr std::uint32_t kNoTicket = ~std::uint32_t{0};
-  std::vector<Entry>::iterator find(const Key& k);
-  /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
-  Key sorted(core::Cell_handle c, std::array<int, 4>& position) const;
-
   /// The archive number of a vertex not kept.
   static constexpr std::uint32_t kNotKept = ~std::uint32_t{0};
+
+  /// Numbers the vertices without `flag` in spatial order (vertex_), the others kNotKept.
+  void number_kept(const core::Delaunay& dt, std::uint8_t flag);
+  /// Archives the cells that stay and the fillers of `refill`'s plan, with their neighbours.
+  void archive_copy(const core::Delaunay& dt, const HoleRefill& refill);
+  /// Archives the cells made of kept vertices, not in the filler's state, by key.
+  void archive_by_key(const core::Delaunay& dt);
+  /// The new cells, the old ones' vertices kept where they are.
+  void copy_into(core::Delaunay& dt);
+  void triangulate_into(core::Delaunay& dt);
+  /// The entry with key `k`, or entries_.size().
+  std::size_t find(const Key& k) const;
+  /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
+  Key sorted(core::Cell_handle c, std::array<int, 4>& position) const;
+  /// The new cell of entry `e` is `c`.
+  void made(std::size_t e, core::Cell_handle c) {
+    if (entries_[e].named) named_[ticket_.at(static_cast<std::uint32_t>(e))] = c;
+  }
+
   std::uint16_t filler_;
-  std::vector<std::pair<core::Point, core::VertexInfo>> kept_;  // by number, the infinite vertex excluded
-  std::vector<core::Vertex_handle> vertex_;                     // after rebuild(): by number
-  std::vector<Entry> entries_;                                  // sorted by key
-  std::vector<core::Cell_handle> named_;                        // by ticket
+  std::vector<core::Vertex_handle> vertex_;                      // by number, the infinite vertex last
+  std::vector<Entry> entries_;                                   // by scratch number when copied, else sorted by key
+  std::vector<std::array<std::uint32_t, 4>> neighbour_;          // when copied: the entries across each facet
+  std::unordered_map<std::uint32_t, std::uint32_t> ticket_;      // by entry
+  std::vector<core::Cell_handle> named_;                         // by ticket
 };
 
 }  // namespace convect::streaming

@@ -1,7 +1,6 @@
 #include "hole_refill.hpp"
 
 #include <algorithm>
-#include <unordered_map>
 #include <utility>
 
 namespace convect::streaming {
@@ -44,15 +43,16 @@ bool HoleRefill::plan() {
     int index;
   };
   std::vector<Face> faces;
+  std::vector<Vertex_handle> around;  // the hole's kept vertices, by their number
   for (std::size_t next = 0; next < hole_.size(); ++next) {
     Cell_handle c = hole_[next];
     if (dt_.is_infinite(c)) return false;
     for (int i = 0; i < 4; ++i) {
       Vertex_handle v = c->vertex(i);
       std::uint32_t& number = v->info().archive_number;
-      if (!going(v) && !(number < around_.size() && around_[number] == v)) {
-        number = static_cast<std::uint32_t>(around_.size());
-        around_.push_back(v);
+      if (!going(v) && !(number < around.size() && around[number] == v)) {
+        number = static_cast<std::uint32_t>(around.size());
+        around.push_back(v);
       }
       Cell_handle n = c->neighbor(i);
       if (n->info().bits & mark_) continue;
@@ -63,18 +63,20 @@ bool HoleRefill::plan() {
       }
     }
   }
+  // Their triangulation (vertex id = number in `around`).
+  core::Delaunay local;
   std::vector<std::pair<core::Point, core::VertexInfo>> points;
-  points.reserve(around_.size());
-  for (std::uint32_t k = 0; k < around_.size(); ++k) {
+  points.reserve(around.size());
+  for (std::uint32_t k = 0; k < around.size(); ++k) {
     core::VertexInfo info;
     info.id = k;
-    points.emplace_back(around_[k]->point(), info);
+    points.emplace_back(around[k]->point(), info);
   }
-  local_.insert(points.begin(), points.end());
-  if (local_.dimension() < 3 || local_.number_of_vertices() != around_.size()) return false;
+  local.insert(points.begin(), points.end());
+  if (local.dimension() < 3 || local.number_of_vertices() != around.size()) return false;
   // The local facets by their vertices' numbers, from their finite cells (every facet has one),
   // sorted to be found by binary search: CGAL's is_facet walks a vertex's cells each time.
-  const std::uint64_t n = around_.size();
+  const std::uint64_t n = around.size();
   if (n >= (1u << 21)) return false;  // keys of three numbers below 2^21
   auto key = [n](std::uint64_t a, std::uint64_t b, std::uint64_t c) {
     if (a > b) std::swap(a, b);
@@ -89,17 +91,23 @@ bool HoleRefill::plan() {
     bool operator<(const LocalFacet& o) const { return key < o.key; }
   };
   std::vector<LocalFacet> local_facets;
-  local_facets.reserve(4 * local_.number_of_finite_cells());
-  for (auto c = local_.finite_cells_begin(); c != local_.finite_cells_end(); ++c)
+  local_facets.reserve(4 * local.number_of_finite_cells());
+  for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c)
     for (int i = 0; i < 4; ++i)
       local_facets.push_back({key(c->vertex((i + 1) & 3)->info().id, c->vertex((i + 2) & 3)->info().id,
                                   c->vertex((i + 3) & 3)->info().id),
                               c, i});
   std::sort(local_facets.begin(), local_facets.end());
 
+  // The local cells that fill the hole, numbered (their scratch) in the order they are found.
+  std::vector<Cell_handle> inside;
+  auto fill = [&](Cell_handle t) {
+    t->info().bits |= kFiller;
+    t->info().set_scratch(static_cast<std::uint32_t>(inside.size()));
+    inside.push_back(t);
+  };
   // Each boundary facet is a facet of the local triangulation; its cell on the hole's side (the
   // side of the hole cell's fourth vertex) is a filler, and the facet stops the search below.
-  std::vector<Cell_handle> stack;
   for (const Face& f : faces) {
     std::array<std::uint64_t, 3> v;
     std::array<core::Point, 3> p;
@@ -114,61 +122,55 @@ bool HoleRefill::plan() {
     const Cell_handle c = found->cell;
     const int m = found->index;
     const CGAL::Orientation side = CGAL::orientation(p[0], p[1], p[2], f.hole->vertex(f.index)->point());
-    auto inside = [&](Cell_handle t, int opposite) {
-      return !local_.is_infinite(t) && CGAL::orientation(p[0], p[1], p[2], t->vertex(opposite)->point()) == side;
+    auto on_hole_side = [&](Cell_handle t, int opposite) {
+      return !local.is_infinite(t) && CGAL::orientation(p[0], p[1], p[2], t->vertex(opposite)->point()) == side;
     };
     Cell_handle other = c->neighbor(m);
     const int back = other->index(c);
-    const bool here = inside(c, m), there = inside(other, back);
+    const bool here = on_hole_side(c, m), there = on_hole_side(other, back);
     if (here == there) return false;
     Cell_handle filler = here ? c : other;
     const int facet = here ? m : back;
     if (filler->info().bits & (1u << facet)) return false;  // two boundary facets in one place
     filler->info().bits |= std::uint16_t(1u << facet);
+    if (!(filler->info().bits & kFiller)) fill(filler);
     Cell_handle kept = f.hole->neighbor(f.index);
-    boundary_.push_back({filler, facet, kept, kept->index(f.hole)});
-    if (!(filler->info().bits & kFiller)) {
-      filler->info().bits |= kFiller;
-      stack.push_back(filler);
-    }
+    boundary_.push_back({filler->info().scratch(), facet, kept, kept->index(f.hole)});
   }
   // Every kept vertex lies on the boundary or inside the hole, so some filler has it.
-  std::vector<bool> covered(around_.size(), false);
-  while (!stack.empty()) {
-    Cell_handle t = stack.back();
-    stack.pop_back();
-    fillers_.push_back(t);
+  std::vector<bool> covered(around.size(), false);
+  for (std::size_t next = 0; next < inside.size(); ++next) {
+    Cell_handle t = inside[next];
     for (int k = 0; k < 4; ++k) covered[t->vertex(k)->info().id] = true;
     for (int i = 0; i < 4; ++i) {
       if (t->info().bits & (1u << i)) continue;
       Cell_handle n = t->neighbor(i);
-      if (local_.is_infinite(n)) return false;  // the boundary does not close: not a hole's
-      if (n->info().bits & kFiller) continue;
-      n->info().bits |= kFiller;
-      stack.push_back(n);
+      if (local.is_infinite(n)) return false;  // the boundary does not close: not a hole's
+      if (!(n->info().bits & kFiller)) fill(n);
     }
   }
-  return std::find(covered.begin(), covered.end(), false) == covered.end();
+  if (std::find(covered.begin(), covered.end(), false) != covered.end()) return false;
+  fillers_.reserve(inside.size());
+  for (Cell_handle t : inside) {
+    Filler f;
+    for (int i = 0; i < 4; ++i) {
+      f.vertex[i] = around[t->vertex(i)->info().id];
+      f.neighbour[i] = (t->info().bits & (1u << i)) ? kBoundary : t->neighbor(i)->info().scratch();
+    }
+    fillers_.push_back(f);
+  }
+  return true;
 }
 
 std::vector<Cell_handle> HoleRefill::apply() {
   applied_ = true;
   auto& tds = dt_.tds();
-  std::unordered_map<Cell_handle, Cell_handle> made;
+  std::vector<Cell_handle> made;
   made.reserve(fillers_.size());
-  std::vector<Cell_handle> result;
-  result.reserve(fillers_.size());
-  for (Cell_handle t : fillers_) {
-    Cell_handle c = tds.create_cell(around_[t->vertex(0)->info().id], around_[t->vertex(1)->info().id],
-                                    around_[t->vertex(2)->info().id], around_[t->vertex(3)->info().id]);
-    made.emplace(t, c);
-    result.push_back(c);
-  }
-  for (Cell_handle t : fillers_) {
-    Cell_handle c = made[t];
+  for (const Filler& f : fillers_) made.push_back(tds.create_cell(f.vertex[0], f.vertex[1], f.vertex[2], f.vertex[3]));
+  for (std::size_t k = 0; k < fillers_.size(); ++k)
     for (int i = 0; i < 4; ++i)
-      if (!(t->info().bits & (1u << i))) c->set_neighbor(i, made[t->neighbor(i)]);
-  }
+      if (fillers_[k].neighbour[i] != kBoundary) made[k]->set_neighbor(i, made[fillers_[k].neighbour[i]]);
   for (const Boundary& b : boundary_) {
     Cell_handle c = made[b.filler];
     c->set_neighbor(b.filler_index, b.kept);
@@ -176,12 +178,12 @@ std::vector<Cell_handle> HoleRefill::apply() {
     for (int k = 1; k < 4; ++k) c->vertex((b.filler_index + k) & 3)->set_cell(b.kept);
   }
   // A kept vertex with no kept cell left lies inside the hole: a filler holds it.
-  for (Cell_handle c : result)
+  for (Cell_handle c : made)
     for (int k = 0; k < 4; ++k)
       if (c->vertex(k)->cell()->info().bits & mark_) c->vertex(k)->set_cell(c);
   for (Cell_handle c : hole_) tds.delete_cell(c);
   for (Vertex_handle v : going_) tds.delete_vertex(v);
-  return result;
+  return made;
 }
 
 }  // namespace convect::streaming

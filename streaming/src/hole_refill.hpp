@@ -10,6 +10,7 @@
 // triangulation of the hole's kept vertices alone; those cells tile the hole, bounded by the
 // facets between a hole cell and a kept one. The fillers are the cells of that small
 // triangulation reached from the inner side of those facets without crossing one.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -40,15 +41,28 @@ class HoleRefill {
   /// removes the vertices. Only when possible(); once. Returns the fillers.
   std::vector<core::Cell_handle> apply();
 
- private:
-  /// A facet between a hole cell and a kept cell: the local filler on the hole's side and the
-  /// facet's index in it, `kept` and the facet's index in that.
+  /// A cell that fills the hole, for a caller that builds the new triangulation itself
+  /// (cell_archive.hpp) instead of apply(): its vertices, kept ones of `dt`, and across each
+  /// facet the filler there, by its position in fillers(), or kBoundary.
+  struct Filler {
+    std::array<core::Vertex_handle, 4> vertex;
+    std::array<std::uint32_t, 4> neighbour;
+  };
+  static constexpr std::uint32_t kBoundary = ~std::uint32_t{0};
+  /// A facet between a filler and a cell of `dt` that stays: the filler's position and the
+  /// facet's index in it, the kept cell and the facet's index in that.
   struct Boundary {
-    core::Cell_handle filler;
+    std::uint32_t filler;
     int filler_index;
     core::Cell_handle kept;
     int kept_index;
   };
+  /// Only when possible().
+  const std::vector<Filler>& fillers() const { return fillers_; }
+  std::size_t hole_cells() const { return hole_.size(); }
+  const std::vector<Boundary>& boundary() const { return boundary_; }
+
+ private:
   bool plan();
 
   core::Delaunay& dt_;
@@ -56,9 +70,7 @@ class HoleRefill {
   std::uint8_t flag_;
   std::uint16_t mark_;
   std::vector<core::Cell_handle> hole_;
-  std::vector<core::Vertex_handle> around_;  // the hole's kept vertices, by their number in local_
-  core::Delaunay local_;                     // their triangulation (vertex id = number in around_)
-  std::vector<core::Cell_handle> fillers_;   // cells of local_ inside the hole
+  std::vector<Filler> fillers_;
   std::vector<Boundary> boundary_;
   bool possible_ = false;
   bool applied_ = false;

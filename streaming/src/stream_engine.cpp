@@ -1,9 +1,5 @@
 #include "convect/streaming/stream_engine.hpp"
 
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -1009,24 +1005,24 @@ void StreamEngine::State::evict() {
   // cells with "fillers" that no later point conflicts with either: later points lie outside
   // that region, and the fillers of a larger set are those of the smaller one. Fillers are
   // marked final and sealed: inert, like the cells they stand for, whose facets are all decided.
-  // Rebuilding costs a Delaunay construction of the kept vertices, so it waits until the vertices
-  // that can go number half of those that stay: the triangulation then peaks at 1.5 times what it
-  // keeps. (Triceratops 1M, 50k slices: waiting for as many as stay, 298 MB and 31.7 s; half, 272
-  // MB and 35.3 s; a quarter, 263 MB and 40.6 s.) Rebuilding also lays the cells out again in
-  // the spatial order of their vertices: refilling the evicted cells' hole in place instead (the
-  // Delaunay cells of the hole's own kept vertices inside it) took half the eviction time but
-  // slowed every other step as much (1M: 38.8 s either way), and held more memory.
+  // Rebuilding (cell_archive.hpp: the cells that stay copied, the hole refilled from its own
+  // vertices' triangulation, or, where the hole reaches the hull, a Delaunay construction of the
+  // kept vertices) costs a pass over every cell, so it waits until the vertices that can go
+  // number half of those that stay: the triangulation then peaks at 1.5 times what it keeps.
+  // (Triceratops 1M, 50k slices, when every rebuild triangulated again: waiting for as many as
+  // stay, 298 MB and 31.7 s; half, 272 MB and 35.3 s; a quarter, 263 MB and 40.6 s.) Rebuilding
+  // also lays the cells out again in the spatial order of their vertices: refilling the hole in
+  // place instead took half the eviction time but slowed every other step as much (1M: 38.8 s
+  // either way), and held more memory.
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
   if (to_evict.size() < 64 || 2 * to_evict.size() < kept) return;
   rebuild_without_evicted();
-#ifdef __GLIBC__
-  malloc_trim(0);  // the old triangulation's memory goes back to the system, not to a later peak
-#endif
+  return_free_memory();  // the old triangulation's, not to add to a later peak
 }
 
 void StreamEngine::State::rebuild_without_evicted() {
   constexpr std::uint16_t kFiller = core::Convection::kFinal | kSealed;
-  CellArchive archive(dt, [](Vertex_handle v) { return !(v->info().flags & kEvicting); }, kFiller);
+  CellArchive archive(dt, to_evict, kEvicting, kMark, kFiller);
   if (!archive.spans_three_dimensions()) {  // keep them: the others alone do not span three dimensions
     for (Vertex_handle v : to_evict) v->info().flags &= ~kEvicting;
     to_evict.clear();
@@ -1062,7 +1058,6 @@ void StreamEngine::State::rebuild_without_evicted() {
 
   final_alive = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    c->info().bits = archive.adopt(c);
     if (convection->final(c)) {
       ++final_alive;
     } else {

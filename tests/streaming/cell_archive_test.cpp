@@ -1,10 +1,12 @@
-// CellArchive against the definition of a rebuild on a subset: the new triangulation is a valid
-// Delaunay triangulation of the kept points with their data; every old cell made of kept vertices
-// alone is still a cell (a Delaunay cell stays Delaunay in a subset) and gets its state back,
-// each facet bit with the vertex it is opposite to; every other cell gets the filler's state;
-// tickets lead to the cell with the same vertices.
+// CellArchive against the definition of a rebuild on a subset, both ways (copied, triangulated
+// again): the new triangulation is valid, has the cells CGAL's Delaunay triangulation of the kept
+// points has, and their data; every old cell made of kept vertices alone is still a cell (a
+// Delaunay cell stays Delaunay in a subset) and gets its state back, each facet bit with the
+// vertex it is opposite to; every other cell gets the filler's state; tickets lead to the cell
+// with the same vertices.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
@@ -39,8 +41,24 @@ State state_of(const core::Delaunay& dt, core::Cell_handle c, std::uint16_t bits
   return s;
 }
 
-TEST(CellArchive, RebuildKeepsTheCellsOfKeptVerticesWithTheirState) {
-  const std::vector<Vec3> points = random_in_cube(600, 11);
+constexpr std::uint8_t kGoing = 32;
+constexpr std::uint16_t kMark = 1u << 11;
+
+/// Flags the vertices not kept and lists them.
+std::vector<core::Vertex_handle> going(core::Delaunay& dt, const std::function<bool(core::Vertex_handle)>& kept) {
+  std::vector<core::Vertex_handle> list;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    if (kept(v)) continue;
+    v->info().flags |= kGoing;
+    list.push_back(v);
+  }
+  return list;
+}
+
+/// Rebuilds a random triangulation of `points` without the vertices not `kept`, with random cell
+/// states, and checks it against the definition; `copied`: the way the rebuild must take.
+void rebuild_and_check(const std::vector<Vec3>& points, const std::function<bool(core::Vertex_handle)>& kept,
+                       bool copied) {
   core::Delaunay dt;
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     core::Vertex_handle v = dt.insert(core::Point(points[i].x, points[i].y, points[i].z));
@@ -49,20 +67,21 @@ TEST(CellArchive, RebuildKeepsTheCellsOfKeptVerticesWithTheirState) {
   }
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> bits(0, 0xffff);
-  auto kept = [](core::Vertex_handle v) { return v->point().x() > -0.3; };
   std::map<std::set<std::uint32_t>, State> expected;
   std::vector<std::set<std::uint32_t>> named_ids;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    c->info().bits = std::uint16_t(bits(rng));
+    c->info().bits = std::uint16_t(bits(rng)) & ~kMark;
     bool all_kept = true;
     for (int i = 0; i < 4; ++i) all_kept = all_kept && (dt.is_infinite(c->vertex(i)) || kept(c->vertex(i)));
     if (all_kept) expected[ids_of(dt, c)] = state_of(dt, c, c->info().bits);
   }
-  std::size_t kept_vertices = 0;
-  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) kept_vertices += kept(v);
+  std::vector<core::Point> kept_points;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    if (kept(v)) kept_points.push_back(v->point());
   ASSERT_GT(expected.size(), 500u);
 
-  streaming::CellArchive archive(dt, kept, kFiller);
+  streaming::CellArchive archive(dt, going(dt, kept), kGoing, kMark, kFiller);
+  EXPECT_EQ(archive.copies(), copied);
   EXPECT_TRUE(archive.spans_three_dimensions());
   std::vector<std::uint32_t> tickets;
   std::size_t n = 0;
@@ -72,27 +91,39 @@ TEST(CellArchive, RebuildKeepsTheCellsOfKeptVerticesWithTheirState) {
     named_ids.push_back(ids_of(dt, c));
     EXPECT_EQ(archive.name(c), tickets.back());  // the same cell, the same ticket
   }
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
+    EXPECT_EQ(c->info().bits & kMark, 0) << "the refill's mark is left on a cell";
   archive.rebuild(dt);
 
   ASSERT_TRUE(dt.is_valid());
-  ASSERT_EQ(dt.number_of_vertices(), kept_vertices);
+  ASSERT_EQ(dt.number_of_vertices(), kept_points.size());
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
     const Vec3& p = points[v->info().id];
     EXPECT_EQ(v->point(), core::Point(p.x, p.y, p.z));
     EXPECT_EQ(v->info().slice, 7 + v->info().id);
     EXPECT_TRUE(archive.vertex(archive.number(v)) == core::Vertex_handle(v));
   }
+  // The cells are the Delaunay triangulation of the kept points, as CGAL builds it afresh.
+  core::Delaunay fresh(kept_points.begin(), kept_points.end());
+  std::set<std::set<core::Point>> fresh_cells, cells;
+  auto corners = [](const core::Delaunay& t, core::Cell_handle c) {
+    std::set<core::Point> s;
+    for (int i = 0; i < 4; ++i) s.insert(t.is_infinite(c->vertex(i)) ? core::Point(1e9, 1e9, 1e9) : c->vertex(i)->point());
+    return s;
+  };
+  for (auto c = fresh.all_cells_begin(); c != fresh.all_cells_end(); ++c) fresh_cells.insert(corners(fresh, c));
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) cells.insert(corners(dt, c));
+  EXPECT_EQ(cells, fresh_cells);
   std::size_t found = 0, fillers = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    const std::uint16_t adopted = archive.adopt(c);
     auto e = expected.find(ids_of(dt, c));
     if (e == expected.end()) {
-      EXPECT_EQ(adopted, kFiller);
+      EXPECT_EQ(c->info().bits, kFiller);
       ++fillers;
       continue;
     }
     ++found;
-    const State got = state_of(dt, c, adopted);
+    const State got = state_of(dt, c, c->info().bits);
     EXPECT_EQ(got.other, e->second.other);
     EXPECT_EQ(got.facet_bits, e->second.facet_bits);
   }
@@ -102,14 +133,35 @@ TEST(CellArchive, RebuildKeepsTheCellsOfKeptVerticesWithTheirState) {
   for (std::size_t t = 0; t < tickets.size(); ++t) EXPECT_EQ(ids_of(dt, archive.named(tickets[t])), named_ids[t]);
 }
 
+TEST(CellArchive, CopiesTheCellsThatStayWhenTheHoleIsInside) {
+  rebuild_and_check(random_in_cube(600, 11), [](core::Vertex_handle v) { return CGAL::squared_distance(v->point(), core::Point(0, 0, 0)) > 0.3; },
+                    true);
+}
+
+TEST(CellArchive, TriangulatesAgainWhenTheHoleReachesTheHull) {
+  rebuild_and_check(random_in_cube(600, 11), [](core::Vertex_handle v) { return v->point().x() > -0.3; }, false);
+}
+
+TEST(CellArchive, CopiesAmongCosphericalPoints) {
+  // A grid: every cube's eight corners on one sphere; CGAL's symbolic perturbation decides.
+  std::vector<Vec3> grid;
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 9; ++j)
+      for (int k = 0; k < 9; ++k) grid.push_back({i / 4.0 - 1, j / 4.0 - 1, k / 4.0 - 1});
+  rebuild_and_check(grid, [](core::Vertex_handle v) { return std::abs(v->point().x()) > 0.3 || std::abs(v->point().y()) > 0.6 || std::abs(v->point().z()) > 0.6;
+                    },
+                    true);
+}
+
 TEST(CellArchive, KnowsWhenTheKeptVerticesAreFlat) {
   core::Delaunay dt;
   for (const Vec3& p : random_in_cube(50, 2)) dt.insert(core::Point(p.x, p.y, 0));
   for (const Vec3& p : random_in_cube(5, 3)) dt.insert(core::Point(p.x, p.y, 0.5 + 0.4 * p.z));
   ASSERT_EQ(dt.dimension(), 3);
-  EXPECT_FALSE(streaming::CellArchive(dt, [](core::Vertex_handle v) { return v->point().z() == 0; }, kFiller)
+  EXPECT_TRUE(streaming::CellArchive(dt, {}, kGoing, kMark, kFiller).spans_three_dimensions());
+  EXPECT_FALSE(streaming::CellArchive(dt, going(dt, [](core::Vertex_handle v) { return v->point().z() == 0; }), kGoing,
+                                      kMark, kFiller)
                    .spans_three_dimensions());
-  EXPECT_TRUE(streaming::CellArchive(dt, [](core::Vertex_handle) { return true; }, kFiller).spans_three_dimensions());
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <array>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace convect::core {
@@ -52,6 +54,19 @@ struct VertexInfo {
 constexpr std::uint16_t kFreshCell = 1u << 12;
 struct CellState {
   std::uint16_t bits = kFreshCell;
+
+  /// A number for the length of one operation that lists cells (the streaming engine's eviction
+  /// rebuild, cell_archive.hpp, and hole refill, hole_refill.hpp). Kept as bytes so that the
+  /// state needs no more than 2-byte alignment and fits in the padding of CGAL's cell.
+  std::uint32_t scratch() const {
+    std::uint32_t n;
+    std::memcpy(&n, scratch_.data(), sizeof n);
+    return n;
+  }
+  void set_scratch(std::uint32_t n) { std::memcpy(scratch_.data(), &n, sizeof n); }
+
+ private:
+  std::array<std::uint8_t, 4> scratch_{};
 };
 
 using Vertex_base = CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>;
@@ -59,6 +74,9 @@ using Cell_base = CGAL::Triangulation_cell_base_with_info_3<CellState, Kernel,
                                                             CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
 using Tds = CGAL::Triangulation_data_structure_3<Vertex_base, Cell_base, CGAL::Sequential_tag>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+
+// CellState sits in the padding after CGAL's own cell data (4 handles each way and a byte).
+static_assert(sizeof(Tds::Cell) <= 72, "CellState no longer fits in the padding of CGAL's cell");
 
 using Cell_handle = Delaunay::Cell_handle;
 using Vertex_handle = Delaunay::Vertex_handle;
