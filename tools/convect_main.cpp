@@ -169,6 +169,8 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"scaffold_inserted\": " << s.engine.scaffold_inserted << ",\n"
     << "  \"scaffold_removed\": " << s.engine.scaffold_removed << ",\n"
     << "  \"scaffold_refills_refused\": " << s.engine.scaffold_refills_refused << ",\n"
+    << "  \"eviction_rebuilds\": " << s.engine.eviction_rebuilds << ",\n"
+    << "  \"rebuilds_triangulated\": " << s.engine.rebuilds_triangulated << ",\n"
     << "  \"refinement_refused\": " << s.engine.refinement_refused << ",\n"
     << "  \"points_read\": " << s.engine.points + s.points_dropped << ",\n"
     << "  \"points_dropped\": " << s.points_dropped << ",\n"

@@ -43,7 +43,8 @@ CellArchive::CellArchive(core::Delaunay& dt, const std::vector<Vertex_handle>& g
     : filler_(filler) {
   // The refill's plan numbers vertices too: it goes first. Its own triangulation is gone by
   // then, and its memory goes back before the archive takes its own.
-  const HoleRefill refill(dt, going, flag, mark);
+  const std::vector<Vertex_handle> inside = remove_from_hull(dt, going, flag);
+  const HoleRefill refill(dt, inside, flag, mark);
   return_free_memory();
   number_kept(dt, flag);
   if (refill.possible()) {
@@ -91,7 +92,7 @@ void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refil
       continue;
     }
     c->info().set_scratch(static_cast<std::uint32_t>(entries_.size()));
-    entries_.push_back({key, c->info().bits, false});
+    entries_.push_back({key, c->info().bits});
   }
   const auto first_filler = static_cast<std::uint32_t>(entries_.size());
   neighbour_.resize(first_filler + fillers.size());
@@ -101,7 +102,7 @@ void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refil
   }
   for (const HoleRefill::Filler& f : fillers) {
     const auto at = static_cast<std::uint32_t>(entries_.size());
-    entries_.push_back({{number(f.vertex[0]), number(f.vertex[1]), number(f.vertex[2]), number(f.vertex[3])}, filler_, false});
+    entries_.push_back({{number(f.vertex[0]), number(f.vertex[1]), number(f.vertex[2]), number(f.vertex[3])}, filler_});
     for (int i = 0; i < 4; ++i)
       if (f.neighbour[i] != HoleRefill::kBoundary) neighbour_[at][i] = first_filler + f.neighbour[i];
   }
@@ -126,7 +127,7 @@ void CellArchive::archive_by_key(const core::Delaunay& dt) {
     if (!archived(c)) continue;
     std::array<int, 4> position;
     const Key key = sorted(c, position);
-    entries_.push_back({key, reindex(c->info().bits, position), false});
+    entries_.push_back({key, reindex(c->info().bits, position)});
   }
   std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
 }
@@ -151,30 +152,65 @@ std::size_t CellArchive::find(const Key& k) const {
 std::uint32_t CellArchive::name(Cell_handle c) {
   for (int i = 0; i < 4; ++i)
     if (number(c->vertex(i)) == kNotKept) throw std::logic_error("CellArchive::name: the cell does not stay");
-  std::size_t e = c->info().scratch();
-  if (!copies()) {
-    std::array<int, 4> position;
-    e = find(sorted(c, position));
-    if (e == entries_.size()) throw std::logic_error("CellArchive::name: the cell was not archived");
-  }
-  const auto [it, added] = ticket_.emplace(static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(named_.size()));
-  if (added) {
-    entries_[e].named = true;
-    named_.emplace_back();
-  }
-  return it->second;
+  if (copies()) return c->info().scratch();
+  std::array<int, 4> position;
+  const std::size_t e = find(sorted(c, position));
+  if (e == entries_.size()) throw std::logic_error("CellArchive::name: the cell was not archived");
+  return static_cast<std::uint32_t>(e);
 }
 
-bool CellArchive::spans_three_dimensions() const {
+bool CellArchive::spans_three_dimensions(const core::Delaunay& dt, std::uint8_t flag) {
   // Four affinely independent points among the kept ones: a second point, a third off their
   // line, a fourth off their plane.
-  const std::size_t n = vertex_.size() - 1;  // the infinite vertex is last
-  auto p = [&](std::size_t k) -> const core::Point& { return vertex_[k]->point(); };
-  std::size_t i = 1, j, k;
-  while (i < n && p(i) == p(0)) ++i;
-  for (j = i + 1; j < n && CGAL::collinear(p(0), p(i), p(j)); ++j) {}
-  for (k = j + 1; k < n && CGAL::coplanar(p(0), p(i), p(j), p(k)); ++k) {}
-  return k < n;
+  std::vector<const core::Point*> found;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end() && found.size() < 4; ++v) {
+    if (v->info().flags & flag) continue;
+    const core::Point& p = v->point();
+    const bool independent = found.empty()                  ? true
+                             : found.size() == 1 ? p != *found[0]
+                             : found.size() == 2 ? !CGAL::collinear(*found[0], *found[1], p)
+                                                 : !CGAL::coplanar(*found[0], *found[1], *found[2], p);
+    if (independent) found.push_back(&p);
+  }
+  return found.size() == 4;
+}
+
+std::vector<Vertex_handle> CellArchive::remove_from_hull(core::Delaunay& dt, const std::vector<Vertex_handle>& going,
+                                                         std::uint8_t flag) const {
+  // In the bounded regime the hull is the box's corners and the few scaffolding points on its
+  // faces; elsewhere a removal may bring going vertices behind to the hull, removed in turn up to
+  // kHullRemovals in all (the refill is then refused, and the rebuild triangulates again). A
+  // removal's new cells are the only ones in the fresh state (the engine has seen every other):
+  // made of kept vertices, or of going ones that the refill replaces.
+  std::vector<Vertex_handle> removed, hull, around;
+  std::vector<Cell_handle> cells;
+  for (;;) {
+    hull.clear();
+    dt.incident_vertices(dt.infinite_vertex(), std::back_inserter(hull));
+    hull.erase(std::remove_if(hull.begin(), hull.end(), [&](Vertex_handle v) { return !(v->info().flags & flag); }),
+               hull.end());
+    if (hull.empty() || removed.size() + hull.size() > kHullRemovals) break;
+    for (Vertex_handle v : hull) {
+      around.clear();
+      dt.incident_vertices(v, std::back_inserter(around));
+      dt.remove(v);
+      removed.push_back(v);  // its handle only compared from now on
+      for (Vertex_handle u : around) {
+        if (dt.is_infinite(u)) continue;
+        cells.clear();
+        dt.incident_cells(u, std::back_inserter(cells));
+        for (Cell_handle c : cells)
+          if (c->info().bits == core::kFreshCell) c->info().bits = filler_;
+      }
+    }
+  }
+  if (removed.empty()) return going;
+  std::sort(removed.begin(), removed.end());
+  std::vector<Vertex_handle> inside;
+  inside.reserve(going.size() - removed.size());
+  for (Vertex_handle v : going)
+    if (!std::binary_search(removed.begin(), removed.end(), v)) inside.push_back(v);
+  return inside;
 }
 
 void CellArchive::rebuild(core::Delaunay& dt) {
@@ -201,18 +237,17 @@ void CellArchive::copy_into(core::Delaunay& dt) {
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::uint32_t> order(entries_.size());
   for (std::uint32_t e = 0; e < entries_.size(); ++e) order[start[lowest(entries_[e].key)]++] = e;
-  std::vector<Cell_handle> cells(entries_.size());
+  named_.resize(entries_.size());
   for (std::uint32_t e : order) {
     const Key& k = entries_[e].key;
-    cells[e] = tds.create_cell(vertex_[k[0]], vertex_[k[1]], vertex_[k[2]], vertex_[k[3]]);
-    cells[e]->info().bits = entries_[e].bits;
+    named_[e] = tds.create_cell(vertex_[k[0]], vertex_[k[1]], vertex_[k[2]], vertex_[k[3]]);
+    named_[e]->info().bits = entries_[e].bits;
   }
   for (std::uint32_t e = 0; e < entries_.size(); ++e) {
     for (int i = 0; i < 4; ++i) {
-      cells[e]->set_neighbor(i, cells[neighbour_[e][i]]);
-      vertex_[entries_[e].key[i]]->set_cell(cells[e]);
+      named_[e]->set_neighbor(i, named_[neighbour_[e][i]]);
+      vertex_[entries_[e].key[i]]->set_cell(named_[e]);
     }
-    made(e, cells[e]);
   }
 }
 
@@ -230,6 +265,7 @@ void CellArchive::triangulate_into(core::Delaunay& dt) {
   }
   vertex_.back() = dt.infinite_vertex();
   dt.infinite_vertex()->info().archive_number = static_cast<std::uint32_t>(kept.size());
+  named_.resize(entries_.size());
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     std::array<int, 4> position;
     const std::size_t e = find(sorted(c, position));
@@ -237,7 +273,7 @@ void CellArchive::triangulate_into(core::Delaunay& dt) {
       c->info().bits = filler_;
       continue;
     }
-    made(e, c);
+    named_[e] = c;
     std::array<int, 4> index;  // of the vertex at each key position
     for (int i = 0; i < 4; ++i) index[position[i]] = i;
     c->info().bits = reindex(entries_[e].bits, index);

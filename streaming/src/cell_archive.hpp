@@ -15,8 +15,8 @@
 // Either way the new cells are laid out in the spatial order of their vertices (CGAL's Hilbert
 // sort), which later steps' memory accesses follow (the vertices too when triangulated again).
 #include <array>
+#include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -31,21 +31,28 @@ void return_free_memory();
 
 class CellArchive {
  public:
-  /// Archives `dt` without the vertices `going`, those with the flag `flag` (VertexInfo::flags):
-  /// numbers the kept vertices and keeps the state of every cell made of them alone. A new cell
-  /// no old cell had the vertices of gets `filler`. `mark` is a scratch bit of the cells' state
-  /// (HoleRefill's). Writes the vertices' archive numbers and the cells' scratch numbers.
+  /// More going vertices on the hull than this, and the rebuild triangulates again.
+  static constexpr std::size_t kHullRemovals = 64;
+
+  /// True when the vertices without `flag` span three dimensions (a rebuild keeps the dimension).
+  static bool spans_three_dimensions(const core::Delaunay& dt, std::uint8_t flag);
+
+  /// Archives `dt` without the vertices `going`, those with the flag `flag` (VertexInfo::flags),
+  /// which must leave the others spanning three dimensions: numbers the kept vertices and keeps
+  /// the state of every cell made of them alone. A new cell no old cell had the vertices of gets
+  /// `filler`. `mark` is a scratch bit of the cells' state (HoleRefill's). Writes the vertices'
+  /// archive numbers and the cells' scratch numbers. A few going vertices on the hull (at most
+  /// kHullRemovals) leave `dt` at once, by CGAL's removal, so that the others' hole can be
+  /// refilled: no cell of a going vertex may be used after.
   CellArchive(core::Delaunay& dt, const std::vector<core::Vertex_handle>& going, std::uint8_t flag,
               std::uint16_t mark, std::uint16_t filler);
 
   /// True when the rebuild copies the cells that stay (the hole could be refilled), false when
   /// it triangulates the kept vertices again.
   bool copies() const { return !neighbour_.empty(); }
-  /// True when the kept vertices span three dimensions (a rebuild keeps the dimension).
-  bool spans_three_dimensions() const;
 
-  /// Before rebuild(): a ticket for a cell `c` made of kept vertices, to find its successor with
-  /// after rebuild(); the same cell named twice gets the same ticket.
+  /// Before rebuild(): a ticket for a cell `c` made of kept vertices (its entry), to find its
+  /// successor with after rebuild(); the same cell named twice gets the same ticket.
   std::uint32_t name(core::Cell_handle c);
   /// The number of a kept vertex, in either triangulation.
   std::uint32_t number(core::Vertex_handle v) const { return v->info().archive_number; }
@@ -68,11 +75,14 @@ class CellArchive {
   struct Entry {
     Key key;
     std::uint16_t bits;
-    bool named;  // has a ticket (in ticket_)
   };
   /// The archive number of a vertex not kept.
   static constexpr std::uint32_t kNotKept = ~std::uint32_t{0};
 
+  /// Removes the going vertices on the hull if they are few, their new cells given the filler's
+  /// state; returns the other going vertices, or all of them.
+  std::vector<core::Vertex_handle> remove_from_hull(core::Delaunay& dt, const std::vector<core::Vertex_handle>& going,
+                                                    std::uint8_t flag) const;
   /// Numbers the vertices without `flag` in spatial order (vertex_), the others kNotKept.
   void number_kept(const core::Delaunay& dt, std::uint8_t flag);
   /// Archives the cells that stay and the fillers of `refill`'s plan, with their neighbours.
@@ -86,17 +96,12 @@ class CellArchive {
   std::size_t find(const Key& k) const;
   /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
   Key sorted(core::Cell_handle c, std::array<int, 4>& position) const;
-  /// The new cell of entry `e` is `c`.
-  void made(std::size_t e, core::Cell_handle c) {
-    if (entries_[e].named) named_[ticket_.at(static_cast<std::uint32_t>(e))] = c;
-  }
 
   std::uint16_t filler_;
   std::vector<core::Vertex_handle> vertex_;                      // by number, the infinite vertex last
   std::vector<Entry> entries_;                                   // by scratch number when copied, else sorted by key
   std::vector<std::array<std::uint32_t, 4>> neighbour_;          // when copied: the entries across each facet
-  std::unordered_map<std::uint32_t, std::uint32_t> ticket_;      // by entry
-  std::vector<core::Cell_handle> named_;                         // by ticket
+  std::vector<core::Cell_handle> named_;                         // after rebuild(): by entry
 };
 
 }  // namespace convect::streaming

@@ -1022,8 +1022,7 @@ void StreamEngine::State::evict() {
 
 void StreamEngine::State::rebuild_without_evicted() {
   constexpr std::uint16_t kFiller = core::Convection::kFinal | kSealed;
-  CellArchive archive(dt, to_evict, kEvicting, kMark, kFiller);
-  if (!archive.spans_three_dimensions()) {  // keep them: the others alone do not span three dimensions
+  if (!CellArchive::spans_three_dimensions(dt, kEvicting)) {  // keep them: the others alone do not
     for (Vertex_handle v : to_evict) v->info().flags &= ~kEvicting;
     to_evict.clear();
     return;
@@ -1031,19 +1030,13 @@ void StreamEngine::State::rebuild_without_evicted() {
   auto leaving = [](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; };
   if (options.pocket_ratio > 0) density.keep_leaving_neighbours(leaving);
   if (nesting()) nested_candidates.keep_leaving_neighbours(leaving, [&](Vertex_handle v) { return nested_status(v); });
-  // The cells that lists name, by ticket, to find again. seal() may not have pruned `unsealed`
-  // since cells in it were swept (and may go now). A half-facet waiting for a rho may have
-  // opened from its other side since (a collapse): its cell may be dead now, and shrink() would
-  // skip it anyway.
+  // The cells that lists name, by ticket, to find again; none may go, as the archive may free
+  // some now. seal() may not have pruned `unsealed` since cells in it were swept (and may go). A
+  // half-facet waiting for a rho may have opened from its other side since (a collapse): its
+  // cell may be dead now, and shrink() would skip it anyway.
   unsealed.erase(std::remove_if(unsealed.begin(), unsealed.end(), [&](Cell_handle c) { return !candidate(c); }),
                  unsealed.end());
   convection->erase_pending_if([&](const core::HalfFacet& h) { return convection->open(h.cell, h.index); });
-  std::vector<std::uint32_t> unsealed_tickets;
-  unsealed_tickets.reserve(unsealed.size());
-  for (Cell_handle c : unsealed) unsealed_tickets.push_back(archive.name(c));
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pending_tickets;  // cell, opposite vertex
-  for (const core::HalfFacet& h : convection->pending_half_facets())
-    pending_tickets.emplace_back(archive.name(h.cell), archive.number(h.cell->vertex(h.index)));
   for (Vertex_handle v : to_evict) {
     if (v->info().scaffold) {
       --scaffold_alive;
@@ -1051,6 +1044,15 @@ void StreamEngine::State::rebuild_without_evicted() {
       ++stats.evicted_vertices;
     }
   }
+  CellArchive archive(dt, to_evict, kEvicting, kMark, kFiller);
+  std::vector<std::uint32_t> unsealed_tickets;
+  unsealed_tickets.reserve(unsealed.size());
+  for (Cell_handle c : unsealed) unsealed_tickets.push_back(archive.name(c));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pending_tickets;  // cell, opposite vertex
+  for (const core::HalfFacet& h : convection->pending_half_facets())
+    pending_tickets.emplace_back(archive.name(h.cell), archive.number(h.cell->vertex(h.index)));
+  ++stats.eviction_rebuilds;
+  stats.rebuilds_triangulated += !archive.copies();
   to_evict.clear();
   waiting.clear();
   refinement.clear();

@@ -67,6 +67,10 @@ TEST(BoundedStream, ClosedTorusStaysClosedAndMatchesInCore) {
     // time (hole_refill.hpp), the output above unharmed (measured: 37, 37 and 23 points).
     EXPECT_GT(got.stats.scaffold_removed, 0u);
     EXPECT_EQ(got.stats.scaffold_refills_refused, 0u);
+    // Every eviction rebuild copied the cells that stay: the hull is the box's corners and the
+    // scaffolding on its faces, which stays (cell_archive.hpp).
+    EXPECT_GT(got.stats.eviction_rebuilds, 0u);
+    EXPECT_EQ(got.stats.rebuilds_triangulated, 0u);
   }
 }
 

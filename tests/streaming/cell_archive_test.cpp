@@ -70,7 +70,7 @@ void rebuild_and_check(const std::vector<Vec3>& points, const std::function<bool
   std::map<std::set<std::uint32_t>, State> expected;
   std::vector<std::set<std::uint32_t>> named_ids;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    c->info().bits = std::uint16_t(bits(rng)) & ~kMark;
+    c->info().bits = std::uint16_t(bits(rng)) & ~kMark & ~core::kFreshCell;  // the engine has seen every cell
     bool all_kept = true;
     for (int i = 0; i < 4; ++i) all_kept = all_kept && (dt.is_infinite(c->vertex(i)) || kept(c->vertex(i)));
     if (all_kept) expected[ids_of(dt, c)] = state_of(dt, c, c->info().bits);
@@ -80,9 +80,10 @@ void rebuild_and_check(const std::vector<Vec3>& points, const std::function<bool
     if (kept(v)) kept_points.push_back(v->point());
   ASSERT_GT(expected.size(), 500u);
 
-  streaming::CellArchive archive(dt, going(dt, kept), kGoing, kMark, kFiller);
+  const std::vector<core::Vertex_handle> leaving = going(dt, kept);
+  EXPECT_TRUE(streaming::CellArchive::spans_three_dimensions(dt, kGoing));
+  streaming::CellArchive archive(dt, leaving, kGoing, kMark, kFiller);
   EXPECT_EQ(archive.copies(), copied);
-  EXPECT_TRUE(archive.spans_three_dimensions());
   std::vector<std::uint32_t> tickets;
   std::size_t n = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
@@ -138,7 +139,28 @@ TEST(CellArchive, CopiesTheCellsThatStayWhenTheHoleIsInside) {
                     true);
 }
 
-TEST(CellArchive, TriangulatesAgainWhenTheHoleReachesTheHull) {
+TEST(CellArchive, CopiesWhenAFewGoingVerticesAreOnTheHull) {
+  // As in the bounded regime: the hull is a box's corners (kept) and points on its faces, some of
+  // them going, with points inside it; those leave first, one by one.
+  std::vector<Vec3> points = random_in_cube(600, 11);
+  for (int k = 0; k < 8; ++k) points.push_back({k & 1 ? 2.0 : -2.0, k & 2 ? 2.0 : -2.0, k & 4 ? 2.0 : -2.0});
+  for (const Vec3& p : random_in_cube(40, 12)) {
+    points.push_back({2.0, 2 * p.y, 2 * p.z});
+    points.push_back({2 * p.x, -2.0, 2 * p.z});
+  }
+  rebuild_and_check(points,
+                    [](core::Vertex_handle v) {
+                      const core::Point& p = v->point();
+                      const bool corner = std::abs(p.x()) == 2 && std::abs(p.y()) == 2 && std::abs(p.z()) == 2;
+                      return corner || (p.x() > -0.3 && p.y() > -1.5);
+                    },
+                    true);
+}
+
+TEST(CellArchive, TriangulatesAgainWhenManyGoingVerticesAreOnTheHull) {
+  // Points on a sphere are all on the hull: about 200 go, more than kHullRemovals (and points
+  // inside a cube come to the hull behind those removed).
+  rebuild_and_check(random_on_sphere(600, 11), [](core::Vertex_handle v) { return v->point().x() > -0.3; }, false);
   rebuild_and_check(random_in_cube(600, 11), [](core::Vertex_handle v) { return v->point().x() > -0.3; }, false);
 }
 
@@ -158,10 +180,9 @@ TEST(CellArchive, KnowsWhenTheKeptVerticesAreFlat) {
   for (const Vec3& p : random_in_cube(50, 2)) dt.insert(core::Point(p.x, p.y, 0));
   for (const Vec3& p : random_in_cube(5, 3)) dt.insert(core::Point(p.x, p.y, 0.5 + 0.4 * p.z));
   ASSERT_EQ(dt.dimension(), 3);
-  EXPECT_TRUE(streaming::CellArchive(dt, {}, kGoing, kMark, kFiller).spans_three_dimensions());
-  EXPECT_FALSE(streaming::CellArchive(dt, going(dt, [](core::Vertex_handle v) { return v->point().z() == 0; }), kGoing,
-                                      kMark, kFiller)
-                   .spans_three_dimensions());
+  EXPECT_TRUE(streaming::CellArchive::spans_three_dimensions(dt, kGoing));
+  going(dt, [](core::Vertex_handle v) { return v->point().z() == 0; });
+  EXPECT_FALSE(streaming::CellArchive::spans_three_dimensions(dt, kGoing));
 }
 
 }  // namespace

@@ -122,6 +122,8 @@ struct StreamStats {
   std::uint64_t thin_kept = 0;           // thin facets kept by the convection on thin parts (--open)
   std::uint64_t retired_vertices = 0;
   std::uint64_t evicted_vertices = 0;    // removed from the triangulation, their cells freed
+  std::uint64_t eviction_rebuilds = 0;   // rebuilds that removed them (cell_archive.hpp)
+  std::uint64_t rebuilds_triangulated = 0;  // of them, triangulating the kept vertices again (the hole reached the hull)
   std::uint64_t rho_distances_kept = 0;  // distances to evicted points kept for a rho not final yet
   std::uint64_t rho_window_answers = 0;  // rho searches the window of the last slices answered
   std::uint64_t rho_walks = 0;           // rho searches that walked the triangulation
