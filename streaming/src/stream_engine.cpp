@@ -1008,14 +1008,15 @@ void StreamEngine::State::evict() {
   // Rebuilding (cell_archive.hpp: the cells that stay copied, the hole refilled from its own
   // vertices' triangulation, or, where the hole reaches the hull, a Delaunay construction of the
   // kept vertices) costs a pass over every cell, so it waits until the vertices that can go
-  // number half of those that stay: the triangulation then peaks at 1.5 times what it keeps.
-  // (Triceratops 1M, 50k slices, when every rebuild triangulated again: waiting for as many as
-  // stay, 298 MB and 31.7 s; half, 272 MB and 35.3 s; a quarter, 263 MB and 40.6 s.) Rebuilding
+  // number a quarter of those that stay: the triangulation then peaks at 1.25 times what it
+  // keeps. (Triceratops 1M, 50k slices, copying: half 34.9-38.9 s / 256 MB, a quarter 35.4-38.5
+  // s / 247 MB; when every rebuild triangulated again: as many as stay, 298 MB and 31.7 s; half,
+  // 272 MB and 35.3 s; a quarter, 263 MB and 40.6 s.) Rebuilding
   // also lays the cells out again in the spatial order of their vertices: refilling the hole in
   // place instead took half the eviction time but slowed every other step as much (1M: 38.8 s
   // either way), and held more memory.
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
-  if (to_evict.size() < 64 || 2 * to_evict.size() < kept) return;
+  if (to_evict.size() < 64 || 4 * to_evict.size() < kept) return;
   rebuild_without_evicted();
   return_free_memory();  // the old triangulation's, not to add to a later peak
 }

@@ -129,7 +129,7 @@ struct StreamStats {
   std::uint64_t rho_walks = 0;           // rho searches that walked the triangulation
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
   /// At that peak: the vertices (scaffolding too) whose cells are all done, waiting for the next
-  /// eviction rebuild (it waits until they number half of those that stay), and the samples
+  /// eviction rebuild (it waits until they number a quarter of those that stay), and the samples
   /// still to retire.
   std::uint64_t peak_evictable = 0;
   std::uint64_t peak_unretired = 0;
