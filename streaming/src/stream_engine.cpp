@@ -1009,9 +1009,12 @@ void StreamEngine::State::evict() {
   // vertices' triangulation, or, where the hole reaches the hull, a Delaunay construction of the
   // kept vertices) costs a pass over every cell, so it waits until the vertices that can go
   // number a quarter of those that stay: the triangulation then peaks at 1.25 times what it
-  // keeps. (Triceratops 1M, 50k slices, copying: half 34.9-38.9 s / 256 MB, a quarter 35.4-38.5
-  // s / 247 MB; when every rebuild triangulated again: as many as stay, 298 MB and 31.7 s; half,
-  // 272 MB and 35.3 s; a quarter, 263 MB and 40.6 s.) Rebuilding
+  // keeps. (Triceratops scans in 50k slices, copying: 4M, half 208.9 s / 545 MB, a third 203.6 s
+  // / 497 MB, a quarter 252.1 s / 467 MB; 1M, a third 255 MB, a quarter 245-247 MB, half 253-256
+  // MB. A third is not taken: the bounded regime's forced decisions see the fillers, and knot2
+  // in the dataset test then needed no forced seal. When every rebuild triangulated again, 1M:
+  // as many as stay, 298 MB and 31.7 s; half, 272 MB and 35.3 s; a quarter, 263 MB and 40.6 s.)
+  // Rebuilding
   // also lays the cells out again in the spatial order of their vertices: refilling the hole in
   // place instead took half the eviction time but slowed every other step as much (1M: 38.8 s
   // either way), and held more memory.
