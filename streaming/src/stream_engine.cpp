@@ -1014,10 +1014,9 @@ void StreamEngine::State::evict() {
   // MB. A third is not taken: the bounded regime's forced decisions see the fillers, and knot2
   // in the dataset test then needed no forced seal. When every rebuild triangulated again, 1M:
   // as many as stay, 298 MB and 31.7 s; half, 272 MB and 35.3 s; a quarter, 263 MB and 40.6 s.)
-  // Rebuilding
-  // also lays the cells out again in the spatial order of their vertices: refilling the hole in
-  // place instead took half the eviction time but slowed every other step as much (1M: 38.8 s
-  // either way), and held more memory.
+  // Rebuilding also lays the cells out again in the spatial order of their vertices: refilling
+  // the hole in place instead took half the eviction time but slowed every other step as much
+  // (1M: 38.8 s either way), and held more memory.
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
   if (to_evict.size() < 64 || 4 * to_evict.size() < kept) return;
   rebuild_without_evicted();
