@@ -114,12 +114,7 @@ void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refil
 
 void CellArchive::archive_by_key(const core::Delaunay& dt) {
   // Two passes, so that the archive is allocated once at its size.
-  auto archived = [&](Cell_handle c) {
-    if (c->info().bits == filler_) return false;
-    for (int i = 0; i < 4; ++i)
-      if (number(c->vertex(i)) == kNotKept) return false;
-    return true;
-  };
+  auto archived = [&](Cell_handle c) { return c->info().bits != filler_ && stays(c); };
   std::size_t count = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) count += archived(c);
   entries_.reserve(count);
@@ -149,9 +144,14 @@ std::size_t CellArchive::find(const Key& k) const {
   return static_cast<std::size_t>((e != entries_.end() && e->key == k ? e : entries_.end()) - entries_.begin());
 }
 
-std::uint32_t CellArchive::name(Cell_handle c) {
+bool CellArchive::stays(Cell_handle c) const {
   for (int i = 0; i < 4; ++i)
-    if (number(c->vertex(i)) == kNotKept) throw std::logic_error("CellArchive::name: the cell does not stay");
+    if (number(c->vertex(i)) == kNotKept) return false;
+  return true;
+}
+
+std::uint32_t CellArchive::name(Cell_handle c) {
+  if (!stays(c)) throw std::logic_error("CellArchive::name: the cell does not stay");
   if (copies()) return c->info().scratch();
   std::array<int, 4> position;
   const std::size_t e = find(sorted(c, position));

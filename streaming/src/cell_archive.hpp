@@ -92,6 +92,8 @@ class CellArchive {
   /// The new cells, the old ones' vertices kept where they are.
   void copy_into(core::Delaunay& dt);
   void triangulate_into(core::Delaunay& dt);
+  /// True when every vertex of `c` is kept.
+  bool stays(core::Cell_handle c) const;
   /// The entry with key `k`, or entries_.size().
   std::size_t find(const Key& k) const;
   /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
