@@ -1,5 +1,7 @@
 #include "hole_refill.hpp"
 
+#include "convect/core/thin_parts.hpp"
+
 #include <algorithm>
 #include <utility>
 
@@ -74,30 +76,37 @@ bool HoleRefill::plan() {
   }
   local.insert(points.begin(), points.end());
   if (local.dimension() < 3 || local.number_of_vertices() != around.size()) return false;
-  // The local facets by their vertices' numbers, from their finite cells (every facet has one),
-  // sorted to be found by binary search: CGAL's is_facet walks a vertex's cells each time.
+  // The boundary facets by their vertices' numbers, in a flat table; each is a facet of the local
+  // triangulation, found by one pass over its finite cells (every facet has one). CGAL's is_facet
+  // walks a vertex's cells each time; sorting every local facet to search them cost more than the
+  // local triangulation itself. (EdgeIndex takes any nonzero key.)
   const std::uint64_t n = around.size();
   if (n >= (1u << 21)) return false;  // keys of three numbers below 2^21
   auto key = [n](std::uint64_t a, std::uint64_t b, std::uint64_t c) {
     if (a > b) std::swap(a, b);
     if (b > c) std::swap(b, c);
     if (a > b) std::swap(a, b);
-    return (a * n + b) * n + c;
+    return (a * n + b) * n + c;  // never 0: the three differ
   };
+  auto number = [](Cell_handle c, int k) -> std::uint64_t { return c->vertex(k & 3)->info().archive_number; };
+  core::EdgeIndex by_key(faces.size());  // face position by key
+  for (const Face& f : faces) {
+    const std::size_t before = by_key.size();
+    by_key.insert(key(number(f.hole, f.index + 1), number(f.hole, f.index + 2), number(f.hole, f.index + 3)));
+    if (by_key.size() == before) return false;  // two boundary facets on the same vertices
+  }
   struct LocalFacet {
-    std::uint64_t key;
     Cell_handle cell;
-    int index;
-    bool operator<(const LocalFacet& o) const { return key < o.key; }
+    int index = 0;
   };
-  std::vector<LocalFacet> local_facets;
-  local_facets.reserve(4 * local.number_of_finite_cells());
-  for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c)
-    for (int i = 0; i < 4; ++i)
-      local_facets.push_back({key(c->vertex((i + 1) & 3)->info().id, c->vertex((i + 2) & 3)->info().id,
-                                  c->vertex((i + 3) & 3)->info().id),
-                              c, i});
-  std::sort(local_facets.begin(), local_facets.end());
+  std::vector<LocalFacet> local_facet(faces.size());
+  for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c) {
+    for (int i = 0; i < 4; ++i) {
+      const std::uint32_t at = by_key.find(key(c->vertex((i + 1) & 3)->info().id, c->vertex((i + 2) & 3)->info().id,
+                                               c->vertex((i + 3) & 3)->info().id));
+      if (at != core::EdgeIndex::kNone && local_facet[at].cell == Cell_handle()) local_facet[at] = {c, i};
+    }
+  }
 
   // The local cells that fill the hole, numbered (their scratch) in the order they are found.
   std::vector<Cell_handle> inside;
@@ -108,19 +117,13 @@ bool HoleRefill::plan() {
   };
   // Each boundary facet is a facet of the local triangulation; its cell on the hole's side (the
   // side of the hole cell's fourth vertex) is a filler, and the facet stops the search below.
-  for (const Face& f : faces) {
-    std::array<std::uint64_t, 3> v;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const Face& f = faces[k];
+    const Cell_handle c = local_facet[k].cell;
+    const int m = local_facet[k].index;
+    if (c == Cell_handle()) return false;
     std::array<core::Point, 3> p;
-    for (int k = 0; k < 3; ++k) {
-      Vertex_handle w = f.hole->vertex((f.index + 1 + k) & 3);
-      v[k] = w->info().archive_number;
-      p[k] = w->point();
-    }
-    const LocalFacet wanted{key(v[0], v[1], v[2]), Cell_handle(), 0};
-    const auto found = std::lower_bound(local_facets.begin(), local_facets.end(), wanted);
-    if (found == local_facets.end() || found->key != wanted.key) return false;
-    const Cell_handle c = found->cell;
-    const int m = found->index;
+    for (int j = 0; j < 3; ++j) p[j] = f.hole->vertex((f.index + 1 + j) & 3)->point();
     const CGAL::Orientation side = CGAL::orientation(p[0], p[1], p[2], f.hole->vertex(f.index)->point());
     auto on_hole_side = [&](Cell_handle t, int opposite) {
       return !local.is_infinite(t) && CGAL::orientation(p[0], p[1], p[2], t->vertex(opposite)->point()) == side;

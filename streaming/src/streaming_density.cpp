@@ -78,9 +78,10 @@ double StreamingDensity::squared_rho_now(core::Vertex_handle v) {
 }
 
 void StreamingDensity::keep_leaving_neighbours(const std::function<bool(core::Vertex_handle)>& leaving) {
-  // A leaving point farther from v than v's k-th nearest over the points loaded (at most
-  // squared_rho_now, infinite before a search) is never among its final k nearest: no search
-  // for a vertex that far above every leaving one.
+  // A leaving point farther from v than v's k-th nearest over the points loaded is never among
+  // its final k nearest: no search for a vertex that far above every leaving one. That distance
+  // is at most squared_rho_now, and before v's first search (the slice just loaded: every walk
+  // at 1M) at most the window's k-th nearest, over some of the points loaded.
   double top = -std::numeric_limits<double>::infinity();
   for (auto v = dt_.finite_vertices_begin(); v != dt_.finite_vertices_end(); ++v)
     if (leaving(v)) top = std::max(top, coord(coords(v->point()), axis_));
@@ -91,8 +92,13 @@ void StreamingDensity::keep_leaving_neighbours(const std::function<bool(core::Ve
       evicted_.erase(v->info().id);
       continue;
     }
-    const double gap = coord(coords(v->point()), axis_) - top;
-    if (gap > 0 && gap * gap > double(v->info().squared_rho_now) * (1 + 1e-6)) continue;  // float's rounding
+    const core::KNearest::Coords q = coords(v->point());
+    const double gap = coord(q, axis_) - top;
+    if (gap > 0) {
+      double reach = v->info().squared_rho_now;
+      if (std::isinf(reach) && window_ && coord(q, axis_) >= window_floor_) reach = window_->kth_other_squared_distance(q, k_);
+      if (gap * gap > reach * (1 + 1e-6)) continue;  // float's rounding
+    }
     nearest_.kth_other_squared_distance(v, k_, found);
     if (std::none_of(nearest_.nearest().begin(), nearest_.nearest().end(), leaving)) continue;
     std::vector<double>& kept = evicted_[v->info().id];
