@@ -121,7 +121,7 @@ std::string reconstruction_flags_help() {
                         thin facets; see README "Raw mode"); default: the surface without its
                         thin facets, split where it touches itself (one vertex per fan)
   --pocket-ratio A      density rule of paper section 3.5: a facet whose diametral radius exceeds
-                        A times the smallest rho of its vertices is opened too, which digs out
+                        A times the largest rho of its vertices is opened too, which digs out
                         pockets (default 8, chosen by measurement: README "Pockets"); 0 disables
                         it (the plain SHRINK)
   --pocket-k K          rho(v) is the distance from v to its K-th nearest other point (default 4)

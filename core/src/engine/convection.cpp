@@ -137,15 +137,15 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) const {
 
 Convection::Openness Convection::density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c, Rho rho) {
   if (squared_ratio_ <= 0) return Openness::no;
-  double rho2 = std::numeric_limits<double>::infinity();
+  double rho2 = 0;
   for (Vertex_handle v : {a, b, c}) {
     if (rho == Rho::now) {
-      rho2 = std::min(rho2, density_->squared_rho_now(v));
+      rho2 = std::max(rho2, density_->squared_rho_now(v));
       continue;
     }
     const std::optional<double> r = density_->squared_rho(v);
     if (!r) return Openness::unknown;
-    rho2 = std::min(rho2, *r);
+    rho2 = std::max(rho2, *r);
   }
   return CGAL::squared_radius(a->point(), b->point(), c->point()) > squared_ratio_ * rho2 ? Openness::yes
                                                                                           : Openness::no;

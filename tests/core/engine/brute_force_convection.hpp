@@ -81,7 +81,7 @@ inline RawResult brute_force_raw(const std::vector<core::Vec3>& input, double po
     }
     if (pocket_ratio <= 0) return false;
     const double r2 = CGAL::to_double(CGAL::squared_radius(to_exact(f[0]->point()), to_exact(f[1]->point()), to_exact(f[2]->point())));
-    const double m = std::min({rho2[f[0]], rho2[f[1]], rho2[f[2]]});
+    const double m = std::max({rho2[f[0]], rho2[f[1]], rho2[f[2]]});
     return r2 > pocket_ratio * pocket_ratio * m;
   };
 

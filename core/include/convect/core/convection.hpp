@@ -7,7 +7,8 @@
 // - A half-facet is a facet seen from a swept cell toward its hidden cell. It is openable when the
 //   hidden cell's fourth vertex lies strictly inside the facet's diametral sphere (the oriented
 //   Gabriel test; never true toward an infinite cell), or, when pocket_ratio A > 0, when the
-//   diametral radius exceeds A * min rho over the facet's vertices (section 3.5).
+//   diametral radius exceeds A * the largest rho of the facet's vertices (section 3.5; the
+//   smallest let a random gap beside a tight cluster open the surface of a large scan).
 // - Opening a half-facet whose hidden cell is unswept sweeps that cell (its three other facets
 //   join the front); if the hidden cell is already swept, the two coupled half-facets collapse.
 // The swept set is the closure of the infinite cells under openable half-facets, so it does not
