@@ -747,14 +747,14 @@ void StreamEngine::State::seal() {
   spread_recent(from_front, horizon_at, horizon_seeds);
   // What only the horizon's cells could still open, one connected region at a time: sealed by
   // force unless the region holds scaffolding (empty space, to be swept: a sealed cell's facets
-  // are output) or is a dent: a region of at most max(3 r, r^2 / 8) cells, r the horizon's
+  // are output) or is a dent: a region of at most max(12 r, r^2 / 2) cells, r the horizon's
   // depth in sample spacings (r^2 counts the samples on a patch of the surface as wide as the
   // depth; both bounds measured, README "Bounded regime"). The forced rule exists for the inside
   // of a closed object, a region of many cells; a dent in the surface next to the horizon is
   // swept in-core from far ahead (6 to 68 slices later on a thin-sliced scan), and sealing it
   // wrote its facets and made handles. A dent waits as the exact regime would.
   const double depth = horizon_at ? horizon_room() / spacing.mean() : 0;  // no horizon: no seeds
-  const double dent_cells = std::max(3 * depth, depth * depth / 8);
+  const double dent_cells = std::max(12 * depth, depth * depth / 2);
   for (Cell_handle t : horizon_seeds) {
     if (t->info().bits & (kMark | kHorizonMark)) continue;
     const std::size_t first = scratch.size();

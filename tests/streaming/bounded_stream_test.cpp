@@ -189,8 +189,8 @@ TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   // 200k scan). Sealed by force, as the inside of a closed object is, they were written and made
   // handles (measured on this input: 432 triangles differing from in-core, Euler -4 instead of
   // 2); small regions now wait. Measured since: 0 differing with the density rule on the smallest
-  // rho of a facet's vertices, 40 (of 100k) on the largest (twenty-second session), within the
-  // issue's 0.1%.
+  // rho of a facet's vertices, 40 (of 100k) on the largest (twenty-second session), 0 again with
+  // the dent bound four times larger (twenty-third).
   // (The engine's triangles come before the manifold split: in-core has 2 non-manifold edges.)
   const auto points = scan_along_x("triceratops.off", 50000, 5);
   const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
@@ -233,8 +233,9 @@ TEST(BoundedStream, TheInsideIsNotHeldThroughTheHorizonsDensityTests) {
   // (peak 18,170 vertices on this input; 26,037 before refinement points behind an opening facet
   // were refused). Taken as the cells and rho stand, the inside is sealed as it goes (15,931).
   // Triangles differing from in-core: 0 with the density rule on the smallest rho of a facet's
-  // vertices; 294 of 200k (0.15%, above the 0.1% at this shallow, non-default horizon:
-  // open, README "Status") on the largest, since the twenty-second session.
+  // vertices; 294 of 200k on the largest (twenty-second session: a pocket by the nose horn of
+  // about 100 cells, sealed by force as an inside, gave two handles); 0 with the dent bound four
+  // times larger (twenty-third session; peak 15,038).
   const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
   tools::SampleOptions sampling;
   sampling.points = 100000;
@@ -245,17 +246,18 @@ TEST(BoundedStream, TheInsideIsNotHeldThroughTheHorizonsDensityTests) {
   o.horizon_depth = 0.01;
   const PatchChecker got = stream(points, equal_slices(points.size(), 80), o);
   EXPECT_LT(got.stats.peak_vertices, 17000u) << got.stats.peak_vertices;
-  EXPECT_LE(differing(got.triangles, expected), expected.size() / 500);
+  EXPECT_LE(differing(got.triangles, expected), expected.size() / 1000);
   const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));  // before the manifold split
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_EQ(q.euler_characteristic, 2);
 }
 
 class BoundedStreamOnDataset : public ::testing::TestWithParam<std::tuple<const char*, double>> {};
 
 TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
   // The raw datasets are sparse (2k to 12k points) and 30 slices make the horizon short next to
-  // their features: forced decisions change a few percent of the triangles (measured 0% to 7%;
+  // their features: forced decisions change a few percent of the triangles (measured 0% to 6.4%;
   // dense scans of the same models 0% at the default ratio, see README "Bounded regime"), never
   // the closedness or the orientation.
   const auto [name, ratio] = GetParam();
@@ -269,11 +271,18 @@ TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
   EXPECT_LE(differing(got.triangles, expected), expected.size() / 10) << differing(got.triangles, expected) << " of "
                                                                       << expected.size();
   for (const auto& [id, position] : got.announced) ASSERT_LT(id, points.size());
-  // Forced sealing happened, and bubbles were still found and dropped beside it.
-  EXPECT_GT(got.stats.forced_seals, 0u);
+  // Forced decisions happened, and bubbles were still found and dropped beside them. Forced
+  // sealing too, but on the triceratops' 2,832 points every region that only the horizon's cells
+  // could open is within the dent bound in these slices, and waits (twenty-third session: 352
+  // and 216 triangles differing, from scaffolding, against 416 and 280 with 560 cells sealed by
+  // force under the smaller bound; knot2 0 against 84).
+  EXPECT_GT(got.stats.forced_decisions, 0u);
+  if (std::string(name) != "triceratops.off") {
+    EXPECT_GT(got.stats.forced_seals, 0u);
+  }
   EXPECT_GT(got.stats.bubble_triangles, 0u);
   // Vertices left while the stream went on, the density rule's large regions (which reach the
-  // newest slice) included: measured 59% to 91% of the points held at the peak; the shark at the
+  // newest slice) included: measured 31% to 70% of the points held at the peak; the shark at the
   // default ratio held them all before the cells settled behind the horizon were sealed by force.
   EXPECT_LT(got.stats.peak_vertices, points.size() * 95 / 100);
 }

@@ -137,18 +137,19 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) const {
 
 Convection::Openness Convection::density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c, Rho rho) {
   if (squared_ratio_ <= 0) return Openness::no;
-  double rho2 = 0;
+  // The largest rho decides: one final rho large enough keeps the facet closed whatever the
+  // others turn out to be, so "no" is certain before every rho is.
+  const double radius2 = CGAL::squared_radius(a->point(), b->point(), c->point());
+  bool unknown = false;
   for (Vertex_handle v : {a, b, c}) {
-    if (rho == Rho::now) {
-      rho2 = std::max(rho2, density_->squared_rho_now(v));
-      continue;
-    }
-    const std::optional<double> r = density_->squared_rho(v);
-    if (!r) return Openness::unknown;
-    rho2 = std::max(rho2, *r);
+    const std::optional<double> r =
+        rho == Rho::now ? std::optional<double>(density_->squared_rho_now(v)) : density_->squared_rho(v);
+    if (!r)
+      unknown = true;
+    else if (radius2 <= squared_ratio_ * *r)
+      return Openness::no;
   }
-  return CGAL::squared_radius(a->point(), b->point(), c->point()) > squared_ratio_ * rho2 ? Openness::yes
-                                                                                          : Openness::no;
+  return unknown ? Openness::unknown : Openness::yes;
 }
 
 void Convection::mark_open(const HalfFacet& h) {

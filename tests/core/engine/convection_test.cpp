@@ -187,5 +187,65 @@ TEST(ScaffoldConvection, OpensByTheSamplesAlone) {
   EXPECT_GT(opened, 0u);
 }
 
+// The density rule on the largest rho of a facet's vertices, with some rho not known yet (the
+// streaming engine's): one known rho large enough keeps the facet closed whatever the others turn
+// out to be, so the answer is unknown only when no known one does and some is missing. Checked
+// on every half-facet the Gabriel test keeps closed, against rho by a scan of all points.
+TEST(DensityConvection, OneLargeRhoDecidesBeforeTheOthersAreKnown) {
+  const std::vector<Vec3> points = random_in_cube(300, 5);
+  const int k = 4;
+  const double ratio = 1.5;
+  core::Delaunay dt;
+  std::vector<double> rho2(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    core::Vertex_handle v = dt.insert(core::Point(points[i].x, points[i].y, points[i].z));
+    v->info().id = static_cast<std::uint32_t>(i);
+    std::vector<double> d;
+    for (std::size_t j = 0; j < points.size(); ++j)
+      if (j != i) d.push_back(CGAL::squared_distance(v->point(), core::Point(points[j].x, points[j].y, points[j].z)));
+    std::nth_element(d.begin(), d.begin() + (k - 1), d.end());
+    rho2[i] = d[k - 1];
+  }
+  struct HalfKnown : core::DensitySource {
+    const std::vector<double>& rho2;
+    explicit HalfKnown(const std::vector<double>& r) : rho2(r) {}
+    std::optional<double> squared_rho(core::Vertex_handle v) override {
+      if (v->info().id % 3 == 0) return std::nullopt;
+      return rho2[v->info().id];
+    }
+  } density(rho2);
+  core::ConvectionParams params;
+  params.pocket_ratio = ratio;
+  params.pocket_k = k;
+  core::Convection convection(dt, params, core::Convection::Regime::streaming, &density);
+  std::size_t counts[3] = {0, 0, 0}, early_no = 0;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    for (int i = 0; i < 4; ++i) {
+      const core::HalfFacet h{c, i};
+      if (dt.is_infinite(h.hidden())) continue;
+      const core::Point &a = h.vertex(0)->point(), &b = h.vertex(1)->point(), &p = h.vertex(2)->point();
+      if (core::in_diametral_sphere(a, b, p, h.hidden()->vertex(h.hidden()->index(c))->point())) continue;
+      const double radius2 = CGAL::squared_radius(a, b, p);
+      bool kept_closed = false, missing = false;
+      for (int m = 0; m < 3; ++m) {
+        const std::uint32_t id = h.vertex(m)->info().id;
+        if (id % 3 == 0)
+          missing = true;
+        else
+          kept_closed = kept_closed || radius2 <= ratio * ratio * rho2[id];
+      }
+      const core::Convection::Openness expected = kept_closed ? core::Convection::Openness::no
+                                                  : missing   ? core::Convection::Openness::unknown
+                                                              : core::Convection::Openness::yes;
+      ASSERT_EQ(convection.openable(h), expected);
+      ++counts[static_cast<int>(expected)];
+      early_no += kept_closed && missing;
+    }
+  }
+  // Each answer occurred, and so did the early "no" of a facet with a rho missing.
+  for (std::size_t n : counts) EXPECT_GT(n, 10u);
+  EXPECT_GT(early_no, 10u);
+}
+
 }  // namespace
 }  // namespace convect::test
