@@ -122,7 +122,7 @@ std::string reconstruction_flags_help() {
                         thin facets, split where it touches itself (one vertex per fan)
   --pocket-ratio A      density rule of paper section 3.5: a facet whose diametral radius exceeds
                         A times the largest rho of its vertices is opened too, which digs out
-                        pockets (default 8, chosen by measurement: README "Pockets"); 0 disables
+                        pockets (default 5, chosen by measurement: README "Pockets"); 0 disables
                         it (the plain SHRINK)
   --pocket-k K          rho(v) is the distance from v to its K-th nearest other point (default 4)
   --bubble-cells K      default surface: drop the small closed components the convection leaves

@@ -272,12 +272,13 @@ TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {
                                                                       << expected.size();
   for (const auto& [id, position] : got.announced) ASSERT_LT(id, points.size());
   // Forced decisions happened, and bubbles were still found and dropped beside them. Forced
-  // sealing too, but on the triceratops' 2,832 points every region that only the horizon's cells
-  // could open is within the dent bound in these slices, and waits (twenty-third session: 352
-  // and 216 triangles differing, from scaffolding, against 416 and 280 with 560 cells sealed by
-  // force under the smaller bound; knot2 0 against 84).
+  // sealing too on the shark and the kitten; on knot2 at A = 5 and the triceratops at A = 0 every
+  // region that only the horizon's cells could open is within the dent bound in these slices, and
+  // waits (twenty-third session: triceratops 352 triangles differing at A = 0, from scaffolding,
+  // against 416 with 560 cells sealed by force under the smaller bound, 0 at A = 5; knot2 0 at
+  // A = 0, 20 at A = 5).
   EXPECT_GT(got.stats.forced_decisions, 0u);
-  if (std::string(name) != "triceratops.off") {
+  if (std::string(name) != "triceratops.off" && std::string(name) != "knot2.off") {
     EXPECT_GT(got.stats.forced_seals, 0u);
   }
   EXPECT_GT(got.stats.bubble_triangles, 0u);

@@ -13,10 +13,11 @@
 
 namespace convect::core {
 
-/// The default A of the density rule (paper 000 section 3.5), chosen by measurement on scans of
-/// the shared models: at 100k points A = 4 to 8 opens their pockets and gives their topology, at
-/// 1M points 5 runs through the surface and 8 does not (README "Pockets").
-constexpr double kDefaultPocketRatio = 8;
+/// The default A of the density rule (paper 000 section 3.5, on the largest rho of a facet's
+/// vertices), chosen by measurement on scans of the shared models and on the shared files: 2 to
+/// 8 gives the topology of the 100k and 1M scans, 3 also that of the noisy 100k scans and of
+/// the sparse knot2 and kitten files (README "Pockets").
+constexpr double kDefaultPocketRatio = 5;
 
 /// What `reconstruct` produces.
 enum class SurfaceMode {
