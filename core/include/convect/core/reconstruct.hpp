@@ -14,9 +14,9 @@
 namespace convect::core {
 
 /// The default A of the density rule (paper 000 section 3.5, on the largest rho of a facet's
-/// vertices), chosen by measurement on scans of the shared models and on the shared files: 2 to
-/// 8 gives the topology of the 100k and 1M scans, 3 also that of the noisy 100k scans and of
-/// the sparse knot2 and kitten files (README "Pockets").
+/// vertices), chosen by measurement on scans of the shared models: 2 to 8 gives the topology of
+/// the noise-free 100k and 1M scans, and 8 leaves lids on the noisy 100k scans that 5 does not
+/// (3 does better still there and on the sparse shared files: README "Pockets").
 constexpr double kDefaultPocketRatio = 5;
 
 /// What `reconstruct` produces.
