@@ -199,7 +199,7 @@ TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   const PatchChecker got = stream(points, equal_slices(points.size(), points.size() / 300), o);
   EXPECT_GT(got.stats.forced_seals, 0u);
   EXPECT_LT(got.stats.peak_vertices, points.size() / 3);
-  EXPECT_LE(differing(got.triangles, expected), expected.size() / 1000);
+  EXPECT_EQ(differing(got.triangles, expected), 0u);
   const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.inconsistent_edges, 0u);
@@ -246,7 +246,7 @@ TEST(BoundedStream, TheInsideIsNotHeldThroughTheHorizonsDensityTests) {
   o.horizon_depth = 0.01;
   const PatchChecker got = stream(points, equal_slices(points.size(), 80), o);
   EXPECT_LT(got.stats.peak_vertices, 17000u) << got.stats.peak_vertices;
-  EXPECT_LE(differing(got.triangles, expected), expected.size() / 1000);
+  EXPECT_EQ(differing(got.triangles, expected), 0u);
   const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));  // before the manifold split
   EXPECT_EQ(q.boundary_edges, 0u);
   EXPECT_EQ(q.inconsistent_edges, 0u);
