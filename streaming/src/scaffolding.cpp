@@ -1,5 +1,6 @@
 #include "scaffolding.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace convect::streaming {
@@ -85,6 +86,20 @@ std::optional<core::Point> inner_refinement_point(core::Cell_handle t, int enter
   if (n * (t->vertex(entered)->point() - a) < 0) n = -n;  // toward t's side
   const double from_plane = n * (ct - a);                 // signed, positive on t's side
   const core::Point q = ct + ((radius - from_plane) / 2) * n;
+  if (!inside(q, box)) return std::nullopt;
+  return q;
+}
+
+std::optional<core::Point> pole_refinement_point(core::Cell_handle t, double below, Axis axis, const Box& box) {
+  const std::optional<core::Point> center = circumcenter(t);
+  if (!center) return std::nullopt;
+  const core::Point& ct = *center;
+  const double radius = std::sqrt(CGAL::squared_distance(ct, t->vertex(0)->point()));
+  const double c = axis == Axis::x ? ct.x() : axis == Axis::y ? ct.y() : ct.z();
+  const double step = std::min(0.9 * radius, below - c);
+  if (step <= 0) return std::nullopt;
+  const core::Vector d(axis == Axis::x ? step : 0, axis == Axis::y ? step : 0, axis == Axis::z ? step : 0);
+  const core::Point q = ct + d;
   if (!inside(q, box)) return std::nullopt;
   return q;
 }

@@ -32,4 +32,9 @@ std::optional<core::Point> refinement_point(core::Cell_handle t, const Box& box)
 /// is flat or the point leaves `box`.
 std::optional<core::Point> inner_refinement_point(core::Cell_handle t, int entered, const Box& box);
 
+/// A third choice: t's circumcenter moved along the sweep axis toward the bound, up to `below`
+/// (and 0.9 of the circumradius): away from the swept cells behind. nullopt when t is flat, the
+/// circumcenter already lies at or past `below`, or the point leaves `box`.
+std::optional<core::Point> pole_refinement_point(core::Cell_handle t, double below, Axis axis, const Box& box);
+
 }  // namespace convect::streaming

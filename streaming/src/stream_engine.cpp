@@ -392,6 +392,11 @@ void StreamEngine::State::refine() {
             spacing = std::max(spacing, std::sqrt(CGAL::squared_distance(t->vertex(a)->point(), t->vertex(b)->point())));
       const double keep = std::max(clearance, 2 * spacing);
       if (!p || !acceptable(*p, t, keep)) p = inner_refinement_point(t, entered, scaffold_box);
+      // Both may lie in the circumsphere of a swept cell behind: the third choice moves toward
+      // the bound, away from them (the 16M triceratops scan in 50k slices, first 4.2M points:
+      // without it the outside above the back waited behind refused cells from slice 50 on,
+      // every sample held, peak 2,214,584 vertices; with it 734,905).
+      if (!p || !acceptable(*p, t, keep)) p = pole_refinement_point(t, bound - keep, options.axis, scaffold_box);
       if (!p || !acceptable(*p, t, keep)) {
         // What refused the points stays while t does: a swept or sealed cell in conflict stays
         // (refinement never destroys one), and points only come closer.
