@@ -96,10 +96,9 @@ std::optional<core::Point> pole_refinement_point(core::Cell_handle t, double bel
   const core::Point& ct = *center;
   const double radius = std::sqrt(CGAL::squared_distance(ct, t->vertex(0)->point()));
   const double c = axis == Axis::x ? ct.x() : axis == Axis::y ? ct.y() : ct.z();
-  const double step = std::min(0.9 * radius, below - c);
-  if (step <= 0) return std::nullopt;
-  const core::Vector d(axis == Axis::x ? step : 0, axis == Axis::y ? step : 0, axis == Axis::z ? step : 0);
-  const core::Point q = ct + d;
+  if (c >= below) return std::nullopt;
+  const double to = std::min(c + 0.9 * radius, below);  // not c + min(...): that may round past `below`
+  const core::Point q(axis == Axis::x ? to : ct.x(), axis == Axis::y ? to : ct.y(), axis == Axis::z ? to : ct.z());
   if (!inside(q, box)) return std::nullopt;
   return q;
 }
