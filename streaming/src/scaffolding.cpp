@@ -95,7 +95,7 @@ std::optional<core::Point> pole_refinement_point(core::Cell_handle t, double bel
   if (!center) return std::nullopt;
   const core::Point& ct = *center;
   const double radius = std::sqrt(CGAL::squared_distance(ct, t->vertex(0)->point()));
-  const double c = axis == Axis::x ? ct.x() : axis == Axis::y ? ct.y() : ct.z();
+  const double c = coordinate(ct, axis);
   if (c >= below) return std::nullopt;
   const double to = std::min(c + 0.9 * radius, below);  // not c + min(...): that may round past `below`
   const core::Point q(axis == Axis::x ? to : ct.x(), axis == Axis::y ? to : ct.y(), axis == Axis::z ? to : ct.z());

@@ -11,6 +11,9 @@
 
 namespace convect::streaming {
 
+/// The coordinate of p along `a` (as coordinate() for a Vec3).
+inline double coordinate(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == Axis::y ? p.y() : p.z(); }
+
 /// The box the scaffolding lives in: the stream's box grown by 1% of its diagonal (at least
 /// 1e-6 in absolute terms), so that its corners, which are scaffolding from the start, never
 /// coincide with a sample and every hull facet of the triangulation faces outside the stream's box.

@@ -63,8 +63,6 @@ using core::timed;
 
 bool finite(const core::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
-double coord(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == Axis::y ? p.y() : p.z(); }
-
 }  // namespace
 
 /// The state of one stream. Invariants between calls: every swept cell is final; every cell that
@@ -360,8 +358,8 @@ void StreamEngine::State::refine() {
       if (dt.is_infinite(t) || convection->final(t) || (t->info().bits & (kMark | kRefused))) continue;
       std::array<core::Point, 4> key;
       for (int k = 0; k < 4; ++k) key[k] = t->vertex(k)->point();
-      if (std::none_of(key.begin(), key.end(), [&](const core::Point& q) { return coord(q, options.axis) < target; }))
-        continue;
+      auto behind = [&](const core::Point& q) { return coordinate(q, options.axis) < target; };
+      if (std::none_of(key.begin(), key.end(), behind)) continue;
       std::sort(key.begin(), key.end());
       t->info().bits |= kMark;
       ordered.emplace_back(key, t);
@@ -508,7 +506,7 @@ void StreamEngine::State::remove_scaffold_above() {
   for (Vertex_handle v : refinement) {
     // Most lie below the bound: the coordinate first, the cells (a scaffolding point may have
     // thousands) only for the others.
-    if (coord(v->point(), options.axis) < bound) {
+    if (coordinate(v->point(), options.axis) < bound) {
       refinement[kept++] = v;
       continue;
     }
@@ -627,7 +625,7 @@ bool StreamEngine::State::beyond_horizon(Cell_handle c, const std::optional<doub
   // waiting for it (see seal()).
   if (!horizon_at || dt.is_infinite(c) || convection->final(c)) return false;
   for (int k = 0; k < 4; ++k)
-    if (coord(c->vertex(k)->point(), options.axis) < *horizon_at) return true;
+    if (coordinate(c->vertex(k)->point(), options.axis) < *horizon_at) return true;
   return false;
 }
 
@@ -662,7 +660,7 @@ bool StreamEngine::State::settled_long_ago(Cell_handle c, const std::optional<do
   // has been relevant that long.
   if (!horizon_at || dt.is_infinite(c)) return false;
   for (int k = 0; k < 4; ++k)
-    if (coord(c->vertex(k)->point(), options.axis) >= *horizon_at) return false;
+    if (coordinate(c->vertex(k)->point(), options.axis) >= *horizon_at) return false;
   return true;
 }
 
@@ -1218,7 +1216,7 @@ void StreamEngine::State::feed_nested(bool last) {
   if (!last)
     for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
       if ((!v->info().scaffold && !(v->info().flags & kRetired)) || (v->info().flags & kNestedWait))
-        promise = std::min(promise, coord(v->point(), options.axis));
+        promise = std::min(promise, coordinate(v->point(), options.axis));
   nested_bound = promise;
   std::sort(to_hand_on.begin(), to_hand_on.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<core::Vec3> points;
@@ -1253,7 +1251,7 @@ double StreamEngine::State::announce_floor() const {
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
     const std::uint8_t f = v->info().flags;
     if (v->info().scaffold || (f & kAnnounced) || ((f & kRetired) && !(f & kNestedWait))) continue;
-    floor = std::min(floor, coord(v->point(), options.axis));
+    floor = std::min(floor, coordinate(v->point(), options.axis));
   }
   if (holding()) floor = std::min(floor, held.lowest_unannounced(options.axis));
   if (nested) floor = std::min(floor, nested_floor);

@@ -12,8 +12,7 @@ namespace convect::test {
 namespace {
 
 using streaming::Axis;
-
-double coord(const core::Point& p, Axis a) { return a == Axis::x ? p.x() : a == Axis::y ? p.y() : p.z(); }
+using streaming::coordinate;
 
 bool strictly_inside_circumsphere(core::Cell_handle t, const core::Point& p) {
   return CGAL::side_of_bounded_sphere(t->vertex(0)->point(), t->vertex(1)->point(), t->vertex(2)->point(),
@@ -31,8 +30,8 @@ TEST(Scaffolding, ThePolePointMovesTheCircumcenterTowardTheBoundInsideTheSphere)
                                                t->vertex(3)->point());
       const double below = 0.25;
       const std::optional<core::Point> q = streaming::pole_refinement_point(t, below, axis, box);
-      if (coord(c, axis) >= below || std::abs(c.x()) > 4 || std::abs(c.y()) > 4 || std::abs(c.z()) > 4) {
-        if (coord(c, axis) >= below) {
+      if (coordinate(c, axis) >= below || std::abs(c.x()) > 4 || std::abs(c.y()) > 4 || std::abs(c.z()) > 4) {
+        if (coordinate(c, axis) >= below) {
           EXPECT_FALSE(q);
         }
         none += !q;
@@ -41,11 +40,11 @@ TEST(Scaffolding, ThePolePointMovesTheCircumcenterTowardTheBoundInsideTheSphere)
       if (!q) continue;  // left the box
       ++found;
       EXPECT_TRUE(strictly_inside_circumsphere(t, *q));
-      EXPECT_GT(coord(*q, axis), coord(c, axis));
-      EXPECT_LE(coord(*q, axis), below);
+      EXPECT_GT(coordinate(*q, axis), coordinate(c, axis));
+      EXPECT_LE(coordinate(*q, axis), below);
       for (Axis other : {Axis::x, Axis::y, Axis::z}) {
         if (other != axis) {
-          EXPECT_EQ(coord(*q, other), coord(c, other));
+          EXPECT_EQ(coordinate(*q, other), coordinate(c, other));
         }
       }
     }
