@@ -108,6 +108,8 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
   bool has_scaffold(Cell_handle c) const;
   bool settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const;
+  /// True when a vertex of facet i of c lies behind the horizon.
+  bool facet_behind_horizon(Cell_handle c, int i, double horizon_at) const;
   void spread(std::size_t from, std::uint16_t mark, const std::optional<double>& horizon_at);
   void spread_recent(std::size_t from, const std::optional<double>& horizon_at, std::vector<Cell_handle>& blocked);
   bool certainly_closed(Cell_handle from, Cell_handle into);
@@ -636,7 +638,10 @@ void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std
   // when it is open as the cells and rho stand (Convection::Rho::now). A density test that waits
   // for a rho near the bound would otherwise link the waiting front outside to the inside of a
   // closed object through the cells that straddle the horizon, and keep the whole inside (4M
-  // triceratops scan, horizon 0.5%: up to 1.6M cells) waiting slice after slice.
+  // triceratops scan, horizon 0.5%: up to 1.6M cells) waiting slice after slice. Only a facet
+  // reaching behind the horizon is taken as it stands: one whose vertices all came since is still
+  // taking shape (the 16M scan: a wide facet on a flat sole, its samples at the bound, opened by
+  // the density rule into a leg, so that the chain held the body's inside for ten slices).
   for (std::size_t q = from; q < scratch.size(); ++q) {
     Cell_handle t = scratch[q];
     const bool t_beyond = beyond_horizon(t, horizon_at);
@@ -644,7 +649,7 @@ void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std
       Cell_handle u = t->neighbor(i);
       if (u->info().bits & (kMark | kHorizonMark)) continue;
       const bool u_beyond = beyond_horizon(u, horizon_at);
-      const bool enter = t_beyond || u_beyond
+      const bool enter = (t_beyond || u_beyond) && facet_behind_horizon(t, i, *horizon_at)
                              ? (u_beyond || candidate(u)) &&
                                    convection->openable({t, i}, Convection::Rho::now) == Convection::Openness::yes
                              : candidate(u) && !certainly_closed(t, u);
@@ -653,6 +658,14 @@ void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std
       scratch.push_back(u);
     }
   }
+}
+
+bool StreamEngine::State::facet_behind_horizon(Cell_handle c, int i, double horizon_at) const {
+  for (int k = 1; k < 4; ++k) {
+    Vertex_handle v = c->vertex((i + k) & 3);
+    if (!dt.is_infinite(v) && coordinate(v->point(), options.axis) < horizon_at) return true;
+  }
+  return false;
 }
 
 bool StreamEngine::State::settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const {
