@@ -748,7 +748,9 @@ void StreamEngine::State::seal() {
   }
   for (const core::HalfFacet& h : convection->pending_half_facets()) {
     Cell_handle u = h.hidden();
-    if (!(u->info().bits & kMark) && beyond_horizon(u, horizon_at)) reach(u);
+    if (!(u->info().bits & kMark) && beyond_horizon(u, horizon_at) &&
+        convection->openable(h, Convection::Rho::now) == Convection::Openness::yes)
+      reach(u);
   }
   spread(0, kMark, horizon_at);
   const std::size_t from_front = scratch.size();
