@@ -746,6 +746,9 @@ void StreamEngine::State::seal() {
     if (recent) recent_seeds.push_back(t);
     if (horizon) horizon_seeds.push_back(t);
   }
+  // The waiting front beyond the horizon: its half-facets taken as they stand too (spread()), or
+  // a surface facet waiting for its cell inside links the front to the whole inside, which then
+  // is never sealed (the 16M scan's first 4.2M points at a 0.25% horizon: 12 slices held).
   for (const core::HalfFacet& h : convection->pending_half_facets()) {
     Cell_handle u = h.hidden();
     if (!(u->info().bits & kMark) && beyond_horizon(u, horizon_at) &&
