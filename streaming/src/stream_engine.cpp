@@ -638,10 +638,11 @@ void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std
   // when it is open as the cells and rho stand (Convection::Rho::now). A density test that waits
   // for a rho near the bound would otherwise link the waiting front outside to the inside of a
   // closed object through the cells that straddle the horizon, and keep the whole inside (4M
-  // triceratops scan, horizon 0.5%: up to 1.6M cells) waiting slice after slice. Only a facet
-  // reaching behind the horizon is taken as it stands: one whose vertices all came since is still
-  // taking shape (the 16M scan: a wide facet on a flat sole, its samples at the bound, opened by
-  // the density rule into a leg, so that the chain held the body's inside for ten slices).
+  // triceratops scan, horizon 0.5%: up to 1.6M cells) waiting slice after slice. A chain enters a
+  // cell beyond the horizon only through a facet reaching behind the horizon: one whose vertices
+  // all came since is still taking shape (the 16M scan: a wide facet on a flat sole, its samples
+  // at the bound, opened by the density rule into a leg, so that the chain held the body's
+  // inside for ten slices).
   for (std::size_t q = from; q < scratch.size(); ++q) {
     Cell_handle t = scratch[q];
     const bool t_beyond = beyond_horizon(t, horizon_at);
@@ -649,8 +650,8 @@ void StreamEngine::State::spread(std::size_t from, std::uint16_t mark, const std
       Cell_handle u = t->neighbor(i);
       if (u->info().bits & (kMark | kHorizonMark)) continue;
       const bool u_beyond = beyond_horizon(u, horizon_at);
-      const bool enter = (t_beyond || u_beyond) && facet_behind_horizon(t, i, *horizon_at)
-                             ? (u_beyond || candidate(u)) &&
+      const bool enter = t_beyond || u_beyond
+                             ? ((u_beyond && facet_behind_horizon(t, i, *horizon_at)) || candidate(u)) &&
                                    convection->openable({t, i}, Convection::Rho::now) == Convection::Openness::yes
                              : candidate(u) && !certainly_closed(t, u);
       if (!enter) continue;
