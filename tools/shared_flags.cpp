@@ -178,14 +178,15 @@ std::string slicing_flags_help() {
 
 std::string regime_flags_help() {
   return R"(  --max-lag N           bounded regime (default 2): a decision still waiting N slices (and
-                        at least 0.5% of the box's diagonal) after its region was loaded is
+                        at least 0.5% of the box's diagonal, within 10 to 27 sample
+                        spacings) after its region was loaded is
                         forced, by refinement with scaffolding points or by sealing; memory
                         follows the active band; counted in --stats (see README "Bounded
                         regime")
   --horizon-depth F     bounded regime: the horizon lies at least F times the box's diagonal
-                        behind the newest slice (default 0.005). Smaller lags less on thin slices
-                        and may hold less, but forces more decisions (measured in README
-                        "Bounded regime")
+                        behind the newest slice, besides its own depth (default 0).
+                        Deeper holds more and lags more but forces fewer decisions (measured
+                        in README "Bounded regime")
   --exact               exact regime: decisions wait as long as they must, and the output
                         equals the in-core one triangle for triangle (memory as the geometry
                         demands: a closed object stays until its end)

@@ -104,7 +104,7 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   std::optional<double> horizon() const;
   /// The least depth of the horizon behind the bound (horizon()).
   double horizon_room() const;
-  void measure_spacing();
+  void measure_spacing(const std::vector<Vertex_handle>& fresh);
   bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
   bool has_scaffold(Cell_handle c) const;
   bool settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const;
@@ -595,9 +595,9 @@ bool StreamEngine::State::has_scaffold(Cell_handle c) const {
 }
 
 std::optional<double> StreamEngine::State::horizon() const {
-  // The promise of max_lag slices ago, and at least horizon_depth (0.5%) of the box's diagonal and
-  // ten sample spacings behind the bound: thin slices give no cell the room to become final
-  // within a few of them, and refinement needs room to stay clear of the samples.
+  // The promise of max_lag slices ago, and at least horizon_room() behind the bound: thin slices
+  // give no cell the room to become final within a few of them, and refinement needs room to
+  // stay clear of the samples.
   if (!bounded() || future.empty() || recent_bounds.size() <= options.max_lag || spacing.count == 0)
     return std::nullopt;
   return std::min(recent_bounds.front(), bound - horizon_room());
@@ -605,19 +605,21 @@ std::optional<double> StreamEngine::State::horizon() const {
 
 double StreamEngine::State::horizon_room() const {
   const double diagonal = core::norm(core::sub(options.bounds.max, options.bounds.min));
-  return std::max(options.horizon_depth * diagonal, 10 * spacing.mean());
+  const double own = std::clamp(kHorizonDiagonalShare * diagonal, kHorizonLeastSpacings * spacing.mean(),
+                                kHorizonSpacings * spacing.mean());
+  return std::max(options.horizon_depth * diagonal, own);
 }
 
-void StreamEngine::State::measure_spacing() {
+void StreamEngine::State::measure_spacing(const std::vector<Vertex_handle>& fresh) {
   // The distance from a new sample to its nearest sample, on up to 64 samples of each slice (the
   // nearest neighbour is a Delaunay neighbour).
   std::vector<Vertex_handle> adjacent;
-  for (std::size_t i = 0; i < created.size() && i < 64; ++i) {
+  for (std::size_t i = 0; i < fresh.size() && i < 64; ++i) {
     adjacent.clear();
-    dt.finite_adjacent_vertices(created[i], std::back_inserter(adjacent));
+    dt.finite_adjacent_vertices(fresh[i], std::back_inserter(adjacent));
     double nearest = std::numeric_limits<double>::infinity();
     for (Vertex_handle w : adjacent)
-      if (!w->info().scaffold) nearest = std::min(nearest, CGAL::squared_distance(created[i]->point(), w->point()));
+      if (!w->info().scaffold) nearest = std::min(nearest, CGAL::squared_distance(fresh[i]->point(), w->point()));
     if (std::isfinite(nearest)) spacing.add(std::sqrt(nearest));
   }
 }
@@ -1317,7 +1319,7 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
     s.stats.noise = core::estimate_noise(s.dt);
   const std::vector<Vertex_handle> fresh(s.created.begin() + known, s.created.end());
   for (Vertex_handle v : fresh) v->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(s.stats.slices, UINT32_MAX));
-  if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing();
+  if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing(fresh);
   s.bound = next_lower_bound;
   s.future.raise(next_lower_bound);
   s.recent_bounds.push_back(next_lower_bound);
@@ -1366,6 +1368,7 @@ StreamStats StreamEngine::stats() const {
   out.forced_decisions = state_->convection ? state_->convection->counts().scaffold_tests : 0;
   out.pending_half_facets = state_->convection ? state_->convection->pending() : 0;
   out.unsealed_cells = state_->unsealed.size();
+  out.sample_spacing = state_->spacing.count ? state_->spacing.mean() : 0;
   // The median and the largest emission lag.
   const std::vector<std::uint64_t>& lags = state_->lags;
   const std::uint64_t counted = std::accumulate(lags.begin(), lags.end(), std::uint64_t{0});

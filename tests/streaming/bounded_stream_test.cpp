@@ -159,8 +159,8 @@ INSTANTIATE_TEST_SUITE_P(PocketRatios, BoundedStreamOnCapsule, ::testing::Values
 
 TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
   // --horizon-depth: the horizon lies at least that fraction of the diagonal behind the newest
-  // slice. On this capsule ten sample spacings (0.7) exceed the default's 0.5% (0.05); a quarter of
-  // the diagonal (2.3, 17 slices) keeps decisions waiting longer, and the vertices with them
+  // slice. On this capsule ten sample spacings (0.35) exceed 0.5% of the diagonal (0.05); a
+  // quarter of the diagonal (2.3, 17 slices) keeps decisions waiting longer, and the vertices with them
   // (measured: peak 740 and 2,431 vertices, lag median 3 and 7, forced seals 701 and 0; with the
   // density rule on the smallest rho of a facet's vertices, until the twenty-second session,
   // 740 and 3,062, 2 and 9, 35,345 and 0).
@@ -179,6 +179,29 @@ TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
     o.horizon_depth = bad;
     EXPECT_THROW(streaming::StreamEngine{o}, core::InvalidInput) << bad;
   }
+}
+
+TEST(BoundedStream, TheSampleSpacingIsTheDistanceToTheNearestLoadedSample) {
+  // The horizon's depth is counted in sample spacings (kHorizonSpacings): the mean distance from
+  // a new sample to its nearest sample loaded so far, measured on part of each slice. Against
+  // the mean over every sample by brute force.
+  const auto points = sorted_along(random_on_capsule(6000, 23, 8.0, 0.5), Axis::x);
+  const auto slices = equal_slices(points.size(), 60);
+  double sum = 0;
+  std::size_t end = 0, counted = 0;
+  for (std::size_t size : slices) {
+    const std::size_t begin = end;
+    end += size;
+    for (std::size_t i = begin; i < end; ++i) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < end; ++j)
+        if (j != i) nearest = std::min(nearest, core::norm(core::sub(points[i], points[j])));
+      sum += nearest, ++counted;
+    }
+  }
+  const double expected = sum / double(counted);
+  const PatchChecker got = stream(points, slices, defaults_along_x(points));
+  EXPECT_NEAR(got.stats.sample_spacing, expected, 0.1 * expected);
 }
 
 TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {

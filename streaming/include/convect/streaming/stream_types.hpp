@@ -27,10 +27,19 @@ struct Box {
 /// The default horizon of the bounded regime, in slices (chosen by measurement: README "Bounded
 /// regime").
 constexpr unsigned kDefaultMaxLag = 2;
-/// The bounded regime's least horizon depth, as a fraction of the box's diagonal (README "Bounded
-/// regime": a thinner horizon lags less on thin slices but forces more decisions; on the 16M
-/// scan in 50k slices 0.5% held 1.35 GB where 2% held 2.36 GB, both exact).
-constexpr double kDefaultHorizonDepth = 0.005;
+/// The bounded regime's horizon depth: 0.5% of the box's diagonal, but at most kHorizonSpacings
+/// and at least kHorizonLeastSpacings sample spacings (README "Bounded regime"). The room the
+/// cells behind the horizon need to become final, and the clearance refinement keeps from the
+/// samples, scale with the spacing; beyond 27 spacings a deeper horizon only holds more samples
+/// in front of it (the 16M triceratops scan in 50k slices: 657,751 vertices at 54 spacings,
+/// 496,213 at 27, 566,867 at 14; the 4M scan in 12,500-point slices, as thin: 200,239 at 27,
+/// 215,594 at 14). The diagonal's share keeps a sparse input's horizon a few slices deep.
+constexpr double kHorizonDiagonalShare = 0.005;
+constexpr double kHorizonSpacings = 27;
+constexpr double kHorizonLeastSpacings = 10;
+/// `--horizon-depth`: a least depth besides, as a fraction of the box's diagonal (until the
+/// twenty-sixth session it replaced the 0.5%, which was its default).
+constexpr double kDefaultHorizonDepth = 0;
 
 /// Everything a stream is opened with.
 struct StreamOptions {
@@ -56,8 +65,8 @@ struct StreamOptions {
   /// where a decision still waiting N slices after the region it lies in was loaded is forced by
   /// refinement with scaffolding points or by sealing (see README "Bounded regime").
   unsigned max_lag = kDefaultMaxLag;
-  /// Bounded regime: the horizon lies at least this fraction of the box's diagonal (and ten
-  /// sample spacings) behind the current bound, however thin the slices. In [0, 1].
+  /// Bounded regime: the horizon lies at least this fraction of the box's diagonal behind the
+  /// current bound, besides its own depth (kHorizonDiagonalShare), however thin the slices. In [0, 1].
   double horizon_depth = kDefaultHorizonDepth;
   /// Bounded regime: refine with scaffolding points; false leaves forced sealing alone (to
   /// measure what refinement buys, README "Bounded regime").
@@ -127,6 +136,8 @@ struct StreamStats {
   std::uint64_t rho_distances_kept = 0;  // distances to evicted points kept for a rho not final yet
   std::uint64_t rho_window_answers = 0;  // rho searches the window of the last slices answered
   std::uint64_t rho_walks = 0;           // rho searches that walked the triangulation
+  double sample_spacing = 0;             // bounded regime: mean distance from a new sample to its
+                                         // nearest (up to 64 a slice; sets the horizon's depth)
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
   /// At that peak: the vertices (scaffolding too) whose cells are all done, waiting for the next
   /// eviction rebuild (it waits until they number a quarter of those that stay), and the samples
