@@ -162,7 +162,6 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
   j << "  \"regime\": \"" << (o.max_lag == 0 ? "exact" : "bounded") << "\",\n"
     << "  \"max_lag\": " << o.max_lag << ",\n"
     << "  \"horizon_depth\": " << o.horizon_depth.value_or(streaming::kDefaultHorizonDepth) << ",\n"
-    << "  \"sample_spacing\": " << s.engine.sample_spacing << ",\n"
     << "  \"forced_decisions\": " << s.engine.forced_decisions << ",\n"
     << "  \"forced_seals\": " << s.engine.forced_seals << ",\n"
     << "  \"sealed_unfinished\": " << s.engine.sealed_unfinished << ",\n"
@@ -326,7 +325,6 @@ int run(const tools::CliOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  tools::keep_freed_blocks();
   tools::CliOptions options;
   try {
     options = tools::parse_cli(argc, argv);

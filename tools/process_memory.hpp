@@ -1,8 +1,5 @@
 #pragma once
-// Resident memory of this process (Linux /proc/self/status VmRSS and VmHWM), and how its heap
-// keeps what it frees.
-#include <malloc.h>
-
+// Resident memory of this process (Linux /proc/self/status VmRSS and VmHWM).
 #include <cstdint>
 #include <fstream>
 #include <string>
@@ -23,16 +20,5 @@ inline std::uint64_t peak_rss_bytes() { return status_bytes("VmHWM:"); }
 
 /// Resident set size now, in bytes, or 0 when unknown.
 inline std::uint64_t rss_bytes() { return status_bytes("VmRSS:"); }
-
-/// Keeps freed blocks of up to 32 MiB in the heap for reuse instead of returning them to the
-/// system: the stream's eviction rebuilds free and allocate the triangulation's cell blocks
-/// (CGAL's Compact_container, megabytes each) again and again, and each block mapped anew is
-/// faulted in page by page (the 1M triceratops stream in 50k slices: 40 s instead of 45 s, the
-/// same peak RSS; README "Throughput").
-inline void keep_freed_blocks() {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 64 << 20);
-}
 
 }  // namespace convect::tools
