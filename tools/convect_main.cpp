@@ -162,6 +162,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
   j << "  \"regime\": \"" << (o.max_lag == 0 ? "exact" : "bounded") << "\",\n"
     << "  \"max_lag\": " << o.max_lag << ",\n"
     << "  \"horizon_depth\": " << o.horizon_depth.value_or(streaming::kDefaultHorizonDepth) << ",\n"
+    << "  \"sample_spacing\": " << s.engine.sample_spacing << ",\n"
     << "  \"forced_decisions\": " << s.engine.forced_decisions << ",\n"
     << "  \"forced_seals\": " << s.engine.forced_seals << ",\n"
     << "  \"sealed_unfinished\": " << s.engine.sealed_unfinished << ",\n"
