@@ -32,7 +32,7 @@ constexpr unsigned kDefaultMaxLag = 2;
 /// cells behind the horizon need to become final, and the clearance refinement keeps from the
 /// samples, scale with the spacing; beyond 27 spacings a deeper horizon only holds more samples
 /// in front of it (the 16M triceratops scan in 50k slices: 657,751 vertices at 54 spacings,
-/// 496,213 at 27, 566,867 at 14; the 4M scan in 12,500-point slices, as thin: 200,239 at 27,
+/// 491,770 at 27, 566,867 at 14; the 4M scan in 12,500-point slices, as thin: 200,260 at 27,
 /// 215,594 at 14). The diagonal's share keeps a sparse input's horizon a few slices deep.
 constexpr double kHorizonDiagonalShare = 0.005;
 constexpr double kHorizonSpacings = 27;
