@@ -204,6 +204,32 @@ TEST(BoundedStream, TheSampleSpacingIsTheDistanceToTheNearestLoadedSample) {
   EXPECT_NEAR(got.stats.sample_spacing, expected, 0.1 * expected);
 }
 
+TEST(BoundedStream, TheHorizonKeepsAtMost27SpacingsOnADenseScan) {
+  // A long thin capsule, densely sampled (spacing about diagonal / 7,800) in thin slices (about
+  // 10 spacings): 0.5% of the diagonal is about 39 spacings, and the horizon keeps only 27
+  // (kHorizonSpacings); --horizon-depth 0.005 restores the 0.5%, which holds more samples in
+  // front of the horizon and lags more (measured: peak 645 and 900 vertices, lag max 15 and
+  // 21; 8 and 0 of 100k triangles differing from in-core, both within the 0.1% allowed).
+  const auto points = sorted_along(random_on_capsule(50000, 24, 100.0, 0.05), Axis::x);
+  const auto slices = equal_slices(points.size(), 800);
+  streaming::StreamOptions o = defaults_along_x(points);
+  const PatchChecker capped = stream(points, slices, o);
+  o.horizon_depth = 0.005;
+  const PatchChecker share = stream(points, slices, o);
+  const double diagonal = core::norm(core::sub(o.bounds.max, o.bounds.min));
+  ASSERT_LT(streaming::kHorizonSpacings * capped.stats.sample_spacing, 0.75 * streaming::kHorizonDiagonalShare * diagonal);
+  EXPECT_LT(capped.stats.peak_vertices, share.stats.peak_vertices);
+  EXPECT_LT(capped.stats.lag_max, share.stats.lag_max);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
+  EXPECT_LE(differing(capped.triangles, expected), expected.size() / 1000);
+  EXPECT_LE(differing(share.triangles, expected), expected.size() / 1000);
+  for (const PatchChecker* got : {&capped, &share}) {
+    const core::MeshQuality q = core::evaluate_mesh(mesh_of(got->triangles));  // before the manifold split
+    EXPECT_EQ(q.boundary_edges, 0u);
+    EXPECT_EQ(q.inconsistent_edges, 0u);
+  }
+}
+
 TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   // A dense scan in thin slices (about 170 of 300 points): the horizon is its depth, 2% of the
   // diagonal (the default until the fifteenth session), a few slices. The feet's dents next to
