@@ -5,6 +5,7 @@
 // on the same input.
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "convect/core/mesh_io.hpp"
 #include "stream_test_support.hpp"
@@ -40,6 +41,15 @@ streaming::StreamOptions defaults_along_x(const std::vector<Vec3>& points) {
   o.axis = Axis::x;
   o.pocket_ratio = core::kDefaultPocketRatio;
   return o;
+}
+
+/// The stream of `points` along x at the defaults, and again with --horizon-depth `depth`.
+std::pair<PatchChecker, PatchChecker> at_default_and_depth(const std::vector<Vec3>& points,
+                                                           const std::vector<std::size_t>& slices, double depth) {
+  streaming::StreamOptions o = defaults_along_x(points);
+  PatchChecker usual = stream(points, slices, o);
+  o.horizon_depth = depth;
+  return {std::move(usual), stream(points, slices, o)};
 }
 
 void expect_closed_manifold(const PatchChecker& got, std::int64_t euler) {
@@ -165,16 +175,13 @@ TEST(BoundedStream, ADeeperHorizonHoldsMoreAndLagsMore) {
   // density rule on the smallest rho of a facet's vertices, until the twenty-second session,
   // 740 and 3,062, 2 and 9, 35,345 and 0).
   const auto points = sorted_along(random_on_capsule(6000, 22, 8.0, 0.5), Axis::x);
-  const auto slices = equal_slices(points.size(), 60);
-  streaming::StreamOptions o = defaults_along_x(points);
-  const PatchChecker usual = stream(points, slices, o);
-  o.horizon_depth = 0.25;
-  const PatchChecker deep = stream(points, slices, o);
+  const auto [usual, deep] = at_default_and_depth(points, equal_slices(points.size(), 60), 0.25);
   EXPECT_GT(deep.stats.peak_vertices, usual.stats.peak_vertices * 3);
   EXPECT_GT(deep.stats.lag_median, usual.stats.lag_median + 3);
   EXPECT_LT(deep.stats.forced_seals, usual.stats.forced_seals);
   expect_closed_manifold(usual, 2);
   expect_closed_manifold(deep, 2);
+  streaming::StreamOptions o = defaults_along_x(points);
   for (double bad : {-0.01, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
     o.horizon_depth = bad;
     EXPECT_THROW(streaming::StreamEngine{o}, core::InvalidInput) << bad;
@@ -211,12 +218,9 @@ TEST(BoundedStream, TheHorizonKeepsAtMost27SpacingsOnADenseScan) {
   // front of the horizon and lags more (measured: peak 645 and 900 vertices, lag max 15 and
   // 21; 8 and 0 of 100k triangles differing from in-core, both within the 0.1% allowed).
   const auto points = sorted_along(random_on_capsule(50000, 24, 100.0, 0.05), Axis::x);
-  const auto slices = equal_slices(points.size(), 800);
-  streaming::StreamOptions o = defaults_along_x(points);
-  const PatchChecker capped = stream(points, slices, o);
-  o.horizon_depth = 0.005;
-  const PatchChecker share = stream(points, slices, o);
-  const double diagonal = core::norm(core::sub(o.bounds.max, o.bounds.min));
+  const auto [capped, share] = at_default_and_depth(points, equal_slices(points.size(), 800), 0.005);
+  const streaming::Box box = bounding_box(points);
+  const double diagonal = core::norm(core::sub(box.max, box.min));
   ASSERT_LT(streaming::kHorizonSpacings * capped.stats.sample_spacing, 0.75 * streaming::kHorizonDiagonalShare * diagonal);
   EXPECT_LT(capped.stats.peak_vertices, share.stats.peak_vertices);
   EXPECT_LT(capped.stats.lag_max, share.stats.lag_max);
