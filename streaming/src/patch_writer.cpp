@@ -39,7 +39,7 @@ void PatchWriter::take(const Patch& p) {
   floor_ = p.announce_floor;
   const std::string where = "patch " + std::to_string(patches_) + ": ";
   for (const PatchVertex& v : p.new_vertices) {
-    const bool fresh = split_ ? open_.emplace(v.id, Open{v.position, {}, false, {}, 0, {}, {}, {}, {}, {}, false}).second
+    const bool fresh = split_ ? open_.find(v.id) == open_.end() && open_.emplace(v.id, Open{add_corner(v.id, v.position), false, {}, nullptr}).second
                               : index_.emplace(v.id, writer_.add_vertex(v.position)).second;
     if (!fresh) throw core::InvalidInput(where + "vertex " + std::to_string(v.id) + " announced twice");
   }
@@ -69,14 +69,15 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
     writer_.add_triangle(tri);
     return;
   }
-  Waiting w{t, {}, {kUnset, kUnset, kUnset}};
+  Waiting w{{}, {kUnset, kUnset, kUnset}};
   std::array<Open*, 3> ends{};
   for (int k = 0; k < 3; ++k) {
     auto it = open_.find(t[k]);
     if (it == open_.end() || it->second.retired) throw missing(t[k]);  // retired, its fans waiting
     ends[k] = &it->second;
-    w.positions[k] = it->second.position;
+    w.corner[k] = it->second.corner;
   }
+  for (std::uint32_t c : w.corner) ++corners_[c].users;
   std::uint32_t slot;
   if (free_slots_.empty()) {
     slot = static_cast<std::uint32_t>(waiting_.size());
@@ -89,13 +90,33 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
   for (Open* o : ends) o->star.push_back(slot);
   if (window_) {  // its corners are placed once retired, after it arrived
     if (slot >= output_.size()) output_.resize(slot + 1);
-    output_[slot] = w.positions;
+    output_[slot] = {position(slot, 0), position(slot, 1), position(slot, 2)};
   }
 }
 
+std::uint32_t PatchWriter::add_corner(std::uint64_t id, const core::Vec3& position) {
+  if (free_corners_.empty()) {
+    corners_.push_back({id, position, 1});
+    return static_cast<std::uint32_t>(corners_.size() - 1);
+  }
+  const std::uint32_t c = free_corners_.back();
+  free_corners_.pop_back();
+  corners_[c] = {id, position, 1};
+  return c;
+}
+
+void PatchWriter::release_corner(std::uint32_t c) {
+  if (--corners_[c].users == 0) free_corners_.push_back(c);
+}
+
+std::array<std::uint64_t, 3> PatchWriter::ids(std::uint32_t slot) const {
+  const auto& c = waiting_[slot].corner;
+  return {corners_[c[0]].id, corners_[c[1]].id, corners_[c[2]].id};
+}
+
 int PatchWriter::corner_of(std::uint64_t id, std::uint32_t slot) const {
-  const auto& ids = waiting_[slot].ids;
-  return ids[0] == id ? 0 : ids[1] == id ? 1 : 2;
+  const auto& c = waiting_[slot].corner;
+  return corners_[c[0]].id == id ? 0 : corners_[c[1]].id == id ? 1 : 2;
 }
 
 std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v) const { return fans(id, v, FanQuery{}); }
@@ -117,11 +138,11 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, co
   };
   std::vector<Use> uses;
   for (std::uint32_t i = 0; i < star.size(); ++i) {
-    const Waiting& w = waiting_[star[i]];
+    const std::array<std::uint64_t, 3> t = ids(star[i]);
     const int k = corner(star[i]);
     const int next = (k + 1) % 3, prev = (k + 2) % 3;
-    uses.push_back({w.ids[next], i, true, w.positions[next], w.positions[prev]});
-    uses.push_back({w.ids[prev], i, false, w.positions[prev], w.positions[next]});
+    uses.push_back({t[next], i, true, position(star[i], next), position(star[i], prev)});
+    uses.push_back({t[prev], i, false, position(star[i], prev), position(star[i], next)});
   }
   std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) { return a.other < b.other; });
   // The edges of three or more triangles, with their pairs, for the candidates.
@@ -137,9 +158,9 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, co
     while (j < uses.size() && uses[j].other == uses[i].other) ++j;
     around.clear();
     for (std::size_t k = i; k < j; ++k) around.push_back({uses[k].forward, uses[k].apex});
-    auto pairs = core::continuing_pairs(v.position, uses[i].other_position, around);
+    auto pairs = core::continuing_pairs(position(v), uses[i].other_position, around);
     std::vector<std::vector<std::size_t>> groups;  // the edge's pinched groups, as positions in `around`
-    for (const auto& [other, slots] : v.pinched) {
+    for (const auto& [other, slots] : v.about().pinched) {
       if (other != uses[i].other) continue;
       groups.emplace_back();
       for (std::size_t k = i; k < j; ++k)
@@ -148,7 +169,7 @@ std::vector<std::uint32_t> PatchWriter::fans(std::uint64_t id, const Open& v, co
     if (!groups.empty()) pairs = core::pinched_pairs(around, pairs, groups);
     // An untangled edge (or the pairing untangle() tries) has its own pairs.
     const SlotPairs* fixed = query.trial && query.trial->first == uses[i].other ? query.trial : nullptr;
-    for (const SlotPairs& u : v.untangled)
+    for (const SlotPairs& u : v.about().untangled)
       if (!fixed && u.first == uses[i].other) fixed = &u;
     if (fixed) {
       auto position = [&](std::uint32_t slot) {  // the slots are this edge's (untangle())
@@ -195,36 +216,37 @@ void PatchWriter::retire(std::uint64_t id) {
   std::vector<Candidate> candidates;
   std::vector<std::uint64_t> knots;
   const std::vector<std::uint32_t> fan = fans(id, v, {&candidates, &knots, nullptr});
-  v.knots = std::move(knots);
+  if (!knots.empty() || v.links) v.more().knots = std::move(knots);
   bool pinched = false;
   for (std::uint64_t other : neighbours(id, v)) {
     auto o = open_.find(other);
-    if (o == open_.end() || !o->second.retired) continue;
-    std::vector<Candidate>& theirs = o->second.candidates;
+    if (o == open_.end() || !o->second.retired || !o->second.links) continue;
+    std::vector<Candidate>& theirs = o->second.links->candidates;
     const auto answered = std::stable_partition(theirs.begin(), theirs.end(), [&](const Candidate& c) { return c.other != id; });
     if (answered == theirs.end()) continue;
     for (auto c = answered; c != theirs.end(); ++c) {
       const bool mine = std::any_of(candidates.begin(), candidates.end(),
                                     [&](const Candidate& m) { return m.other == other && m.slots == c->slots; });
       if (!mine) continue;
-      v.pinched.emplace_back(other, c->slots);
-      o->second.pinched.emplace_back(id, c->slots);
+      v.more().pinched.emplace_back(other, c->slots);
+      o->second.links->pinched.emplace_back(id, c->slots);
       pinched = true;
     }
     theirs.erase(answered, theirs.end());
-    --o->second.unanswered;  // at 0, settle() writes it
+    --o->second.links->unanswered;  // at 0, settle() writes it
   }
-  v.candidates.clear();
+  if (v.links) v.links->candidates.clear();
   std::vector<std::uint64_t> waited;
   for (Candidate& c : candidates) {
     auto o = open_.find(c.other);
     if (o == open_.end() || o->second.retired) continue;
     waited.push_back(c.other);
-    v.candidates.push_back(std::move(c));
+    v.more().candidates.push_back(std::move(c));
   }
   std::sort(waited.begin(), waited.end());
-  v.unanswered = static_cast<std::size_t>(std::unique(waited.begin(), waited.end()) - waited.begin());
-  if (v.unanswered == 0 && v.knots.empty() && !window_) {
+  if (!waited.empty() || v.links)
+    v.more().unanswered = static_cast<std::size_t>(std::unique(waited.begin(), waited.end()) - waited.begin());
+  if (v.about().unanswered == 0 && v.about().knots.empty() && !window_) {
     write_fans(id, pinched ? fans(id, v) : fan);
   } else {
     unsettled_.push_back(id);  // written by settle()
@@ -234,7 +256,7 @@ void PatchWriter::retire(std::uint64_t id) {
 std::vector<std::uint64_t> PatchWriter::neighbours(std::uint64_t id, const Open& v) const {
   std::vector<std::uint64_t> near;
   for (std::uint32_t slot : v.star)
-    for (std::uint64_t other : waiting_[slot].ids)
+    for (std::uint64_t other : ids(slot))
       if (other != id) near.push_back(other);
   std::sort(near.begin(), near.end());
   near.erase(std::unique(near.begin(), near.end()), near.end());
@@ -242,10 +264,10 @@ std::vector<std::uint64_t> PatchWriter::neighbours(std::uint64_t id, const Open&
 }
 
 bool PatchWriter::ready(std::uint64_t id, const Open& v) const {
-  if (!v.placed) return false;
+  if (!v.about().placed) return false;
   for (std::uint64_t other : neighbours(id, v)) {
     auto o = open_.find(other);
-    if (o != open_.end() && !o->second.placed) return false;  // one no longer open is written: placed
+    if (o != open_.end() && !o->second.about().placed) return false;  // one no longer open is written: placed
   }
   return true;
 }
@@ -256,7 +278,7 @@ void PatchWriter::place_vertices() {
   // first passes are too (where its own did not let it move). Neighbours stay open meanwhile:
   // a vertex is written only once its neighbours are placed.
   for (auto& [id, v] : open_)
-    if (!v.target) v.target = window_->target(v.position);
+    if (!v.about().target) v.more().target = window_->target(position(v));
   // The fan of v with local numbers: v is 0, its neighbours 1, 2, ... in `near`'s order.
   struct Local {
     std::vector<const Open*> corner;
@@ -269,40 +291,43 @@ void PatchWriter::place_vertices() {
       return other == id ? 0u : static_cast<std::uint32_t>(std::lower_bound(near.begin(), near.end(), other) - near.begin() + 1);
     };
     for (std::uint32_t slot : v.star) {
-      const auto& t = waiting_[slot].ids;
+      const std::array<std::uint64_t, 3> t = ids(slot);
       l.fan.push_back({number(t[0]), number(t[1]), number(t[2])});
     }
     return l;
   };
+  // Every open vertex has its links from here on (its target above).
+  auto position_of = [&](const Local& l) { return [&](std::uint32_t n) { return position(*l.corner[n]); }; };
+  auto target_of = [&](const Local& l) { return [&](std::uint32_t n) { return *l.corner[n]->links->target; }; };
   for (auto& [id, v] : open_) {
-    if (v.first_pass || !v.retired || !v.target) continue;
+    Links& m = *v.links;
+    if (m.first_pass || !v.retired || !m.target) continue;
     const std::vector<std::uint64_t> near = neighbours(id, v);
-    if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).target; })) continue;
+    if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).links->target; })) continue;
     const Local l = local(id, v, near);
-    v.first_pass = core::moves_in_first_pass(
-        0, l.fan, [&](std::uint32_t n) { return l.corner[n]->position; }, [&](std::uint32_t n) { return *l.corner[n]->target; });
+    m.first_pass = core::moves_in_first_pass(0, l.fan, position_of(l), target_of(l));
   }
   for (auto& [id, v] : open_) {
-    if (v.placed || !v.first_pass) continue;
-    bool moves = *v.first_pass;
-    if (!moves && *v.target != v.position) {
+    Links& m = *v.links;
+    if (m.placed || !m.first_pass) continue;
+    bool moves = *m.first_pass;
+    if (!moves && *m.target != position(v)) {
       const std::vector<std::uint64_t> near = neighbours(id, v);
-      if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).first_pass; })) continue;
+      if (std::any_of(near.begin(), near.end(), [&](std::uint64_t o) { return !open_.at(o).links->first_pass; })) continue;
       const Local l = local(id, v, near);
-      moves = core::moves_in_second_pass(
-          0, l.fan, [&](std::uint32_t n) { return l.corner[n]->position; }, [&](std::uint32_t n) { return *l.corner[n]->target; },
-          [&](std::uint32_t n) { return *l.corner[n]->first_pass; });
+      moves = core::moves_in_second_pass(0, l.fan, position_of(l), target_of(l),
+                                         [&](std::uint32_t n) { return *l.corner[n]->links->first_pass; });
       smoothing_held_ += !moves;
     }
     smoothed_ += moves;
-    v.placed = true;
-    const core::Vec3 at = moves ? *v.target : v.position;
+    m.placed = true;
+    const core::Vec3 at = moves ? *m.target : position(v);
     for (std::uint32_t slot : v.star) output_[slot][corner_of(id, slot)] = at;
   }
   // A vertex still to come lies above the floor; one waiting for its target may lie below.
   double floor = floor_;
   for (const auto& [id, v] : open_)
-    if (!v.target) floor = std::min(floor, coordinate(v.position, axis_));
+    if (!v.links->target) floor = std::min(floor, coordinate(position(v), axis_));
   window_->forget_below(floor);
 }
 
@@ -313,10 +338,13 @@ void PatchWriter::settle() {
     for (std::size_t n = 0; n < unsettled_.size(); ++n) {
       const std::uint64_t id = unsettled_[n];
       Open& v = open_.at(id);
-      if (v.unanswered > 0 || (window_ && !ready(id, v))) continue;
-      v.knots.erase(std::remove_if(v.knots.begin(), v.knots.end(), [&](std::uint64_t other) { return untangle(id, other); }),
-                    v.knots.end());
-      if (!v.knots.empty()) continue;
+      if (v.about().unanswered > 0 || (window_ && !ready(id, v))) continue;
+      if (v.links) {
+        std::vector<std::uint64_t>& knots = v.links->knots;
+        knots.erase(std::remove_if(knots.begin(), knots.end(), [&](std::uint64_t other) { return untangle(id, other); }),
+                    knots.end());
+        if (!knots.empty()) continue;
+      }
       write_fans(id, fans(id, v));
       unsettled_[n--] = unsettled_.back();
       unsettled_.pop_back();
@@ -331,8 +359,9 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
   auto found = open_.find(b);
   if (found == open_.end()) return true;
   Open& ob = found->second;
-  if (!ob.retired || ob.unanswered > 0) return false;
-  if (std::find(ob.knots.begin(), ob.knots.end(), a) == ob.knots.end()) return true;
+  if (!ob.retired || ob.about().unanswered > 0) return false;
+  const std::vector<std::uint64_t>& knots_b = ob.about().knots;
+  if (std::find(knots_b.begin(), knots_b.end(), a) == knots_b.end()) return true;
   Open& oa = open_.at(a);
   // The shared edges (three or more triangles) at either end, the knot among them, and the fans
   // at their far ends: of a vertex written, the copy each triangle got; of a vertex retired, its
@@ -345,7 +374,7 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
   for (std::uint64_t end : {a, b}) {
     std::vector<std::pair<std::uint64_t, std::uint32_t>> uses;  // other end, slot
     for (std::uint32_t slot : (end == a ? oa : ob).star)
-      for (std::uint64_t w : waiting_[slot].ids)
+      for (std::uint64_t w : ids(slot))
         if (w != end) uses.emplace_back(w, slot);
     std::sort(uses.begin(), uses.end());
     for (std::size_t i = 0, j; i < uses.size(); i = j) {
@@ -361,7 +390,7 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
     if (e.far == a || e.far == b || far_fans.count(e.far)) continue;
     auto w = open_.find(e.far);
     if (w == open_.end()) continue;
-    if (!w->second.retired || w->second.unanswered > 0) return false;
+    if (!w->second.retired || w->second.about().unanswered > 0) return false;
     far_fans[e.far] = fans(e.far, w->second);
   }
   auto fan_in = [&](const Open& o, const std::vector<std::uint32_t>& fan, std::uint32_t slot) {
@@ -387,15 +416,16 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
     }
     return n;
   };
-  ob.knots.erase(std::remove(ob.knots.begin(), ob.knots.end(), a), ob.knots.end());
+  std::vector<std::uint64_t>& knots = ob.links->knots;  // a is among them
+  knots.erase(std::remove(knots.begin(), knots.end(), a), knots.end());
   if (count(nullptr, nullptr, true) == 0) return true;
   const std::vector<std::uint32_t>& slots =
       std::find_if(near.begin(), near.end(), [&](const Edge& e) { return e.end == a && e.far == b; })->slots;
   std::vector<core::EdgeTriangle> around;
   for (std::uint32_t slot : slots) {
-    const Waiting& w = waiting_[slot];
     const int k = corner_of(a, slot);
-    around.push_back({w.ids[(k + 1) % 3] == b, w.positions[w.ids[(k + 1) % 3] == b ? (k + 2) % 3 : (k + 1) % 3]});
+    const bool forward = ids(slot)[(k + 1) % 3] == b;
+    around.push_back({forward, position(slot, forward ? (k + 2) % 3 : (k + 1) % 3)});
   }
   std::size_t best = count(nullptr, nullptr, false);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> chosen;
@@ -407,8 +437,8 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
     if (n < best) best = n, chosen = at_a.second;
   }
   if (chosen.empty()) return true;
-  oa.untangled.push_back({b, chosen});
-  ob.untangled.push_back({a, chosen});
+  oa.more().untangled.push_back({b, chosen});
+  ob.more().untangled.push_back({a, chosen});
   ++untangled_edges_;
   return true;
 }
@@ -435,9 +465,12 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
     if (std::find(w.out.begin(), w.out.end(), kUnset) == w.out.end()) {
       writer_.add_triangle({w.out[0], w.out[1], w.out[2]});
       free_slots_.push_back(star[i]);
+      for (std::uint32_t c : w.corner) release_corner(c);
     }
   }
+  const std::uint32_t own = v.corner;
   open_.erase(it);
+  release_corner(own);
 }
 
 void PatchWriter::finish() {

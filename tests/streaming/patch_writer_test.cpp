@@ -148,6 +148,48 @@ TEST(PatchWriter, TangledEdgeIsUntangledAsInCoreInEveryRetirementOrder) {
   });
 }
 
+/// `m` as a scanner's patches: patch k announces vertex k with the triangles whose last vertex
+/// it is, and retires the vertices whose triangles all came `delay` patches ago or more; so
+/// vertices are written, and their records reused, while triangles on them still wait.
+Mesh streamed(const Mesh& m, std::size_t delay, const core::test::TempDir& dir) {
+  std::vector<std::size_t> last(m.vertices.size(), 0);  // the patch of a vertex's last triangle
+  std::vector<std::vector<core::Triangle>> by_patch(m.vertices.size());
+  for (const core::Triangle& t : m.triangles) {
+    const std::uint32_t k = *std::max_element(t.begin(), t.end());
+    by_patch[k].push_back(t);
+    for (std::uint32_t v : t) last[v] = std::max<std::size_t>(last[v], k);
+  }
+  for (std::size_t v = 0; v < last.size(); ++v) last[v] = std::max(last[v], v);
+  const std::string path = dir.file("streamed.ply");
+  streaming::PatchWriter w(path, core::MeshFormat::ply_binary, true);
+  for (std::size_t k = 0; k < m.vertices.size() + delay; ++k) {
+    streaming::Patch p;
+    if (k < m.vertices.size()) {
+      p.new_vertices.push_back({k, m.vertices[k]});
+      for (const core::Triangle& t : by_patch[k]) p.triangles.push_back({t[0], t[1], t[2]});
+    }
+    for (std::size_t v = 0; v < last.size(); ++v)
+      if (last[v] + delay == k) p.retired.push_back(v);
+    w.take(p);
+  }
+  w.finish();
+  return core::read_mesh(path);
+}
+
+TEST(PatchWriter, StreamedVerticesSplitAsTheWholeMesh) {
+  for (const Mesh& input : {core::grid_torus(12, 8), core::pinched_torus(false), core::pinched_torus_and_tetrahedron(),
+                            core::tangled_edge(), touching_solids()}) {
+    Mesh expected = input;
+    core::split_non_manifold(expected);
+    core::test::TempDir dir;
+    for (std::size_t delay : {0, 1, 5}) {
+      const Mesh got = streamed(input, delay, dir);
+      EXPECT_TRUE(fans_of(got) == fans_of(expected)) << input.vertices.size() << " vertices, delay " << delay;
+      EXPECT_TRUE(triangle_set(got) == triangle_set(expected));
+    }
+  }
+}
+
 TEST(PatchWriter, SplitWritesTheInCoreNormals) {
   // The streamed vertices, each with its normal, are those of the whole mesh split and given
   // core::vertex_normals (same bits: the PLY file stores both as floats).

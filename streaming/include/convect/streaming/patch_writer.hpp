@@ -68,11 +68,17 @@ class PatchWriter {
   std::uint64_t max_samples() const { return max_samples_; }
 
  private:
+  /// A vertex that an open vertex or a waiting triangle still names (split mode): its id and its
+  /// sample position, which the split's geometry reads until its last triangle is written.
+  struct Corner {
+    std::uint64_t id;
+    core::Vec3 position;
+    std::uint32_t users;  // the waiting triangles on it, and its open vertex while open
+  };
   /// A triangle waiting for its vertices' fans (split mode).
   struct Waiting {
-    std::array<std::uint64_t, 3> ids;
-    std::array<core::Vec3, 3> positions;
-    std::array<std::uint32_t, 3> out;  // output vertex of each corner, once its vertex retired
+    std::array<std::uint32_t, 3> corner;  // in corners_
+    std::array<std::uint32_t, 3> out;     // output vertex of each corner, once its vertex retired
   };
   /// A group of an edge's triangles (slots, ascending) that are all of one fan at this end.
   struct Candidate {
@@ -81,11 +87,8 @@ class PatchWriter {
   };
   /// Pairs of an edge's triangles (slots) that continue each other, by the edge's other end.
   using SlotPairs = std::pair<std::uint64_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>>;
-  struct Open {
-    core::Vec3 position;
-    std::vector<std::uint32_t> star;  // slots in waiting_ of its triangles
-    /// Retired, its fans not written yet: it waits for the other ends of its candidate edges.
-    bool retired = false;
+  /// What few open vertices need: the rules that wait for other vertices, and the smoothing.
+  struct Links {
     std::vector<Candidate> candidates;  // those whose other end has not retired yet
     std::size_t unanswered = 0;         // the distinct other ends among them
     /// The pinched groups (slots, ascending) of its edges, by other end.
@@ -101,6 +104,22 @@ class PatchWriter {
     std::optional<bool> first_pass;
     bool placed = false;
   };
+  /// An announced vertex not written yet; small, as the band holds many (the links apart).
+  struct Open {
+    std::uint32_t corner;  // in corners_
+    /// Retired, its fans not written yet: it waits for the other ends of its candidate edges.
+    bool retired = false;
+    std::vector<std::uint32_t> star;  // slots in waiting_ of its triangles
+    std::unique_ptr<Links> links;     // made on first need
+    Links& more() {
+      if (!links) links = std::make_unique<Links>();
+      return *links;
+    }
+    const Links& about() const {
+      static const Links none;
+      return links ? *links : none;
+    }
+  };
   /// What fans() also finds or assumes.
   struct FanQuery {
     std::vector<Candidate>* candidates = nullptr;  // pinch candidates at this end
@@ -111,6 +130,13 @@ class PatchWriter {
   void retire(std::uint64_t id);
   /// Which corner of triangle `slot` vertex `id` is.
   int corner_of(std::uint64_t id, std::uint32_t slot) const;
+  /// The ids and the sample positions of triangle `slot`'s corners.
+  std::array<std::uint64_t, 3> ids(std::uint32_t slot) const;
+  const core::Vec3& position(std::uint32_t slot, int k) const { return corners_[waiting_[slot].corner[k]].position; }
+  const core::Vec3& position(const Open& v) const { return corners_[v.corner].position; }
+  /// A new corner (users 1: its open vertex), and one user fewer (the corner freed at none).
+  std::uint32_t add_corner(std::uint64_t id, const core::Vec3& position);
+  void release_corner(std::uint32_t c);
   /// The fan of each triangle of v's star (an index into it), as core::split_non_manifold joins
   /// them, v's pinched groups included; lists in `candidates` the groups core::pinch_candidates
   /// finds at this end. Candidates are asked for when v retires, before any group of its edges
@@ -137,6 +163,8 @@ class PatchWriter {
   bool split_;
   std::unordered_map<std::uint64_t, std::uint32_t> index_;  // plain: id -> output vertex
   std::unordered_map<std::uint64_t, Open> open_;            // split
+  std::vector<Corner> corners_;
+  std::vector<std::uint32_t> free_corners_;
   std::vector<Waiting> waiting_;
   std::vector<std::uint32_t> free_slots_;
   std::vector<std::uint64_t> unsettled_;  // retired, not written: waiting for pinches or knots
@@ -145,8 +173,8 @@ class PatchWriter {
   /// Smoothing: by slot of waiting_, where the triangle's corners are written (moved once placed).
   std::vector<std::array<core::Vec3, 3>> output_;
   /// Where the corners of waiting triangle `slot` are written.
-  const std::array<core::Vec3, 3>& output(std::uint32_t slot) const {
-    return window_ ? output_[slot] : waiting_[slot].positions;
+  std::array<core::Vec3, 3> output(std::uint32_t slot) const {
+    return window_ ? output_[slot] : std::array<core::Vec3, 3>{position(slot, 0), position(slot, 1), position(slot, 2)};
   }
   double floor_ = -std::numeric_limits<double>::infinity();  // the last patch's announce_floor
   Axis axis_ = Axis::x;
