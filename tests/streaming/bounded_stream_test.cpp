@@ -308,6 +308,34 @@ TEST(BoundedStream, TheInsideIsNotHeldThroughTheHorizonsDensityTests) {
   EXPECT_EQ(q.euler_characteristic, 2);
 }
 
+TEST(BoundedStream, TheSameStreamMakesTheSameDecisionsWhereverItsMemoryLies) {
+  // The forced decisions follow the order CGAL makes cells in, which its vertex removal took
+  // from the vertices' addresses (a map of handles) until vertices carried creation stamps
+  // (core/delaunay.hpp): the same stream then gave run-dependent counts and peaks (100k
+  // triceratops in 500-point slices: 4,168,331 to 4,180,110 forced decisions; 16M: 0.5 to 1.4 GB).
+  // The second stream here runs with the heap laid out otherwise.
+  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
+  tools::SampleOptions sampling;
+  sampling.points = 20000;
+  sampling.seed = 3;
+  const auto points = sorted_along(tools::sample_mesh(model, sampling, nullptr), Axis::x);
+  const streaming::StreamOptions o = defaults_along_x(points);
+  const PatchChecker first = stream(points, equal_slices(points.size(), 100), o);
+  // Holes of many sizes all over the heap: the cells' blocks land in them in no order.
+  std::vector<std::vector<char>> elsewhere;
+  for (std::size_t k = 0; k < 4000; ++k) elsewhere.emplace_back(1024 + (k * 7919) % 120000);
+  for (std::size_t k = 0; k < elsewhere.size(); k += 2) elsewhere[k] = {};
+  const PatchChecker second = stream(points, equal_slices(points.size(), 100), o);
+  ASSERT_GT(first.stats.forced_decisions, 0u);
+  EXPECT_EQ(second.stats.forced_decisions, first.stats.forced_decisions);
+  EXPECT_EQ(second.stats.forced_seals, first.stats.forced_seals);
+  EXPECT_EQ(second.stats.resealed, first.stats.resealed);
+  EXPECT_EQ(second.stats.scaffold_inserted, first.stats.scaffold_inserted);
+  EXPECT_EQ(second.stats.peak_vertices, first.stats.peak_vertices);
+  EXPECT_EQ(second.lags, first.lags);
+  EXPECT_TRUE(second.triangles == first.triangles);
+}
+
 class BoundedStreamOnDataset : public ::testing::TestWithParam<std::tuple<const char*, double>> {};
 
 TEST_P(BoundedStreamOnDataset, ClosedOrientedAndNearInCore) {

@@ -6,8 +6,10 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/tags.h>
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -69,7 +71,27 @@ struct CellState {
   std::array<std::uint8_t, 4> scratch_{};
 };
 
-using Vertex_base = CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>;
+/// CGAL's vertex base with a creation stamp (its Has_timestamp, as Mesh_3 uses): CGAL then orders
+/// vertex handles by creation instead of by address, in its own maps of handles too (a vertex
+/// removal's), so that the cells it makes, and the streaming engine's decisions that follow
+/// their order, do not depend on where the heap put the vertices. 8 bytes a vertex.
+template <class Vb>
+class Stamped_vertex_base : public Vb {
+ public:
+  using Vb::Vb;
+  template <class Tds2>
+  struct Rebind_TDS {
+    using Other = Stamped_vertex_base<typename Vb::template Rebind_TDS<Tds2>::Other>;
+  };
+  using Has_timestamp = CGAL::Tag_true;
+  std::size_t time_stamp() const { return stamp_; }
+  void set_time_stamp(const std::size_t& stamp) { stamp_ = stamp; }
+
+ private:
+  std::size_t stamp_ = std::size_t(-1);
+};
+
+using Vertex_base = Stamped_vertex_base<CGAL::Triangulation_vertex_base_with_info_3<VertexInfo, Kernel>>;
 using Cell_base = CGAL::Triangulation_cell_base_with_info_3<CellState, Kernel,
                                                             CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
 using Tds = CGAL::Triangulation_data_structure_3<Vertex_base, Cell_base, CGAL::Sequential_tag>;
