@@ -52,6 +52,15 @@ std::pair<PatchChecker, PatchChecker> at_default_and_depth(const std::vector<Vec
   return {std::move(usual), stream(points, slices, o)};
 }
 
+/// An area-weighted scan (seed 3) of the shared triceratops, `n` points sorted along x.
+std::vector<Vec3> triceratops_scan(std::size_t n) {
+  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
+  tools::SampleOptions sampling;
+  sampling.points = n;
+  sampling.seed = 3;
+  return sorted_along(tools::sample_mesh(model, sampling, nullptr), Axis::x);
+}
+
 void expect_closed_manifold(const PatchChecker& got, std::int64_t euler) {
   const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
   EXPECT_EQ(q.boundary_edges, 0u);
@@ -291,11 +300,7 @@ TEST(BoundedStream, TheInsideIsNotHeldThroughTheHorizonsDensityTests) {
   // vertices; 294 of 200k on the largest (twenty-second session: a pocket by the nose horn of
   // about 100 cells, sealed by force as an inside, gave two handles); 0 with the dent bound four
   // times larger (twenty-third session; peak 15,038).
-  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
-  tools::SampleOptions sampling;
-  sampling.points = 100000;
-  sampling.seed = 3;
-  const auto points = sorted_along(tools::sample_mesh(model, sampling, nullptr), Axis::x);
+  const auto points = triceratops_scan(100000);
   const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
   streaming::StreamOptions o = defaults_along_x(points);
   o.horizon_depth = 0.01;
@@ -314,11 +319,7 @@ TEST(BoundedStream, TheSameStreamMakesTheSameDecisionsWhereverItsMemoryLies) {
   // (core/delaunay.hpp): the same stream then gave run-dependent counts and peaks (100k
   // triceratops in 500-point slices: 4,168,331 to 4,180,110 forced decisions; 16M: 0.5 to 1.4 GB).
   // The second stream here runs with the heap laid out otherwise.
-  const core::Mesh model = core::read_mesh(std::string(CONVECT_DATASETS_DIR) + "/triceratops.off");
-  tools::SampleOptions sampling;
-  sampling.points = 20000;
-  sampling.seed = 3;
-  const auto points = sorted_along(tools::sample_mesh(model, sampling, nullptr), Axis::x);
+  const auto points = triceratops_scan(20000);
   const streaming::StreamOptions o = defaults_along_x(points);
   const PatchChecker first = stream(points, equal_slices(points.size(), 100), o);
   // Holes of many sizes all over the heap: the cells' blocks land in them in no order.
