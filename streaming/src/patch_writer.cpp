@@ -39,8 +39,14 @@ void PatchWriter::take(const Patch& p) {
   floor_ = p.announce_floor;
   const std::string where = "patch " + std::to_string(patches_) + ": ";
   for (const PatchVertex& v : p.new_vertices) {
-    const bool fresh = split_ ? open_.find(v.id) == open_.end() && open_.emplace(v.id, Open{add_corner(v.id, v.position), false, {}, nullptr}).second
-                              : index_.emplace(v.id, writer_.add_vertex(v.position)).second;
+    bool fresh;
+    if (split_) {
+      auto [at, made] = open_.try_emplace(v.id);
+      if (made) at->second.corner = add_corner(v.id, v.position);
+      fresh = made;
+    } else {
+      fresh = index_.emplace(v.id, writer_.add_vertex(v.position)).second;
+    }
     if (!fresh) throw core::InvalidInput(where + "vertex " + std::to_string(v.id) + " announced twice");
   }
   for (const auto& t : p.triangles) take_triangle(t, where);
@@ -216,7 +222,7 @@ void PatchWriter::retire(std::uint64_t id) {
   std::vector<Candidate> candidates;
   std::vector<std::uint64_t> knots;
   const std::vector<std::uint32_t> fan = fans(id, v, {&candidates, &knots, nullptr});
-  if (!knots.empty() || v.links) v.more().knots = std::move(knots);
+  if (!knots.empty()) v.more().knots = std::move(knots);  // retire() runs once: the links are new
   bool pinched = false;
   for (std::uint64_t other : neighbours(id, v)) {
     auto o = open_.find(other);
@@ -235,7 +241,6 @@ void PatchWriter::retire(std::uint64_t id) {
     theirs.erase(answered, theirs.end());
     --o->second.links->unanswered;  // at 0, settle() writes it
   }
-  if (v.links) v.links->candidates.clear();
   std::vector<std::uint64_t> waited;
   for (Candidate& c : candidates) {
     auto o = open_.find(c.other);
@@ -244,7 +249,7 @@ void PatchWriter::retire(std::uint64_t id) {
     v.more().candidates.push_back(std::move(c));
   }
   std::sort(waited.begin(), waited.end());
-  if (!waited.empty() || v.links)
+  if (!waited.empty())
     v.more().unanswered = static_cast<std::size_t>(std::unique(waited.begin(), waited.end()) - waited.begin());
   if (v.about().unanswered == 0 && v.about().knots.empty() && !window_) {
     write_fans(id, pinched ? fans(id, v) : fan);

@@ -106,7 +106,7 @@ class PatchWriter {
   };
   /// An announced vertex not written yet; small, as the band holds many (the links apart).
   struct Open {
-    std::uint32_t corner;  // in corners_
+    std::uint32_t corner = 0;  // in corners_
     /// Retired, its fans not written yet: it waits for the other ends of its candidate edges.
     bool retired = false;
     std::vector<std::uint32_t> star;  // slots in waiting_ of its triangles
