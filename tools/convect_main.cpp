@@ -187,6 +187,8 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"bubble_triangles\": " << s.engine.bubble_triangles << ",\n"
     << "  \"bubble_sides\": " << s.engine.bubble_sides << ",\n"
     << "  \"sheet_fins\": " << s.engine.sheet_fins << ",\n"
+    << "  \"sheet_parts\": " << s.engine.sheet_parts << ",\n"
+    << "  \"sheet_part_facets\": " << s.engine.sheet_part_facets << ",\n"
     << "  \"rim_samples\": " << s.engine.rim_samples << ",\n"
     << "  \"hole_fillers\": " << s.engine.hole_fillers << ",\n"
     << noise_json("noise", s.engine.noise)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <unordered_set>
 
 #include "convect/core/sheet_decision.hpp"
 
@@ -14,18 +15,18 @@ void HeldSheets::add(const std::array<PatchVertex, 3>& vertices, const std::arra
   std::uint32_t slot;
   if (free_slots_.empty()) {
     slot = static_cast<std::uint32_t>(facets_.size());
-    facets_.push_back({t, newest_arrival, bubble});
+    facets_.push_back({t, newest_arrival, bubble, 3});
     parent_.push_back(slot);
   } else {
     slot = free_slots_.back();
     free_slots_.pop_back();
-    facets_[slot] = {t, newest_arrival, bubble};
+    facets_[slot] = {t, newest_arrival, bubble, 3};
     parent_[slot] = slot;
   }
   members_[slot] = {slot};
   open_corners_[slot] = 3;  // a facet arrives before its vertices retire
   for (int k = 0; k < 3; ++k) {
-    Vertex& v = vertices_.try_emplace(vertices[k].id, Vertex{vertices[k].position, false, {}}).first->second;
+    Vertex& v = vertices_.try_emplace(vertices[k].id, Vertex{vertices[k].position, false, false, {}}).first->second;
     v.announced = v.announced || announced[k];
     v.facets.push_back(slot);
   }
@@ -37,6 +38,7 @@ void HeldSheets::add(const std::array<PatchVertex, 3>& vertices, const std::arra
       std::uint32_t a = root(slot), b = root(first->second);
       if (a == b) continue;
       if (members_[a].size() < members_[b].size()) std::swap(a, b);
+      if (b == writing_) writing_ = a;
       std::vector<std::uint32_t>& into = members_[a];
       into.insert(into.end(), members_[b].begin(), members_[b].end());
       open_corners_[a] += open_corners_[b];
@@ -82,7 +84,9 @@ void HeldSheets::retired(std::uint64_t id) {
   }
   auto v = vertices_.find(id);
   if (v == vertices_.end()) return;
+  v->second.retired = true;
   for (std::uint32_t slot : v->second.facets) {
+    --facets_[slot].unretired;
     const std::uint32_t r = root(slot);
     if (--open_corners_.at(r) == 0) complete_.push_back(r);
   }
@@ -105,14 +109,50 @@ std::uint64_t HeldSheets::take_complete(Patch& patch, std::size_t min_sheet, std
     const std::vector<std::uint32_t> slots = std::move(sheet->second);
     members_.erase(sheet);
     open_corners_.erase(r);
-    decide(slots, patch, min_sheet, fill_holes, kept, count);
+    if (r == writing_) writing_ = kNone;
+    decide(slots, false, patch, min_sheet, fill_holes, kept, count);
   }
   return count;
 }
 
-void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, std::size_t min_sheet,
-                        std::size_t fill_holes, const std::function<void(std::uint32_t)>& kept,
-                        std::uint64_t& kept_count) {
+std::uint64_t HeldSheets::take_settled(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, std::size_t least,
+                                       const std::function<void(std::uint32_t)>& kept) {
+  // One sheet at a time is written in parts: two written apart could meet later, oriented
+  // against each other. Another waits until it joins that one or is complete.
+  std::vector<std::uint32_t> roots;
+  if (writing_ != kNone) {
+    roots.push_back(writing_);
+  } else {
+    for (const auto& [r, slots] : members_)
+      if (slots.size() >= least && open_corners_.at(r) > 0) roots.push_back(r);
+    std::sort(roots.begin(), roots.end());
+  }
+  std::uint64_t count = 0;
+  for (std::uint32_t r : roots) {
+    const std::vector<std::uint32_t>& slots = members_.at(r);
+    const auto settled = static_cast<std::size_t>(
+        std::count_if(slots.begin(), slots.end(), [&](std::uint32_t s) { return facets_[s].unretired == 0; }));
+    if (settled < least) continue;
+    const std::size_t held = slots.size();
+    const std::vector<std::uint32_t> rest = decide(slots, true, patch, min_sheet, fill_holes, kept, count);
+    // The rest, one sheet now (it may fall apart without the part: it then completes as one).
+    const std::uint32_t open = open_corners_.at(r);
+    members_.erase(r);
+    open_corners_.erase(r);
+    for (std::uint32_t s : rest) parent_[s] = rest.front();
+    open_corners_[rest.front()] = open;
+    members_[rest.front()] = rest;
+    writing_ = rest.front();
+    settled_facets_ += held - rest.size();
+    ++settled_parts_;
+    break;
+  }
+  return count;
+}
+
+std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& slots, bool as_it_stands, Patch& patch,
+                                              std::size_t min_sheet, std::size_t fill_holes,
+                                              const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count) {
   std::vector<core::IdTriangle> thin, bubbles;
   std::vector<std::uint32_t> thin_slots, bubble_slots;
   for (std::uint32_t s : slots) {
@@ -124,27 +164,67 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
     thin.push_back(facets_[s].ids);
     thin_slots.push_back(s);
   }
+  // As it stands: the edges a later facet may still join (a vertex not retired) are held, and
+  // only what lies on retired vertices is written; the rest stays, with the edges it shares.
+  auto retired = [&](std::uint32_t id) { return vertices_.at(id).retired; };
+  // Written: the facets on retired vertices farther than kSettledMargin facets from any other,
+  // which the convection on thin parts might reach from the rest once it is complete.
+  std::unordered_set<std::uint32_t> near;
+  if (as_it_stands) {
+    for (std::uint32_t s : slots) {
+      const core::IdTriangle& t = facets_[s].ids;
+      if (!retired(t[0]) || !retired(t[1]) || !retired(t[2])) near.insert(t.begin(), t.end());
+    }
+    for (int ring = 0; ring < kSettledMargin; ++ring) {
+      std::vector<std::uint32_t> grown;
+      for (std::uint32_t s : slots) {
+        const core::IdTriangle& t = facets_[s].ids;
+        if (near.count(t[0]) || near.count(t[1]) || near.count(t[2])) grown.insert(grown.end(), t.begin(), t.end());
+      }
+      near.insert(grown.begin(), grown.end());
+    }
+  }
+  auto settled = [&](const core::IdTriangle& t) { return !(near.count(t[0]) || near.count(t[1]) || near.count(t[2])); };
+  std::vector<std::uint32_t> rest;
+  std::unordered_set<std::uint64_t> rest_edges;
+  for (std::uint32_t s : slots) {
+    const core::IdTriangle& t = facets_[s].ids;
+    if (settled(t)) continue;
+    rest.push_back(s);
+    for (int k = 0; k < 3; ++k) rest_edges.insert(core::edge_key(t[k], t[(k + 1) % 3]));
+  }
+  core::SheetBoundary boundary;
+  if (as_it_stands) boundary.attached = [&](std::uint32_t a, std::uint32_t b) { return !retired(a) || !retired(b); };
+  if (!written_along_.empty())
+    boundary.traversed = [&](std::uint32_t a, std::uint32_t b) {
+      const auto w = written_along_.find(core::edge_key(a, b));
+      return w == written_along_.end() ? 0 : w->second.first == a ? 1 : -1;
+    };
   const core::SheetDecision d = core::decide_sheets(
       thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
-      [&](std::uint32_t id) { return vertices_.at(id).position; }, min_sheet, fill_holes);
+      [&](std::uint32_t id) { return vertices_.at(id).position; }, min_sheet, fill_holes, boundary);
   for (std::size_t i = 0; i < thin.size(); ++i) {
-    if (!d.kept[i]) continue;
+    if (!d.kept[i] || !settled(thin[i])) continue;
     kept(facets_[thin_slots[i]].arrival);
     ++kept_count;
   }
-  for (std::uint32_t i : d.sides) kept(facets_[bubble_slots[i]].arrival);
+  for (std::uint32_t i : d.sides)
+    if (settled(bubbles[i])) kept(facets_[bubble_slots[i]].arrival), ++bubble_sides_;
   for (const core::IdTriangle& t : d.fillers) {
+    if (!settled(t)) continue;
     // A filler's lag is that of its newest vertex's facets: the newest arrival among them.
     std::uint32_t arrival = 0;
     for (std::uint32_t id : t)
       for (std::uint32_t s : vertices_.at(id).facets) arrival = std::max(arrival, facets_[s].arrival);
     kept(arrival);
+    ++hole_fillers_;
   }
-  sheet_fins_ += d.fins;
-  rim_samples_ += d.rim_samples;
-  bubble_sides_ += d.sides.size();
-  hole_fillers_ += d.fillers.size();
+  if (!as_it_stands) {  // a part's fins and rim samples are counted once its sheet is decided whole
+    sheet_fins_ += d.fins;
+    rim_samples_ += d.rim_samples;
+  }
   for (const core::IdTriangle& t : d.sheets) {
+    if (!settled(t)) continue;
     for (std::uint32_t id : t) {
       Vertex& v = vertices_.at(id);
       if (v.announced) continue;
@@ -152,14 +232,27 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
       patch.new_vertices.push_back({id, v.position});
     }
     patch.triangles.push_back({t[0], t[1], t[2]});
+    // Along the rest: one more surface triangle there, and the way it goes.
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
+      if (!rest_edges.count(key)) continue;
+      ++thin_edges_.at(key);
+      written_along_.emplace(key, std::make_pair(t[k], t[(k + 1) % 3]));
+    }
   }
-  // The sheet's vertices have all retired: one that no other held facet uses leaves, and its
-  // retirement, held back, is sent if it was announced.
+  // The decided facets' vertices have all retired: one that no other held facet uses leaves, and
+  // its retirement, held back, is sent if it was announced.
   for (std::uint32_t s : slots) {
     const core::IdTriangle& t = facets_[s].ids;
+    if (!settled(t)) continue;
     for (int k = 0; k < 3; ++k) {
-      first_on_edge_.erase(core::edge_key(t[k], t[(k + 1) % 3]));
-      thin_edges_.erase(core::edge_key(t[k], t[(k + 1) % 3]));
+      // An edge of retired vertices gets no later facet; one the rest shares stays for it.
+      const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
+      first_on_edge_.erase(key);
+      if (!rest_edges.count(key)) {
+        thin_edges_.erase(key);
+        written_along_.erase(key);
+      }
       auto v = vertices_.find(t[k]);
       if (v == vertices_.end()) continue;
       std::vector<std::uint32_t>& on = v->second.facets;
@@ -170,6 +263,7 @@ void HeldSheets::decide(const std::vector<std::uint32_t>& slots, Patch& patch, s
     }
     free_slots_.push_back(s);
   }
+  return rest;
 }
 
 double HeldSheets::lowest_unannounced(Axis axis) const {

@@ -12,6 +12,13 @@
 // retirement of announced vertices that held facets use. The facets of bubbles are held the same
 // way (a bubble touching a sheet joins its component), since a side of one may fill a sheet's
 // hole (core/bubble_sides.hpp). Memory: the open sheets and the surface edges of the active band.
+//
+// The bounded regime cannot hold a sheet that only ends with the stream (a terrain, any open
+// scan: the whole surface is one sheet) and decides it in parts (take_settled): the facets whose
+// vertices have all retired are decided as in-core would if the rest of the sheet, which holds
+// the edges it shares with them, stayed; the rest then counts the part's triangles as surface on
+// those edges and orients itself along them. A forced decision: the convection on thin parts
+// might have opened the rest away and freed those edges.
 #include <cstdint>
 #include <functional>
 #include <unordered_map>
@@ -55,6 +62,16 @@ class HeldSheets {
   /// bubble facets written.
   std::uint64_t take_complete(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, bool all,
                               const std::function<void(std::uint32_t)>& kept);
+  /// The bounded regime's forced rule: in a sheet not complete with at least `least` facets whose
+  /// vertices have all retired, those facets decided now as take_complete() decides a sheet, the
+  /// rest holding the edges a later facet may join; one sheet at a time (the first such, then the
+  /// sheet it grows into), others waiting to join it or to be complete. Returns the thin facets
+  /// kept.
+  std::uint64_t take_settled(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, std::size_t least,
+                             const std::function<void(std::uint32_t)>& kept);
+  /// Facets decided by take_settled() so far (kept or not), and in how many parts.
+  std::uint64_t settled_facets() const { return settled_facets_; }
+  std::uint64_t settled_parts() const { return settled_parts_; }
   std::uint64_t bubble_sides() const { return bubble_sides_; }
   /// Kept thin facets dropped as fins (core::drop_sheet_fins), so far.
   std::uint64_t sheet_fins() const { return sheet_fins_; }
@@ -64,21 +81,28 @@ class HeldSheets {
   std::uint64_t hole_fillers() const { return hole_fillers_; }
 
  private:
+  static constexpr int kSettledMargin = 4;
   struct Vertex {
     core::Vec3 position;
     bool announced = false;
+    bool retired = false;
     std::vector<std::uint32_t> facets;  // slots of the held facets on it
   };
   struct Facet {
     core::IdTriangle ids;
     std::uint32_t arrival;
     bool bubble;
+    std::uint8_t unretired = 3;  // corners not retired yet
   };
   void add(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
            std::uint32_t newest_arrival, bool bubble);
   std::uint32_t root(std::uint32_t slot);
-  void decide(const std::vector<std::uint32_t>& sheet, Patch& patch, std::size_t min_sheet, std::size_t fill_holes,
-              const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count);
+  /// Decides the facets in `slots`, a whole sheet; `as_it_stands` (take_settled()): those on
+  /// retired vertices only, the sheet's other facets as they stand holding the edges a later facet
+  /// may join. Returns the facets left (their slots).
+  std::vector<std::uint32_t> decide(const std::vector<std::uint32_t>& slots, bool as_it_stands, Patch& patch,
+                                    std::size_t min_sheet, std::size_t fill_holes,
+                                    const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count);
 
   std::vector<Facet> facets_;        // by slot; a decided sheet's slots are reused
   std::vector<std::uint32_t> parent_;  // union-find over slots
@@ -91,6 +115,14 @@ class HeldSheets {
   std::unordered_map<std::uint64_t, std::uint32_t> surface_edges_; // other surface edges, vertices not retired
   std::unordered_map<std::uint64_t, std::vector<std::uint64_t>> edges_of_;  // vertex: its surface_edges_
   std::unordered_map<std::uint64_t, Vertex> vertices_;
+  /// Edges a part decided by take_settled() shares with the rest: how its triangle goes along
+  /// each (from, to), for the rest's orientation.
+  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> written_along_;
+  /// The root of the sheet take_settled() writes in parts (kNone: none yet, or it completed).
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  std::uint32_t writing_ = kNone;
+  std::uint64_t settled_facets_ = 0;
+  std::uint64_t settled_parts_ = 0;
   std::uint64_t bubble_sides_ = 0;
   std::uint64_t sheet_fins_ = 0;
   std::uint64_t rim_samples_ = 0;

@@ -958,9 +958,15 @@ void StreamEngine::State::emit(const std::array<Vertex_handle, 3>& triangle, boo
 }
 
 void StreamEngine::State::take_sheets(bool all) {
-  const std::uint64_t kept = held.take_complete(patch, core::min_sheet_triangles(options.thin_parts),
-                                                options.mode == core::SurfaceMode::surface ? options.fill_holes : 0, all,
-                                                [&](std::uint32_t arrival) { count_lag(arrival); });
+  const std::size_t min_sheet = core::min_sheet_triangles(options.thin_parts);
+  const std::size_t fill_holes = options.mode == core::SurfaceMode::surface ? options.fill_holes : 0;
+  const auto lag = [&](std::uint32_t arrival) { count_lag(arrival); };
+  std::uint64_t kept = held.take_complete(patch, min_sheet, fill_holes, all, lag);
+  // The bounded regime does not wait for a sheet's end: a sheet as long as the stream (an open
+  // scan) is decided in parts of settled facets, as large as two of the smallest kept sheets.
+  if (bounded() && !all) kept += held.take_settled(patch, min_sheet, fill_holes, 2 * core::kMinSheetTriangles, lag);
+  stats.sheet_parts = held.settled_parts();
+  stats.sheet_part_facets = held.settled_facets();
   stats.thin_kept += kept;
   stats.triangles += kept + held.bubble_sides() - stats.bubble_sides + held.hole_fillers() - stats.hole_fillers;
   stats.bubble_sides = held.bubble_sides();
@@ -1387,6 +1393,8 @@ StreamStats StreamEngine::stats() const {
     out.bubble_sides += n.bubble_sides;
     out.hole_fillers += n.hole_fillers;
     out.sheet_fins += n.sheet_fins;
+    out.sheet_parts += n.sheet_parts;
+    out.sheet_part_facets += n.sheet_part_facets;
     out.rim_samples += n.rim_samples;
     out.thin_kept += n.thin_kept;
     out.nested_passes += n.nested_passes + (s.nested->state_->convection ? 1 : 0);

@@ -130,11 +130,13 @@ TEST(ExactStream, SheetHolesAreFilledAsInCore) {
   }
 }
 
-TEST(BoundedStreamSheets, ASheetIsDecidedOnceAllItsVerticesRetired) {
-  // Two open patches one after the other along the axis: the first one's sheet is complete (its
-  // vertices retired, which the bounded regime lets happen before the end: in the exact regime
-  // the cells joining the two patches keep them) while the second streams, so it comes out
-  // before the end, as in-core.
+TEST(BoundedStreamSheets, ASheetIsWrittenBeforeItEnds) {
+  // Two open patches one after the other along the axis. The bounded regime lets their vertices
+  // retire before the end (in the exact regime the cells joining the two patches keep them) and
+  // writes each sheet in parts as its facets settle, the rest holding the edges it shares with
+  // them (held_sheets.hpp, take_settled): most triangles come out before the end, near in-core
+  // (the parts' edges toward the rest stop the convection on thin parts, which the rims show),
+  // manifold and oriented alike across the parts.
   std::vector<Vec3> points = random_patch(1500, 12, 0.0001);
   for (Vec3 p : random_patch(1500, 13, 0.0001)) points.push_back({p.x + 3, p.y, p.z});
   points = sorted_along(points, Axis::x);
@@ -142,10 +144,43 @@ TEST(BoundedStreamSheets, ASheetIsDecidedOnceAllItsVerticesRetired) {
     const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, 8, nullptr, thin);
     const PatchChecker got =
         stream(points, equal_slices(points.size(), 20), Axis::x, core::SurfaceMode::surface, 8, true, 2, thin);
-    EXPECT_TRUE(got.triangles == expected) << got.triangles.size() << " vs " << expected.size();
+    EXPECT_LE(differing(got.triangles, expected), expected.size() / 100) << got.triangles.size() << " vs " << expected.size();
     EXPECT_GT(got.stats.thin_kept, 2000u);
-    EXPECT_GT(got.before_finish, got.triangles.size() / 3);
+    EXPECT_GT(got.stats.sheet_parts, 2u);
+    EXPECT_GT(got.before_finish, got.triangles.size() * 2 / 3);
+    const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
+    EXPECT_EQ(q.non_manifold_edges, 0u);
+    EXPECT_EQ(q.inconsistent_edges, 0u);
+    EXPECT_EQ(q.components, core::evaluate_mesh(mesh_of(expected)).components);
   }
+}
+
+TEST(BoundedStreamSheets, ATerrainStreamsAsOneOrientedSheet) {
+  // A wavy height field four times as long as it is wide, swept along its length: one sheet as
+  // long as the stream, which the exact rule would hold to the end. Written in parts, as one
+  // sheet facing up (core::orient_sheets), near in-core.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vec3> points(8000);
+  for (Vec3& p : points) {
+    const double x = 4 * u(rng), y = u(rng);
+    p = {x, y, 0.1 * std::sin(3 * x) * std::cos(2 * y)};
+  }
+  points = sorted_along(points, Axis::x);
+  const auto thin = core::ThinParts::automatic;
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, 8, nullptr, thin);
+  const PatchChecker got =
+      stream(points, equal_slices(points.size(), 40), Axis::x, core::SurfaceMode::surface, 8, true, 2, thin);
+  EXPECT_GT(got.stats.sheet_parts, 5u);
+  EXPECT_GT(got.before_finish, got.triangles.size() * 3 / 4);
+  EXPECT_LE(differing(got.triangles, expected), expected.size() / 200) << got.triangles.size() << " vs " << expected.size();
+  // Where a part meets the rest the sheet rules can leave three triangles on an edge (4 edges
+  // here, none in-core), which the writer's split cuts (patch_writer.hpp).
+  const core::MeshQuality q = core::evaluate_mesh(mesh_of(got.triangles));
+  EXPECT_LE(q.non_manifold_edges, expected.size() / 1000);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_EQ(q.components, 1u);
+  EXPECT_GT(q.signed_volume, 0);  // up: the volume under the sheet's normal counts positive
 }
 
 TEST(ExactStream, DensityRuleSurvivesEviction) {

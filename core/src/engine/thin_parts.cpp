@@ -7,6 +7,14 @@
 #include "convect/core/union_find.hpp"
 
 namespace convect::core {
+namespace {
+
+bool attaches(const IdTriangle& t, const EdgeTest& attached) {
+  return attached(t[0], t[1]) || attached(t[1], t[2]) || attached(t[2], t[0]);
+}
+
+}  // namespace
+
 bool opens_across(const std::array<Vec3, 3>& t, int k) {
   auto point = [](const Vec3& p) { return Point(p.x, p.y, p.z); };
   return CGAL::angle(point(t[k]), point(t[(k + 2) % 3]), point(t[(k + 1) % 3])) == CGAL::OBTUSE;
@@ -129,7 +137,8 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
   return kept;
 }
 
-void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles) {
+void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles,
+                       const EdgeTest& attached) {
   if (min_triangles <= 1) return;
   const TriangleEdges edges(thin);
   UnionFind sheets(thin.size());
@@ -145,12 +154,15 @@ void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& k
     }
   std::vector<std::size_t> size(thin.size(), 0);
   for (std::uint32_t i = 0; i < thin.size(); ++i) size[sheets.root(i)] += kept[i];
+  if (attached)
+    for (std::uint32_t i = 0; i < thin.size(); ++i)
+      if (kept[i] && attaches(thin[i], attached)) size[sheets.root(i)] = min_triangles;
   for (std::uint32_t i = 0; i < thin.size(); ++i) kept[i] = kept[i] && size[sheets.root(i)] >= min_triangles;
 }
 
 std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
                             const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
-                            std::size_t min_triangles) {
+                            std::size_t min_triangles, const EdgeTest& attached) {
   if (min_triangles <= 1) return 0;
   const TriangleEdges edges(thin);
   const std::vector<std::uint32_t>& edge_of = edges.edge_of;
@@ -183,6 +195,9 @@ std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<boo
     ++size[r];
     for (int k = 0; k < 3; ++k) meets[r] = meets[r] || meeting(i, edge_of[3 * i + k]);
   }
+  if (attached)
+    for (std::uint32_t i = 0; i < thin.size(); ++i)
+      if (kept[i] && attaches(thin[i], attached)) size[pieces.root(i)] = static_cast<std::uint32_t>(min_triangles);
   // The candidates one at a time, in the order of their least facet by sorted ids (an order of
   // the facets alone, so that the stream, which decides sheets apart, drops the same): one goes
   // when every edge it meets the rest along keeps two triangles or more without it and the
@@ -239,7 +254,8 @@ std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<boo
   return dropped;
 }
 
-void orient_sheets(std::vector<IdTriangle>& sheets) {
+void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std::uint32_t)>& position,
+                   const EdgeDirection& traversed) {
   // In the order of sorted vertex ids, whatever order, rotation and orientation the facets come
   // in, so that the result depends on the facets' vertices only (the streaming engine gathers
   // them in another order, and in the bounded regime from cells with scaffolding behind them).
@@ -253,10 +269,28 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
   const TriangleEdges edges(sheets);
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
-  for (std::uint32_t root = 0; root < sheets.size(); ++root) {
+  // The roots: first the facets along triangles written before, each traversing such an edge
+  // the other way, then the others with their ids increasing.
+  std::vector<std::uint32_t> roots;
+  if (traversed)
+    for (std::uint32_t i = 0; i < sheets.size(); ++i) {
+      IdTriangle t = sorted_ids(sheets[i]);
+      for (int k = 0; k < 3; ++k) {
+        const int way = traversed(t[k], t[(k + 1) % 3]);
+        if (way == 0) continue;
+        if (way > 0) std::swap(t[1], t[2]);  // sorted t goes t[k] -> t[k+1]; written too: turn it
+        sheets[i] = t;
+        roots.push_back(i);
+        break;
+      }
+    }
+  const std::size_t anchored = roots.size();
+  for (std::uint32_t i = 0; i < sheets.size(); ++i) roots.push_back(i);
+  for (std::size_t r = 0; r < roots.size(); ++r) {
+    const std::uint32_t root = roots[r];
     if (done[root]) continue;
     done[root] = true;
-    sheets[root] = sorted_ids(sheets[root]);
+    if (r >= anchored) sheets[root] = sorted_ids(sheets[root]);
     queue.assign(1, root);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const IdTriangle t = sheets[queue[q]];
@@ -277,6 +311,18 @@ void orient_sheets(std::vector<IdTriangle>& sheets) {
         queue.push_back(n);
       }
     }
+    if (r < anchored) continue;
+    // Facing the positive side of the axis the sheet's normal leans on most.
+    Vec3 normal{0, 0, 0};
+    for (std::uint32_t i : queue) {
+      const Vec3 a = position(sheets[i][0]);
+      normal = add(normal, cross(sub(position(sheets[i][1]), a), sub(position(sheets[i][2]), a)));
+    }
+    const double lean = std::abs(normal.x) >= std::max(std::abs(normal.y), std::abs(normal.z)) ? normal.x
+                        : std::abs(normal.y) >= std::abs(normal.z)                             ? normal.y
+                                                                                               : normal.z;
+    if (lean >= 0) continue;
+    for (std::uint32_t i : queue) std::swap(sheets[i][1], sheets[i][2]);
   }
 }
 

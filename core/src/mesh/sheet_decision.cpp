@@ -8,10 +8,14 @@
 namespace convect::core {
 
 SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& bubbles,
-                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
+                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& on_surface,
                             const std::function<Vec3(std::uint32_t)>& position, std::size_t min_sheet,
-                            std::size_t fill_holes) {
+                            std::size_t fill_holes, const SheetBoundary& boundary) {
   SheetDecision d;
+  // The rest of a sheet decided later holds the edges it shares with these facets.
+  const auto surface_on = [&](std::uint32_t a, std::uint32_t b) {
+    return on_surface(a, b) + (boundary.attached && boundary.attached(a, b) ? 1u : 0u);
+  };
   // A bubble's facets hold the edges they share with thin facets (bubble_sides.hpp).
   const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = edge_uses(bubbles);
   d.kept = surviving_thin_facets(
@@ -21,8 +25,8 @@ SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vect
         return surface_on(a, b) + (on == on_bubbles.end() ? 0 : on->second);
       },
       position);
-  keep_large_sheets(thin, d.kept, min_sheet);
-  d.fins = drop_sheet_fins(thin, d.kept, surface_on, min_sheet);
+  keep_large_sheets(thin, d.kept, min_sheet, boundary.attached);
+  d.fins = drop_sheet_fins(thin, d.kept, surface_on, min_sheet, boundary.attached);
   for (std::size_t i = 0; i < thin.size(); ++i)
     if (d.kept[i]) d.sheets.push_back(thin[i]);
   const std::size_t kept_facets = d.sheets.size();
@@ -36,7 +40,7 @@ SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vect
   d.rim_samples = restore_rim_samples(thin, d.kept, also, surface_on);
   for (std::size_t i = 0; i < thin.size(); ++i)
     if (d.kept[i] && !before[i]) d.sheets.push_back(thin[i]);
-  orient_sheets(d.sheets);
+  orient_sheets(d.sheets, position, boundary.traversed);
   return d;
 }
 

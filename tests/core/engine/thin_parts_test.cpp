@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <tuple>
@@ -109,14 +110,19 @@ TEST(ThinParts, SurvivorsAreTheDefinitionsFixpoint) {
 }
 
 TEST(ThinParts, SheetsAreOrientedConsistently) {
-  // Two triangles of a square traversing their shared edge the same way: one is flipped; the one
-  // with the smaller vertex ids takes them in increasing order, whatever way it came.
-  for (const IdTriangle first : {IdTriangle{0, 1, 2}, IdTriangle{2, 1, 0}}) {
-    std::vector<IdTriangle> square{{1, 2, 3}, first};
-    core::orient_sheets(square);
-    EXPECT_EQ(square[0], (IdTriangle{0, 1, 2}));
-    EXPECT_EQ(square[1], (IdTriangle{1, 3, 2}));
-  }
+  // Two triangles of a square traversing their shared edge the same way: one is flipped, and the
+  // square faces the positive side of the axis its normal leans on most, whatever way its
+  // triangles came: up in z when tilted a little, toward -x when tilted steeply.
+  for (const double tilt : {0.2, 3.0})
+    for (const IdTriangle first : {IdTriangle{0, 1, 2}, IdTriangle{2, 1, 0}}) {
+      // Ids 0 1 2 3 at (0, 0), (1, 0), (0, 1), (1, 1) in (x, y), z = tilt * x.
+      const std::vector<Vec3> corners{{0, 0, 0}, {1, 0, tilt}, {0, 1, 0}, {1, 1, tilt}};
+      std::vector<IdTriangle> square{{1, 2, 3}, first};
+      core::orient_sheets(square, [&](std::uint32_t id) { return corners[id]; });
+      const bool up = tilt < 1;  // normal of (0, 1, 2): (-tilt, 0, 1), leaning on z below 1, on -x above
+      EXPECT_EQ(square[0], (up ? IdTriangle{0, 1, 2} : IdTriangle{0, 2, 1})) << tilt;
+      EXPECT_EQ(square[1], (up ? IdTriangle{1, 3, 2} : IdTriangle{1, 2, 3})) << tilt;
+    }
   // A random sheet's thin facets, written with arbitrary orientations by the raw result.
   const std::vector<Vec3> points = random_patch(800, 4, 0.01);
   std::vector<IdTriangle> thin, surface;
@@ -124,7 +130,7 @@ TEST(ThinParts, SheetsAreOrientedConsistently) {
   core::Mesh mesh{points, {}, {}};  // vertices, normals, triangles
   for (const IdTriangle& t : thin) mesh.triangles.push_back(t);
   ASSERT_GT(evaluate_mesh(mesh).inconsistent_edges, 0u);
-  core::orient_sheets(mesh.triangles);
+  core::orient_sheets(mesh.triangles, [&](std::uint32_t id) { return points[id]; });
   EXPECT_EQ(evaluate_mesh(mesh).inconsistent_edges, 0u);
 }
 
@@ -148,8 +154,11 @@ TEST(ThinParts, AMoebiusBandIsOrientedTheSameWhateverItsInput) {
           band.push_back({v(i, r), v(i + 1, r), v(i + 1, r + 1)});
           band.push_back({v(i, r), v(i + 1, r + 1), v(i, r + 1)});
         }
+      // Any positions: the orientation of a band whose facets come in another order, rotation or
+      // orientation must be the same.
+      auto position = [](std::uint32_t id) { return Vec3{std::cos(id), std::sin(2.0 * id), 0.1 * id}; };
       std::vector<IdTriangle> expected = band;
-      core::orient_sheets(expected);
+      core::orient_sheets(expected, position);
       for (int round = 0; round < 20; ++round) {
         std::vector<IdTriangle> input = band;
         std::shuffle(input.begin(), input.end(), rng);
@@ -157,7 +166,7 @@ TEST(ThinParts, AMoebiusBandIsOrientedTheSameWhateverItsInput) {
           std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
           if (rng() % 2) std::swap(t[1], t[2]);
         }
-        core::orient_sheets(input);
+        core::orient_sheets(input, position);
         EXPECT_EQ(canonical(input), canonical(expected)) << n << " by " << w << ", round " << round;
       }
     }

@@ -21,6 +21,16 @@ struct SheetDecision {
   std::vector<IdTriangle> sheets;      // the kept facets, sides and fillers, oriented
 };
 
+/// Where the facets given are a part of a sheet whose rest is decided later (the streaming
+/// engine's bounded regime, streaming/src/held_sheets.hpp): `attached(a, b)` marks the edges the
+/// part shares with the rest, which count as one more triangle of the result on them (never free:
+/// the rest holds them) and make the piece on them a large sheet's; `traversed` says how the
+/// triangles written before from the same sheet go along an edge (orient_sheets).
+struct SheetBoundary {
+  EdgeTest attached;
+  EdgeDirection traversed;
+};
+
 /// The convection on thin parts from the thin facets' free edges (surviving_thin_facets), the
 /// sheets of at least `min_sheet` facets (keep_large_sheets) without their fins
 /// (drop_sheet_fins), the bubble sides that fill their holes (bubble_sides), their holes of at
@@ -30,6 +40,6 @@ struct SheetDecision {
 SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& bubbles,
                             const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
                             const std::function<Vec3(std::uint32_t)>& position, std::size_t min_sheet,
-                            std::size_t fill_holes);
+                            std::size_t fill_holes, const SheetBoundary& boundary = {});
 
 }  // namespace convect::core

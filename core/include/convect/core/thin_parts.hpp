@@ -111,8 +111,12 @@ inline constexpr std::size_t kMinSheetTriangles = 100;
 /// the convection on thin parts could not open away. Measured on noisy scans of closed models
 /// (100k and 1M points, noise 0.05% and 0.2% of the diagonal) the largest such sliver had 30
 /// facets, against 182,214 for the sheet of the 100k shark scan. `kept` says which of `thin`
-/// survived (surviving_thin_facets); those in smaller sheets are cleared.
-void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles);
+/// survived (surviving_thin_facets); those in smaller sheets are cleared. A sheet with an edge
+/// `attached` says is part of a larger one decided later (streaming/src/held_sheets.hpp) and is
+/// kept whatever its size.
+using EdgeTest = std::function<bool(std::uint32_t, std::uint32_t)>;
+void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles,
+                       const EdgeTest& attached = {});
 
 /// Fins (issue 3, noise): where samples scatter across a sheet, pieces of it stick out along an
 /// edge of three or more triangles, which the manifold split then cuts off as loose pieces (a
@@ -122,10 +126,11 @@ void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& k
 /// rest of the result along some edge are cleared from `kept`, as keep_large_sheets clears a
 /// sheet that small, one at a time in the order of their least facet by sorted ids, each when
 /// every edge it meets the rest along keeps two triangles or more without it and those before.
-/// Returns how many facets.
+/// Returns how many facets. A piece with an edge `attached` says is never a fin (as in
+/// keep_large_sheets).
 std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
                             const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
-                            std::size_t min_triangles);
+                            std::size_t min_triangles, const EdgeTest& attached = {});
 
 /// Rim samples (issue 3: holes at a sheet's boundary): the convection on thin parts opens a thin
 /// facet whose third vertex lies inside the circle on its free edge, and at a kept sheet's rim
@@ -143,9 +148,17 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
 
 /// Sorts `sheets` by their sorted vertex ids and orients them consistently: across every edge
 /// exactly two of them share, the two traverse it in opposite directions where the sheet allows
-/// (a Moebius band does not). Each connected sheet takes the orientation of its first facet in
-/// that order with its ids increasing, so the result does not depend on the order, rotation or
-/// orientation the facets come in.
-void orient_sheets(std::vector<IdTriangle>& sheets);
+/// (a Moebius band does not). Each connected sheet then faces the positive side of the axis its
+/// area-weighted normal leans on most (a terrain faces up; a sheet whose normals cancel keeps the
+/// orientation of its first facet in that order with its ids increasing), so the result does not
+/// depend on the order, rotation or orientation the facets come in, and two parts of one sheet
+/// oriented apart agree where they are alike (the stream decides a long sheet in parts).
+/// `traversed(a, b)`, when given, says how triangles written before (a part of the sheet decided
+/// earlier, streaming/src/held_sheets.hpp) go along edge (a, b): 1 from a to b, -1 from b to a, 0
+/// none; a sheet touching one takes its orientation from the first facet, in that order, that has
+/// such an edge, traversing it the other way.
+using EdgeDirection = std::function<int(std::uint32_t, std::uint32_t)>;
+void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std::uint32_t)>& position,
+                   const EdgeDirection& traversed = {});
 
 }  // namespace convect::core

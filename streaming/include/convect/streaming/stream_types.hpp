@@ -127,6 +127,9 @@ struct StreamStats {
   std::uint64_t sheet_fins = 0;          // kept thin facets dropped as fins of a sheet (drop_sheet_fins)
   std::uint64_t rim_samples = 0;         // thin facets kept again for a rim sample (restore_rim_samples)
   std::uint64_t hole_fillers = 0;        // triangles closing small holes of kept sheets (fill_holes)
+  std::uint64_t sheet_parts = 0;         // bounded regime: parts of sheets decided before the sheet
+                                         // was complete (held_sheets.hpp, take_settled)
+  std::uint64_t sheet_part_facets = 0;   // the thin facets of those parts, kept or not
   core::NoiseEstimate noise;             // on the first kNoiseSamples samples (noise_estimate.hpp)
   std::uint64_t thin_kept = 0;           // thin facets kept by the convection on thin parts (--open)
   std::uint64_t retired_vertices = 0;
