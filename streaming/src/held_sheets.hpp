@@ -14,11 +14,12 @@
 // hole (core/bubble_sides.hpp). Memory: the open sheets and the surface edges of the active band.
 //
 // The bounded regime cannot hold a sheet that only ends with the stream (a terrain, any open
-// scan: the whole surface is one sheet) and decides it in parts (take_settled): the facets whose
-// vertices have all retired are decided as in-core would if the rest of the sheet, which holds
-// the edges it shares with them, stayed; the rest then counts the part's triangles as surface on
-// those edges and orients itself along them. A forced decision: the convection on thin parts
-// might have opened the rest away and freed those edges.
+// scan: the whole surface is one sheet) and decides it in parts (take_settled): the sheet is
+// decided as it stands, every edge a later facet may still join (a vertex not retired) held as if
+// one more triangle had it, and the facets on retired vertices a few facets away from the others
+// are written; the rest then counts the written triangles as surface on the edges it shares with
+// them and orients itself along them. A forced decision: once the rest is complete, the
+// convection on thin parts might have reached a written facet through it.
 #include <cstdint>
 #include <functional>
 #include <unordered_map>
@@ -81,6 +82,10 @@ class HeldSheets {
   std::uint64_t hole_fillers() const { return hole_fillers_; }
 
  private:
+  /// take_settled() writes a facet on retired vertices only this many facets (rings of shared
+  /// vertices) away from any facet on a vertex not retired: in-core, the convection on thin parts
+  /// reaches it from there only through that many facets (measured on two 1,500-point patches in
+  /// 20 slices, facets differing from in-core: 18 at 0 rings, 16 at 2, 8 at 4, 5 at 8).
   static constexpr int kSettledMargin = 4;
   struct Vertex {
     core::Vec3 position;
