@@ -1038,8 +1038,11 @@ void StreamEngine::State::evict() {
   // Rebuilding (cell_archive.hpp: the cells that stay copied, the hole refilled from its own
   // vertices' triangulation, or, where the hole reaches the hull, a Delaunay construction of the
   // kept vertices) costs a pass over every cell, so it waits until the vertices that can go
-  // number a quarter of those that stay: the triangulation then peaks at 1.25 times what it
-  // keeps. (Triceratops scans in 50k slices, copying: 4M, half 208.9 s / 545 MB, a third 203.6 s
+  // number an eighth of those that stay: the triangulation then peaks at 1.125 times what it
+  // keeps. (Twenty-eighth session, against a quarter: 1M 234 MB against 239-241 MB, 19 rebuilds
+  // against 16; 4M 314 MB against 340 MB, peak 286,817 vertices against 329,812; 16M 468 MB
+  // against 507 MB, 441,165 vertices against 494,186, 309 rebuilds against 225, eviction 375 s
+  // against 283 s of about 1,230 s; the same triangles. Before, copying: 4M, half 208.9 s / 545 MB, a third 203.6 s
   // / 497 MB, a quarter 252.1 s / 467 MB; 1M, a third 255 MB, a quarter 245-247 MB, half 253-256
   // MB. A third is not taken: the bounded regime's forced decisions see the fillers, and knot2
   // in the dataset test then needed no forced seal. When every rebuild triangulated again, 1M:
@@ -1048,7 +1051,7 @@ void StreamEngine::State::evict() {
   // the hole in place instead took half the eviction time but slowed every other step as much
   // (1M: 38.8 s either way), and held more memory.
   const std::size_t kept = dt.number_of_vertices() - to_evict.size();
-  if (to_evict.size() < 64 || 4 * to_evict.size() < kept) return;
+  if (to_evict.size() < 64 || 8 * to_evict.size() < kept) return;
   rebuild_without_evicted();
   return_free_memory();  // the old triangulation's, not to add to a later peak
 }

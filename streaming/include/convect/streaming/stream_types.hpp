@@ -143,7 +143,7 @@ struct StreamStats {
                                          // nearest (up to 64 a slice; sets the horizon's depth)
   std::uint64_t peak_vertices = 0;       // most vertices held at once (after a slice)
   /// At that peak: the vertices (scaffolding too) whose cells are all done, waiting for the next
-  /// eviction rebuild (it waits until they number a quarter of those that stay), and the samples
+  /// eviction rebuild (it waits until they number an eighth of those that stay), and the samples
   /// still to retire.
   std::uint64_t peak_evictable = 0;
   std::uint64_t peak_unretired = 0;
