@@ -173,7 +173,7 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
   if (as_it_stands) {
     for (std::uint32_t s : slots) {
       const core::IdTriangle& t = facets_[s].ids;
-      if (!retired(t[0]) || !retired(t[1]) || !retired(t[2])) near.insert(t.begin(), t.end());
+      if (facets_[s].unretired != 0) near.insert(t.begin(), t.end());
     }
     for (int ring = 0; ring < kSettledMargin; ++ring) {
       std::vector<std::uint32_t> grown;
@@ -184,12 +184,12 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
       near.insert(grown.begin(), grown.end());
     }
   }
-  auto settled = [&](const core::IdTriangle& t) { return !(near.count(t[0]) || near.count(t[1]) || near.count(t[2])); };
+  auto written = [&](const core::IdTriangle& t) { return !(near.count(t[0]) || near.count(t[1]) || near.count(t[2])); };
   std::vector<std::uint32_t> rest;
   std::unordered_set<std::uint64_t> rest_edges;
   for (std::uint32_t s : slots) {
     const core::IdTriangle& t = facets_[s].ids;
-    if (settled(t)) continue;
+    if (written(t)) continue;
     rest.push_back(s);
     for (int k = 0; k < 3; ++k) rest_edges.insert(core::edge_key(t[k], t[(k + 1) % 3]));
   }
@@ -204,14 +204,17 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
       thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
       [&](std::uint32_t id) { return vertices_.at(id).position; }, min_sheet, fill_holes, boundary);
   for (std::size_t i = 0; i < thin.size(); ++i) {
-    if (!d.kept[i] || !settled(thin[i])) continue;
+    if (!d.kept[i] || !written(thin[i])) continue;
     kept(facets_[thin_slots[i]].arrival);
     ++kept_count;
   }
-  for (std::uint32_t i : d.sides)
-    if (settled(bubbles[i])) kept(facets_[bubble_slots[i]].arrival), ++bubble_sides_;
+  for (std::uint32_t i : d.sides) {
+    if (!written(bubbles[i])) continue;
+    kept(facets_[bubble_slots[i]].arrival);
+    ++bubble_sides_;
+  }
   for (const core::IdTriangle& t : d.fillers) {
-    if (!settled(t)) continue;
+    if (!written(t)) continue;
     // A filler's lag is that of its newest vertex's facets: the newest arrival among them.
     std::uint32_t arrival = 0;
     for (std::uint32_t id : t)
@@ -224,7 +227,7 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
     rim_samples_ += d.rim_samples;
   }
   for (const core::IdTriangle& t : d.sheets) {
-    if (!settled(t)) continue;
+    if (!written(t)) continue;
     for (std::uint32_t id : t) {
       Vertex& v = vertices_.at(id);
       if (v.announced) continue;
@@ -244,7 +247,7 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
   // its retirement, held back, is sent if it was announced.
   for (std::uint32_t s : slots) {
     const core::IdTriangle& t = facets_[s].ids;
-    if (!settled(t)) continue;
+    if (!written(t)) continue;
     for (int k = 0; k < 3; ++k) {
       // An edge of retired vertices gets no later facet; one the rest shares stays for it.
       const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);

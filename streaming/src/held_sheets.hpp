@@ -63,11 +63,11 @@ class HeldSheets {
   /// bubble facets written.
   std::uint64_t take_complete(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, bool all,
                               const std::function<void(std::uint32_t)>& kept);
-  /// The bounded regime's forced rule: in a sheet not complete with at least `least` facets whose
-  /// vertices have all retired, those facets decided now as take_complete() decides a sheet, the
-  /// rest holding the edges a later facet may join; one sheet at a time (the first such, then the
-  /// sheet it grows into), others waiting to join it or to be complete. Returns the thin facets
-  /// kept.
+  /// The bounded regime's forced rule: a sheet not complete with at least `least` facets whose
+  /// vertices have all retired is decided as it stands, as take_complete() decides a sheet, the
+  /// edges a later facet may join held, and those facets, kSettledMargin rings away from the
+  /// others, written; one sheet at a time (the first such, then the sheet it grows into), others
+  /// waiting to join it or to be complete. Returns the thin facets kept.
   std::uint64_t take_settled(Patch& patch, std::size_t min_sheet, std::size_t fill_holes, std::size_t least,
                              const std::function<void(std::uint32_t)>& kept);
   /// Facets decided by take_settled() so far (kept or not), and in how many parts.
