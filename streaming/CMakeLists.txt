@@ -10,6 +10,7 @@ add_library(convect_streaming STATIC
   src/sample_window.cpp
   src/stream_engine.cpp
   src/automatic_spacing.cpp
+  src/plane_projection.cpp
   src/slice_source.cpp
   src/spacing_filter.cpp
   src/patch_writer.cpp

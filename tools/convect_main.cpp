@@ -1,4 +1,5 @@
 // `convect`: reconstructs a triangle mesh from a point file (see --help).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -41,18 +42,31 @@ struct Thinning {
 /// --axis) so that in-core and streamed runs keep the same points.
 core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, Thinning& thinning) {
   auto bytes = [&](const core::Progress& p) { progress.report(p, "bytes"); };
+  // The points the stream's slice source sends, in input order: the vertex ids are then ranked as
+  // the stream's (input positions), which the sheet steps' orders follow.
+  auto read_through_source = [&](const streaming::SliceSourceOptions& so) {
+    streaming::SliceSource source(so, bytes);
+    std::vector<std::pair<std::uint32_t, core::Vec3>> kept;
+    streaming::Slice slice;
+    while (source.next(slice))
+      for (std::size_t i = 0; i < slice.points.size(); ++i)
+        kept.emplace_back(slice.ids.empty() ? static_cast<std::uint32_t>(kept.size()) : slice.ids[i], slice.points[i]);
+    std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    core::PointBatch out;
+    out.points.reserve(kept.size());
+    for (const auto& k : kept) out.points.push_back(k.second);
+    thinning.spacing = source.min_spacing();
+    thinning.dropped = source.points_dropped();
+    if (source.spacing_decision()) thinning.decision = source.spacing_decision();
+    return out;
+  };
   auto read_thinned = [&](double spacing) {
     streaming::SliceSourceOptions so = tools::slice_source_options(o, o.input);
     so.automatic_spacing = false;
     so.min_spacing = spacing;
-    streaming::SliceSource source(so, bytes);
-    core::PointBatch kept;
-    streaming::Slice slice;
-    while (source.next(slice)) kept.points.insert(kept.points.end(), slice.points.begin(), slice.points.end());
-    thinning.spacing = spacing;
-    thinning.dropped = source.points_dropped();
-    return kept;
+    return read_through_source(so);
   };
+  if (o.denoise > 0) return read_through_source(tools::slice_source_options(o, o.input));
   if (!tools::automatic_spacing(o) && o.min_spacing.value_or(0) > 0) return read_thinned(*o.min_spacing);
   core::PointBatch all, batch;
   auto reader = core::open_point_reader(o.input, o.input_format);
@@ -64,7 +78,7 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
   if (all.points.empty()) throw core::InputError(o.input, "", "no points");
   if (!tools::automatic_spacing(o)) return all;
   // The stream decides on its first points along the axis (SliceSource): the same ones here.
-  thinning.decision = streaming::automatic_spacing(streaming::first_along(all.points, o.axis));
+  thinning.decision = streaming::automatic_spacing(streaming::noise_of_first(streaming::first_along(all.points, o.axis)));
   if (thinning.decision->spacing == 0) return all;
   all = {};
   return read_thinned(thinning.decision->spacing);

@@ -100,6 +100,11 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
       f.min_spacing = parse_number(arg, value);
       if (!(*f.min_spacing >= 0)) throw UsageError("--min-spacing must be >= 0 (0 keeps every point) or auto");
     }
+  } else if (arg == "--denoise") {
+    const double k = parse_number(arg, args.value());
+    if (k != std::floor(k) || (k != 0 && (k < 3 || k > 64)))
+      throw UsageError("--denoise must be a number of neighbours in [3, 64], or 0 for none");
+    f.denoise = static_cast<int>(k);
   } else if (arg == "--exact") {
     f.max_lag = 0;
   } else if (arg == "--max-lag") {
@@ -173,6 +178,11 @@ std::string slicing_flags_help() {
                         half their spacing, S is twice its deviation, else 0; streamed, memory
                         follows a band of width S and the output's vertex ids stay the points'
                         positions
+  --denoise K           move each point to the least-squares plane of its K nearest points
+                        (within 5 sample spacings, measured on the first 20000 points) before
+                        the triangulation, for noisy open surfaces (default 0: none; 24 is
+                        measured in the README); the points are then not thinned by auto;
+                        streamed, memory follows a band of 10 spacings
 )";
 }
 
@@ -252,6 +262,7 @@ streaming::SliceSourceOptions slice_source_options(const SharedFlags& f, const s
   o.memory_limit_bytes = f.memory_limit_mb << 20;
   o.automatic_spacing = automatic_spacing(f);
   o.min_spacing = o.automatic_spacing ? 0 : f.min_spacing.value_or(0);
+  o.denoise_neighbours = f.denoise;
   return o;
 }
 

@@ -7,14 +7,18 @@
 
 namespace convect::streaming {
 
-AutomaticSpacing automatic_spacing(std::vector<core::Vec3> first) {
+core::NoiseEstimate noise_of_first(std::vector<core::Vec3> first) {
   // In one order whatever order they came in: the estimate's samples follow the triangulation's
   // vertex order, which follows the input's.
   std::sort(first.begin(), first.end(),
             [](const core::Vec3& a, const core::Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
+  return core::estimate_noise(first);
+}
+
+AutomaticSpacing automatic_spacing(const core::NoiseEstimate& estimate) {
   AutomaticSpacing out;
-  out.estimate = core::estimate_noise(first);
-  if (core::thick_noise(out.estimate)) out.spacing = 2 * out.estimate.deviation;
+  out.estimate = estimate;
+  if (core::thick_noise(estimate)) out.spacing = 2 * estimate.deviation;
   return out;
 }
 

@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "convect/core/error.hpp"
 #include "convect/streaming/external_sort.hpp"
+#include "plane_projection.hpp"
 #include "spacing_filter.hpp"
 #include "convect/core/stopwatch.hpp"
 
@@ -68,7 +70,11 @@ struct SliceSource::State {
   std::optional<SpacingFilter> spacing;  // min_spacing > 0
   double min_spacing = 0;
   std::optional<AutomaticSpacing> decision;
+  std::optional<PlaneProjection> projection;  // denoise_neighbours > 0
+  double denoise_radius = 0;
   std::uint64_t dropped = 0;
+  /// The point after the current slice's last, read to find that the slice ends.
+  std::optional<std::pair<core::Vec3, std::uint32_t>> peeked;
   /// Batches read ahead to decide the spacing, with their positions.
   std::deque<std::pair<std::vector<core::Vec3>, std::vector<std::uint32_t>>> ahead;
 
@@ -87,9 +93,42 @@ struct SliceSource::State {
     ahead.pop_front();
     return true;
   }
+  /// The next point of the file in sweep order and its position; false at its end. Throws
+  /// core::InputError where the file, given a box, is not sorted.
+  bool next_read(core::Vec3& p, std::uint32_t& position) {
+    if (at == batch.points.size() && !refill()) return false;
+    p = batch.points[at];
+    const double c = coordinate(p, options.axis);
+    if (c < last)
+      throw core::InputError(options.input, "point " + std::to_string(read),
+                             std::string("not sorted along ") + axis_name(options.axis) + ": " + format(c) + " follows " +
+                                 format(last) +
+                                 " (a file streamed with a given bounding box must be sorted; without one it is sorted out of core)");
+    last = c;
+    position = sorter ? positions[at] : static_cast<std::uint32_t>(read);
+    ++at;
+    ++read;
+    return true;
+  }
+  /// The next point to send (projected when denoising) and its position, before thinning.
+  bool next_point(core::Vec3& p, std::uint32_t& position) {
+    if (!projection) return next_read(p, position);
+    while (!projection->pop(p, position)) {
+      if (next_read(p, position)) {
+        projection->push(p, position);
+      } else if (!done_reading) {
+        done_reading = true;
+        projection->finish();
+      } else {
+        return false;
+      }
+    }
+    return true;
+  }
+  bool done_reading = false;
   /// Reads the first kAutomaticSpacingSamples points along the axis, and the ties of the last,
-  /// into `ahead` and decides the spacing on them.
-  void decide_spacing(Axis axis) {
+  /// into `ahead` and measures the noise on them.
+  core::NoiseEstimate read_first(Axis axis) {
     std::vector<core::Vec3> first;
     std::vector<core::Vec3> points;
     std::vector<std::uint32_t> at_positions;
@@ -106,8 +145,7 @@ struct SliceSource::State {
       points = {};
       at_positions = {};
     }
-    decision = automatic_spacing(std::move(first));
-    min_spacing = decision->spacing;
+    return noise_of_first(std::move(first));
   }
 };
 
@@ -136,7 +174,23 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
     s.runs = s.sorter->runs();
   }
   s.sort_seconds = seconds_since(t0);
-  if (o.automatic_spacing) s.decide_spacing(o.axis);
+  if (o.automatic_spacing || o.denoise_neighbours > 0) {
+    const core::NoiseEstimate estimate = s.read_first(o.axis);
+    if (o.automatic_spacing) {
+      // Denoised points need no thinning: the projection takes the noise band in.
+      s.decision = o.denoise_neighbours > 0 ? AutomaticSpacing{estimate, 0} : automatic_spacing(estimate);
+      s.min_spacing = s.decision->spacing;
+    }
+    if (o.denoise_neighbours > 0) {
+      if (!(estimate.spacing > 0))
+        throw core::InputError(o.input, "", "too few points to measure the sample spacing the denoising needs");
+      s.denoise_radius = kDenoiseRadiusSpacings * estimate.spacing;
+      s.projection.emplace(o.denoise_neighbours, s.denoise_radius, o.axis);
+      const double r = s.denoise_radius;
+      s.bounds = {{s.bounds.min.x - r, s.bounds.min.y - r, s.bounds.min.z - r},
+                  {s.bounds.max.x + r, s.bounds.max.y + r, s.bounds.max.z + r}};
+    }
+  }
   if (s.min_spacing > 0) s.spacing.emplace(s.min_spacing, o.axis);
 }
 
@@ -148,33 +202,31 @@ bool SliceSource::next(Slice& out) {
   out.points.clear();
   out.ids.clear();
   if (s.done) return false;
+  core::Vec3 p;
+  std::uint32_t position = 0;
   for (;;) {
-    if (s.at == s.batch.points.size() && !s.refill()) break;
-    const core::Vec3& p = s.batch.points[s.at];
+    if (s.peeked) {
+      std::tie(p, position) = *s.peeked;
+      s.peeked.reset();
+    } else if (!s.next_point(p, position)) {
+      break;
+    }
     const double c = coordinate(p, o.axis);
-    if (c < s.last)
-      throw core::InputError(o.input, "point " + std::to_string(s.read),
-                             std::string("not sorted along ") + axis_name(o.axis) + ": " + format(c) + " follows " +
-                                 format(s.last) +
-                                 " (a file streamed with a given bounding box must be sorted; without one it is sorted out of core)");
     if (o.slice_thickness > 0) {
       if (s.band_top == -INFINITY) s.band_top = c + o.slice_thickness;
       if (c >= s.band_top) {
         out.next_lower_bound = s.band_top;
         s.band_top += o.slice_thickness * std::floor((c - s.band_top) / o.slice_thickness + 1);
+        s.peeked.emplace(p, position);
         return true;  // p opens the next slice
       }
     }
-    s.last = c;
-    const std::uint32_t position = s.sorter ? s.positions[s.at] : static_cast<std::uint32_t>(s.read);
-    ++s.at;
-    ++s.read;
     if (s.spacing && !s.spacing->keep(p)) {
       ++s.dropped;
       continue;
     }
     out.points.push_back(p);
-    if (s.sorter || s.spacing) out.ids.push_back(position);
+    if (s.sorter || s.spacing || s.projection) out.ids.push_back(position);
     if (o.slice_thickness == 0 && out.points.size() == o.slice_points) {
       out.next_lower_bound = c;  // no later point lies below c
       return true;
@@ -191,6 +243,7 @@ const Box& SliceSource::bounds() const { return state_->bounds; }
 std::uint64_t SliceSource::total_points() const { return state_->total; }
 std::uint64_t SliceSource::points_read() const { return state_->read; }
 std::uint64_t SliceSource::points_dropped() const { return state_->dropped; }
+double SliceSource::denoise_radius() const { return state_->denoise_radius; }
 double SliceSource::min_spacing() const { return state_->min_spacing; }
 const std::optional<AutomaticSpacing>& SliceSource::spacing_decision() const { return state_->decision; }
 std::uint64_t SliceSource::sorted_runs() const { return state_->runs; }

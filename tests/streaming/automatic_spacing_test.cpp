@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <random>
 
@@ -64,7 +65,7 @@ TEST(AutomaticSpacing, AStreamDecidesAsInMemoryAndLosesNothingReadAhead) {
   // slices are those of that spacing given.
   core::test::TempDir dir;
   const std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7, 0.004);
-  const AutomaticSpacing in_memory = automatic_spacing(first_along(scan, Axis::x));
+  const AutomaticSpacing in_memory = automatic_spacing(noise_of_first(first_along(scan, Axis::x)));
   ASSERT_GT(in_memory.spacing, 0);
   std::vector<Vec3> shuffled = scan;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
@@ -106,6 +107,55 @@ TEST(AutomaticSpacing, ThinNoiseKeepsEveryPoint) {
   EXPECT_LT(source.spacing_decision()->estimate.deviation, 0.1 * source.spacing_decision()->estimate.spacing);
   EXPECT_EQ(read_all(source).points, scan);
   EXPECT_EQ(source.points_dropped(), 0u);
+}
+
+TEST(AutomaticSpacing, DenoisedSlicesKeepTheirPromisesInTheGrownBox) {
+  // A noisy scan given its box, denoised: the box grows by the planes' radius and holds every
+  // point sent; no point lies below a bound an earlier slice promised; every point goes out once,
+  // moved, with its position as id; the slicing changes none of that, and nothing is thinned.
+  core::test::TempDir dir;
+  const std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7, 0.004);
+  std::vector<std::vector<std::pair<std::uint32_t, Vec3>>> runs;
+  for (std::uint64_t slice_points : {700u, 50000u}) {
+    SliceSourceOptions o;
+    o.input = write_xyz(dir, "sorted.xyz", scan);
+    o.axis = Axis::x;
+    o.slice_points = slice_points;
+    o.bounds = bounding_box(scan);
+    o.automatic_spacing = true;
+    o.denoise_neighbours = 24;
+    SliceSource source(o, {});
+    ASSERT_TRUE(source.spacing_decision());
+    EXPECT_EQ(source.min_spacing(), 0);
+    const double r = source.denoise_radius();
+    EXPECT_EQ(r, kDenoiseRadiusSpacings * source.spacing_decision()->estimate.spacing);
+    const Box& b = source.bounds();
+    EXPECT_EQ(b.min.x, o.bounds->min.x - r);
+    EXPECT_EQ(b.max.z, o.bounds->max.z + r);
+    std::vector<std::pair<std::uint32_t, Vec3>> sent;
+    double promised = -INFINITY;
+    std::size_t moved = 0;
+    Slice slice;
+    while (source.next(slice)) {
+      ASSERT_EQ(slice.ids.size(), slice.points.size());
+      for (std::size_t i = 0; i < slice.points.size(); ++i) {
+        const Vec3& p = slice.points[i];
+        EXPECT_GE(p.x, promised);
+        EXPECT_TRUE(p.x >= b.min.x && p.y >= b.min.y && p.z >= b.min.z && p.x <= b.max.x && p.y <= b.max.y &&
+                    p.z <= b.max.z);
+        ASSERT_LT(slice.ids[i], scan.size());
+        moved += !(p == scan[slice.ids[i]]);
+        sent.emplace_back(slice.ids[i], p);
+      }
+      promised = slice.next_lower_bound;
+    }
+    EXPECT_GT(moved, scan.size() * 9 / 10);
+    std::sort(sent.begin(), sent.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    ASSERT_EQ(sent.size(), scan.size());
+    for (std::size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(sent[i].first, i);
+    runs.push_back(std::move(sent));
+  }
+  EXPECT_EQ(runs[0], runs[1]);
 }
 
 TEST(AutomaticSpacing, ASpacingBothGivenAndAutomaticIsRefused) {

@@ -410,6 +410,38 @@ TEST(ConvectCliStream, ThinsByDefaultWhereTheNoiseIsThick) {
   EXPECT_EQ(triangles_of(dir.file("auto.ply")), triangles_of(dir.file("all.ply")));
 }
 
+TEST(ConvectCliStream, DenoisingMendsANoisyOpenSheet) {
+  // The shark (a surface with holes) at 0.2% noise, 20,000 points: the noise band, a third of
+  // the spacing, tears the sheet into tens of pieces; --denoise 24 moves every point onto its
+  // neighbours' plane first and the sheet comes out whole, in-core as streamed (the same
+  // triangles in the exact regime, whatever the slicing).
+  TempDir dir;
+  const std::string scan = sampled_scan(dir, "shark.ply", "mech-holes-shark.off", "--points 20000 --noise 0.002 --seed 3");
+  ASSERT_EQ(run_convect(scan + " " + dir.file("plain.ply") + " --quiet", dir).exit_code, 0);
+  RunResult r = run_convect(scan + " " + dir.file("core.ply") + " --quiet --denoise 24 --stats " + dir.file("s.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const core::MeshQuality plain = core::evaluate_mesh(core::read_mesh(dir.file("plain.ply")));
+  const core::MeshQuality denoised = core::evaluate_mesh(core::read_mesh(dir.file("core.ply")));
+  EXPECT_GT(plain.components, 20u);
+  EXPECT_LE(denoised.components, 2u);
+  EXPECT_LT(3 * denoised.boundary_edges, plain.boundary_edges);
+  EXPECT_EQ(denoised.non_manifold_edges, 0u);
+  EXPECT_EQ(denoised.non_manifold_vertices, 0u);
+  EXPECT_NE(file_text(dir.file("s.json")).find("\"points_dropped\": 0,"), std::string::npos);
+  for (const char* flags : {" --stream --exact", " --stream --exact --slice-points 700 --axis x"}) {
+    r = run_convect(scan + " " + dir.file("stream.ply") + " --quiet --denoise 24" + flags, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string in_core = std::string(flags).find("--axis x") == std::string::npos ? "core.ply" : "core_x.ply";
+    if (in_core == "core_x.ply") {  // the planes' radius is measured on the first points along the axis
+      ASSERT_EQ(run_convect(scan + " " + dir.file(in_core) + " --quiet --denoise 24 --axis x", dir).exit_code, 0);
+    }
+    EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file(in_core))) << flags;
+  }
+  r = run_convect(scan + " " + dir.file("bad.ply") + " --denoise 2", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--denoise must be"), std::string::npos) << r.err;
+}
+
 /// The mesh's vertices with their normals, as a multiset (the stream numbers them otherwise).
 std::multiset<std::array<double, 6>> vertices_of(const std::string& path) {
   const core::Mesh m = core::read_mesh(path);

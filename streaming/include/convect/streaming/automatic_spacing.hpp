@@ -21,12 +21,14 @@ struct AutomaticSpacing {
   double spacing = 0;  // 0: keep every point
 };
 
-/// The decision on `first`: the points whose coordinate along the axis is at most that of the
+/// The noise on `first`, on which the decision rests: the points whose coordinate along the axis is at most that of the
 /// kAutomaticSpacingSamples-th lowest, in any order (first_along() in memory; a sorted stream's
 /// first points and the ties of the last). Measured once: thinning a noise slab keeps the points
 /// far apart across it too, so the deviation measured on thinned points grows with the spacing
 /// (sphere_20k: 0.026 on all, 0.044 at 0.051, 0.060 at 0.089) and measuring again runs away.
-AutomaticSpacing automatic_spacing(std::vector<core::Vec3> first);
+core::NoiseEstimate noise_of_first(std::vector<core::Vec3> first);
+/// The decision on that estimate.
+AutomaticSpacing automatic_spacing(const core::NoiseEstimate& estimate);
 
 /// Those points of `points`.
 std::vector<core::Vec3> first_along(const std::vector<core::Vec3>& points, Axis axis);

@@ -24,7 +24,7 @@ struct SliceSourceOptions {
   std::uint64_t slice_points = 50000;
   /// When > 0, slices are bands of this thickness along the axis instead.
   double slice_thickness = 0;
-  /// The bounding box; when absent, a first pass over the file computes it and checks whether
+  /// The bounding box (grown by the denoising radius when denoising); when absent, a first pass over the file computes it and checks whether
   /// the file is sorted along the axis. A given box means the file is taken as sorted.
   std::optional<Box> bounds;
   /// Where an unsorted file is sorted out of core, and how much memory a sorted run may take.
@@ -36,7 +36,15 @@ struct SliceSourceOptions {
   /// Instead of min_spacing (which must then be 0): the spacing automatic_spacing() decides on
   /// the first points along the axis, read ahead before the first slice.
   bool automatic_spacing = false;
+  /// When > 0, each point moves to the least-squares plane of its this many nearest points
+  /// within kDenoiseRadiusSpacings sample spacings (measured on the first points along the axis)
+  /// before it is sent, and the automatic spacing keeps every point (plane_projection.hpp).
+  int denoise_neighbours = 0;
 };
+
+/// The denoising planes take their neighbours within this many sample spacings: 24 neighbours
+/// lie within about 3 on a surface.
+inline constexpr double kDenoiseRadiusSpacings = 5;
 
 /// One slice: its points, their ids (positions in the file, given only when the file was
 /// sorted or points are dropped: otherwise the stream position is the file position), and the
@@ -61,6 +69,8 @@ class SliceSource {
   /// a file given a box that is not sorted along the axis.
   bool next(Slice& out);
 
+  /// The points' bounding box, grown by denoise_radius(): a projection moves a point at most
+  /// that far.
   const Box& bounds() const;
   /// Points in the file (0 when a given box skipped the first pass).
   std::uint64_t total_points() const;
@@ -68,6 +78,8 @@ class SliceSource {
   std::uint64_t points_read() const;
   /// Points dropped by min_spacing so far.
   std::uint64_t points_dropped() const;
+  /// With denoise_neighbours: the radius of the planes' neighbourhoods (0 without).
+  double denoise_radius() const;
   /// The spacing points are thinned to (0: none dropped), given or decided.
   double min_spacing() const;
   /// With automatic_spacing: the decision and the estimate it rests on.

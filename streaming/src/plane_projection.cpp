@@ -1,0 +1,79 @@
+#include "plane_projection.hpp"
+
+#include <cmath>
+#include <tuple>
+
+#include "convect/core/error.hpp"
+#include "convect/core/local_density.hpp"
+#include "convect/core/surface_smoothing.hpp"
+
+namespace convect::streaming {
+namespace {
+
+/// Samples waiting for their neighbourhoods before a projection round: one k-d tree a round, so
+/// rounds are few.
+constexpr std::size_t kRound = 1u << 16;
+
+}  // namespace
+
+bool PlaneProjection::Later::operator()(const Sample& a, const Sample& b) const {
+  return std::make_tuple(coordinate(a.p, axis), a.id) > std::make_tuple(coordinate(b.p, axis), b.id);
+}
+
+PlaneProjection::PlaneProjection(int neighbours, double radius, Axis axis)
+    : neighbours_(neighbours), radius_(radius), axis_(axis), out_(Later{axis}) {
+  if (neighbours < 3 || neighbours > 64) throw core::InvalidInput("the denoising planes need 3 to 64 neighbours");
+  if (!(radius > 0) || !std::isfinite(radius)) throw core::InvalidInput("the denoising radius must be positive");
+}
+
+void PlaneProjection::push(const core::Vec3& p, std::uint32_t id) {
+  window_.push_back({p, id});
+  if (window_.size() - unprojected_ >= 2 * kRound) project(false);
+}
+
+void PlaneProjection::finish() {
+  finished_ = true;
+  project(true);
+}
+
+bool PlaneProjection::pop(core::Vec3& p, std::uint32_t& id) {
+  if (out_.empty()) return false;
+  const Sample& top = out_.top();
+  // A sample not projected yet, or one still to come, lands at most the radius below itself.
+  if (!finished_) {
+    const double lowest_next = along(unprojected_ < window_.size() ? window_[unprojected_].p : window_.back().p);
+    if (along(top.p) > lowest_next - radius_) return false;
+  }
+  p = top.p;
+  id = top.id;
+  out_.pop();
+  return true;
+}
+
+void PlaneProjection::project(bool all) {
+  if (window_.empty()) return;
+  // Every sample within the radius of those projected has arrived: the later ones lie at least
+  // the radius further along the axis.
+  const double last = along(window_.back().p);
+  std::size_t end = unprojected_;
+  while (end < window_.size() && (all || along(window_[end].p) < last - radius_)) ++end;
+  if (end == unprojected_) return;
+  const double from = along(window_[unprojected_].p) - radius_;
+  std::vector<core::KNearest::Coords> near;
+  for (const Sample& s : window_)
+    if (along(s.p) >= from) near.push_back({s.p.x, s.p.y, s.p.z});
+  const core::KNearest tree(std::move(near));
+  for (std::size_t i = unprojected_; i < end; ++i) {
+    const Sample& s = window_[i];
+    out_.push({core::plane_fit_projection(s.p, core::nearest_within({&tree}, s.p, neighbours_, radius_)), s.id});
+  }
+  unprojected_ = end;
+  // Those no later sample can have as a neighbour go.
+  const double keep_from = along(unprojected_ < window_.size() ? window_[unprojected_].p : window_.back().p) - radius_;
+  while (!window_.empty() && unprojected_ > 0 && along(window_.front().p) < keep_from) {
+    window_.pop_front();
+    --unprojected_;
+  }
+}
+
+}  // namespace convect::streaming
