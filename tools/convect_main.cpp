@@ -35,6 +35,8 @@ struct Thinning {
   double spacing = 0;
   std::optional<streaming::AutomaticSpacing> decision;
   std::uint64_t dropped = 0;
+  int denoise = 0;  // the denoising planes' neighbours (0: not denoised)
+  double denoise_radius = 0;
 };
 
 /// Reads every point of the input in batches, reporting progress by bytes; thinned (--min-spacing,
@@ -57,6 +59,8 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
     for (const auto& k : kept) out.points.push_back(k.second);
     thinning.spacing = source.min_spacing();
     thinning.dropped = source.points_dropped();
+    thinning.denoise = source.denoise_neighbours();
+    thinning.denoise_radius = source.denoise_radius();
     if (source.spacing_decision()) thinning.decision = source.spacing_decision();
     return out;
   };
@@ -66,7 +70,7 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
     so.min_spacing = spacing;
     return read_through_source(so);
   };
-  if (o.denoise > 0) return read_through_source(tools::slice_source_options(o, o.input));
+  if (o.denoise.value_or(0) > 0) return read_through_source(tools::slice_source_options(o, o.input));
   if (!tools::automatic_spacing(o) && o.min_spacing.value_or(0) > 0) return read_thinned(*o.min_spacing);
   core::PointBatch all, batch;
   auto reader = core::open_point_reader(o.input, o.input_format);
@@ -78,16 +82,29 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
   if (all.points.empty()) throw core::InputError(o.input, "", "no points");
   if (!tools::automatic_spacing(o)) return all;
   // The stream decides on its first points along the axis (SliceSource): the same ones here.
-  thinning.decision = streaming::automatic_spacing(streaming::noise_of_first(streaming::first_along(all.points, o.axis)));
+  thinning.decision =
+      streaming::automatic_spacing(streaming::noise_of_first(streaming::first_along(all.points, o.axis)), !o.denoise);
+  if (thinning.decision->denoise > 0) {  // the slice source decides the same and denoises
+    all = {};
+    return read_through_source(tools::slice_source_options(o, o.input));
+  }
   if (thinning.decision->spacing == 0) return all;
   all = {};
   return read_thinned(thinning.decision->spacing);
 }
 
-/// Says so when the points were thinned because the noise is thick (streaming/automatic_spacing.hpp).
+/// Says so when the points were thinned or denoised because of the noise (streaming/automatic_spacing.hpp).
 void report_thinning(const tools::CliOptions& o, const Thinning& t) {
-  if (o.quiet || !t.decision || t.spacing == 0) return;
+  if (o.quiet || !t.decision) return;
   const core::NoiseEstimate& e = t.decision->estimate;
+  if (t.decision->denoise > 0) {
+    std::fprintf(stderr,
+                 "the noise is a fair part of the sample spacing (deviation about %.3g, spacing about %.3g): points "
+                 "denoised onto the planes of their %d nearest (--denoise 0 leaves them)\n",
+                 e.deviation, e.spacing, t.decision->denoise);
+    return;
+  }
+  if (t.spacing == 0) return;
   std::fprintf(stderr,
                "the noise looks thicker than half the sample spacing (deviation about %.3g, spacing about %.3g): "
                "points thinned to --min-spacing %.4g, %llu dropped (--min-spacing 0 keeps every point)\n",
@@ -122,6 +139,8 @@ void start_stats(std::ostringstream& j, const tools::CliOptions& o, const Thinni
     << "  \"fill_holes\": " << o.fill_holes << ",\n"
     << "  \"min_spacing\": " << thinning.spacing << ",\n"
     << "  \"min_spacing_auto\": " << (thinning.decision ? "true" : "false") << ",\n"
+    << "  \"denoise\": " << thinning.denoise << ",\n"
+    << "  \"denoise_radius\": " << thinning.denoise_radius << ",\n"
     << "  \"smooth\": " << smooth << ",\n";
   if (thinning.decision) j << noise_json("spacing_decision_noise", thinning.decision->estimate);
 }
@@ -168,7 +187,9 @@ void write_stats(const tools::CliOptions& o, const core::Reconstruction& r, cons
 }
 
 /// The thinning a stream took.
-Thinning thinning_of(const streaming::FileStreamStats& s) { return {s.min_spacing, s.spacing_decision, s.points_dropped}; }
+Thinning thinning_of(const streaming::FileStreamStats& s) {
+  return {s.min_spacing, s.spacing_decision, s.points_dropped, s.denoise, s.denoise_radius};
+}
 
 void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamStats& s, double total_s) {
   std::ostringstream j;

@@ -101,10 +101,15 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
       if (!(*f.min_spacing >= 0)) throw UsageError("--min-spacing must be >= 0 (0 keeps every point) or auto");
     }
   } else if (arg == "--denoise") {
-    const double k = parse_number(arg, args.value());
-    if (k != std::floor(k) || (k != 0 && (k < 3 || k > 64)))
-      throw UsageError("--denoise must be a number of neighbours in [3, 64], or 0 for none");
-    f.denoise = static_cast<int>(k);
+    const std::string value = args.value();
+    if (value == "auto") {
+      f.denoise.reset();
+    } else {
+      const double k = parse_number(arg, value);
+      if (k != std::floor(k) || (k != 0 && (k < 3 || k > 64)))
+        throw UsageError("--denoise must be a number of neighbours in [3, 64], 0 for none, or auto");
+      f.denoise = static_cast<int>(k);
+    }
   } else if (arg == "--exact") {
     f.max_lag = 0;
   } else if (arg == "--max-lag") {
@@ -178,11 +183,14 @@ std::string slicing_flags_help() {
                         half their spacing, S is twice its deviation, else 0; streamed, memory
                         follows a band of width S and the output's vertex ids stay the points'
                         positions
-  --denoise K           move each point to the least-squares plane of its K nearest points
-                        (within 5 sample spacings, measured on the first 20000 points) before
-                        the triangulation, for noisy open surfaces (default 0: none; 24 is
-                        measured in the README); the points are then not thinned by auto;
-                        streamed, memory follows a band of 10 spacings
+  --denoise K|auto|0    move each point to the least-squares plane of its K nearest points
+                        (within 5 sample spacings, measured on the first 20000 points along
+                        the axis) before the triangulation; the points are then not thinned by
+                        --min-spacing auto; auto (the default, with --min-spacing auto): K = 24
+                        where the noise measured there is a quarter to three quarters of the
+                        spacing, else none (and the thinning as above, from three quarters);
+                        0: never (the thinning from half); streamed, memory follows a band of
+                        10 spacings
 )";
 }
 

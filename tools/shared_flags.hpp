@@ -38,8 +38,9 @@ struct SharedFlags {
   std::optional<double> min_spacing;
   /// `--min-spacing auto`, given.
   bool min_spacing_auto = false;
-  /// --denoise K: the planes' neighbours (0: no denoising).
-  int denoise = 0;
+  /// `--denoise K`: the planes' neighbours (0: no denoising); absent or `auto`: as the noise
+  /// decides (streaming/automatic_spacing.hpp).
+  std::optional<int> denoise;
   /// `--smooth K` (0: none); without it the default surface smooths where the automatic
   /// thinning thinned (streaming::smoothing_neighbours).
   std::optional<int> smooth;

@@ -15,10 +15,16 @@ core::NoiseEstimate noise_of_first(std::vector<core::Vec3> first) {
   return core::estimate_noise(first);
 }
 
-AutomaticSpacing automatic_spacing(const core::NoiseEstimate& estimate) {
+AutomaticSpacing automatic_spacing(const core::NoiseEstimate& estimate, bool may_denoise) {
   AutomaticSpacing out;
   out.estimate = estimate;
-  if (core::thick_noise(estimate)) out.spacing = 2 * estimate.deviation;
+  const bool measured = estimate.samples > 0 && estimate.spacing > 0;
+  if (may_denoise && measured && estimate.deviation > kDenoiseFrom * estimate.spacing &&
+      estimate.deviation <= kDenoiseUpTo * estimate.spacing) {
+    out.denoise = kDefaultDenoiseNeighbours;
+  } else if (core::thick_noise(estimate)) {
+    out.spacing = 2 * estimate.deviation;
+  }
   return out;
 }
 

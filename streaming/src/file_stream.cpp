@@ -27,6 +27,8 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   stats.sorted_runs = source.sorted_runs();
   stats.min_spacing = source.min_spacing();
   stats.spacing_decision = source.spacing_decision();
+  stats.denoise = source.denoise_neighbours();
+  stats.denoise_radius = source.denoise_radius();
 
   auto t0 = Clock::now();
   StreamOptions so = o.stream;

@@ -20,10 +20,11 @@ bool PlaneProjection::Later::operator()(const Sample& a, const Sample& b) const 
   return std::make_tuple(coordinate(a.p, axis), a.id) > std::make_tuple(coordinate(b.p, axis), b.id);
 }
 
-PlaneProjection::PlaneProjection(int neighbours, double radius, Axis axis)
-    : neighbours_(neighbours), radius_(radius), axis_(axis), out_(Later{axis}) {
+PlaneProjection::PlaneProjection(int neighbours, double radius, double max_spread, Axis axis)
+    : neighbours_(neighbours), radius_(radius), max_spread_(max_spread), axis_(axis), out_(Later{axis}) {
   if (neighbours < 3 || neighbours > 64) throw core::InvalidInput("the denoising planes need 3 to 64 neighbours");
   if (!(radius > 0) || !std::isfinite(radius)) throw core::InvalidInput("the denoising radius must be positive");
+  if (!(max_spread >= 0)) throw core::InvalidInput("the denoising planes' largest spread must be a number >= 0");
 }
 
 void PlaneProjection::push(const core::Vec3& p, std::uint32_t id) {
@@ -65,7 +66,8 @@ void PlaneProjection::project(bool all) {
   const core::KNearest tree(std::move(near));
   for (std::size_t i = unprojected_; i < end; ++i) {
     const Sample& s = window_[i];
-    out_.push({core::plane_fit_projection(s.p, core::nearest_within({&tree}, s.p, neighbours_, radius_)), s.id});
+    const std::optional<core::PlaneFit> plane = core::fit_plane(core::nearest_within({&tree}, s.p, neighbours_, radius_));
+    out_.push({plane && plane->spread <= max_spread_ ? core::project(s.p, *plane) : s.p, s.id});
   }
   unprojected_ = end;
   // Those no later sample can have as a neighbour go.

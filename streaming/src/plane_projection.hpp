@@ -23,8 +23,11 @@ namespace convect::streaming {
 
 class PlaneProjection {
  public:
-  /// `neighbours` in [3, 64] (the sample itself counts), `radius` > 0.
-  PlaneProjection(int neighbours, double radius, Axis axis);
+  /// `neighbours` in [3, 64] (the sample itself counts), `radius` > 0. A sample whose neighbours
+  /// spread farther than `max_spread` (root mean square) from their plane stays where it is:
+  /// there they lie on two sides of a part thinner than the neighbourhood, which the plane
+  /// would flatten, not in one noise band.
+  PlaneProjection(int neighbours, double radius, double max_spread, Axis axis);
 
   /// Takes the next sample, `id` its position in the input; samples come in non-decreasing order
   /// along the axis.
@@ -50,6 +53,7 @@ class PlaneProjection {
 
   int neighbours_;
   double radius_;
+  double max_spread_;
   Axis axis_;
   /// Samples as they came: `window_[0, unprojected_)` projected, kept while a later one may
   /// need them as neighbours.

@@ -72,6 +72,7 @@ struct SliceSource::State {
   std::optional<AutomaticSpacing> decision;
   std::optional<PlaneProjection> projection;  // denoise_neighbours > 0
   double denoise_radius = 0;
+  int denoise_neighbours = 0;
   std::uint64_t dropped = 0;
   /// The point after the current slice's last, read to find that the slice ends.
   std::optional<std::pair<core::Vec3, std::uint32_t>> peeked;
@@ -174,18 +175,21 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
     s.runs = s.sorter->runs();
   }
   s.sort_seconds = seconds_since(t0);
-  if (o.automatic_spacing || o.denoise_neighbours > 0) {
+  const int given = o.denoise_neighbours.value_or(0);
+  if (o.automatic_spacing || given > 0) {
     const core::NoiseEstimate estimate = s.read_first(o.axis);
     if (o.automatic_spacing) {
       // Denoised points need no thinning: the projection takes the noise band in.
-      s.decision = o.denoise_neighbours > 0 ? AutomaticSpacing{estimate, 0} : automatic_spacing(estimate);
+      s.decision = given > 0 ? AutomaticSpacing{estimate, 0, given} : automatic_spacing(estimate, !o.denoise_neighbours);
       s.min_spacing = s.decision->spacing;
     }
-    if (o.denoise_neighbours > 0) {
+    const int neighbours = s.decision ? s.decision->denoise : given;
+    if (neighbours > 0) {
       if (!(estimate.spacing > 0))
         throw core::InputError(o.input, "", "too few points to measure the sample spacing the denoising needs");
       s.denoise_radius = kDenoiseRadiusSpacings * estimate.spacing;
-      s.projection.emplace(o.denoise_neighbours, s.denoise_radius, o.axis);
+      s.projection.emplace(neighbours, s.denoise_radius, kDenoiseSpreadDeviations * estimate.deviation, o.axis);
+      s.denoise_neighbours = neighbours;
       const double r = s.denoise_radius;
       s.bounds = {{s.bounds.min.x - r, s.bounds.min.y - r, s.bounds.min.z - r},
                   {s.bounds.max.x + r, s.bounds.max.y + r, s.bounds.max.z + r}};
@@ -244,6 +248,7 @@ std::uint64_t SliceSource::total_points() const { return state_->total; }
 std::uint64_t SliceSource::points_read() const { return state_->read; }
 std::uint64_t SliceSource::points_dropped() const { return state_->dropped; }
 double SliceSource::denoise_radius() const { return state_->denoise_radius; }
+int SliceSource::denoise_neighbours() const { return state_->denoise_neighbours; }
 double SliceSource::min_spacing() const { return state_->min_spacing; }
 const std::optional<AutomaticSpacing>& SliceSource::spacing_decision() const { return state_->decision; }
 std::uint64_t SliceSource::sorted_runs() const { return state_->runs; }

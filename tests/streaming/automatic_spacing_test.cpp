@@ -65,8 +65,10 @@ TEST(AutomaticSpacing, AStreamDecidesAsInMemoryAndLosesNothingReadAhead) {
   // slices are those of that spacing given.
   core::test::TempDir dir;
   const std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7, 0.004);
-  const AutomaticSpacing in_memory = automatic_spacing(noise_of_first(first_along(scan, Axis::x)));
+  // With denoising off (--denoise 0) the noise, about half the spacing, is thinned.
+  const AutomaticSpacing in_memory = automatic_spacing(noise_of_first(first_along(scan, Axis::x)), false);
   ASSERT_GT(in_memory.spacing, 0);
+  EXPECT_EQ(in_memory.denoise, 0);
   std::vector<Vec3> shuffled = scan;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
   for (bool sorted : {true, false}) {
@@ -76,6 +78,13 @@ TEST(AutomaticSpacing, AStreamDecidesAsInMemoryAndLosesNothingReadAhead) {
     o.slice_points = 700;
     if (sorted) o.bounds = bounding_box(scan);
     o.automatic_spacing = true;
+    {  // by default the same noise is denoised, as in memory, and nothing is thinned
+      SliceSource denoised(o, {});
+      EXPECT_EQ(denoised.denoise_neighbours(), automatic_spacing(in_memory.estimate, true).denoise);
+      EXPECT_EQ(denoised.denoise_neighbours(), kDefaultDenoiseNeighbours);
+      EXPECT_EQ(denoised.min_spacing(), 0);
+    }
+    o.denoise_neighbours = 0;
     SliceSource decided(o, {});
     ASSERT_TRUE(decided.spacing_decision());
     EXPECT_EQ(decided.spacing_decision()->spacing, in_memory.spacing) << sorted;
@@ -107,6 +116,23 @@ TEST(AutomaticSpacing, ThinNoiseKeepsEveryPoint) {
   EXPECT_LT(source.spacing_decision()->estimate.deviation, 0.1 * source.spacing_decision()->estimate.spacing);
   EXPECT_EQ(read_all(source).points, scan);
   EXPECT_EQ(source.points_dropped(), 0u);
+}
+
+TEST(AutomaticSpacing, DenoisesBetweenAQuarterAndThreeQuartersOfTheSpacing) {
+  auto decide = [](double deviation, bool may_denoise) {
+    return automatic_spacing(core::NoiseEstimate{deviation, 1.0, 1000}, may_denoise);
+  };
+  EXPECT_EQ(decide(0.05, true).denoise, 0);
+  EXPECT_EQ(decide(0.05, true).spacing, 0);
+  EXPECT_EQ(decide(0.15, true).denoise, kDefaultDenoiseNeighbours);
+  EXPECT_EQ(decide(0.6, true).denoise, kDefaultDenoiseNeighbours);
+  EXPECT_EQ(decide(0.6, true).spacing, 0);
+  EXPECT_EQ(decide(0.8, true).denoise, 0);
+  EXPECT_EQ(decide(0.8, true).spacing, 1.6);
+  EXPECT_EQ(decide(0.3, false).spacing, 0);
+  EXPECT_EQ(decide(0.6, false).denoise, 0);
+  EXPECT_EQ(decide(0.6, false).spacing, 1.2);
+  EXPECT_EQ(automatic_spacing(core::NoiseEstimate{}, true).denoise, 0);  // nothing measured
 }
 
 TEST(AutomaticSpacing, DenoisedSlicesKeepTheirPromisesInTheGrownBox) {

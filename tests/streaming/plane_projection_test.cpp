@@ -1,6 +1,7 @@
 // The denoising stage of the slice source (plane_projection.hpp): each sample lands on the plane
 // of its nearest samples as a brute-force search finds them, whatever the order of pushes and
-// pops; the samples leave in sweep order; a noisy plane comes out thinner.
+// pops; the samples leave in sweep order; a noisy plane comes out thinner; a sample between two
+// sides of a thin part stays.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,8 +51,8 @@ Vec3 brute_force(const std::vector<Vec3>& all, const Vec3& p, int k, double radi
 /// Pushes `points` (ids = their indices), popping after every `pop_every` pushes; every sample
 /// given out, in order.
 std::vector<std::pair<Vec3, std::uint32_t>> run(const std::vector<Vec3>& points, int k, double radius,
-                                                std::size_t pop_every) {
-  PlaneProjection projection(k, radius, Axis::x);
+                                                std::size_t pop_every, double max_spread = INFINITY) {
+  PlaneProjection projection(k, radius, max_spread, Axis::x);
   std::vector<std::pair<Vec3, std::uint32_t>> out;
   auto drain = [&] {
     Vec3 p;
@@ -120,11 +121,29 @@ TEST(PlaneProjection, ANoisyPlaneComesOutThinner) {
   }
 }
 
+TEST(PlaneProjection, ASampleWhoseNeighboursLieOnTwoSidesStays) {
+  // Two parallel planes 0.01 apart, both within every neighbourhood: the plane of the nearest
+  // samples lies between them, their spread about it 0.005 when the two sides count alike and at
+  // least 0.002 unless one side has under 5% of them. With 0.002 allowed the samples stay;
+  // with any spread allowed both sides move in toward the middle.
+  std::mt19937_64 random(9);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<Vec3> slab;
+  for (int i = 0; i < 20000; ++i) slab.push_back({unit(random), unit(random), i % 2 ? 0.005 : -0.005});
+  std::sort(slab.begin(), slab.end(), [](const Vec3& a, const Vec3& b) { return a.x < b.x; });
+  std::size_t kept = 0, moved_in = 0;
+  for (const auto& [p, id] : run(slab, 24, 0.04, 500, 0.002)) kept += p == slab[id];
+  for (const auto& [p, id] : run(slab, 24, 0.04, 500)) moved_in += std::abs(p.z) < 0.004;
+  EXPECT_GT(kept, slab.size() * 99 / 100);
+  EXPECT_GT(moved_in, slab.size() * 9 / 10);
+}
+
 TEST(PlaneProjection, BadParametersAreRefused) {
-  EXPECT_THROW(PlaneProjection(2, 0.1, Axis::x), core::InvalidInput);
-  EXPECT_THROW(PlaneProjection(65, 0.1, Axis::x), core::InvalidInput);
-  EXPECT_THROW(PlaneProjection(24, 0, Axis::x), core::InvalidInput);
-  EXPECT_THROW(PlaneProjection(24, NAN, Axis::x), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(2, 0.1, 1, Axis::x), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(65, 0.1, 1, Axis::x), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, 0, 1, Axis::x), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, NAN, 1, Axis::x), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, 0.1, -1, Axis::x), core::InvalidInput);
 }
 
 }  // namespace

@@ -189,8 +189,12 @@ TEST(ConvectCli, PluggingANoiseTunnelRemovesAHandle) {
   // and manifold, with as many components.
   TempDir dir;
   const std::string scan = sampled_scan(dir, "scan.xyz", "triceratops.off", "--points 30000 --noise 0.002 --seed 3");
-  ASSERT_EQ(run_convect(scan + " " + dir.file("a.ply") + " --quiet", dir).exit_code, 0);
-  ASSERT_EQ(run_convect(scan + " " + dir.file("b.ply") + " --quiet --plug-tunnels --stats " + dir.file("s.json"), dir).exit_code, 0);
+  // Denoised (the default at this noise) the scan has no such tunnel: the points stay as sampled.
+  ASSERT_EQ(run_convect(scan + " " + dir.file("a.ply") + " --quiet --denoise 0", dir).exit_code, 0);
+  ASSERT_EQ(
+      run_convect(scan + " " + dir.file("b.ply") + " --quiet --denoise 0 --plug-tunnels --stats " + dir.file("s.json"), dir)
+          .exit_code,
+      0);
   const std::string s = file_text(dir.file("s.json"));
   const std::size_t at = s.find("\"tunnel_plugs\": ");
   ASSERT_NE(at, std::string::npos);
@@ -411,13 +415,13 @@ TEST(ConvectCliStream, ThinsByDefaultWhereTheNoiseIsThick) {
 }
 
 TEST(ConvectCliStream, DenoisingMendsANoisyOpenSheet) {
-  // The shark (a surface with holes) at 0.2% noise, 20,000 points: the noise band, a third of
+  // The shark (a surface with holes) at 0.2% noise, 20,000 points: the noise band, a fifth of
   // the spacing, tears the sheet into tens of pieces; --denoise 24 moves every point onto its
   // neighbours' plane first and the sheet comes out whole, in-core as streamed (the same
   // triangles in the exact regime, whatever the slicing).
   TempDir dir;
   const std::string scan = sampled_scan(dir, "shark.ply", "mech-holes-shark.off", "--points 20000 --noise 0.002 --seed 3");
-  ASSERT_EQ(run_convect(scan + " " + dir.file("plain.ply") + " --quiet", dir).exit_code, 0);
+  ASSERT_EQ(run_convect(scan + " " + dir.file("plain.ply") + " --quiet --denoise 0", dir).exit_code, 0);
   RunResult r = run_convect(scan + " " + dir.file("core.ply") + " --quiet --denoise 24 --stats " + dir.file("s.json"), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const core::MeshQuality plain = core::evaluate_mesh(core::read_mesh(dir.file("plain.ply")));
@@ -437,6 +441,15 @@ TEST(ConvectCliStream, DenoisingMendsANoisyOpenSheet) {
     }
     EXPECT_EQ(triangles_of(dir.file("stream.ply")), triangles_of(dir.file(in_core))) << flags;
   }
+  // The noise, a fifth of the spacing, is in the range the default denoises: it says so and
+  // writes the same triangles as --denoise 24, streamed too.
+  r = run_convect(scan + " " + dir.file("default.ply") + " --stats " + dir.file("d.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("points denoised onto the planes of their 24 nearest"), std::string::npos) << r.err;
+  EXPECT_NE(file_text(dir.file("d.json")).find("\"denoise\": 24,"), std::string::npos);
+  EXPECT_EQ(triangles_of(dir.file("default.ply")), triangles_of(dir.file("core.ply")));
+  ASSERT_EQ(run_convect(scan + " " + dir.file("default_stream.ply") + " --quiet --stream --exact", dir).exit_code, 0);
+  EXPECT_EQ(triangles_of(dir.file("default_stream.ply")), triangles_of(dir.file("core.ply")));
   r = run_convect(scan + " " + dir.file("bad.ply") + " --denoise 2", dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--denoise must be"), std::string::npos) << r.err;
@@ -478,10 +491,13 @@ TEST(ConvectCliStream, SmoothingStreamsAsInCore) {
   }
   // A scan sorted along x, streamed in thin slices: the writer forgets samples behind the
   // engine's floor (it holds fewer than were kept) and still places every vertex as in-core.
+  // (Not denoised, which is the default at this noise: thinned, as --denoise 0 has it.)
   const std::string scan = sampled_scan(dir, "t.ply", "triceratops.off", "--points 40000 --noise 0.003 --seed 3 --sort x");
-  ASSERT_EQ(run_convect(scan + " " + dir.file("tc.ply") + " --quiet --axis x --stats " + dir.file("tc.json"), dir).exit_code, 0);
-  ASSERT_EQ(run_convect(scan + " " + dir.file("ts.ply") + " --quiet --axis x --stream --exact --slice-points 1000 --stats " +
-                            dir.file("ts.json"),
+  ASSERT_EQ(run_convect(scan + " " + dir.file("tc.ply") + " --quiet --denoise 0 --axis x --stats " + dir.file("tc.json"), dir)
+                .exit_code,
+            0);
+  ASSERT_EQ(run_convect(scan + " " + dir.file("ts.ply") +
+                            " --quiet --denoise 0 --axis x --stream --exact --slice-points 1000 --stats " + dir.file("ts.json"),
                         dir)
                 .exit_code,
             0);

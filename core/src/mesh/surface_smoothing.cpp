@@ -63,8 +63,8 @@ Vec3 area_vector(const Vec3& a, const Vec3& b, const Vec3& c) { return cross(sub
 
 }  // namespace
 
-Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest) {
-  if (nearest.size() < 3) return v;
+std::optional<PlaneFit> fit_plane(const std::vector<Vec3>& nearest) {
+  if (nearest.size() < 3) return std::nullopt;
   Vec3 centroid;
   for (const Vec3& p : nearest) centroid = add(centroid, p);
   centroid = scale(centroid, 1.0 / static_cast<double>(nearest.size()));
@@ -79,9 +79,13 @@ Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest) {
   // A normal only where the least spread stands apart: not along a line (the two least about 0),
   // not a ball (the two least about equal), to a relative 1e-9 of the rotations' rounding.
   constexpr double kRelative = 1e-9;
-  if (!(e.value[1] > kRelative * e.value[2]) || !(e.value[1] - e.value[0] > kRelative * e.value[1])) return v;
-  const Vec3& n = e.vector[0];
-  return sub(v, scale(n, dot(sub(v, centroid), n)));
+  if (!(e.value[1] > kRelative * e.value[2]) || !(e.value[1] - e.value[0] > kRelative * e.value[1])) return std::nullopt;
+  return PlaneFit{centroid, e.vector[0], std::sqrt(std::max(e.value[0], 0.0) / static_cast<double>(nearest.size()))};
+}
+
+Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest) {
+  const std::optional<PlaneFit> plane = fit_plane(nearest);
+  return plane ? project(v, *plane) : v;
 }
 
 double smoothing_radius(double spacing) {

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "convect/core/geometry_types.hpp"
@@ -26,9 +27,22 @@ constexpr int kDefaultSmoothingNeighbours = 24;
 /// when a vertex's samples have all arrived and which ones it may forget.
 constexpr double kSmoothingRadiusSpacings = 5;
 
-/// The point of the least-squares plane through `nearest` (their centroid and the direction in
-/// which they spread least) nearest to `v`; `v` itself when there are fewer than three or they
-/// span no single plane (collinear, or spread alike in every direction).
+/// The least-squares plane through some points: their centroid, the direction in which they
+/// spread least, and the root mean square of their distances to the plane.
+struct PlaneFit {
+  Vec3 centroid, normal;
+  double spread = 0;
+};
+/// That plane of `nearest`; none when there are fewer than three or they span no single plane
+/// (collinear, or spread alike in every direction).
+std::optional<PlaneFit> fit_plane(const std::vector<Vec3>& nearest);
+/// The point of `plane` nearest to `v`.
+inline Vec3 project(const Vec3& v, const PlaneFit& plane) {
+  return sub(v, scale(plane.normal, dot(sub(v, plane.centroid), plane.normal)));
+}
+
+/// The point of the least-squares plane through `nearest` nearest to `v` (fit_plane); `v` itself
+/// where there is no such plane.
 Vec3 plane_fit_projection(const Vec3& v, const std::vector<Vec3>& nearest);
 
 /// The planes' radius for samples thinned to `spacing` (kSmoothingRadiusSpacings of it). Throws

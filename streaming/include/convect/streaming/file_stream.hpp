@@ -49,6 +49,8 @@ struct FileStreamStats {
   std::uint64_t points_dropped = 0;  // by --min-spacing
   double min_spacing = 0;            // given or decided (SliceSource::min_spacing)
   std::optional<AutomaticSpacing> spacing_decision;
+  int denoise = 0;                   // the denoising planes' neighbours (SliceSource::denoise_neighbours)
+  double denoise_radius = 0;
   double first_pass_seconds = 0;
   double sort_seconds = 0;
   double stream_seconds = 0;

@@ -37,14 +37,19 @@ struct SliceSourceOptions {
   /// the first points along the axis, read ahead before the first slice.
   bool automatic_spacing = false;
   /// When > 0, each point moves to the least-squares plane of its this many nearest points
-  /// within kDenoiseRadiusSpacings sample spacings (measured on the first points along the axis)
-  /// before it is sent, and the automatic spacing keeps every point (plane_projection.hpp).
-  int denoise_neighbours = 0;
+  /// within kDenoiseRadiusSpacings sample spacings (measured on the first points along the axis),
+  /// unless they spread more than kDenoiseSpreadDeviations noise deviations from it, before it is sent, and the automatic spacing keeps every point (plane_projection.hpp); 0:
+  /// never; absent: as the automatic spacing decides (none without it).
+  std::optional<int> denoise_neighbours;
 };
 
 /// The denoising planes take their neighbours within this many sample spacings: 24 neighbours
 /// lie within about 3 on a surface.
 inline constexpr double kDenoiseRadiusSpacings = 5;
+/// A point stays where its neighbours spread more than this many noise deviations (measured on
+/// the first points) from their plane (plane_projection.hpp): 1.5 keeps the 30k triceratops
+/// scan's horns at 0.2% noise, 1.75 lets one go (README "Denoising").
+inline constexpr double kDenoiseSpreadDeviations = 1.5;
 
 /// One slice: its points, their ids (positions in the file, given only when the file was
 /// sorted or points are dropped: otherwise the stream position is the file position), and the
@@ -80,6 +85,8 @@ class SliceSource {
   std::uint64_t points_dropped() const;
   /// With denoise_neighbours: the radius of the planes' neighbourhoods (0 without).
   double denoise_radius() const;
+  /// The denoising planes' neighbours, given or decided (0: not denoised).
+  int denoise_neighbours() const;
   /// The spacing points are thinned to (0: none dropped), given or decided.
   double min_spacing() const;
   /// With automatic_spacing: the decision and the estimate it rests on.
