@@ -180,17 +180,18 @@ std::string slicing_flags_help() {
                         along the axis: simplification, for noise thicker than the sampling;
                         0 keeps every point; auto (the default, but for --raw): where the
                         noise measured on the first 20000 points along the axis is thicker than
-                        half their spacing, S is twice its deviation, else 0; streamed, memory
-                        follows a band of width S and the output's vertex ids stay the points'
-                        positions
+                        three quarters of their spacing (half with --denoise 0; from a tenth
+                        they are denoised instead), S is twice its deviation, else 0;
+                        streamed, memory follows a band of width S and the output's vertex
+                        ids stay the points' positions
   --denoise K|auto|0    move each point to the least-squares plane of its K nearest points
                         (within 5 sample spacings, measured on the first 20000 points along
-                        the axis) before the triangulation; the points are then not thinned by
+                        the axis), unless they spread more than 1.5 noise deviations from it,
+                        before the triangulation; the points are then not thinned by
                         --min-spacing auto; auto (the default, with --min-spacing auto): K = 24
-                        where the noise measured there is a quarter to three quarters of the
-                        spacing, else none (and the thinning as above, from three quarters);
-                        0: never (the thinning from half); streamed, memory follows a band of
-                        10 spacings
+                        where the noise measured there is a tenth to three quarters of the
+                        spacing, else none; 0: never; streamed, memory follows a band of 10
+                        spacings
 )";
 }
 
