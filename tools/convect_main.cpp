@@ -99,9 +99,9 @@ void report_thinning(const tools::CliOptions& o, const Thinning& t) {
   const core::NoiseEstimate& e = t.decision->estimate;
   if (t.decision->denoise > 0) {
     std::fprintf(stderr,
-                 "the noise is a fair part of the sample spacing (deviation about %.3g, spacing about %.3g): points "
-                 "denoised onto the planes of their %d nearest (--denoise 0 leaves them)\n",
-                 e.deviation, e.spacing, t.decision->denoise);
+                 "points denoised onto the planes of their %d nearest (noise deviation about %.3g, sample spacing about "
+                 "%.3g; --denoise 0 leaves them)\n",
+                 t.decision->denoise, e.deviation, e.spacing);
     return;
   }
   if (t.spacing == 0) return;

@@ -71,6 +71,7 @@ struct SliceSource::State {
   double min_spacing = 0;
   std::optional<AutomaticSpacing> decision;
   std::optional<PlaneProjection> projection;  // denoise_neighbours > 0
+  bool done_reading = false;                  // the file's last point has gone into `projection`
   double denoise_radius = 0;
   int denoise_neighbours = 0;
   std::uint64_t dropped = 0;
@@ -126,7 +127,6 @@ struct SliceSource::State {
     }
     return true;
   }
-  bool done_reading = false;
   /// Reads the first kAutomaticSpacingSamples points along the axis, and the ties of the last,
   /// into `ahead` and measures the noise on them.
   core::NoiseEstimate read_first(Axis axis) {
