@@ -1,6 +1,7 @@
 #include "plane_projection.hpp"
 
 #include <cmath>
+#include <future>
 #include <tuple>
 
 #include "convect/core/error.hpp"
@@ -64,11 +65,20 @@ void PlaneProjection::project(bool all) {
   for (const Sample& s : window_)
     if (along(s.p) >= from) near.push_back({s.p.x, s.p.y, s.p.z});
   const core::KNearest tree(std::move(near));
-  for (std::size_t i = unprojected_; i < end; ++i) {
-    const Sample& s = window_[i];
-    const std::optional<core::PlaneFit> plane = core::fit_plane(core::nearest_within({&tree}, s.p, neighbours_, radius_));
-    out_.push({plane && plane->spread <= max_spread_ ? core::project(s.p, *plane) : s.p, s.id});
-  }
+  // Each sample's plane is its own: the two halves are found on two threads.
+  std::vector<core::Vec3> moved(end - unprojected_);
+  auto project_range = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) {
+      const core::Vec3& p = window_[unprojected_ + i].p;
+      const std::optional<core::PlaneFit> plane = core::fit_plane(core::nearest_within({&tree}, p, neighbours_, radius_));
+      moved[i] = plane && plane->spread <= max_spread_ ? core::project(p, *plane) : p;
+    }
+  };
+  const std::size_t half = moved.size() / 2;
+  std::future<void> other = std::async(std::launch::async, project_range, half, moved.size());
+  project_range(0, half);
+  other.get();
+  for (std::size_t i = 0; i < moved.size(); ++i) out_.push({moved[i], window_[unprojected_ + i].id});
   unprojected_ = end;
   // Those no later sample can have as a neighbour go.
   const double keep_from = along(unprojected_ < window_.size() ? window_[unprojected_].p : window_.back().p) - radius_;
