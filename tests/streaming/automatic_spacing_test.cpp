@@ -118,7 +118,7 @@ TEST(AutomaticSpacing, ThinNoiseKeepsEveryPoint) {
   EXPECT_EQ(source.points_dropped(), 0u);
 }
 
-TEST(AutomaticSpacing, DenoisesBetweenAQuarterAndThreeQuartersOfTheSpacing) {
+TEST(AutomaticSpacing, DenoisesFromATenthToThreeQuartersOfTheSpacing) {
   auto decide = [](double deviation, bool may_denoise) {
     return automatic_spacing(core::NoiseEstimate{deviation, 1.0, 1000}, may_denoise);
   };
