@@ -1,6 +1,6 @@
 #pragma once
 // Denoising ahead of the triangulation (issue 3, "Noise"): each sample moves to the least-squares
-// plane of its k nearest samples within a radius (core::plane_fit_projection), the middle of the
+// plane of its k nearest samples within a radius (core::fit_plane), the middle of the
 // noise band there. Where the noise is a fair part of the sample spacing, convection from both
 // sides of an open sheet meets inside the band and tears the sheet into pieces (the 100k shark
 // scan at 0.2% noise: 3,189 components); on the projected samples the band is a few times thinner.

@@ -29,6 +29,10 @@ std::string format(double v) {
   return s.str();
 }
 
+bool inside(const core::Vec3& p, const Box& b) {
+  return p.x >= b.min.x && p.y >= b.min.y && p.z >= b.min.z && p.x <= b.max.x && p.y <= b.max.y && p.z <= b.max.z;
+}
+
 /// First pass: the bounding box, the point count, and whether the file is sorted.
 Box scan(const SliceSourceOptions& o, std::uint64_t& count, bool& sorted, const core::ProgressCallback& progress) {
   auto reader = core::open_point_reader(o.input, o.input_format);
@@ -106,6 +110,12 @@ struct SliceSource::State {
                              std::string("not sorted along ") + axis_name(options.axis) + ": " + format(c) + " follows " +
                                  format(last) +
                                  " (a file streamed with a given bounding box must be sorted; without one it is sorted out of core)");
+    // The engine checks the box it is given, which denoising grows: a point outside the box the
+    // user gave is caught here.
+    if (projection && options.bounds && !inside(p, *options.bounds))
+      throw core::InputError(options.input, "point " + std::to_string(read),
+                             "(" + format(p.x) + ", " + format(p.y) + ", " + format(p.z) +
+                                 ") lies outside the given bounding box");
     last = c;
     position = sorter ? positions[at] : static_cast<std::uint32_t>(read);
     ++at;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <random>
 
+#include "convect/core/error.hpp"
 #include "convect/streaming/automatic_spacing.hpp"
 #include "convect/streaming/slice_source.hpp"
 #include "core/io/io_test_support.hpp"
@@ -182,6 +183,28 @@ TEST(AutomaticSpacing, DenoisedSlicesKeepTheirPromisesInTheGrownBox) {
     runs.push_back(std::move(sent));
   }
   EXPECT_EQ(runs[0], runs[1]);
+}
+
+TEST(AutomaticSpacing, ADenoisedPointOutsideTheGivenBoxIsAnError) {
+  // The engine checks the grown box; a point outside the box given is caught before the
+  // projection could move it in, and named.
+  core::test::TempDir dir;
+  std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7, 0.004);
+  SliceSourceOptions o;
+  o.axis = Axis::x;
+  o.bounds = bounding_box(scan);
+  scan[20000].y = o.bounds->max.y + 1e-6;
+  o.input = write_xyz(dir, "sorted.xyz", scan);
+  o.denoise_neighbours = 24;
+  SliceSource source(o, {});
+  ASSERT_GT(source.denoise_radius(), 1e-3);
+  try {
+    read_all(source);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("point 20000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the given bounding box"), std::string::npos) << e.what();
+  }
 }
 
 TEST(AutomaticSpacing, ASpacingBothGivenAndAutomaticIsRefused) {
