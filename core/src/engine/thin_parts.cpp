@@ -269,28 +269,10 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
   const TriangleEdges edges(sheets);
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
-  // The roots: first the facets along triangles written before, each traversing such an edge
-  // the other way, then the others with their ids increasing.
-  std::vector<std::uint32_t> roots;
-  if (traversed)
-    for (std::uint32_t i = 0; i < sheets.size(); ++i) {
-      IdTriangle t = sorted_ids(sheets[i]);
-      for (int k = 0; k < 3; ++k) {
-        const int way = traversed(t[k], t[(k + 1) % 3]);
-        if (way == 0) continue;
-        if (way > 0) std::swap(t[1], t[2]);  // sorted t goes t[k] -> t[k+1]; written too: turn it
-        sheets[i] = t;
-        roots.push_back(i);
-        break;
-      }
-    }
-  const std::size_t anchored = roots.size();
-  for (std::uint32_t i = 0; i < sheets.size(); ++i) roots.push_back(i);
-  for (std::size_t r = 0; r < roots.size(); ++r) {
-    const std::uint32_t root = roots[r];
+  for (std::uint32_t root = 0; root < sheets.size(); ++root) {
     if (done[root]) continue;
     done[root] = true;
-    if (r >= anchored) sheets[root] = sorted_ids(sheets[root]);
+    sheets[root] = sorted_ids(sheets[root]);
     queue.assign(1, root);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const IdTriangle t = sheets[queue[q]];
@@ -311,18 +293,32 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
         queue.push_back(n);
       }
     }
-    if (r < anchored) continue;
-    // Facing the positive side of the axis the sheet's normal leans on most.
-    Vec3 normal{0, 0, 0};
-    for (std::uint32_t i : queue) {
-      const Vec3 a = position(sheets[i][0]);
-      normal = add(normal, cross(sub(position(sheets[i][1]), a), sub(position(sheets[i][2]), a)));
+    // Along triangles written before: the orientation most of the shared edges agree with (each
+    // such edge traversed the other way; on a noisy sheet a few written edges are ambiguous,
+    // two written triangles on one edge). Elsewhere: facing the positive side of the axis the
+    // sheet's normal leans on most.
+    long agree = 0, against = 0;
+    if (traversed)
+      for (std::uint32_t i : queue)
+        for (int k = 0; k < 3; ++k) {
+          const int way = traversed(sheets[i][k], sheets[i][(k + 1) % 3]);
+          agree += way < 0;
+          against += way > 0;
+        }
+    bool flip = against > agree;
+    if (agree == 0 && against == 0) {
+      Vec3 normal{0, 0, 0};
+      for (std::uint32_t i : queue) {
+        const Vec3 a = position(sheets[i][0]);
+        normal = add(normal, cross(sub(position(sheets[i][1]), a), sub(position(sheets[i][2]), a)));
+      }
+      const double lean = std::abs(normal.x) >= std::max(std::abs(normal.y), std::abs(normal.z)) ? normal.x
+                          : std::abs(normal.y) >= std::abs(normal.z)                             ? normal.y
+                                                                                                 : normal.z;
+      flip = lean < 0;
     }
-    const double lean = std::abs(normal.x) >= std::max(std::abs(normal.y), std::abs(normal.z)) ? normal.x
-                        : std::abs(normal.y) >= std::abs(normal.z)                             ? normal.y
-                                                                                               : normal.z;
-    if (lean >= 0) continue;
-    for (std::uint32_t i : queue) std::swap(sheets[i][1], sheets[i][2]);
+    if (flip)
+      for (std::uint32_t i : queue) std::swap(sheets[i][1], sheets[i][2]);
   }
 }
 
