@@ -6,10 +6,7 @@
 namespace convect::streaming {
 namespace {
 
-bool inside(const core::Point& p, const Box& b) {
-  return p.x() >= b.min.x && p.y() >= b.min.y && p.z() >= b.min.z && p.x() <= b.max.x && p.y() <= b.max.y &&
-         p.z() <= b.max.z;
-}
+bool inside(const core::Point& p, const Box& b) { return streaming::inside(core::Vec3{p.x(), p.y(), p.z()}, b); }
 
 /// The circumcenter of finite cell t, nullopt when t is flat.
 std::optional<core::Point> circumcenter(core::Cell_handle t) {

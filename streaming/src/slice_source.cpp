@@ -29,10 +29,6 @@ std::string format(double v) {
   return s.str();
 }
 
-bool inside(const core::Vec3& p, const Box& b) {
-  return p.x >= b.min.x && p.y >= b.min.y && p.z >= b.min.z && p.x <= b.max.x && p.y <= b.max.y && p.z <= b.max.z;
-}
-
 /// First pass: the bounding box, the point count, and whether the file is sorted.
 Box scan(const SliceSourceOptions& o, std::uint64_t& count, bool& sorted, const core::ProgressCallback& progress) {
   auto reader = core::open_point_reader(o.input, o.input_format);

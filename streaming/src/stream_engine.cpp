@@ -237,7 +237,7 @@ void StreamEngine::State::validate(const std::vector<core::Vec3>& points, double
     const std::uint64_t id = ids ? (*ids)[i] : stats.points + i;
     const std::string where = slice + ": point " + std::to_string(i) + " (id " + std::to_string(id) + ") ";
     if (!finite(p)) throw SliceError(where + "has a non-finite coordinate");
-    if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y || p.z > b.max.z)
+    if (!inside(p, b))
       throw SliceError(where + describe(p) + " lies outside the bounding box " + describe(b.min) + " - " +
                        describe(b.max));
     if (coordinate(p, options.axis) < bound)

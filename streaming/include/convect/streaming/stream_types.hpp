@@ -24,6 +24,11 @@ struct Box {
   core::Vec3 min, max;
 };
 
+/// Whether `p` lies in `b` (its faces included).
+inline bool inside(const core::Vec3& p, const Box& b) {
+  return p.x >= b.min.x && p.y >= b.min.y && p.z >= b.min.z && p.x <= b.max.x && p.y <= b.max.y && p.z <= b.max.z;
+}
+
 /// The default horizon of the bounded regime, in slices (chosen by measurement: README "Bounded
 /// regime").
 constexpr unsigned kDefaultMaxLag = 2;
