@@ -25,6 +25,7 @@ set(CONVECT_CORE_MESH_SOURCES
   src/mesh/tunnel_plugs.cpp
   src/mesh/bubble_sides.cpp
   src/mesh/hole_filling.cpp
+  src/mesh/key_sort.cpp
   src/mesh/sheet_decision.cpp
   src/mesh/surface_normals.cpp
   src/mesh/surface_smoothing.cpp

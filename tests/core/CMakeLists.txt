@@ -34,7 +34,7 @@ gtest_discover_tests(core_engine_tests DISCOVERY_MODE PRE_TEST)
 # Mesh figures.
 add_executable(core_mesh_tests mesh/mesh_topology_test.cpp mesh/mesh_quality_test.cpp mesh/manifold_split_test.cpp
   mesh/surface_normals_test.cpp mesh/tunnel_plugs_test.cpp mesh/bubble_sides_test.cpp
-  mesh/hole_filling_test.cpp mesh/surface_smoothing_test.cpp)
+  mesh/hole_filling_test.cpp mesh/surface_smoothing_test.cpp mesh/key_sort_test.cpp)
 target_link_libraries(core_mesh_tests PRIVATE convect_core GTest::gtest_main)
 target_include_directories(core_mesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 gtest_discover_tests(core_mesh_tests DISCOVERY_MODE PRE_TEST)

@@ -64,7 +64,7 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
   } else {
     std::vector<bool> kept(thin.size(), false);
     const bool plugging = options.plug_tunnels && options.thin_parts != ThinParts::convect;
-    SurfaceOnEdges on_thin_edges{EdgeIndex(0), {}};
+    SurfaceOnEdges on_thin_edges;
     if (options.thin_parts != ThinParts::drop || plugging) {
       // The edges of the bubbles too: a side that fills a hole may bound a hole in turn.
       std::vector<IdTriangle> facets(thin);

@@ -4,6 +4,7 @@
 #include <queue>
 
 #include "convect/core/delaunay.hpp"
+#include "convect/core/key_sort.hpp"
 #include "convect/core/union_find.hpp"
 
 namespace convect::core {
@@ -21,96 +22,130 @@ bool opens_across(const std::array<Vec3, 3>& t, int k) {
 }
 
 EdgeIndex::EdgeIndex(std::size_t expected) {
-  std::size_t capacity = 16;
+  capacity_ = 16;
   shift_ = 60;
-  while (capacity < 2 * expected) capacity *= 2, --shift_;
-  slot_keys_.assign(capacity, 0);
-  slot_numbers_.assign(capacity, kNone);
+  while (capacity_ < 2 * expected) capacity_ *= 2, --shift_;
+  slots_.reset(static_cast<Slot*>(std::calloc(capacity_, sizeof(Slot))));
+  if (!slots_) throw std::bad_alloc();
   keys_.reserve(expected);
 }
 
 std::uint32_t EdgeIndex::insert(std::uint64_t key) {
-  if (2 * (keys_.size() + 1) > slot_keys_.size()) {  // grow: rehash at twice the room
+  if (2 * (keys_.size() + 1) > capacity_) {  // grow: rehash at twice the room
     EdgeIndex bigger(2 * keys_.size() + 2);
     for (std::uint64_t k : keys_) bigger.insert(k);
     *this = std::move(bigger);
   }
-  const std::size_t mask = slot_keys_.size() - 1;
+  const std::size_t mask = capacity_ - 1;
   for (std::size_t s = slot(key);; s = (s + 1) & mask) {
-    if (slot_keys_[s] == key) return slot_numbers_[s];
-    if (slot_keys_[s] == 0) {
-      slot_keys_[s] = key;
-      slot_numbers_[s] = static_cast<std::uint32_t>(keys_.size());
+    Slot& at = slots_[s];
+    if (at.key == key) return at.number;
+    if (at.key == 0) {
+      at.key = key;
+      at.number = static_cast<std::uint32_t>(keys_.size());
       keys_.push_back(key);
-      return slot_numbers_[s];
+      return at.number;
     }
   }
 }
 
 std::uint32_t EdgeIndex::find(std::uint64_t key) const {
-  const std::size_t mask = slot_keys_.size() - 1;
+  const std::size_t mask = capacity_ - 1;
   for (std::size_t s = slot(key);; s = (s + 1) & mask) {
-    if (slot_keys_[s] == key) return slot_numbers_[s];
-    if (slot_keys_[s] == 0) return kNone;
+    const Slot& at = slots_[s];
+    if (at.key == key) return at.number;
+    if (at.key == 0) return kNone;
   }
 }
+
+namespace {
+
+/// The place of `key` in the increasing `keys`, or EdgeIndex::kNone.
+std::uint32_t place(const std::vector<std::uint64_t>& keys, std::uint64_t key) {
+  const auto at = std::lower_bound(keys.begin(), keys.end(), key);
+  return at != keys.end() && *at == key ? static_cast<std::uint32_t>(at - keys.begin()) : EdgeIndex::kNone;
+}
+
+}  // namespace
+
+std::uint32_t SurfaceOnEdges::find(std::uint64_t key) const { return place(keys, key); }
 
 SurfaceOnEdges surface_on_edges(const std::vector<IdTriangle>& facets, const std::vector<IdTriangle>& surface) {
   // A surface triangle's edge is looked up only when both its ends are facet vertices: marked in
   // a bit set, they spare the lookups of nearly every edge of a clean scan.
-  SurfaceOnEdges out{EdgeIndex(3 * facets.size()), {}};
+  SurfaceOnEdges out;
+  out.keys.reserve(3 * facets.size());
   std::vector<bool> marked;
   for (const IdTriangle& t : facets)
     for (int k = 0; k < 3; ++k) {
-      out.edges.insert(edge_key(t[k], t[(k + 1) % 3]));
+      out.keys.push_back(edge_key(t[k], t[(k + 1) % 3]));
       if (t[k] >= marked.size()) marked.resize(std::size_t(t[k]) + 1, false);
       marked[t[k]] = true;
     }
-  out.counts.assign(out.edges.size(), 0);
+  sort_keys(out.keys);
+  out.keys.erase(std::unique(out.keys.begin(), out.keys.end()), out.keys.end());
+  out.keys.shrink_to_fit();
+  out.counts.assign(out.keys.size(), 0);
   auto is_marked = [&](std::uint32_t v) { return v < marked.size() && marked[v]; };
   for (const IdTriangle& t : surface)
     for (int k = 0; k < 3; ++k) {
       if (!is_marked(t[k]) || !is_marked(t[(k + 1) % 3])) continue;
-      const std::uint32_t e = out.edges.find(edge_key(t[k], t[(k + 1) % 3]));
+      const std::uint32_t e = out.find(edge_key(t[k], t[(k + 1) % 3]));
       if (e != EdgeIndex::kNone) ++out.counts[e];
     }
   return out;
 }
 
-TriangleEdges::TriangleEdges(const std::vector<IdTriangle>& triangles)
-    : index(3 * triangles.size() / 2 + 16), edge_of(3 * triangles.size()) {  // about 1.5 edges per triangle
-  for (std::uint32_t i = 0; i < triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) edge_of[3 * i + k] = index.insert(edge_key(triangles[i][k], triangles[i][(k + 1) % 3]));
-  start.assign(index.size() + 1, 0);
-  for (std::uint32_t e : edge_of) ++start[e + 1];
-  for (std::size_t e = 0; e < index.size(); ++e) start[e + 1] += start[e];
-  on.resize(start.back());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t u = 0; u < edge_of.size(); ++u) on[fill[edge_of[u]]++] = u / 3;
+TriangleEdges::TriangleEdges(const std::vector<IdTriangle>& triangles) : edge_of(3 * triangles.size()) {
+  // The triangles' sides sorted by key: each run of one key is an edge, and lists its triangles
+  // in increasing order (the sort is stable).
+  std::vector<std::uint64_t> sides;
+  sides.reserve(3 * triangles.size());
+  for (const IdTriangle& t : triangles)
+    for (int k = 0; k < 3; ++k) sides.push_back(edge_key(t[k], t[(k + 1) % 3]));
+  const std::vector<std::uint32_t> order = sort_keys(sides);
+  on.resize(sides.size());
+  for (std::size_t p = 0; p < sides.size(); ++p) {
+    if (p == 0 || sides[p] != sides[p - 1]) {
+      keys.push_back(sides[p]);
+      start.push_back(static_cast<std::uint32_t>(p));
+    }
+    edge_of[order[p]] = static_cast<std::uint32_t>(keys.size() - 1);
+    on[p] = order[p] / 3;
+  }
+  start.push_back(static_cast<std::uint32_t>(sides.size()));
+}
+
+std::uint32_t TriangleEdges::find(std::uint64_t key) const { return place(keys, key); }
+
+PerEdge count_on_edges(const TriangleEdges& edges, const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& on) {
+  PerEdge counts(edges.size());
+  for (std::uint32_t e = 0; e < edges.size(); ++e) {
+    const auto [a, b] = edges.ends(e);
+    counts[e] = on(a, b);
+  }
+  return counts;
 }
 
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
                                         const std::function<Vec3(std::uint32_t)>& position) {
   const SurfaceOnEdges on_thin_edges = surface_on_edges(thin, surface);
+  const TriangleEdges edges(thin);
   return surviving_thin_facets(
-      thin, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); }, position);
+      thin, edges, count_on_edges(edges, [&](std::uint32_t a, std::uint32_t b) { return on_thin_edges.at(a, b); }),
+      position);
 }
 
-std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
-                                        const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
-                                        const std::function<Vec3(std::uint32_t)>& position) {
-  // The edges of the thin facets, numbered; for each, how many facets are left on it, and which
-  // thin ones (a list per edge, in one array).
-  const TriangleEdges edges(thin);
+std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const TriangleEdges& edges,
+                                        const PerEdge& surface_on, const std::function<Vec3(std::uint32_t)>& position) {
+  // For each edge of the thin facets, how many facets are left on it, and which thin ones (a list
+  // per edge, in one array).
   const std::vector<std::uint32_t>& edge_of = edges.edge_of;
   const std::vector<std::uint32_t>& start = edges.start;
   const std::vector<std::uint32_t>& on = edges.on;
   const std::size_t n = edges.size();
   std::vector<std::uint32_t> left(n, 0);
-  for (std::uint32_t e = 0; e < n; ++e) {
-    const std::uint64_t key = edges.index.key(e);
-    left[e] = edges.count(e) + surface_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
-  }
+  for (std::uint32_t e = 0; e < n; ++e) left[e] = edges.count(e) + surface_on[e];
   std::vector<bool> kept(thin.size(), true);
   auto corners = [&](std::uint32_t i) {
     return std::array<Vec3, 3>{position(thin[i][0]), position(thin[i][1]), position(thin[i][2])};
@@ -137,10 +172,9 @@ std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
   return kept;
 }
 
-void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles,
-                       const EdgeTest& attached) {
+void keep_large_sheets(const std::vector<IdTriangle>& thin, const TriangleEdges& edges, std::vector<bool>& kept,
+                       std::size_t min_triangles, const EdgeTest& attached) {
   if (min_triangles <= 1) return;
-  const TriangleEdges edges(thin);
   UnionFind sheets(thin.size());
   std::vector<std::uint32_t> first_on(edges.size(), EdgeIndex::kNone);  // by edge: its first kept facet
   for (std::uint32_t i = 0; i < thin.size(); ++i)
@@ -160,22 +194,16 @@ void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& k
   for (std::uint32_t i = 0; i < thin.size(); ++i) kept[i] = kept[i] && size[sheets.root(i)] >= min_triangles;
 }
 
-std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
-                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
-                            std::size_t min_triangles, const EdgeTest& attached) {
+std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, const TriangleEdges& edges, std::vector<bool>& kept,
+                            const PerEdge& others, std::size_t min_triangles, const EdgeTest& attached) {
   if (min_triangles <= 1) return 0;
-  const TriangleEdges edges(thin);
   const std::vector<std::uint32_t>& edge_of = edges.edge_of;
-  // By edge: the kept facets on it, the first of them, and the other triangles of the result.
-  std::vector<std::uint32_t> uses(edges.size(), 0), first(edges.size(), EdgeIndex::kNone), others(edges.size(), 0);
+  // By edge: the kept facets on it and the first of them (`others`: the other triangles of the result).
+  std::vector<std::uint32_t> uses(edges.size(), 0), first(edges.size(), EdgeIndex::kNone);
   for (std::uint32_t i = 0; i < thin.size(); ++i)
     for (int k = 0; k < 3 && kept[i]; ++k) {
       const std::uint32_t e = edge_of[3 * i + k];
-      if (uses[e]++ == 0) {
-        first[e] = i;
-        const std::uint64_t key = edges.index.key(e);
-        others[e] = others_on(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
-      }
+      if (uses[e]++ == 0) first[e] = i;
     }
   UnionFind pieces(thin.size());
   for (std::uint32_t i = 0; i < thin.size(); ++i)
@@ -280,7 +308,7 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
         // The edge of t's k-th side: t was rotated, so find the side by its key.
         const std::uint64_t key = edge_key(t[k], t[(k + 1) % 3]);
         std::uint32_t e = edges.edge_of[3 * queue[q]];
-        for (int m = 1; m < 3 && edges.index.key(e) != key; ++m) e = edges.edge_of[3 * queue[q] + m];
+        for (int m = 1; m < 3 && edges.key(e) != key; ++m) e = edges.edge_of[3 * queue[q] + m];
         if (edges.count(e) != 2) continue;
         const std::uint32_t n = edges.on[edges.start[e]] == queue[q] ? edges.on[edges.start[e] + 1] : edges.on[edges.start[e]];
         if (done[n]) continue;
@@ -338,13 +366,20 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
       const std::uint32_t first = edges.on[edges.start[edges.edge_of[3 * i + k]]];
       if (first != i) pieces.join(i, first);
     }
-  // A vertex of a piece, numbered (the key of the pair, offset so that it is never 0).
-  EdgeIndex piece_vertices(all.size() / 2 + 16);  // about half a vertex per triangle (it grows if not)
+  // A vertex of a piece, numbered: the pairs (piece, vertex) of the corners, sorted.
   std::vector<std::uint32_t> vertex_of(3 * all.size());
-  for (std::uint32_t i = 0; i < all.size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      vertex_of[3 * i + k] = piece_vertices.insert((std::uint64_t(pieces.root(i)) + 1) << 32 | all[i][k]);
-  std::vector<std::uint32_t> kept_on(edges.size(), 0), kept_at(piece_vertices.size(), 0);  // kept and `also`
+  std::uint32_t piece_vertices = 0;
+  {
+    std::vector<std::uint64_t> corners(3 * all.size());
+    for (std::uint32_t i = 0; i < all.size(); ++i)
+      for (int k = 0; k < 3; ++k) corners[3 * i + k] = std::uint64_t(pieces.root(i)) << 32 | all[i][k];
+    const std::vector<std::uint32_t> order = sort_keys(corners);
+    for (std::size_t p = 0; p < corners.size(); ++p) {
+      piece_vertices += p == 0 || corners[p] != corners[p - 1];
+      vertex_of[order[p]] = piece_vertices - 1;
+    }
+  }
+  std::vector<std::uint32_t> kept_on(edges.size(), 0), kept_at(piece_vertices, 0);  // kept and `also`
   auto count = [&](std::uint32_t i) {
     for (int k = 0; k < 3; ++k) ++kept_on[edges.edge_of[3 * i + k]], ++kept_at[vertex_of[3 * i + k]];
   };

@@ -1,6 +1,7 @@
 #include "convect/core/hole_filling.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -84,9 +85,12 @@ std::vector<bool> orientation(const std::vector<IdTriangle>& sheets, const Trian
     queue.assign(1, start);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const std::uint32_t t = queue[q];
-      const IdTriangle s = sorted_ids(sheets[t]);
-      for (const auto& [a, b] : {std::pair{s[0], s[1]}, std::pair{s[0], s[2]}, std::pair{s[1], s[2]}}) {
-        const OnEdge e = on_edge_of(edges, edges.index.find(edge_key(a, b)));
+      // Its edges by number are its edges by key: (s0, s1), (s0, s2), (s1, s2) of its sorted ids.
+      std::array<std::uint32_t, 3> by_key{edges.edge_of[3 * t], edges.edge_of[3 * t + 1], edges.edge_of[3 * t + 2]};
+      std::sort(by_key.begin(), by_key.end());
+      for (std::uint32_t n : by_key) {
+        const auto [a, b] = edges.ends(n);
+        const OnEdge e = on_edge_of(edges, n);
         const std::uint32_t u = e.first == t ? e.second : e.first;
         if (e.count != 2 || seen[u]) continue;
         // u is read reversed when it goes through the edge as t is read.
@@ -117,12 +121,12 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
       const std::uint32_t first = edges.on[edges.start[edges.edge_of[3 * i + k]]];
       if (first != i) components.join(i, first);
     }
-  auto on_edge = [&](std::uint32_t a, std::uint32_t b) { return on_edge_of(edges, edges.index.find(edge_key(a, b))); };
+  auto on_edge = [&](std::uint32_t a, std::uint32_t b) { return on_edge_of(edges, edges.find(edge_key(a, b))); };
   auto root = [&](std::uint32_t i) { return components.root(i); };
   using Corner = std::pair<std::uint32_t, std::uint32_t>;  // component, vertex
   std::map<Corner, std::vector<std::uint32_t>> free_at;    // the other ends of its free edges
   for (std::uint32_t n = 0; n < edges.size(); ++n) {
-    const std::uint64_t key = edges.index.key(n);
+    const std::uint64_t key = edges.key(n);
     const OnEdge e = on_edge_of(edges, n);
     const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
     if (e.count != 1 || others_on(a, b) != 0) continue;
@@ -233,7 +237,7 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   for (const Piece& p : pieces) {
     if (!p.hole || p.edges > max_edges || p.edges >= longest.at(p.component)) continue;
     auto is_edge = [&](std::uint32_t a, std::uint32_t b) {
-      const std::uint32_t e = edges.index.find(edge_key(a, b));
+      const std::uint32_t e = edges.find(edge_key(a, b));
       return (e != EdgeIndex::kNone && root(edges.on[edges.start[e]]) == p.component) || filled_edges.count(edge_key(a, b)) != 0;
     };
     const std::vector<IdTriangle> fill = triangulate(p.cycle, is_edge, position);

@@ -16,17 +16,20 @@ SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vect
   const auto surface_on = [&](std::uint32_t a, std::uint32_t b) {
     return on_surface(a, b) + (boundary.attached && boundary.attached(a, b) ? 1u : 0u);
   };
-  // A bubble's facets hold the edges they share with thin facets (bubble_sides.hpp).
-  const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = edge_uses(bubbles);
-  d.kept = surviving_thin_facets(
-      thin,
-      [&](std::uint32_t a, std::uint32_t b) {
-        const auto on = on_bubbles.find(edge_key(a, b));
-        return surface_on(a, b) + (on == on_bubbles.end() ? 0 : on->second);
-      },
-      position);
-  keep_large_sheets(thin, d.kept, min_sheet, boundary.attached);
-  d.fins = drop_sheet_fins(thin, d.kept, surface_on, min_sheet, boundary.attached);
+  {  // the thin facets' edges, numbered once for the steps on them (freed before the next steps')
+    const TriangleEdges edges(thin);
+    const PerEdge others = count_on_edges(edges, surface_on);
+    // A bubble's facets hold the edges they share with thin facets (bubble_sides.hpp).
+    const std::unordered_map<std::uint64_t, std::uint32_t> on_bubbles = edge_uses(bubbles);
+    PerEdge holding(others);
+    for (std::uint32_t e = 0; e < edges.size(); ++e) {
+      const auto on = on_bubbles.find(edges.key(e));
+      if (on != on_bubbles.end()) holding[e] += on->second;
+    }
+    d.kept = surviving_thin_facets(thin, edges, holding, position);
+    keep_large_sheets(thin, edges, d.kept, min_sheet, boundary.attached);
+    d.fins = drop_sheet_fins(thin, edges, d.kept, others, min_sheet, boundary.attached);
+  }
   for (std::size_t i = 0; i < thin.size(); ++i)
     if (d.kept[i]) d.sheets.push_back(thin[i]);
   const std::size_t kept_facets = d.sheets.size();

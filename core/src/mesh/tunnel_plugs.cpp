@@ -104,7 +104,7 @@ std::vector<std::uint32_t> tunnel_plugs(const std::vector<IdTriangle>& thin, con
   }
   auto others_on = [&](std::uint64_t e) {
     auto s = on_sheets.find(e);
-    return on_thin_edges.counts.at(on_thin_edges.edges.find(e)) + (s == on_sheets.end() ? 0 : s->second);
+    return on_thin_edges.counts.at(on_thin_edges.find(e)) + (s == on_sheets.end() ? 0 : s->second);
   };
   std::vector<std::uint32_t> candidates;
   for (std::uint32_t i = 0; i < thin.size(); ++i) {

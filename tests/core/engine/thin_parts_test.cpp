@@ -241,14 +241,14 @@ TEST(ThinParts, SmallSheetsAreTheOnesDropped) {
       thin.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
   std::vector<bool> kept(thin.size(), true);
-  core::keep_large_sheets(thin, kept, 100);
+  core::keep_large_sheets(thin, core::TriangleEdges(thin), kept, 100);
   EXPECT_FALSE(kept[0]);
   EXPECT_FALSE(kept[1]);
   EXPECT_EQ(std::count(kept.begin(), kept.end(), true), 200);
   // With 101 of the grid's facets not surviving, the rest is a sheet of 99: dropped.
   std::vector<bool> fewer(thin.size(), true);
   for (std::size_t i = 2; i < 2 + 101; ++i) fewer[i] = false;
-  core::keep_large_sheets(thin, fewer, 100);
+  core::keep_large_sheets(thin, core::TriangleEdges(thin), fewer, 100);
   EXPECT_EQ(std::count(fewer.begin(), fewer.end(), true), 0);
 }
 
@@ -274,7 +274,8 @@ std::size_t fins_dropped(const std::vector<core::IdTriangle>& extra,
   std::vector<core::IdTriangle> thin = grid_sheet();
   thin.insert(thin.end(), extra.begin(), extra.end());
   std::vector<bool> kept(thin.size(), true);
-  const std::size_t dropped = core::drop_sheet_fins(thin, kept, others, min_triangles);
+  const core::TriangleEdges edges(thin);
+  const std::size_t dropped = core::drop_sheet_fins(thin, edges, kept, core::count_on_edges(edges, others), min_triangles);
   EXPECT_EQ(std::count(kept.begin(), kept.begin() + 200, false), 0);
   EXPECT_EQ(std::count(kept.begin() + 200, kept.end(), false), static_cast<std::ptrdiff_t>(dropped));
   return dropped;
@@ -299,7 +300,8 @@ TEST(ThinParts, OfPiecesStandingForOneAnotherTheFirstGoes) {
   // goes, the other continues the rim. A piece of 100 facets is a sheet.
   std::vector<core::IdTriangle> thin = {{0, 1, 4}, {1, 0, 2}, {0, 1, 3}};
   std::vector<bool> kept(3, true);
-  EXPECT_EQ(core::drop_sheet_fins(thin, kept, no_others, 100), 1u);
+  const core::TriangleEdges edges(thin);
+  EXPECT_EQ(core::drop_sheet_fins(thin, edges, kept, core::count_on_edges(edges, no_others), 100), 1u);
   EXPECT_EQ(kept, (std::vector<bool>{true, false, true}));
   EXPECT_EQ(fins_dropped({{grid(0, 0), grid(1, 0), 500}, {grid(1, 0), grid(0, 0), 501}}), 1u);
   // A wing of `rows` by 10 squares off the grid's column 5, along its ten inner edges there.

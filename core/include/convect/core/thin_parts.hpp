@@ -16,7 +16,10 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "convect/core/geometry_types.hpp"
@@ -48,6 +51,8 @@ inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 
 /// Undirected edges (edge_key) numbered 0, 1, ... as they are inserted, in a flat open-addressing
 /// table: the thin parts handle millions of edges on noisy scans, where a node per edge costs.
+/// A slot holds a key with its number, one cache line for a lookup; the table's pages come zeroed
+/// from the system (calloc), not written first.
 class EdgeIndex {
  public:
   static constexpr std::uint32_t kNone = ~std::uint32_t{0};
@@ -62,41 +67,65 @@ class EdgeIndex {
   std::uint64_t key(std::uint32_t n) const { return keys_[n]; }
 
  private:
+  struct Slot {
+    std::uint64_t key;  // 0: empty (an edge key is never 0: its ends differ)
+    std::uint32_t number;
+  };
+  struct Free {
+    void operator()(Slot* s) const { std::free(s); }
+  };
   std::size_t slot(std::uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> shift_; }
   int shift_;
-  std::vector<std::uint64_t> slot_keys_;  // 0: empty (an edge key is never 0: its ends differ)
-  std::vector<std::uint32_t> slot_numbers_;
+  std::size_t capacity_;
+  std::unique_ptr<Slot[], Free> slots_;
   std::vector<std::uint64_t> keys_;  // by number
 };
 
-/// The edges of some triangles, numbered, and the triangles on each (in increasing order).
+/// The edges of some triangles, numbered in increasing order of their keys (edge_key; so that the
+/// numbers depend on the triangles, not their order), and the triangles on each (in increasing
+/// order).
 struct TriangleEdges {
+  static constexpr std::uint32_t kNone = EdgeIndex::kNone;
   explicit TriangleEdges(const std::vector<IdTriangle>& triangles);
-  EdgeIndex index;
+  std::vector<std::uint64_t> keys;     // edge e's key, increasing
   std::vector<std::uint32_t> edge_of;  // triangle i's edge (t[k], t[k + 1]): edge_of[3i + k]
   std::vector<std::uint32_t> start;    // the triangles on edge e: on[start[e]] .. on[start[e + 1] - 1]
   std::vector<std::uint32_t> on;
-  std::size_t size() const { return index.size(); }
+  std::size_t size() const { return keys.size(); }
+  std::uint64_t key(std::uint32_t e) const { return keys[e]; }
   std::uint32_t count(std::uint32_t e) const { return start[e + 1] - start[e]; }
+  /// The number of the edge of that key, or kNone.
+  std::uint32_t find(std::uint64_t key) const;
+  /// The two ends of edge number e, the smaller first.
+  std::pair<std::uint32_t, std::uint32_t> ends(std::uint32_t e) const {
+    return {static_cast<std::uint32_t>(keys[e] >> 32), static_cast<std::uint32_t>(keys[e])};
+  }
 };
+
+/// A count per edge of `edges`, by edge number: on(a, b) for each edge (a, b). The sheet steps
+/// read such counts by number, not through a lookup per use.
+using PerEdge = std::vector<std::uint32_t>;
+PerEdge count_on_edges(const TriangleEdges& edges, const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& on);
 
 /// How many triangles of a surface have each edge of some facets (surface_on_edges).
 struct SurfaceOnEdges {
-  EdgeIndex edges;
-  std::vector<std::uint32_t> counts;  // by edge number
+  std::vector<std::uint64_t> keys;    // the facets' edges (edge_key), increasing
+  std::vector<std::uint32_t> counts;  // by place in `keys`
+  /// The place of edge `key` in `keys`, or EdgeIndex::kNone.
+  std::uint32_t find(std::uint64_t key) const;
   /// The count of edge (a, b), which must be an edge of the facets.
-  std::uint32_t at(std::uint32_t a, std::uint32_t b) const { return counts.at(edges.find(edge_key(a, b))); }
+  std::uint32_t at(std::uint32_t a, std::uint32_t b) const { return counts.at(find(edge_key(a, b))); }
 };
 
 /// For each edge of `facets`, how many triangles of `surface` have it (a few facets against a
 /// whole surface: only the edges whose two ends are facet vertices are looked up).
 SurfaceOnEdges surface_on_edges(const std::vector<IdTriangle>& facets, const std::vector<IdTriangle>& surface);
 
-/// Which of the thin facets survive the convection on thin parts, surface_on(a, b) giving how
-/// many other facets of the result have edge (a, b) (never opened, they hold the edges they
-/// share); position(id) gives a vertex's coordinates.
-std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin,
-                                        const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& surface_on,
+/// Which of the thin facets survive the convection on thin parts, `edges` being theirs and
+/// `surface_on` giving how many other facets of the result have each (never opened, they hold the
+/// edges they share); position(id) gives a vertex's coordinates.
+std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const TriangleEdges& edges,
+                                        const PerEdge& surface_on,
                                         const std::function<Vec3(std::uint32_t)>& position);
 /// The same, `surface` being the other facets of the result.
 std::vector<bool> surviving_thin_facets(const std::vector<IdTriangle>& thin, const std::vector<IdTriangle>& surface,
@@ -113,24 +142,23 @@ inline constexpr std::size_t kMinSheetTriangles = 100;
 /// facets, against 182,214 for the sheet of the 100k shark scan. `kept` says which of `thin`
 /// survived (surviving_thin_facets); those in smaller sheets are cleared. A sheet with an edge
 /// `attached` says is part of a larger one decided later (streaming/src/held_sheets.hpp) and is
-/// kept whatever its size.
+/// kept whatever its size. `edges` are the thin facets'.
 using EdgeTest = std::function<bool(std::uint32_t, std::uint32_t)>;
-void keep_large_sheets(const std::vector<IdTriangle>& thin, std::vector<bool>& kept, std::size_t min_triangles,
-                       const EdgeTest& attached = {});
+void keep_large_sheets(const std::vector<IdTriangle>& thin, const TriangleEdges& edges, std::vector<bool>& kept,
+                       std::size_t min_triangles, const EdgeTest& attached = {});
 
 /// Fins (issue 3, noise): where samples scatter across a sheet, pieces of it stick out along an
 /// edge of three or more triangles, which the manifold split then cuts off as loose pieces (a
 /// 100k shark scan with 0.05% noise: 193 lone triangles and 20 pairs besides the sheet). The
 /// pieces of the kept facets, joined across edges of exactly two kept facets and no other
-/// triangle of the result (`others_on`), that have fewer than `min_triangles` facets and meet the
+/// triangle of the result (`others`, by edge number of `edges`, the thin facets'), that have fewer than `min_triangles` facets and meet the
 /// rest of the result along some edge are cleared from `kept`, as keep_large_sheets clears a
 /// sheet that small, one at a time in the order of their least facet by sorted ids, each when
 /// every edge it meets the rest along keeps two triangles or more without it and those before.
 /// Returns how many facets. A piece with an edge `attached` says is never a fin (as in
 /// keep_large_sheets).
-std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, std::vector<bool>& kept,
-                            const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
-                            std::size_t min_triangles, const EdgeTest& attached = {});
+std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, const TriangleEdges& edges, std::vector<bool>& kept,
+                            const PerEdge& others, std::size_t min_triangles, const EdgeTest& attached = {});
 
 /// Rim samples (issue 3: holes at a sheet's boundary): the convection on thin parts opens a thin
 /// facet whose third vertex lies inside the circle on its free edge, and at a kept sheet's rim
