@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #ifdef __GLIBC__
@@ -328,6 +329,14 @@ int run(const tools::CliOptions& o) {
   if (!std::filesystem::is_directory(out_dir))
     throw core::OutputError(o.output, "the output folder " + out_dir.string() + " does not exist");
   if (o.stream) return run_stream(o, format);
+#ifdef __GLIBC__
+  // In-core, the extraction's arrays (tens of MB for a million triangles, each step its own) come
+  // from the heap and stay there once freed, for the next step: from the system (mmap) each was
+  // faulted in again page by page (1M shark scan: extraction 8.3 s against 5.0 to 5.9 s, 70 MB
+  // more peak RSS). The stream keeps the system's default: its memory is trimmed to its band.
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
 
   tools::ProgressPrinter progress(!o.quiet);
   auto t0 = Clock::now();

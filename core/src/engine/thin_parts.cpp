@@ -16,6 +16,19 @@ bool attaches(const IdTriangle& t, const EdgeTest& attached) {
 
 }  // namespace
 
+std::vector<std::uint32_t> order_by_sorted_ids(const std::vector<IdTriangle>& triangles) {
+  std::vector<std::uint64_t> keys(triangles.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i) keys[i] = sorted_ids(triangles[i])[2];
+  const std::vector<std::uint32_t> by_largest = sort_keys(keys);
+  for (std::size_t p = 0; p < triangles.size(); ++p) {
+    const IdTriangle s = sorted_ids(triangles[by_largest[p]]);
+    keys[p] = std::uint64_t(s[0]) << 32 | s[1];
+  }
+  std::vector<std::uint32_t> order = sort_keys(keys);
+  for (std::uint32_t& i : order) i = by_largest[i];
+  return order;
+}
+
 bool opens_across(const std::array<Vec3, 3>& t, int k) {
   auto point = [](const Vec3& p) { return Point(p.x, p.y, p.z); };
   return CGAL::angle(point(t[k]), point(t[(k + 2) % 3]), point(t[(k + 1) % 3])) == CGAL::OBTUSE;
@@ -288,11 +301,10 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
   // in, so that the result depends on the facets' vertices only (the streaming engine gathers
   // them in another order, and in the bounded regime from cells with scaffolding behind them).
   {
-    std::vector<std::pair<IdTriangle, IdTriangle>> by_ids;
+    std::vector<IdTriangle> by_ids;
     by_ids.reserve(sheets.size());
-    for (const IdTriangle& t : sheets) by_ids.emplace_back(sorted_ids(t), t);
-    std::sort(by_ids.begin(), by_ids.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (std::size_t i = 0; i < sheets.size(); ++i) sheets[i] = by_ids[i].second;
+    for (std::uint32_t i : order_by_sorted_ids(sheets)) by_ids.push_back(sheets[i]);
+    sheets.swap(by_ids);
   }
   const TriangleEdges edges(sheets);
   std::vector<bool> done(sheets.size(), false);

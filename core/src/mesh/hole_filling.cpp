@@ -73,13 +73,9 @@ OnEdge on_edge_of(const TriangleEdges& edges, std::uint32_t e) {
 /// sorted ids, across its edges in sorted order, so that where a component is not orientable the
 /// edges left inconsistent depend on neither the order nor the rotation of `sheets`.
 std::vector<bool> orientation(const std::vector<IdTriangle>& sheets, const TriangleEdges& edges) {
-  std::vector<std::pair<IdTriangle, std::uint32_t>> order;
-  order.reserve(sheets.size());
-  for (std::uint32_t i = 0; i < sheets.size(); ++i) order.emplace_back(sorted_ids(sheets[i]), i);
-  std::sort(order.begin(), order.end());
   std::vector<bool> flipped(sheets.size(), false), seen(sheets.size(), false);
   std::vector<std::uint32_t> queue;
-  for (const auto& [ids, start] : order) {
+  for (std::uint32_t start : order_by_sorted_ids(sheets)) {
     if (seen[start]) continue;
     seen[start] = true;
     queue.assign(1, start);

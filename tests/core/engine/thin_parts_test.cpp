@@ -43,6 +43,51 @@ TEST(ThinParts, EdgeIndexNumbersEdgesInOrderAndGrows) {
   EXPECT_EQ(index.find(core::edge_key(6000, 6001)), core::EdgeIndex::kNone);
 }
 
+/// Random triangles on `vertices` ids, many sharing edges, some repeated.
+std::vector<IdTriangle> random_triangles(std::size_t count, std::uint32_t vertices, std::uint32_t seed) {
+  std::mt19937 random(seed);
+  std::vector<IdTriangle> out;
+  while (out.size() < count) {
+    const IdTriangle t{std::uint32_t(random() % vertices), std::uint32_t(random() % vertices),
+                       std::uint32_t(random() % vertices)};
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
+    out.push_back(t);
+    if (random() % 10 == 0) out.push_back({t[1], t[0], t[2]});
+  }
+  return out;
+}
+
+TEST(ThinParts, TriangleEdgesNumberTheEdgesByKeyAndListTheirTriangles) {
+  const std::vector<IdTriangle> triangles = random_triangles(20000, 3000, 3);
+  std::map<std::uint64_t, std::vector<std::uint32_t>> expected;  // by key: the triangles, increasing
+  for (std::uint32_t i = 0; i < triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) expected[core::edge_key(triangles[i][k], triangles[i][(k + 1) % 3])].push_back(i);
+  const core::TriangleEdges edges(triangles);
+  ASSERT_EQ(edges.size(), expected.size());
+  std::uint32_t e = 0;
+  for (const auto& [key, on] : expected) {
+    EXPECT_EQ(edges.key(e), key);
+    EXPECT_EQ(edges.find(key), e);
+    EXPECT_EQ(std::vector<std::uint32_t>(edges.on.begin() + edges.start[e], edges.on.begin() + edges.start[e + 1]), on);
+    ++e;
+  }
+  for (std::uint32_t i = 0; i < triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(edges.key(edges.edge_of[3 * i + k]), core::edge_key(triangles[i][k], triangles[i][(k + 1) % 3]));
+  EXPECT_EQ(edges.find(core::edge_key(5000, 5001)), core::TriangleEdges::kNone);
+}
+
+TEST(ThinParts, TrianglesOrderedBySortedIdsAsAStableSortOrdersThem) {
+  const std::vector<IdTriangle> triangles = random_triangles(20000, 300, 4);  // many alike
+  std::vector<std::uint32_t> expected(triangles.size());
+  for (std::uint32_t i = 0; i < expected.size(); ++i) expected[i] = i;
+  std::stable_sort(expected.begin(), expected.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return core::sorted_ids(triangles[a]) < core::sorted_ids(triangles[b]);
+  });
+  EXPECT_EQ(core::order_by_sorted_ids(triangles), expected);
+  EXPECT_TRUE(core::order_by_sorted_ids({}).empty());
+}
+
 TEST(ThinParts, OpensAcrossAnEdgeExactlyWhenTheOppositeAngleIsObtuse) {
   const Vec3 a{0, 0, 0}, b{2, 0, 0};
   EXPECT_TRUE(core::opens_across({a, b, Vec3{1, 0.5, 0}}, 0));   // inside the circle of diameter ab

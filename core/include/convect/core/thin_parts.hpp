@@ -39,6 +39,10 @@ inline IdTriangle sorted_ids(IdTriangle t) {
 /// inside the circle of diameter that edge (exact predicate).
 bool opens_across(const std::array<Vec3, 3>& t, int k);
 
+/// The places of `triangles` in increasing order of their sorted ids, ties in their own order
+/// (two radix sorts of the keys: the largest id, then the two others).
+std::vector<std::uint32_t> order_by_sorted_ids(const std::vector<IdTriangle>& triangles);
+
 /// Whether triangle t goes through its edge from a to b (else from b to a).
 inline bool traverses(const IdTriangle& t, std::uint32_t a, std::uint32_t b) {
   return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
