@@ -8,10 +8,16 @@
 # for convect its Delaunay time and total / Delaunay. Every model runs with the defaults (until
 # the nineteenth session the open one, mech-holes-shark, ran with `--open`).
 #
-#   tools/bench-quality.sh [POINTS...]     (default 100000)
+#   tools/bench-quality.sh [--convect-only] [POINTS...]     (default 100000)
 #
+# --convect-only skips the advancing front (most of the time on noisy 1M scans: 58 minutes in all).
 # Needs the build (scripts/build.sh). Works in a temporary folder, removed at the end.
 set -euo pipefail
+peer=1
+if [ "${1:-}" = "--convect-only" ]; then
+  peer=0
+  shift
+fi
 points=("$@")
 [ ${#points[@]} -eq 0 ] && points=(100000)
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -40,7 +46,8 @@ EOF
 
 run() {  # input points noise scan reference [convect flags]: both methods on one point file
   local name=$1 n=$2 noise=$3 scan=$4 ref=$5 flags=${6:-}
-  local -a methods=("convect${flags:+ $flags}:convect $flags" "advancing front:convect-afsr")
+  local -a methods=("convect${flags:+ $flags}:convect $flags")
+  [ "$peer" = 1 ] && methods+=("advancing front:convect-afsr")
   for m in "${methods[@]}"; do
     local method=${m%%:*} command=${m#*:}
     # shellcheck disable=SC2086  # the command's flags are words
