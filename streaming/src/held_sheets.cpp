@@ -70,18 +70,36 @@ void HeldSheets::add_surface(const std::array<std::uint64_t, 3>& ids) {
       ++thin->second;
       continue;
     }
-    if (surface_edges_[key]++ > 0) continue;
-    edges_of_[a].push_back(key);
-    edges_of_[b].push_back(key);
+    ++surface_edges_[key];
   }
 }
 
-void HeldSheets::retired(std::uint64_t id) {
-  auto edges = edges_of_.find(id);
-  if (edges != edges_of_.end()) {
-    for (std::uint64_t key : edges->second) surface_edges_.erase(key);
-    edges_of_.erase(edges);
+void HeldSheets::forget_retired_surface_edges() {
+  // Only a new thin facet reads surface_edges_, and its vertices have not retired: an edge on a
+  // retired vertex is never read again, and goes at the next purge (no edge on a vertex is made
+  // after it retires). A purge when the edges have doubled, or the retired ones outnumber them,
+  // costs a pass each: amortized, less than a list of edges per vertex to erase them one by one.
+  if (surface_edges_.size() <= 2 * surface_edges_kept_ + 4096 &&
+      retired_since_purge_.size() <= surface_edges_.size() + 4096)
+    return;
+  std::sort(retired_since_purge_.begin(), retired_since_purge_.end());
+  auto gone = [&](std::uint32_t v) {
+    return std::binary_search(retired_since_purge_.begin(), retired_since_purge_.end(), v);
+  };
+  for (auto e = surface_edges_.begin(); e != surface_edges_.end();) {
+    if (gone(static_cast<std::uint32_t>(e->first >> 32)) || gone(static_cast<std::uint32_t>(e->first))) {
+      e = surface_edges_.erase(e);
+    } else {
+      ++e;
+    }
   }
+  retired_since_purge_.clear();
+  surface_edges_kept_ = surface_edges_.size();
+}
+
+void HeldSheets::retired(std::uint64_t id) {
+  retired_since_purge_.push_back(static_cast<std::uint32_t>(id));
+  forget_retired_surface_edges();
   auto v = vertices_.find(id);
   if (v == vertices_.end()) return;
   v->second.retired = true;

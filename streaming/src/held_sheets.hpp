@@ -102,6 +102,8 @@ class HeldSheets {
   void add(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
            std::uint32_t newest_arrival, bool bubble);
   std::uint32_t root(std::uint32_t slot);
+  /// Purges surface_edges_ of the edges on retired vertices, when they may be many.
+  void forget_retired_surface_edges();
   /// Decides the facets in `slots`, a whole sheet; `as_it_stands` (take_settled()): those on
   /// retired vertices only, the sheet's other facets as they stand holding the edges a later facet
   /// may join. Returns the facets left (their slots).
@@ -117,8 +119,10 @@ class HeldSheets {
   std::vector<std::uint32_t> free_slots_, complete_;  // complete_: roots of complete sheets
   std::unordered_map<std::uint64_t, std::uint32_t> thin_edges_;    // edge of a held facet: surface facets on it
   std::unordered_map<std::uint64_t, std::uint32_t> first_on_edge_; // edge of a held facet: a slot on it
-  std::unordered_map<std::uint64_t, std::uint32_t> surface_edges_; // other surface edges, vertices not retired
-  std::unordered_map<std::uint64_t, std::vector<std::uint64_t>> edges_of_;  // vertex: its surface_edges_
+  /// Other surface edges: those of vertices not retired, and some of retired ones not forgotten yet.
+  std::unordered_map<std::uint64_t, std::uint32_t> surface_edges_;
+  std::size_t surface_edges_kept_ = 0;               // by the last purge
+  std::vector<std::uint32_t> retired_since_purge_;   // vertices
   std::unordered_map<std::uint64_t, Vertex> vertices_;
   /// Edges a part decided by take_settled() shares with the rest: how its triangle goes along
   /// each (from, to), for the rest's orientation.
