@@ -54,9 +54,10 @@ inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 }
 
 /// Undirected edges (edge_key) numbered 0, 1, ... as they are inserted, in a flat open-addressing
-/// table: the thin parts handle millions of edges on noisy scans, where a node per edge costs.
-/// A slot holds a key with its number, one cache line for a lookup; the table's pages come zeroed
-/// from the system (calloc), not written first.
+/// table, for keys that come one at a time (the streaming refill's faces; the sheet steps, given
+/// all their triangles at once, sort the keys instead: TriangleEdges). A slot holds a key with
+/// its number, one cache line for a lookup; the table's pages come zeroed from the system
+/// (calloc), not written first.
 class EdgeIndex {
  public:
   static constexpr std::uint32_t kNone = ~std::uint32_t{0};
