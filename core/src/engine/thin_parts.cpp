@@ -131,6 +131,22 @@ TriangleEdges::TriangleEdges(const std::vector<IdTriangle>& triangles) : edge_of
 
 std::uint32_t TriangleEdges::find(std::uint64_t key) const { return place(keys, key); }
 
+std::vector<std::uint32_t> TriangleEdges::across() const {
+  std::vector<std::uint32_t> out(edge_of.size(), kNone);
+  for (std::uint32_t e = 0; e < size(); ++e) {
+    if (count(e) != 2) continue;
+    const std::uint32_t t = on[start[e]], u = on[start[e] + 1];
+    // Their sides on e (two of one triangle where it has the edge twice).
+    std::uint32_t side_t = 3 * t, side_u = 3 * u;
+    while (edge_of[side_t] != e) ++side_t;
+    if (u == t) side_u = side_t + 1;
+    while (edge_of[side_u] != e) ++side_u;
+    out[side_t] = u;
+    out[side_u] = t;
+  }
+  return out;
+}
+
 PerEdge count_on_edges(const TriangleEdges& edges, const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& on) {
   PerEdge counts(edges.size());
   for (std::uint32_t e = 0; e < edges.size(); ++e) {
@@ -306,7 +322,8 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
     for (std::uint32_t i : order_by_sorted_ids(sheets)) by_ids.push_back(sheets[i]);
     sheets.swap(by_ids);
   }
-  const TriangleEdges edges(sheets);
+  const std::vector<std::uint32_t> across = TriangleEdges(sheets).across();
+  const std::vector<IdTriangle> as_given(sheets);  // the sides `across` numbers
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t root = 0; root < sheets.size(); ++root) {
@@ -316,14 +333,14 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
     queue.assign(1, root);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const IdTriangle t = sheets[queue[q]];
+      const IdTriangle& given = as_given[queue[q]];
       for (int k = 0; k < 3; ++k) {
-        // The edge of t's k-th side: t was rotated, so find the side by its key.
+        // t's k-th side as given: t was rotated, so find the side by its key.
         const std::uint64_t key = edge_key(t[k], t[(k + 1) % 3]);
-        std::uint32_t e = edges.edge_of[3 * queue[q]];
-        for (int m = 1; m < 3 && edges.key(e) != key; ++m) e = edges.edge_of[3 * queue[q] + m];
-        if (edges.count(e) != 2) continue;
-        const std::uint32_t n = edges.on[edges.start[e]] == queue[q] ? edges.on[edges.start[e] + 1] : edges.on[edges.start[e]];
-        if (done[n]) continue;
+        int side = 0;
+        while (side < 2 && edge_key(given[side], given[side + 1]) != key) ++side;
+        const std::uint32_t n = across[3 * queue[q] + side];
+        if (n == TriangleEdges::kNone || done[n]) continue;
         done[n] = true;
         // t traverses (t[k], t[k+1]); its neighbour must traverse it backward. Rotated to start
         // at its smallest id, so that the order its edges are visited in, which decides between

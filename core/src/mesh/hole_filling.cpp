@@ -73,6 +73,7 @@ OnEdge on_edge_of(const TriangleEdges& edges, std::uint32_t e) {
 /// sorted ids, across its edges in sorted order, so that where a component is not orientable the
 /// edges left inconsistent depend on neither the order nor the rotation of `sheets`.
 std::vector<bool> orientation(const std::vector<IdTriangle>& sheets, const TriangleEdges& edges) {
+  const std::vector<std::uint32_t> across = edges.across();
   std::vector<bool> flipped(sheets.size(), false), seen(sheets.size(), false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t start : order_by_sorted_ids(sheets)) {
@@ -81,14 +82,14 @@ std::vector<bool> orientation(const std::vector<IdTriangle>& sheets, const Trian
     queue.assign(1, start);
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const std::uint32_t t = queue[q];
-      // Its edges by number are its edges by key: (s0, s1), (s0, s2), (s1, s2) of its sorted ids.
-      std::array<std::uint32_t, 3> by_key{edges.edge_of[3 * t], edges.edge_of[3 * t + 1], edges.edge_of[3 * t + 2]};
+      // Its sides by edge number are its edges by key: (s0, s1), (s0, s2), (s1, s2) of its sorted ids.
+      std::array<std::pair<std::uint32_t, std::uint32_t>, 3> by_key;  // edge, side
+      for (std::uint32_t k = 0; k < 3; ++k) by_key[k] = {edges.edge_of[3 * t + k], 3 * t + k};
       std::sort(by_key.begin(), by_key.end());
-      for (std::uint32_t n : by_key) {
+      for (const auto& [n, side] : by_key) {
         const auto [a, b] = edges.ends(n);
-        const OnEdge e = on_edge_of(edges, n);
-        const std::uint32_t u = e.first == t ? e.second : e.first;
-        if (e.count != 2 || seen[u]) continue;
+        const std::uint32_t u = across[side];
+        if (u == TriangleEdges::kNone || seen[u]) continue;
         // u is read reversed when it goes through the edge as t is read.
         flipped[u] = traverses(sheets[u], a, b) == (traverses(sheets[t], a, b) != flipped[t]);
         seen[u] = true;

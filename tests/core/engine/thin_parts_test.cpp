@@ -75,6 +75,13 @@ TEST(ThinParts, TriangleEdgesNumberTheEdgesByKeyAndListTheirTriangles) {
     for (int k = 0; k < 3; ++k)
       EXPECT_EQ(edges.key(edges.edge_of[3 * i + k]), core::edge_key(triangles[i][k], triangles[i][(k + 1) % 3]));
   EXPECT_EQ(edges.find(core::edge_key(5000, 5001)), core::TriangleEdges::kNone);
+  // Across each side: the other triangle where the edge has exactly two.
+  const std::vector<std::uint32_t> across = edges.across();
+  for (std::uint32_t i = 0; i < triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const std::vector<std::uint32_t>& on = expected.at(core::edge_key(triangles[i][k], triangles[i][(k + 1) % 3]));
+      EXPECT_EQ(across[3 * i + k], on.size() != 2 ? core::TriangleEdges::kNone : on[0] == i ? on[1] : on[0]);
+    }
 }
 
 TEST(ThinParts, TrianglesOrderedBySortedIdsAsAStableSortOrdersThem) {

@@ -101,6 +101,9 @@ struct TriangleEdges {
   std::uint32_t count(std::uint32_t e) const { return start[e + 1] - start[e]; }
   /// The number of the edge of that key, or kNone.
   std::uint32_t find(std::uint64_t key) const;
+  /// For each side 3i + k of the triangles, the other triangle on its edge where exactly two have
+  /// it, else kNone: the sheets' breadth-first walks read a side's neighbour there, in one access.
+  std::vector<std::uint32_t> across() const;
   /// The two ends of edge number e, the smaller first.
   std::pair<std::uint32_t, std::uint32_t> ends(std::uint32_t e) const {
     return {static_cast<std::uint32_t>(keys[e] >> 32), static_cast<std::uint32_t>(keys[e])};
