@@ -67,8 +67,8 @@ void PlaneProjection::project(bool all) {
   const core::KNearest tree(std::move(near));
   // Each sample's plane is its own: the two halves are found on two threads.
   std::vector<core::Vec3> moved(end - unprojected_);
-  auto project_range = [&](std::size_t from, std::size_t to) {
-    for (std::size_t i = from; i < to; ++i) {
+  auto project_range = [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
       const core::Vec3& p = window_[unprojected_ + i].p;
       const std::optional<core::PlaneFit> plane = core::fit_plane(core::nearest_within({&tree}, p, neighbours_, radius_));
       moved[i] = plane && plane->spread <= max_spread_ ? core::project(p, *plane) : p;

@@ -159,8 +159,9 @@ void keep_large_sheets(const std::vector<IdTriangle>& thin, const TriangleEdges&
 /// edge of three or more triangles, which the manifold split then cuts off as loose pieces (a
 /// 100k shark scan with 0.05% noise: 193 lone triangles and 20 pairs besides the sheet). The
 /// pieces of the kept facets, joined across edges of exactly two kept facets and no other
-/// triangle of the result (`others`, by edge number of `edges`, the thin facets'), that have fewer than `min_triangles` facets and meet the
-/// rest of the result along some edge are cleared from `kept`, as keep_large_sheets clears a
+/// triangle of the result (`others`, by edge number of `edges`, the thin facets'), that have
+/// fewer than `min_triangles` facets and meet the rest of the result along some edge are
+/// cleared from `kept`, as keep_large_sheets clears a
 /// sheet that small, one at a time in the order of their least facet by sorted ids, each when
 /// every edge it meets the rest along keeps two triangles or more without it and those before.
 /// Returns how many facets. A piece with an edge `attached` says is never a fin (as in

@@ -38,8 +38,9 @@ struct SliceSourceOptions {
   bool automatic_spacing = false;
   /// When > 0, each point moves to the least-squares plane of its this many nearest points
   /// within kDenoiseRadiusSpacings sample spacings (measured on the first points along the axis),
-  /// unless they spread more than kDenoiseSpreadDeviations noise deviations from it, before it is sent, and the automatic spacing keeps every point (plane_projection.hpp); 0:
-  /// never; absent: as the automatic spacing decides (none without it).
+  /// unless they spread more than kDenoiseSpreadDeviations noise deviations from it, before it
+  /// is sent, and the automatic spacing keeps every point (plane_projection.hpp); 0: never;
+  /// absent: as the automatic spacing decides (none without it).
   std::optional<int> denoise_neighbours;
 };
 
