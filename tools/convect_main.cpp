@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
+#include <numeric>
 #include <sstream>
 
 #ifdef __GLIBC__
@@ -40,30 +42,73 @@ struct Thinning {
   double denoise_radius = 0;
 };
 
+/// The denoised points of the slice source, for reconstruct(feed): the planes are fitted on
+/// the feed's thread while the triangulation takes the points already projected (a 1M scan's
+/// denoising took 2.3 s before its 5.3 s triangulation could start).
+class SourceFeed : public core::PointFeed {
+ public:
+  SourceFeed(const streaming::SliceSourceOptions& so, const core::ProgressCallback& bytes) : source_(so, bytes) {}
+  bool next(std::vector<core::Vec3>& points, std::vector<std::uint32_t>& positions) override {
+    if (!source_.next(slice_)) return false;
+    points = std::move(slice_.points);
+    if (slice_.ids.empty()) {
+      positions.resize(points.size());
+      std::iota(positions.begin(), positions.end(), given_);
+    } else {
+      positions = std::move(slice_.ids);
+    }
+    given_ += static_cast<std::uint32_t>(points.size());
+    return true;
+  }
+  std::uint64_t expected_points() const override { return source_.total_points(); }
+  const streaming::SliceSource& source() const { return source_; }
+
+ private:
+  streaming::SliceSource source_;
+  streaming::Slice slice_;
+  std::uint32_t given_ = 0;
+};
+
+/// The input's points, or (denoised) a feed of them.
+struct Input {
+  core::PointBatch batch;
+  std::unique_ptr<SourceFeed> feed;
+};
+
+/// What the slice source decided about the noise, as `thinning` tells it.
+void take_decision(const streaming::SliceSource& source, Thinning& thinning) {
+  thinning.spacing = source.min_spacing();
+  thinning.dropped = source.points_dropped();
+  thinning.denoise = source.denoise_neighbours();
+  thinning.denoise_radius = source.denoise_radius();
+  if (source.spacing_decision()) thinning.decision = source.spacing_decision();
+}
+
 /// Reads every point of the input in batches, reporting progress by bytes; thinned (--min-spacing,
 /// or as the noise decides), those it keeps, taken in the order --stream takes them (sorted along
-/// --axis) so that in-core and streamed runs keep the same points.
-core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, Thinning& thinning) {
+/// --axis) so that in-core and streamed runs keep the same points; denoised the same way, as a
+/// feed.
+Input read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, Thinning& thinning) {
   auto bytes = [&](const core::Progress& p) { progress.report(p, "bytes"); };
   // The points the stream's slice source sends, in input order: the vertex ids are then ranked as
   // the stream's (input positions), which the sheet steps' orders follow.
-  auto read_through_source = [&](const streaming::SliceSourceOptions& so) {
-    streaming::SliceSource source(so, bytes);
+  auto read_through_source = [&](streaming::SliceSourceOptions so) {
+    so.denoise_threads = 1;  // beside the triangulation (or alone, read before it)
+    Input in;
+    in.feed = std::make_unique<SourceFeed>(so, bytes);
+    take_decision(in.feed->source(), thinning);
+    if (thinning.denoise > 0) return in;
     std::vector<std::pair<std::uint32_t, core::Vec3>> kept;
-    streaming::Slice slice;
-    while (source.next(slice))
-      for (std::size_t i = 0; i < slice.points.size(); ++i)
-        kept.emplace_back(slice.ids.empty() ? static_cast<std::uint32_t>(kept.size()) : slice.ids[i], slice.points[i]);
+    std::vector<core::Vec3> points;
+    std::vector<std::uint32_t> positions;
+    while (in.feed->next(points, positions))
+      for (std::size_t i = 0; i < points.size(); ++i) kept.emplace_back(positions[i], points[i]);
     std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    core::PointBatch out;
-    out.points.reserve(kept.size());
-    for (const auto& k : kept) out.points.push_back(k.second);
-    thinning.spacing = source.min_spacing();
-    thinning.dropped = source.points_dropped();
-    thinning.denoise = source.denoise_neighbours();
-    thinning.denoise_radius = source.denoise_radius();
-    if (source.spacing_decision()) thinning.decision = source.spacing_decision();
-    return out;
+    in.batch.points.reserve(kept.size());
+    for (const auto& k : kept) in.batch.points.push_back(k.second);
+    take_decision(in.feed->source(), thinning);
+    in.feed.reset();
+    return in;
   };
   auto read_thinned = [&](double spacing) {
     streaming::SliceSourceOptions so = tools::slice_source_options(o, o.input);
@@ -73,7 +118,9 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
   };
   if (o.denoise.value_or(0) > 0) return read_through_source(tools::slice_source_options(o, o.input));
   if (!tools::automatic_spacing(o) && o.min_spacing.value_or(0) > 0) return read_thinned(*o.min_spacing);
-  core::PointBatch all, batch;
+  Input in;
+  core::PointBatch& all = in.batch;
+  core::PointBatch batch;
   auto reader = core::open_point_reader(o.input, o.input_format);
   while (reader->read(batch, 1u << 16) > 0) {
     all.points.insert(all.points.end(), batch.points.begin(), batch.points.end());
@@ -81,7 +128,7 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
   }
   progress.report({"read", reader->file_size(), reader->file_size()}, "bytes");
   if (all.points.empty()) throw core::InputError(o.input, "", "no points");
-  if (!tools::automatic_spacing(o)) return all;
+  if (!tools::automatic_spacing(o)) return in;
   // The stream decides on its first points along the axis (SliceSource): the same ones here.
   thinning.decision =
       streaming::automatic_spacing(streaming::noise_of_first(streaming::first_along(all.points, o.axis)), !o.denoise);
@@ -89,7 +136,7 @@ core::PointBatch read_points(const tools::CliOptions& o, tools::ProgressPrinter&
     all = {};
     return read_through_source(tools::slice_source_options(o, o.input));
   }
-  if (thinning.decision->spacing == 0) return all;
+  if (thinning.decision->spacing == 0) return in;
   all = {};
   return read_thinned(thinning.decision->spacing);
 }
@@ -341,9 +388,9 @@ int run(const tools::CliOptions& o) {
   tools::ProgressPrinter progress(!o.quiet);
   auto t0 = Clock::now();
   Thinning thinning;
-  core::PointBatch input = read_points(o, progress, thinning);
+  Input input = read_points(o, progress, thinning);
   report_thinning(o, thinning);
-  const double read_s = seconds_since(t0);
+  double read_s = seconds_since(t0);
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
   options.plug_tunnels = o.plug_tunnels;
@@ -352,7 +399,12 @@ int run(const tools::CliOptions& o) {
   options.progress = [&](const core::Progress& p) {
     progress.report(p, std::string(p.stage) == "convection" ? "cells" : "points");
   };
-  core::Reconstruction result = core::reconstruct(input.points, options);
+  core::Reconstruction result =
+      input.feed ? core::reconstruct(*input.feed, options) : core::reconstruct(input.batch.points, options);
+  if (input.feed) {
+    read_s += result.stats.feed_wait_seconds;  // the denoising the triangulation waited for
+    take_decision(input.feed->source(), thinning);  // the points dropped, now all counted
+  }
   progress.note("convection done: " + std::to_string(result.stats.triangles) + " triangles");
 
   t0 = Clock::now();

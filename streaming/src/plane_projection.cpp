@@ -21,8 +21,9 @@ bool PlaneProjection::Later::operator()(const Sample& a, const Sample& b) const 
   return std::make_tuple(coordinate(a.p, axis), a.id) > std::make_tuple(coordinate(b.p, axis), b.id);
 }
 
-PlaneProjection::PlaneProjection(int neighbours, double radius, double max_spread, Axis axis)
-    : neighbours_(neighbours), radius_(radius), max_spread_(max_spread), axis_(axis), out_(Later{axis}) {
+PlaneProjection::PlaneProjection(int neighbours, double radius, double max_spread, Axis axis, int threads)
+    : neighbours_(neighbours), radius_(radius), max_spread_(max_spread), axis_(axis), threads_(threads), out_(Later{axis}) {
+  if (threads < 1 || threads > 2) throw core::InvalidInput("the denoising runs on 1 or 2 threads");
   if (neighbours < 3 || neighbours > 64) throw core::InvalidInput("the denoising planes need 3 to 64 neighbours");
   if (!(radius > 0) || !std::isfinite(radius)) throw core::InvalidInput("the denoising radius must be positive");
   if (!(max_spread >= 0)) throw core::InvalidInput("the denoising planes' largest spread must be a number >= 0");
@@ -65,7 +66,7 @@ void PlaneProjection::project(bool all) {
   for (const Sample& s : window_)
     if (along(s.p) >= from) near.push_back({s.p.x, s.p.y, s.p.z});
   const core::KNearest tree(std::move(near));
-  // Each sample's plane is its own: the two halves are found on two threads.
+  // Each sample's plane is its own: on two threads, each finds one half.
   std::vector<core::Vec3> moved(end - unprojected_);
   auto project_range = [&](std::size_t lo, std::size_t hi) {
     for (std::size_t i = lo; i < hi; ++i) {
@@ -74,10 +75,11 @@ void PlaneProjection::project(bool all) {
       moved[i] = plane && plane->spread <= max_spread_ ? core::project(p, *plane) : p;
     }
   };
-  const std::size_t half = moved.size() / 2;
-  std::future<void> other = std::async(std::launch::async, project_range, half, moved.size());
+  const std::size_t half = threads_ == 2 ? moved.size() / 2 : moved.size();
+  std::future<void> other;
+  if (half < moved.size()) other = std::async(std::launch::async, project_range, half, moved.size());
   project_range(0, half);
-  other.get();
+  if (other.valid()) other.get();
   for (std::size_t i = 0; i < moved.size(); ++i) out_.push({moved[i], window_[unprojected_ + i].id});
   unprojected_ = end;
   // Those no later sample can have as a neighbour go.

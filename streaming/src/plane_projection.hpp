@@ -27,7 +27,8 @@ class PlaneProjection {
   /// spread farther than `max_spread` (root mean square) from their plane stays where it is:
   /// there they lie on two sides of a part thinner than the neighbourhood, which the plane
   /// would flatten, not in one noise band.
-  PlaneProjection(int neighbours, double radius, double max_spread, Axis axis);
+  /// The planes are fitted on `threads` threads (1 or 2).
+  PlaneProjection(int neighbours, double radius, double max_spread, Axis axis, int threads);
 
   /// Takes the next sample, `id` its position in the input; samples come in non-decreasing order
   /// along the axis.
@@ -55,6 +56,7 @@ class PlaneProjection {
   double radius_;
   double max_spread_;
   Axis axis_;
+  int threads_;
   /// Samples as they came: `window_[0, unprojected_)` projected, kept while a later one may
   /// need them as neighbours.
   std::deque<Sample> window_;

@@ -194,7 +194,8 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
       if (!(estimate.spacing > 0))
         throw core::InputError(o.input, "", "too few points to measure the sample spacing the denoising needs");
       s.denoise_radius = kDenoiseRadiusSpacings * estimate.spacing;
-      s.projection.emplace(neighbours, s.denoise_radius, kDenoiseSpreadDeviations * estimate.deviation, o.axis);
+      s.projection.emplace(neighbours, s.denoise_radius, kDenoiseSpreadDeviations * estimate.deviation, o.axis,
+                         o.denoise_threads);
       s.denoise_neighbours = neighbours;
       const double r = s.denoise_radius;
       s.bounds = {{s.bounds.min.x - r, s.bounds.min.y - r, s.bounds.min.z - r},

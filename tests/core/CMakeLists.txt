@@ -25,6 +25,7 @@ add_executable(core_engine_tests
   engine/predicates_test.cpp
   engine/thin_parts_test.cpp
   engine/reconstruct_smoothing_test.cpp
+  engine/point_feed_test.cpp
 )
 target_link_libraries(core_engine_tests PRIVATE convect_core GTest::gtest_main)
 target_precompile_headers(core_engine_tests REUSE_FROM convect_core)

@@ -51,8 +51,8 @@ Vec3 brute_force(const std::vector<Vec3>& all, const Vec3& p, int k, double radi
 /// Pushes `points` (ids = their indices), popping after every `pop_every` pushes; every sample
 /// given out, in order.
 std::vector<std::pair<Vec3, std::uint32_t>> run(const std::vector<Vec3>& points, int k, double radius,
-                                                std::size_t pop_every, double max_spread = INFINITY) {
-  PlaneProjection projection(k, radius, max_spread, Axis::x);
+                                                std::size_t pop_every, double max_spread = INFINITY, int threads = 2) {
+  PlaneProjection projection(k, radius, max_spread, Axis::x, threads);
   std::vector<std::pair<Vec3, std::uint32_t>> out;
   auto drain = [&] {
     Vec3 p;
@@ -92,6 +92,8 @@ TEST(PlaneProjection, EachSampleGoesToThePlaneOfItsNearestSamples) {
   // Another interleaving of pushes and pops gives the same samples in the same order.
   EXPECT_EQ(run(points, k, radius, 1), out);
   EXPECT_EQ(run(points, k, radius, points.size()), out);
+  // So does one thread.
+  EXPECT_EQ(run(points, k, radius, 1000, INFINITY, 1), out);
 }
 
 TEST(PlaneProjection, ANoisyPlaneComesOutThinner) {
@@ -139,11 +141,13 @@ TEST(PlaneProjection, ASampleWhoseNeighboursLieOnTwoSidesStays) {
 }
 
 TEST(PlaneProjection, BadParametersAreRefused) {
-  EXPECT_THROW(PlaneProjection(2, 0.1, 1, Axis::x), core::InvalidInput);
-  EXPECT_THROW(PlaneProjection(65, 0.1, 1, Axis::x), core::InvalidInput);
-  EXPECT_THROW(PlaneProjection(24, 0, 1, Axis::x), core::InvalidInput);
-  EXPECT_THROW(PlaneProjection(24, NAN, 1, Axis::x), core::InvalidInput);
-  EXPECT_THROW(PlaneProjection(24, 0.1, -1, Axis::x), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(2, 0.1, 1, Axis::x, 2), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(65, 0.1, 1, Axis::x, 2), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, 0, 1, Axis::x, 2), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, NAN, 1, Axis::x, 2), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, 0.1, -1, Axis::x, 2), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, 0.1, 1, Axis::x, 0), core::InvalidInput);
+  EXPECT_THROW(PlaneProjection(24, 0.1, 1, Axis::x, 3), core::InvalidInput);
 }
 
 }  // namespace

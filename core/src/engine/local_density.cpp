@@ -24,7 +24,13 @@ struct KNearest::Best {
   bool before(double x, std::size_t i, int slot) const {
     return x < d[slot] || (x == d[slot] && points[i] < points[at[slot]]);
   }
+  /// Keeps point i at squared distance x if it is among the m nearest so far (most are not: that
+  /// test comes first, apart).
   void offer(double x, std::size_t i) {
+    if (full() && x > d[size - 1]) return;
+    insert(x, i);
+  }
+  void insert(double x, std::size_t i) {
     if (full() && !before(x, i, size - 1)) return;
     int slot = full() ? size - 1 : size++;
     while (slot > 0 && before(x, i, slot - 1)) {
@@ -65,13 +71,16 @@ void KNearest::search(const Coords& q, std::size_t lo, std::size_t hi, Best& bes
     for (std::size_t i = lo; i < hi; ++i) best.offer(squared_distance(q, points_[i]), i);
     return;
   }
+  // The near side first, then the node, then the far side if it can hold a nearer point: the
+  // nearest are found first, and fewer points are kept only to be displaced.
   const std::size_t mid = lo + (hi - lo) / 2;
-  best.offer(squared_distance(q, points_[mid]), mid);
   const int axis = axis_[mid];
   const double diff = q[axis] - points_[mid][axis];
   const bool left_first = diff < 0;
   search(q, left_first ? lo : mid + 1, left_first ? mid : hi, best);
-  if (!best.full() || diff * diff <= best.worst()) search(q, left_first ? mid + 1 : lo, left_first ? hi : mid, best);
+  if (best.full() && diff * diff > best.worst()) return;
+  best.offer(squared_distance(q, points_[mid]), mid);
+  search(q, left_first ? mid + 1 : lo, left_first ? hi : mid, best);
 }
 
 double KNearest::kth_other_squared_distance(const Coords& q, int k) const {

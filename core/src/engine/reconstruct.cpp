@@ -4,7 +4,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <future>
+#include <limits>
+#include <mutex>
 #include <numeric>
 #include <string>
 
@@ -117,26 +121,168 @@ SmoothingCounts smooth_onto_samples(const Delaunay& dt, const std::vector<IdTria
   return smooth_vertices(triangles, target, positions);
 }
 
+/// Batches handed from the feed's thread to the triangulating one, at most kHeld at once.
+class BatchQueue {
+ public:
+  struct Batch {
+    std::vector<Vec3> points;
+    std::vector<std::uint32_t> positions;
+  };
+  /// False once the queue is closed (the taker stopped).
+  bool put(Batch batch) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    room_.wait(lock, [&] { return closed_ || batches_.size() < kHeld; });
+    if (closed_) return false;
+    batches_.push_back(std::move(batch));
+    ready_.notify_one();
+    return true;
+  }
+  /// False once the queue is closed and empty.
+  bool take(Batch& batch) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [&] { return closed_ || !batches_.empty(); });
+    if (batches_.empty()) return false;
+    batch = std::move(batches_.front());
+    batches_.pop_front();
+    room_.notify_one();
+    return true;
+  }
+  void close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = true;
+    ready_.notify_all();
+    room_.notify_all();
+  }
+
+ private:
+  static constexpr std::size_t kHeld = 4;
+  std::mutex mutex_;
+  std::condition_variable ready_, room_;
+  std::deque<Batch> batches_;
+  bool closed_ = false;
+};
+
+/// The points of a feed by input position, numbered in that order: what reconstruct(points)
+/// would take, and each position's number.
+struct FedPoints {
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> number_of;  // by input position
+  std::vector<double> squared_rho;       // by number, when asked
+};
+
+/// Runs `feed` into `queue` (closed at the end, or on an error, which is rethrown), checking each
+/// point as check_points does; then numbers the points and finds their rho (k > 0).
+FedPoints run_feed(PointFeed& feed, BatchQueue& queue, int k) {
+  struct Closer {
+    BatchQueue& queue;
+    ~Closer() { queue.close(); }
+  } closer{queue};
+  std::vector<std::pair<std::uint32_t, Vec3>> all;
+  BatchQueue::Batch batch;
+  while (feed.next(batch.points, batch.positions)) {
+    if (batch.positions.size() != batch.points.size())
+      throw InvalidInput("a point feed gave " + std::to_string(batch.points.size()) + " points with " +
+                         std::to_string(batch.positions.size()) + " positions");
+    for (std::size_t i = 0; i < batch.points.size(); ++i) {
+      const Vec3& p = batch.points[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw InvalidInput("point " + std::to_string(batch.positions[i]) + " has a non-finite coordinate");
+      all.emplace_back(batch.positions[i], p);
+    }
+    if (all.size() >= std::numeric_limits<std::uint32_t>::max())
+      throw InvalidInput("too many points for one in-core reconstruction: more than " + std::to_string(all.size()));
+    if (!queue.put(std::move(batch))) return {};  // the triangulation stopped
+  }
+  queue.close();
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  FedPoints fed;
+  fed.points.reserve(all.size());
+  fed.number_of.assign(all.empty() ? 0 : all.back().first + std::size_t{1}, 0);
+  for (std::size_t n = 0; n < all.size(); ++n) {
+    if (n > 0 && all[n].first == all[n - 1].first)
+      throw InvalidInput("a point feed gave input position " + std::to_string(all[n].first) + " twice");
+    fed.number_of[all[n].first] = static_cast<std::uint32_t>(n);
+    fed.points.push_back(all[n].second);
+  }
+  all = {};
+  if (k > 0) fed.squared_rho = squared_rho_of_points(fed.points, k);
+  return fed;
+}
+
+/// reconstruct() once `dt` holds the points (their ids their indices in `points`), `rho` their
+/// rho when the density rule is on; `t0` when the triangulation began, of which it waited
+/// result.stats.feed_wait_seconds for points.
+Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& points,
+                                        std::future<std::vector<double>> rho, const ReconstructionOptions& options,
+                                        Reconstruction result, Clock::time_point t0);
+
 }  // namespace
 
 Reconstruction reconstruct(const std::vector<Vec3>& points, const ReconstructionOptions& options) {
   check_points(points);
   Reconstruction result;
-  ReconstructionStats& stats = result.stats;
-  stats.input_points = points.size();
-
+  result.stats.input_points = points.size();
   auto t0 = Clock::now();
   // The density rule's rho needs the points alone: computed on another thread meanwhile.
   std::future<std::vector<double>> rho;
   if (options.pocket_ratio > 0)
     rho = std::async(std::launch::async, squared_rho_of_points, std::cref(points), options.pocket_k);
   Delaunay dt;
-  stats.duplicates_merged = insert_points(dt, points, nullptr, 0, nullptr, options.progress);
+  result.stats.duplicates_merged = insert_points(dt, points, nullptr, 0, nullptr, options.progress);
+  return reconstruct_triangulated(dt, points, std::move(rho), options, std::move(result), t0);
+}
+
+Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options) {
+  Reconstruction result;
+  const auto t0 = Clock::now();
+  BatchQueue queue;
+  std::future<FedPoints> fed_future =
+      std::async(std::launch::async, run_feed, std::ref(feed), std::ref(queue), options.pocket_ratio > 0 ? options.pocket_k : 0);
+  Delaunay dt;
+  {
+    struct Closer {  // so that the feed's thread stops if the triangulation throws
+      BatchQueue& queue;
+      ~Closer() { queue.close(); }
+    } closer{queue};
+    // The vertices' ids are input positions until the feed ends, then numbers.
+    BatchQueue::Batch batch;
+    std::uint64_t inserted = 0;
+    for (;;) {
+      const auto asked = Clock::now();
+      const bool more = queue.take(batch);
+      result.stats.feed_wait_seconds += seconds_since(asked);
+      if (!more) break;
+      result.stats.duplicates_merged += insert_points(dt, batch.points, &batch.positions, 0, nullptr, {});
+      inserted += batch.points.size();
+      if (options.progress) options.progress({"delaunay", inserted, std::max(inserted, feed.expected_points())});
+    }
+  }
+  const auto asked = Clock::now();
+  FedPoints fed = fed_future.get();  // its rho may still be on the way
+  result.stats.feed_wait_seconds += seconds_since(asked);
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) v->info().id = fed.number_of[v->info().id];
+  fed.number_of = {};
+  result.stats.input_points = fed.points.size();
+  std::future<std::vector<double>> rho;
+  if (options.pocket_ratio > 0) {
+    std::promise<std::vector<double>> found;
+    found.set_value(std::move(fed.squared_rho));
+    rho = found.get_future();
+  }
+  return reconstruct_triangulated(dt, fed.points, std::move(rho), options, std::move(result), t0);
+}
+
+namespace {
+
+Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& points,
+                                        std::future<std::vector<double>> rho, const ReconstructionOptions& options,
+                                        Reconstruction result, Clock::time_point t0) {
+  ReconstructionStats& stats = result.stats;
   stats.vertices = dt.number_of_vertices();
   require_dimension_3(dt);
   stats.noise = estimate_noise(dt);
   stats.finite_cells = dt.number_of_finite_cells();
-  stats.delaunay_seconds = seconds_since(t0);
+  stats.delaunay_seconds = seconds_since(t0) - stats.feed_wait_seconds;
 
   t0 = Clock::now();
   CachedDensity cached;
@@ -222,5 +368,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
   stats.extraction_seconds = seconds_since(t0);
   return result;
 }
+
+}  // namespace
 
 }  // namespace convect::core

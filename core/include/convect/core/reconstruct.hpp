@@ -102,7 +102,9 @@ struct ReconstructionStats {
   std::uint64_t untangled_edges = 0; // of those, paired another way to pass their fans fewer times
   std::uint64_t smoothed_vertices = 0;  // vertices moved by the smoothing (smoothing_neighbours)
   std::uint64_t smoothing_held = 0;     // vertices it left in place: their move could turn a triangle over
-  double delaunay_seconds = 0;
+  double delaunay_seconds = 0;  // the triangulation's, without feed_wait_seconds
+  /// reconstruct(feed): the time the triangulation waited for the feed's points (and their rho).
+  double feed_wait_seconds = 0;
   double convection_seconds = 0;
   double extraction_seconds = 0;
 };
@@ -121,5 +123,22 @@ struct Reconstruction {
 /// Reconstructs a surface from `points` (non-finite coordinates and fewer than four affinely
 /// independent distinct points throw InvalidInput; duplicates are merged and counted).
 Reconstruction reconstruct(const std::vector<Vec3>& points, const ReconstructionOptions& options);
+
+/// Points that arrive a batch at a time, each with its position in the input (distinct; any
+/// order): the denoised points of a file, made while the first ones are triangulated.
+class PointFeed {
+ public:
+  virtual ~PointFeed() = default;
+  /// Replaces `points` and `positions` with the next batch; false when none is left.
+  virtual bool next(std::vector<Vec3>& points, std::vector<std::uint32_t>& positions) = 0;
+  /// How many points the feed expects to give, for the progress (0: unknown).
+  virtual std::uint64_t expected_points() const { return 0; }
+};
+
+/// reconstruct() of the points `feed` gives, taken in the order of their input positions: the
+/// same result as reconstruct(points) of that vector. The feed runs on another thread (next()
+/// is called there, never at once with options.progress) while this one triangulates each batch
+/// as it comes; that thread then finds rho. An exception of the feed is rethrown here.
+Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options);
 
 }  // namespace convect::core

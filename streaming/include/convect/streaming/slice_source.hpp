@@ -42,6 +42,8 @@ struct SliceSourceOptions {
   /// is sent, and the automatic spacing keeps every point (plane_projection.hpp); 0: never;
   /// absent: as the automatic spacing decides (none without it).
   std::optional<int> denoise_neighbours;
+  /// The denoising's threads, 1 or 2: 1 where the caller's own thread runs beside the source's.
+  int denoise_threads = 2;
 };
 
 /// The denoising planes take their neighbours within this many sample spacings: 24 neighbours
