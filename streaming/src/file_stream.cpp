@@ -21,7 +21,9 @@ using core::seconds_since;
 FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCallback& progress,
                             const SliceProgressCallback& after_slice) {
   FileStreamStats stats;
-  SliceSource source(o.source, progress);
+  SliceSourceOptions source_options = o.source;
+  source_options.denoise_threads = 1;  // its thread runs beside the engine's (below)
+  SliceSource source(source_options, progress);
   stats.first_pass_seconds = source.first_pass_seconds();
   stats.sort_seconds = source.sort_seconds();
   stats.sorted_runs = source.sorted_runs();
