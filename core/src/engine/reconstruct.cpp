@@ -6,6 +6,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <future>
 #include <limits>
 #include <mutex>
@@ -153,6 +154,12 @@ class BatchQueue {
     ready_.notify_all();
     room_.notify_all();
   }
+  /// Closes the queue when it goes out of scope, however that happens (the other side then
+  /// stops instead of waiting forever).
+  struct Closer {
+    BatchQueue& queue;
+    ~Closer() { queue.close(); }
+  };
 
  private:
   static constexpr std::size_t kHeld = 4;
@@ -173,10 +180,7 @@ struct FedPoints {
 /// Runs `feed` into `queue` (closed at the end, or on an error, which is rethrown), checking each
 /// point as check_points does; then numbers the points and finds their rho (k > 0).
 FedPoints run_feed(PointFeed& feed, BatchQueue& queue, int k) {
-  struct Closer {
-    BatchQueue& queue;
-    ~Closer() { queue.close(); }
-  } closer{queue};
+  const BatchQueue::Closer closer{queue};
   std::vector<std::pair<std::uint32_t, Vec3>> all;
   BatchQueue::Batch batch;
   while (feed.next(batch.points, batch.positions)) {
@@ -209,12 +213,15 @@ FedPoints run_feed(PointFeed& feed, BatchQueue& queue, int k) {
   return fed;
 }
 
-/// reconstruct() once `dt` holds the points (their ids their indices in `points`), `rho` their
-/// rho when the density rule is on; `t0` when the triangulation began, of which it waited
-/// result.stats.feed_wait_seconds for points.
-Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& points,
-                                        std::future<std::vector<double>> rho, const ReconstructionOptions& options,
-                                        Reconstruction result, Clock::time_point t0);
+/// The points' rho^2 by index, when the density rule needs it (waiting for it if need be).
+using RhoSource = std::function<std::vector<double>()>;
+
+/// reconstruct() once `dt` holds the points (their ids their indices in `points`); `rho` is
+/// called for their rho when the density rule is on; `t0` is when the triangulation began, of
+/// which it waited result.stats.feed_wait_seconds for points.
+Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& points, const RhoSource& rho,
+                                        const ReconstructionOptions& options, Reconstruction result,
+                                        Clock::time_point t0);
 
 }  // namespace
 
@@ -229,7 +236,7 @@ Reconstruction reconstruct(const std::vector<Vec3>& points, const Reconstruction
     rho = std::async(std::launch::async, squared_rho_of_points, std::cref(points), options.pocket_k);
   Delaunay dt;
   result.stats.duplicates_merged = insert_points(dt, points, nullptr, 0, nullptr, options.progress);
-  return reconstruct_triangulated(dt, points, std::move(rho), options, std::move(result), t0);
+  return reconstruct_triangulated(dt, points, [&] { return rho.get(); }, options, std::move(result), t0);
 }
 
 Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options) {
@@ -240,10 +247,7 @@ Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options
       std::async(std::launch::async, run_feed, std::ref(feed), std::ref(queue), options.pocket_ratio > 0 ? options.pocket_k : 0);
   Delaunay dt;
   {
-    struct Closer {  // so that the feed's thread stops if the triangulation throws
-      BatchQueue& queue;
-      ~Closer() { queue.close(); }
-    } closer{queue};
+    const BatchQueue::Closer closer{queue};  // the feed's thread stops if the triangulation throws
     // The vertices' ids are input positions until the feed ends, then numbers.
     BatchQueue::Batch batch;
     std::uint64_t inserted = 0;
@@ -263,20 +267,15 @@ Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) v->info().id = fed.number_of[v->info().id];
   fed.number_of = {};
   result.stats.input_points = fed.points.size();
-  std::future<std::vector<double>> rho;
-  if (options.pocket_ratio > 0) {
-    std::promise<std::vector<double>> found;
-    found.set_value(std::move(fed.squared_rho));
-    rho = found.get_future();
-  }
-  return reconstruct_triangulated(dt, fed.points, std::move(rho), options, std::move(result), t0);
+  return reconstruct_triangulated(dt, fed.points, [&] { return std::move(fed.squared_rho); }, options,
+                                  std::move(result), t0);
 }
 
 namespace {
 
-Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& points,
-                                        std::future<std::vector<double>> rho, const ReconstructionOptions& options,
-                                        Reconstruction result, Clock::time_point t0) {
+Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& points, const RhoSource& rho,
+                                        const ReconstructionOptions& options, Reconstruction result,
+                                        Clock::time_point t0) {
   ReconstructionStats& stats = result.stats;
   stats.vertices = dt.number_of_vertices();
   require_dimension_3(dt);
@@ -286,9 +285,9 @@ Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& p
 
   t0 = Clock::now();
   CachedDensity cached;
-  const bool density_rule = rho.valid();
+  const bool density_rule = options.pocket_ratio > 0;
   if (density_rule) {
-    const std::vector<double> squared_rho = rho.get();
+    const std::vector<double> squared_rho = rho();
     for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
       v->info().squared_rho = squared_rho[v->info().id];
   }

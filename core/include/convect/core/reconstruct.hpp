@@ -113,7 +113,8 @@ struct Reconstruction {
   /// Output vertices are the input points used by some triangle, in input order, then the
   /// copies the manifold split made (surface mode).
   Mesh mesh;
-  /// For each output vertex, the index of its point in the input.
+  /// For each output vertex, the index of its point in the input (reconstruct(feed): in the
+  /// points taken in the order of their input positions).
   std::vector<std::uint32_t> input_index;
   /// The smoothing's k (ReconstructionOptions::smoothing_neighbours) in surface mode, else 0.
   int smoothing_neighbours = 0;
