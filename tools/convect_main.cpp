@@ -42,9 +42,9 @@ struct Thinning {
   double denoise_radius = 0;
 };
 
-/// The denoised points of the slice source, for reconstruct(feed): the planes are fitted on
-/// the feed's thread while the triangulation takes the points already projected (a 1M scan's
-/// denoising took 2.3 s before its 5.3 s triangulation could start).
+/// The thinned or denoised points of the slice source, for reconstruct(feed): they are read,
+/// thinned and projected on the feed's thread while the triangulation takes those already made
+/// (a 1M scan's denoising took 2.3 s before its 5.3 s triangulation could start).
 class SourceFeed : public core::PointFeed {
  public:
   SourceFeed(const streaming::SliceSourceOptions& so, const core::ProgressCallback& bytes) : source_(so, bytes) {}
@@ -69,7 +69,7 @@ class SourceFeed : public core::PointFeed {
   std::uint32_t given_ = 0;
 };
 
-/// The input's points, or (denoised) a feed of them.
+/// The input's points, or (thinned or denoised) a feed of them.
 struct Input {
   core::PointBatch batch;
   std::unique_ptr<SourceFeed> feed;
@@ -84,30 +84,19 @@ void take_decision(const streaming::SliceSource& source, Thinning& thinning) {
   if (source.spacing_decision()) thinning.decision = source.spacing_decision();
 }
 
-/// Reads every point of the input in batches, reporting progress by bytes; thinned (--min-spacing,
-/// or as the noise decides), those it keeps, taken in the order --stream takes them (sorted along
-/// --axis) so that in-core and streamed runs keep the same points; denoised the same way, as a
-/// feed.
+/// Reads every point of the input in batches, reporting progress by bytes. Thinned (--min-spacing,
+/// or as the noise decides) or denoised, a feed of the points the slice source keeps, taken in the
+/// order --stream takes them (sorted along --axis) so that in-core and streamed runs take the same
+/// points.
 Input read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, Thinning& thinning) {
   auto bytes = [&](const core::Progress& p) { progress.report(p, "bytes"); };
-  // The points the stream's slice source sends, in input order: the vertex ids are then ranked as
-  // the stream's (input positions), which the sheet steps' orders follow.
+  // Thinned or denoised: the points the stream's slice source sends, as a feed numbered by input
+  // position, as the stream's ids are (the sheet steps' orders follow the ids).
   auto read_through_source = [&](streaming::SliceSourceOptions so) {
-    so.denoise_threads = 1;  // beside the triangulation (or alone, read before it)
+    so.denoise_threads = 1;  // beside the triangulation
     Input in;
     in.feed = std::make_unique<SourceFeed>(so, bytes);
     take_decision(in.feed->source(), thinning);
-    if (thinning.denoise > 0) return in;
-    std::vector<std::pair<std::uint32_t, core::Vec3>> kept;
-    std::vector<core::Vec3> points;
-    std::vector<std::uint32_t> positions;
-    while (in.feed->next(points, positions))
-      for (std::size_t i = 0; i < points.size(); ++i) kept.emplace_back(positions[i], points[i]);
-    std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    in.batch.points.reserve(kept.size());
-    for (const auto& k : kept) in.batch.points.push_back(k.second);
-    take_decision(in.feed->source(), thinning);
-    in.feed.reset();
     return in;
   };
   auto read_thinned = [&](double spacing) {
@@ -389,7 +378,9 @@ int run(const tools::CliOptions& o) {
   auto t0 = Clock::now();
   Thinning thinning;
   Input input = read_points(o, progress, thinning);
-  report_thinning(o, thinning);
+  // Thinned as they come, the points dropped are counted once the feed is done.
+  const bool thinned_by_feed = input.feed && thinning.spacing > 0;
+  if (!thinned_by_feed) report_thinning(o, thinning);
   double read_s = seconds_since(t0);
 
   core::ReconstructionOptions options = tools::reconstruction_options(o);
@@ -404,6 +395,7 @@ int run(const tools::CliOptions& o) {
   if (input.feed) {
     read_s += result.stats.feed_wait_seconds;  // the denoising the triangulation waited for
     take_decision(input.feed->source(), thinning);  // the points dropped, now all counted
+    if (thinned_by_feed) report_thinning(o, thinning);
   }
   progress.note("convection done: " + std::to_string(result.stats.triangles) + " triangles");
 
