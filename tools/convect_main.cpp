@@ -370,8 +370,12 @@ int run(const tools::CliOptions& o) {
   // from the heap and stay there once freed, for the next step: from the system (mmap) each was
   // faulted in again page by page (1M shark scan: extraction 8.3 s against 5.0 to 5.9 s, 70 MB
   // more peak RSS). The stream keeps the system's default: its memory is trimmed to its band.
+  // One arena for all threads, so that what the feed's thread frees (the thinning's or the
+  // denoising's, reconstruct(feed)) serves the later steps too (100k triceratops scan at 0.05%:
+  // 125 MB against 113 MB).
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  mallopt(M_ARENA_MAX, 1);
 #endif
 
   tools::ProgressPrinter progress(!o.quiet);

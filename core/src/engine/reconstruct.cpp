@@ -181,7 +181,12 @@ struct FedPoints {
 /// point as check_points does; then numbers the points and finds their rho (k > 0).
 FedPoints run_feed(PointFeed& feed, BatchQueue& queue, int k) {
   const BatchQueue::Closer closer{queue};
-  std::vector<std::pair<std::uint32_t, Vec3>> all;
+  // The points by input position, then moved down in place to their numbers.
+  std::vector<Vec3> points;
+  std::vector<bool> given;
+  points.reserve(feed.expected_points());
+  given.reserve(feed.expected_points());
+  std::size_t count = 0;
   BatchQueue::Batch batch;
   while (feed.next(batch.points, batch.positions)) {
     if (batch.positions.size() != batch.points.size())
@@ -189,26 +194,33 @@ FedPoints run_feed(PointFeed& feed, BatchQueue& queue, int k) {
                          std::to_string(batch.positions.size()) + " positions");
     for (std::size_t i = 0; i < batch.points.size(); ++i) {
       const Vec3& p = batch.points[i];
+      const std::uint32_t at = batch.positions[i];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw InvalidInput("point " + std::to_string(batch.positions[i]) + " has a non-finite coordinate");
-      all.emplace_back(batch.positions[i], p);
+        throw InvalidInput("point " + std::to_string(at) + " has a non-finite coordinate");
+      if (at >= points.size()) {
+        points.resize(at + std::size_t{1});
+        given.resize(at + std::size_t{1}, false);
+      }
+      if (given[at]) throw InvalidInput("a point feed gave input position " + std::to_string(at) + " twice");
+      given[at] = true;
+      points[at] = p;
     }
-    if (all.size() >= std::numeric_limits<std::uint32_t>::max())
-      throw InvalidInput("too many points for one in-core reconstruction: more than " + std::to_string(all.size()));
+    count += batch.points.size();
+    if (count >= std::numeric_limits<std::uint32_t>::max())
+      throw InvalidInput("too many points for one in-core reconstruction: more than " + std::to_string(count));
     if (!queue.put(std::move(batch))) return {};  // the triangulation stopped
   }
   queue.close();
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   FedPoints fed;
-  fed.points.reserve(all.size());
-  fed.number_of.assign(all.empty() ? 0 : all.back().first + std::size_t{1}, 0);
-  for (std::size_t n = 0; n < all.size(); ++n) {
-    if (n > 0 && all[n].first == all[n - 1].first)
-      throw InvalidInput("a point feed gave input position " + std::to_string(all[n].first) + " twice");
-    fed.number_of[all[n].first] = static_cast<std::uint32_t>(n);
-    fed.points.push_back(all[n].second);
+  fed.number_of.assign(points.size(), 0);
+  std::uint32_t n = 0;
+  for (std::size_t at = 0; at < points.size(); ++at) {
+    if (!given[at]) continue;
+    fed.number_of[at] = n;
+    points[n++] = points[at];
   }
-  all = {};
+  points.resize(n);
+  fed.points = std::move(points);
   if (k > 0) fed.squared_rho = squared_rho_of_points(fed.points, k);
   return fed;
 }
