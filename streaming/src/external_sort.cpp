@@ -173,6 +173,10 @@ std::size_t ExternalSort::read(std::vector<core::Vec3>& out, std::vector<std::ui
       out.push_back(s.memory_run[s.memory_at].point);
       positions.push_back(static_cast<std::uint32_t>(s.memory_run[s.memory_at].position));
     }
+    if (s.memory_at == s.memory_run.size()) {  // all given out: its memory serves what follows
+      std::vector<Record>().swap(s.memory_run);
+      s.memory_at = 0;
+    }
     return out.size();
   }
   while (out.size() < max && !s.heads.empty()) {
