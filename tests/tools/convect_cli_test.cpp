@@ -8,7 +8,10 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <numeric>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 
 #include "convect/core/mesh_io.hpp"
@@ -573,6 +576,63 @@ TEST(ConvectCliStream, RegimeIsBoundedByDefaultAndReported) {
     const std::string s = file_text(dir.file("s.json"));
     EXPECT_NE(s.find(expected), std::string::npos) << flags << ":\n" << s;
   }
+}
+
+/// The figure `key` of a --stats file.
+long stat_of(const std::string& stats_path, const std::string& key) {
+  const std::string s = file_text(stats_path);
+  const std::size_t at = s.find("\"" + key + "\": ");
+  if (at == std::string::npos) throw std::runtime_error("no " + key + " in " + stats_path);
+  return std::stol(s.substr(at + key.size() + 4));
+}
+
+/// The components of `m` (triangles joined across shared vertices) that are closed tetrahedra:
+/// four triangles on four vertices, every edge of two of them.
+std::size_t closed_tetrahedra(const core::Mesh& m) {
+  std::vector<std::uint32_t> parent(m.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](std::uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const core::Triangle& t : m.triangles)
+    for (int k = 1; k < 3; ++k) parent[find(t[k])] = find(t[0]);
+  std::map<std::uint32_t, std::vector<core::Triangle>> components;
+  for (const core::Triangle& t : m.triangles) components[find(t[0])].push_back(t);
+  std::size_t count = 0;
+  for (const auto& [root, triangles] : components) {
+    if (triangles.size() != 4) continue;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+    for (const core::Triangle& t : triangles)
+      for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[k], t[(k + 1) % 3])];
+    count += edges.size() == 6 && std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
+  }
+  return count;
+}
+
+TEST(ConvectCliStream, TheBoundedStreamDropsTheBubblesInCoreDrops) {
+  // The shark at 0.05% noise, 20,000 points sorted along x, streamed in slices of 1,000: a
+  // one-cell bubble in the sheet next to a cell beyond the bounded regime's horizon waits for it
+  // as in-core would (taken as no bubble, 45 such cells came out as closed tetrahedra beside the
+  // sheet, 69 components against in-core's 4).
+  TempDir dir;
+  const std::string scan =
+      sampled_scan(dir, "shark.ply", "mech-holes-shark.off", "--points 20000 --noise 0.0005 --rotate --seed 3 --sort x");
+  RunResult r = run_convect(scan + " " + dir.file("core.ply") + " --quiet --axis x --stats " + dir.file("core.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_convect(scan + " " + dir.file("stream.ply") + " --quiet --stream --axis x --slice-points 1000 --stats " +
+                      dir.file("stream.json"),
+                  dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const long in_core_bubbles = stat_of(dir.file("core.json"), "bubble_triangles");
+  EXPECT_GT(in_core_bubbles, 400);
+  EXPECT_EQ(stat_of(dir.file("stream.json"), "bubble_triangles"), in_core_bubbles);
+  EXPECT_EQ(closed_tetrahedra(core::read_mesh(dir.file("core.ply"))), 0u);
+  const core::Mesh streamed = core::read_mesh(dir.file("stream.ply"));
+  EXPECT_EQ(closed_tetrahedra(streamed), 0u);
+  const core::MeshQuality q = core::evaluate_mesh(streamed);
+  EXPECT_EQ(q.non_manifold_edges, 0u);
+  EXPECT_LT(q.components, 30u);
 }
 
 TEST(ConvectCliStream, MinSpacingDropsPointsCloserThanItToAKeptOne) {
