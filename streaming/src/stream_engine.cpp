@@ -795,13 +795,12 @@ void StreamEngine::State::seal() {
   }
   // The cells taken now are sealed a region at a time: a bubble's (core/bubbles.hpp) once the
   // region is known, its facets unwritten; a region that may still be one waits, also for a cell
-  // beyond the horizon, swept or sealed in time (taken as no bubble, the 200k shark scan at 0.05%
-  // noise in 10k slices wrote 32 one-cell bubbles beside its sheet as closed tetrahedra; the
-  // bubble holds a few cells).
+  // beyond the horizon (not final), swept or sealed in time (taken as no bubble, the 200k shark
+  // scan at 0.05% noise in 10k slices wrote 32 one-cell bubbles beside its sheet as closed
+  // tetrahedra; the bubble holds a few cells).
   auto role = [&](Cell_handle n) {
     if (convection->swept(n)) return core::RegionRole::outside;
     if (n->info().bits & kSealed) return core::RegionRole::large;
-    if (beyond_horizon(n, horizon_at)) return core::RegionRole::undecided;
     return candidate(n) && !(n->info().bits & kMark) ? core::RegionRole::member : core::RegionRole::undecided;
   };
   const std::size_t bubble_cells = options.mode == core::SurfaceMode::surface ? options.bubble_cells : 0;

@@ -654,10 +654,7 @@ TEST(ConvectCliStream, MinSpacingDropsPointsCloserThanItToAKeptOne) {
     ASSERT_TRUE(points.count({p.x, p.y, p.z}));
     for (std::size_t j = 0; j < i; ++j) ASSERT_GE(core::norm(core::sub(p, out.vertices[j])), spacing);
   }
-  const std::string s = file_text(dir.file("s.json"));
-  const std::size_t at = s.find("\"points_dropped\": ");
-  ASSERT_NE(at, std::string::npos) << s;
-  const long dropped = std::stol(s.substr(at + 18));
+  const long dropped = stat_of(dir.file("s.json"), "points_dropped");
   EXPECT_GT(dropped, static_cast<long>(input.size() / 4));
   EXPECT_LE(out.vertices.size(), input.size() - static_cast<std::size_t>(dropped));
   EXPECT_GT(out.triangles.size(), 0u);
