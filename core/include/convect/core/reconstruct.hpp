@@ -126,7 +126,7 @@ struct Reconstruction {
 Reconstruction reconstruct(const std::vector<Vec3>& points, const ReconstructionOptions& options);
 
 /// Points that arrive a batch at a time, each with its position in the input (distinct; any
-/// order): the denoised points of a file, made while the first ones are triangulated.
+/// order): the denoised or thinned points of a file, made while the first ones are triangulated.
 class PointFeed {
  public:
   virtual ~PointFeed() = default;
