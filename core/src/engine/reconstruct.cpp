@@ -36,14 +36,21 @@ class CachedDensity : public DensitySource {
   std::optional<double> squared_rho(Vertex_handle v) override { return v->info().squared_rho; }
 };
 
+/// Throws InvalidInput for point `p` at input position `at` with a non-finite coordinate.
+void check_finite(const Vec3& p, std::size_t at) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    throw InvalidInput("point " + std::to_string(at) + " has a non-finite coordinate");
+}
+
+/// Throws InvalidInput for more points than vertex ids can number.
+void check_count(std::size_t count) {
+  if (count >= std::numeric_limits<std::uint32_t>::max())
+    throw InvalidInput("too many points for one in-core reconstruction: " + std::to_string(count));
+}
+
 void check_points(const std::vector<Vec3>& points) {
-  if (points.size() >= std::numeric_limits<std::uint32_t>::max())
-    throw InvalidInput("too many points for one in-core reconstruction: " + std::to_string(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec3& p = points[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw InvalidInput("point " + std::to_string(i) + " has a non-finite coordinate");
-  }
+  check_count(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) check_finite(points[i], i);
 }
 
 /// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result; else without
@@ -177,15 +184,16 @@ struct FedPoints {
   std::vector<double> squared_rho;       // by number, when asked
 };
 
-/// Runs `feed` into `queue` (closed at the end, or on an error, which is rethrown), checking each
-/// point as check_points does; then numbers the points and finds their rho (k > 0).
-FedPoints run_feed(PointFeed& feed, BatchQueue& queue, int k) {
+/// Runs `feed` (`expected` points) into `queue` (closed at the end, or on an error, which is
+/// rethrown), checking each point as check_points does; then numbers the points and finds their
+/// rho (k > 0).
+FedPoints run_feed(PointFeed& feed, std::uint64_t expected, BatchQueue& queue, int k) {
   const BatchQueue::Closer closer{queue};
   // The points by input position, then moved down in place to their numbers.
   std::vector<Vec3> points;
   std::vector<bool> given;
-  points.reserve(feed.expected_points());
-  given.reserve(feed.expected_points());
+  points.reserve(expected);
+  given.reserve(expected);
   std::size_t count = 0;
   BatchQueue::Batch batch;
   while (feed.next(batch.points, batch.positions)) {
@@ -193,21 +201,18 @@ FedPoints run_feed(PointFeed& feed, BatchQueue& queue, int k) {
       throw InvalidInput("a point feed gave " + std::to_string(batch.points.size()) + " points with " +
                          std::to_string(batch.positions.size()) + " positions");
     for (std::size_t i = 0; i < batch.points.size(); ++i) {
-      const Vec3& p = batch.points[i];
       const std::uint32_t at = batch.positions[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw InvalidInput("point " + std::to_string(at) + " has a non-finite coordinate");
+      check_finite(batch.points[i], at);
       if (at >= points.size()) {
         points.resize(at + std::size_t{1});
         given.resize(at + std::size_t{1}, false);
       }
       if (given[at]) throw InvalidInput("a point feed gave input position " + std::to_string(at) + " twice");
       given[at] = true;
-      points[at] = p;
+      points[at] = batch.points[i];
     }
     count += batch.points.size();
-    if (count >= std::numeric_limits<std::uint32_t>::max())
-      throw InvalidInput("too many points for one in-core reconstruction: more than " + std::to_string(count));
+    check_count(count);
     if (!queue.put(std::move(batch))) return {};  // the triangulation stopped
   }
   queue.close();
@@ -255,8 +260,9 @@ Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options
   Reconstruction result;
   const auto t0 = Clock::now();
   BatchQueue queue;
-  std::future<FedPoints> fed_future =
-      std::async(std::launch::async, run_feed, std::ref(feed), std::ref(queue), options.pocket_ratio > 0 ? options.pocket_k : 0);
+  const std::uint64_t expected = feed.expected_points();  // read here, before the feed's thread runs
+  std::future<FedPoints> fed_future = std::async(std::launch::async, run_feed, std::ref(feed), expected, std::ref(queue),
+                                                 options.pocket_ratio > 0 ? options.pocket_k : 0);
   Delaunay dt;
   {
     const BatchQueue::Closer closer{queue};  // the feed's thread stops if the triangulation throws
@@ -270,7 +276,7 @@ Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options
       if (!more) break;
       result.stats.duplicates_merged += insert_points(dt, batch.points, &batch.positions, 0, nullptr, {});
       inserted += batch.points.size();
-      if (options.progress) options.progress({"delaunay", inserted, std::max(inserted, feed.expected_points())});
+      if (options.progress) options.progress({"delaunay", inserted, std::max(inserted, expected)});
     }
   }
   const auto asked = Clock::now();

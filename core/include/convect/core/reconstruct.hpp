@@ -132,7 +132,8 @@ class PointFeed {
   virtual ~PointFeed() = default;
   /// Replaces `points` and `positions` with the next batch; false when none is left.
   virtual bool next(std::vector<Vec3>& points, std::vector<std::uint32_t>& positions) = 0;
-  /// How many points the feed expects to give, for the progress (0: unknown).
+  /// How many points the feed expects to give, for the progress (0: unknown); asked once, before
+  /// the first next().
   virtual std::uint64_t expected_points() const { return 0; }
 };
 
