@@ -2,11 +2,66 @@
 
 #include <algorithm>
 #include <limits>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "convect/core/sheet_decision.hpp"
+#include "convect/core/union_find.hpp"
 
 namespace convect::streaming {
+namespace {
+
+/// The vertices of `sheets`' free edges (one triangle of `sheets`, no other by `others_on`) that
+/// lie within `steps` such edges of a vertex in `from`: where a small hole's rim meets `from`,
+/// the whole rim.
+std::unordered_set<std::uint32_t> free_edges_near(const std::vector<core::IdTriangle>& sheets,
+                                                  const std::unordered_set<std::uint32_t>& from, std::size_t steps,
+                                                  const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on) {
+  std::unordered_map<std::uint64_t, std::uint32_t> uses;
+  for (const core::IdTriangle& t : sheets)
+    for (int k = 0; k < 3; ++k) ++uses[core::edge_key(t[k], t[(k + 1) % 3])];
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> along;  // vertex: its free edges' other ends
+  for (const auto& [key, count] : uses) {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
+    if (count != 1 || others_on(a, b) != 0) continue;
+    along[a].push_back(b);
+    along[b].push_back(a);
+  }
+  std::unordered_set<std::uint32_t> reached;
+  std::vector<std::uint32_t> ring;
+  for (const auto& [v, ends] : along)
+    if (from.count(v)) reached.insert(v), ring.push_back(v);
+  for (std::size_t step = 0; step < steps && !ring.empty(); ++step) {
+    std::vector<std::uint32_t> next;
+    for (std::uint32_t v : ring)
+      for (std::uint32_t w : along.at(v))
+        if (reached.insert(w).second) next.push_back(w);
+    ring.swap(next);
+  }
+  return reached;
+}
+
+/// The vertices of the bubbles (components of `bubbles` joined across edges) that have a facet
+/// `written` refuses.
+std::unordered_set<std::uint32_t> unwritten_bubbles(const std::vector<core::IdTriangle>& bubbles,
+                                                    const std::function<bool(const core::IdTriangle&)>& written) {
+  core::UnionFind parts(bubbles.size());
+  std::unordered_map<std::uint64_t, std::uint32_t> first_on;
+  for (std::uint32_t i = 0; i < bubbles.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const auto [at, fresh] = first_on.emplace(core::edge_key(bubbles[i][k], bubbles[i][(k + 1) % 3]), i);
+      if (!fresh) parts.join(i, at->second);
+    }
+  std::unordered_set<std::uint32_t> waiting_parts;
+  for (std::uint32_t i = 0; i < bubbles.size(); ++i)
+    if (!written(bubbles[i])) waiting_parts.insert(parts.root(i));
+  std::unordered_set<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < bubbles.size(); ++i)
+    if (waiting_parts.count(parts.root(i))) out.insert(bubbles[i].begin(), bubbles[i].end());
+  return out;
+}
+
+}  // namespace
 
 void HeldSheets::add(const std::array<PatchVertex, 3>& vertices, const std::array<bool, 3>& announced,
                      std::uint32_t newest_arrival, bool bubble) {
@@ -188,21 +243,47 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
   // Written: the facets on retired vertices farther than kSettledMargin facets from any other,
   // which the convection on thin parts might reach from the rest once it is complete.
   std::unordered_set<std::uint32_t> near;
-  if (as_it_stands) {
-    for (std::uint32_t s : slots) {
-      const core::IdTriangle& t = facets_[s].ids;
-      if (facets_[s].unretired != 0) near.insert(t.begin(), t.end());
-    }
+  auto hold_near = [&](std::unordered_set<std::uint32_t> reach) {  // `reach` and kSettledMargin rings around it
     for (int ring = 0; ring < kSettledMargin; ++ring) {
       std::vector<std::uint32_t> grown;
       for (std::uint32_t s : slots) {
         const core::IdTriangle& t = facets_[s].ids;
-        if (near.count(t[0]) || near.count(t[1]) || near.count(t[2])) grown.insert(grown.end(), t.begin(), t.end());
+        if (reach.count(t[0]) || reach.count(t[1]) || reach.count(t[2])) grown.insert(grown.end(), t.begin(), t.end());
       }
-      near.insert(grown.begin(), grown.end());
+      reach.insert(grown.begin(), grown.end());
     }
+    near.insert(reach.begin(), reach.end());
+  };
+  if (as_it_stands) {
+    std::unordered_set<std::uint32_t> unretired;
+    for (std::uint32_t s : slots)
+      if (facets_[s].unretired != 0) unretired.insert(facets_[s].ids.begin(), facets_[s].ids.end());
+    hold_near(std::move(unretired));
   }
   auto written = [&](const core::IdTriangle& t) { return !(near.count(t[0]) || near.count(t[1]) || near.count(t[2])); };
+  core::SheetBoundary boundary;
+  if (as_it_stands) boundary.attached = [&](std::uint32_t a, std::uint32_t b) { return !retired(a) || !retired(b); };
+  if (!written_along_.empty())
+    boundary.traversed = [&](std::uint32_t a, std::uint32_t b) {
+      const auto w = written_along_.find(core::edge_key(a, b));
+      return w == written_along_.end() ? 0 : w->second.first == a ? 1 : w->second.first == b ? -1 : 0;
+    };
+  const core::SheetDecision d = core::decide_sheets(
+      thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
+      [&](std::uint32_t id) { return vertices_.at(id).position; }, min_sheet, fill_holes, boundary);
+  if (as_it_stands) {
+    // A small hole whose rim reaches the facets not written yet is closed once it is decided whole:
+    // written now, its rim would leave the rest an open chain of free edges, never closed. And a
+    // bubble fills a hole as a whole (core/bubble_sides.hpp). Both wait, with the margin around.
+    std::unordered_set<std::uint32_t> waiting = free_edges_near(
+        d.sheets, near, fill_holes, [&](std::uint32_t a, std::uint32_t b) {
+          const auto on = thin_edges_.find(core::edge_key(a, b));
+          return on == thin_edges_.end() ? 0u : on->second;
+        });
+    const std::unordered_set<std::uint32_t> bubbles_left = unwritten_bubbles(bubbles, written);
+    waiting.insert(bubbles_left.begin(), bubbles_left.end());
+    hold_near(std::move(waiting));
+  }
   std::vector<std::uint32_t> rest;
   std::unordered_set<std::uint64_t> rest_edges;
   for (std::uint32_t s : slots) {
@@ -211,16 +292,6 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
     rest.push_back(s);
     for (int k = 0; k < 3; ++k) rest_edges.insert(core::edge_key(t[k], t[(k + 1) % 3]));
   }
-  core::SheetBoundary boundary;
-  if (as_it_stands) boundary.attached = [&](std::uint32_t a, std::uint32_t b) { return !retired(a) || !retired(b); };
-  if (!written_along_.empty())
-    boundary.traversed = [&](std::uint32_t a, std::uint32_t b) {
-      const auto w = written_along_.find(core::edge_key(a, b));
-      return w == written_along_.end() ? 0 : w->second.first == a ? 1 : -1;
-    };
-  const core::SheetDecision d = core::decide_sheets(
-      thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
-      [&](std::uint32_t id) { return vertices_.at(id).position; }, min_sheet, fill_holes, boundary);
   for (std::size_t i = 0; i < thin.size(); ++i) {
     if (!d.kept[i] || !written(thin[i])) continue;
     kept(facets_[thin_slots[i]].arrival);
@@ -258,7 +329,8 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
       const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
       if (!rest_edges.count(key)) continue;
       ++thin_edges_.at(key);
-      written_along_.emplace(key, std::make_pair(t[k], t[(k + 1) % 3]));
+      const auto [along, fresh] = written_along_.emplace(key, std::make_pair(t[k], t[(k + 1) % 3]));
+      if (!fresh && along->second.first != t[k]) along->second = {kNone, kNone};  // both ways: says neither
     }
   }
   // The decided facets' vertices have all retired: one that no other held facet uses leaves, and

@@ -125,7 +125,7 @@ class HeldSheets {
   std::vector<std::uint32_t> retired_since_purge_;   // vertices
   std::unordered_map<std::uint64_t, Vertex> vertices_;
   /// Edges a part decided by take_settled() shares with the rest: how its triangle goes along
-  /// each (from, to), for the rest's orientation.
+  /// each (from, to), for the rest's orientation; (kNone, kNone) where two go both ways.
   std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> written_along_;
   /// The root of the sheet take_settled() writes in parts (kNone: none yet, or it completed).
   static constexpr std::uint32_t kNone = ~std::uint32_t{0};

@@ -326,12 +326,10 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
   const std::vector<IdTriangle> as_given(sheets);  // the sides `across` numbers
   std::vector<bool> done(sheets.size(), false);
   std::vector<std::uint32_t> queue;
-  for (std::uint32_t root = 0; root < sheets.size(); ++root) {
-    if (done[root]) continue;
-    done[root] = true;
-    sheets[root] = sorted_ids(sheets[root]);
-    queue.assign(1, root);
-    for (std::size_t q = 0; q < queue.size(); ++q) {
+  // Each triangle of the queue oriented, from its first on: its neighbours across edges of two
+  // triangles, not yet oriented, traverse their shared edge backward and join the queue.
+  auto spread = [&](std::size_t from) {
+    for (std::size_t q = from; q < queue.size(); ++q) {
       const IdTriangle t = sheets[queue[q]];
       const IdTriangle& given = as_given[queue[q]];
       for (int k = 0; k < 3; ++k) {
@@ -342,40 +340,56 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
         const std::uint32_t n = across[3 * queue[q] + side];
         if (n == TriangleEdges::kNone || done[n]) continue;
         done[n] = true;
-        // t traverses (t[k], t[k+1]); its neighbour must traverse it backward. Rotated to start
-        // at its smallest id, so that the order its edges are visited in, which decides between
-        // two paths of a sheet that cannot be oriented, does not depend on the input's rotation.
+        // Rotated to start at its smallest id, so that the order its edges are visited in, which
+        // decides between two paths of a sheet that cannot be oriented, does not depend on the
+        // input's rotation.
         if (traverses(sheets[n], t[k], t[(k + 1) % 3])) std::swap(sheets[n][1], sheets[n][2]);
         std::rotate(sheets[n].begin(), std::min_element(sheets[n].begin(), sheets[n].end()), sheets[n].end());
         queue.push_back(n);
       }
     }
-    // Along triangles written before: the orientation most of the shared edges agree with (each
-    // such edge traversed the other way; on a noisy sheet a few written edges are ambiguous,
-    // two written triangles on one edge). Elsewhere: facing the positive side of the axis the
-    // sheet's normal leans on most.
-    long agree = 0, against = 0;
-    if (traversed)
-      for (std::uint32_t i : queue)
-        for (int k = 0; k < 3; ++k) {
-          const int way = traversed(sheets[i][k], sheets[i][(k + 1) % 3]);
-          agree += way < 0;
-          against += way > 0;
-        }
-    bool flip = against > agree;
-    if (agree == 0 && against == 0) {
-      Vec3 normal{0, 0, 0};
-      for (std::uint32_t i : queue) {
-        const Vec3 a = position(sheets[i][0]);
-        normal = add(normal, cross(sub(position(sheets[i][1]), a), sub(position(sheets[i][2]), a)));
+  };
+  if (traversed) {
+    // Along triangles written before: each triangle on an edge they go along faces the way that
+    // continues them (the way most of its such edges say; on a noisy sheet a few written edges
+    // are ambiguous, two written triangles on one edge), and its sheet spreads from all of them
+    // at once, so that where a sheet meets written triangles at two places that disagree (the
+    // part decided apart differs a little from the whole) the two ways meet in between.
+    for (std::uint32_t i = 0; i < sheets.size(); ++i) {
+      IdTriangle t = sorted_ids(sheets[i]);
+      int agree = 0, against = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int way = traversed(t[k], t[(k + 1) % 3]);
+        agree += way < 0;
+        against += way > 0;
       }
-      const double lean = std::abs(normal.x) >= std::max(std::abs(normal.y), std::abs(normal.z)) ? normal.x
-                          : std::abs(normal.y) >= std::abs(normal.z)                             ? normal.y
-                                                                                                 : normal.z;
-      flip = lean < 0;
+      if (agree == 0 && against == 0) continue;
+      if (against > agree) std::swap(t[1], t[2]);
+      sheets[i] = t;
+      done[i] = true;
+      queue.push_back(i);
     }
-    if (flip)
-      for (std::uint32_t i : queue) std::swap(sheets[i][1], sheets[i][2]);
+    spread(0);
+  }
+  // Elsewhere each connected sheet faces the positive side of the axis its normal leans on most.
+  for (std::uint32_t root = 0; root < sheets.size(); ++root) {
+    if (done[root]) continue;
+    done[root] = true;
+    sheets[root] = sorted_ids(sheets[root]);
+    const std::size_t first = queue.size();
+    queue.push_back(root);
+    spread(first);
+    Vec3 normal{0, 0, 0};
+    for (std::size_t q = first; q < queue.size(); ++q) {
+      const IdTriangle& t = sheets[queue[q]];
+      const Vec3 a = position(t[0]);
+      normal = add(normal, cross(sub(position(t[1]), a), sub(position(t[2]), a)));
+    }
+    const double lean = std::abs(normal.x) >= std::max(std::abs(normal.y), std::abs(normal.z)) ? normal.x
+                        : std::abs(normal.y) >= std::abs(normal.z)                             ? normal.y
+                                                                                               : normal.z;
+    if (lean < 0)
+      for (std::size_t q = first; q < queue.size(); ++q) std::swap(sheets[queue[q]][1], sheets[queue[q]][2]);
   }
 }
 

@@ -106,7 +106,8 @@ constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
 
 std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
                                      const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
-                                     const std::function<Vec3(std::uint32_t)>& position, std::size_t max_edges) {
+                                     const std::function<Vec3(std::uint32_t)>& position, std::size_t max_edges,
+                                     const EdgeTest& continues) {
   if (max_edges < 3) return {};
   // The sheets' components (joined across edges) and the triangles on each edge. Everything below
   // stays inside one component (a vertex two of them share counts apart in each), so that the
@@ -229,6 +230,12 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
     }
   std::unordered_map<std::uint32_t, std::size_t> longest;  // by component
   for (const Piece& p : pieces) longest[p.component] = std::max(longest[p.component], p.edges);
+  if (continues)
+    for (std::uint32_t n = 0; n < edges.size(); ++n) {
+      const std::uint64_t key = edges.key(n);
+      if (continues(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)))
+        longest[root(edges.on[edges.start[n]])] = std::numeric_limits<std::size_t>::max();
+    }
   std::vector<IdTriangle> out;
   std::unordered_set<std::uint64_t> filled_edges;  // of the holes filled so far: touching holes share vertices
   for (const Piece& p : pieces) {

@@ -35,7 +35,7 @@ SheetDecision decide_sheets(const std::vector<IdTriangle>& thin, const std::vect
   const std::size_t kept_facets = d.sheets.size();
   d.sides = bubble_sides(d.sheets, bubbles);
   for (std::uint32_t i : d.sides) d.sheets.push_back(bubbles[i]);
-  d.fillers = hole_fillers(d.sheets, surface_on, position, fill_holes);
+  d.fillers = hole_fillers(d.sheets, surface_on, position, fill_holes, boundary.attached);
   d.sheets.insert(d.sheets.end(), d.fillers.begin(), d.fillers.end());
   // The rim once the holes are closed: a facet of a hole's inside is not a rim's.
   const std::vector<IdTriangle> also(d.sheets.begin() + kept_facets, d.sheets.end());  // sides, fillers

@@ -186,12 +186,12 @@ TEST(ThinParts, SheetsAreOrientedConsistently) {
   EXPECT_EQ(evaluate_mesh(mesh).inconsistent_edges, 0u);
 }
 
-TEST(ThinParts, ASheetTakesTheOrientationMostOfItsWrittenEdgesAgreeWith) {
+TEST(ThinParts, ASheetContinuesTheTrianglesWrittenAlongItsEdges) {
   // A strip of 2n triangles along x, the lower row of vertices 0, 2, 4, ... and the upper 1, 3,
-  // 5, ...; triangles written before (a part of the sheet decided earlier) along its lower side
-  // go one way, but the edge of the first facet (0, 2) is ambiguous and says the other: the strip
-  // follows the majority, whichever way its facets come in, and traverses each written edge
-  // backward but that one.
+  // 5, ...; triangles written before (parts of the sheet decided earlier) along its lower side.
+  // All going one way: the strip continues them, whichever way its facets come in, each written
+  // edge traversed backward. The left half's going one way and the right half's the other (two
+  // parts decided apart): each end continues its own, and the two ways meet at one edge between.
   const std::uint32_t n = 6;
   std::vector<IdTriangle> strip;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -199,27 +199,30 @@ TEST(ThinParts, ASheetTakesTheOrientationMostOfItsWrittenEdgesAgreeWith) {
     strip.push_back({2 * i + 1, 2 * i + 2, 2 * i + 3});
   }
   auto position = [](std::uint32_t id) { return Vec3{double(id / 2), double(id % 2), 0}; };
-  for (bool written_forward : {true, false}) {
-    // Written along (2i, 2i + 2): forward from 2i to 2i + 2, or backward; the first edge the other way.
-    const core::EdgeDirection traversed = [&](std::uint32_t a, std::uint32_t b) {
-      if (a % 2 || b % 2 || (a > b ? a - b : b - a) != 2) return 0;
-      const bool forward = (b > a) == (std::min(a, b) != 0 ? written_forward : !written_forward);
-      return forward ? 1 : -1;
-    };
-    for (bool flipped : {false, true}) {
-      std::vector<IdTriangle> sheet = strip;
-      if (flipped)
-        for (IdTriangle& t : sheet) std::swap(t[1], t[2]);
-      core::orient_sheets(sheet, position, traversed);
-      std::size_t against = 0;
-      for (const IdTriangle& t : sheet)
-        for (int k = 0; k < 3; ++k) against += traversed(t[k], t[(k + 1) % 3]) > 0;
-      EXPECT_EQ(against, 1u) << written_forward << flipped;
-      std::vector<Vec3> vertices;
-      for (std::uint32_t id = 0; id < 2 * n + 2; ++id) vertices.push_back(position(id));
-      EXPECT_EQ(evaluate_mesh(core::Mesh{vertices, {}, sheet}).inconsistent_edges, 0u);
+  std::vector<Vec3> vertices;
+  for (std::uint32_t id = 0; id < 2 * n + 2; ++id) vertices.push_back(position(id));
+  for (bool split : {false, true})
+    for (bool written_forward : {true, false}) {
+      // Written along (2i, 2i + 2): forward from 2i to 2i + 2, or backward; split: the right half the other way.
+      const core::EdgeDirection traversed = [&](std::uint32_t a, std::uint32_t b) {
+        if (a % 2 || b % 2 || (a > b ? a - b : b - a) != 2) return 0;
+        const bool right = std::min(a, b) >= n;
+        const bool forward = (b > a) == (split && right ? !written_forward : written_forward);
+        return forward ? 1 : -1;
+      };
+      for (bool flipped : {false, true}) {
+        std::vector<IdTriangle> sheet = strip;
+        if (flipped)
+          for (IdTriangle& t : sheet) std::swap(t[1], t[2]);
+        core::orient_sheets(sheet, position, traversed);
+        std::size_t against = 0;
+        for (const IdTriangle& t : sheet)
+          for (int k = 0; k < 3; ++k) against += traversed(t[k], t[(k + 1) % 3]) > 0;
+        EXPECT_EQ(against, 0u) << split << written_forward << flipped;
+        EXPECT_EQ(evaluate_mesh(core::Mesh{vertices, {}, sheet}).inconsistent_edges, split ? 1u : 0u)
+            << split << written_forward << flipped;
+      }
     }
-  }
 }
 
 TEST(ThinParts, AMoebiusBandIsOrientedTheSameWhateverItsInput) {

@@ -32,9 +32,12 @@ inline constexpr std::size_t kDefaultFilledHoleEdges = 24;
 /// filled before it (none possible: left open). Each component is taken apart: a vertex two of
 /// them share counts in each. The polygon starts at its smallest id toward the smaller of its two
 /// neighbours and ties go to the first split, so the result depends on neither the order nor the
-/// orientation of `sheets`; the triangles' orientation is left to orient_sheets.
+/// orientation of `sheets`; the triangles' orientation is left to orient_sheets. `continues(a,
+/// b)`, when given, marks edges where the sheet goes on beyond `sheets` (a part decided before
+/// its rest, sheet_decision.hpp): a component with one has its outer rim there, longer than any hole.
 std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
                                      const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on,
-                                     const std::function<Vec3(std::uint32_t)>& position, std::size_t max_edges);
+                                     const std::function<Vec3(std::uint32_t)>& position, std::size_t max_edges,
+                                     const EdgeTest& continues = {});
 
 }  // namespace convect::core

@@ -192,8 +192,9 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
 /// oriented apart agree where they are alike (the stream decides a long sheet in parts).
 /// `traversed(a, b)`, when given, says how triangles written before (a part of the sheet decided
 /// earlier, streaming/src/held_sheets.hpp) go along edge (a, b): 1 from a to b, -1 from b to a, 0
-/// none; a sheet touching such edges takes the orientation most of them agree with (traversed
-/// the other way: on a noisy sheet a few are ambiguous, two written triangles on one edge).
+/// none; a triangle on such edges continues the way most of them say (traversed the other way:
+/// on a noisy sheet a few are ambiguous, two written triangles on one edge), and its sheet
+/// spreads from all such triangles at once (where they disagree, the two ways meet in between).
 using EdgeDirection = std::function<int(std::uint32_t, std::uint32_t)>;
 void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std::uint32_t)>& position,
                    const EdgeDirection& traversed = {});
