@@ -266,6 +266,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << noise_json("noise", s.engine.noise)
     << "  \"split_vertices\": " << s.split_vertices << ",\n"
     << "  \"untangled_edges\": " << s.untangled_edges << ",\n"
+    << "  \"turned_sheets\": " << s.turned_sheets << ",\n"
     << "  \"smoothed_vertices\": " << s.smoothed_vertices << ",\n"
     << "  \"smoothing_held\": " << s.smoothing_held << ",\n"
     << "  \"smoothing_max_samples\": " << s.max_samples << ",\n"

@@ -101,6 +101,8 @@ void to_message(const streaming::Patch& patch, std::uint64_t completed_sequence,
     for (std::uint64_t id : t) out.add_triangles(id);
   for (std::uint64_t id : patch.retired) out.add_retired(id);
   out.set_announce_floor(patch.announce_floor);
+  out.mutable_triangle_sheets()->Add(patch.triangle_sheets.begin(), patch.triangle_sheets.end());
+  out.mutable_turned_sheets()->Add(patch.turned_sheets.begin(), patch.turned_sheets.end());
 }
 
 streaming::Patch from_message(const Patch& m) {
@@ -109,6 +111,9 @@ streaming::Patch from_message(const Patch& m) {
                                        std::to_string(m.vertex_coordinates_size()) + " coordinates");
   if (m.triangles_size() % 3 != 0)
     throw ProtocolError(MALFORMED, "a patch whose triangle array is not a multiple of 3");
+  if (m.triangle_sheets_size() > m.triangles_size() / 3)
+    throw ProtocolError(MALFORMED, "a patch with " + std::to_string(m.triangle_sheets_size()) + " sheet marks for " +
+                                       std::to_string(m.triangles_size() / 3) + " triangles");
   streaming::Patch p;
   p.slices = m.completed_sequence();
   p.new_vertices.reserve(m.vertex_ids_size());
@@ -119,6 +124,8 @@ streaming::Patch from_message(const Patch& m) {
   for (int i = 0; i < m.triangles_size(); i += 3) p.triangles.push_back({m.triangles(i), m.triangles(i + 1), m.triangles(i + 2)});
   p.retired.assign(m.retired().begin(), m.retired().end());
   p.announce_floor = m.announce_floor();
+  p.triangle_sheets.assign(m.triangle_sheets().begin(), m.triangle_sheets().end());
+  p.turned_sheets.assign(m.turned_sheets().begin(), m.turned_sheets().end());
   return p;
 }
 

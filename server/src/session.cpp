@@ -15,7 +15,8 @@ namespace {
 using core::seconds_since;
 
 /// `patch` cut into patches of at most `max_entries` vertices, triangles or retired ids each, in
-/// an order that keeps the patch rules: vertices first, then triangles, then retirements.
+/// an order that keeps the patch rules: vertices first, then triangles (with their sheet marks),
+/// then retirements and the sheets turned.
 std::vector<streaming::Patch> split(streaming::Patch patch, std::size_t max_entries) {
   const std::size_t total = patch.new_vertices.size() + patch.triangles.size() + patch.retired.size();
   if (total <= max_entries) return {std::move(patch)};
@@ -28,12 +29,17 @@ std::vector<streaming::Patch> split(streaming::Patch patch, std::size_t max_entr
   for (std::size_t i = 0; i < patch.new_vertices.size(); i += max_entries)
     part().new_vertices.assign(patch.new_vertices.begin() + i,
                                patch.new_vertices.begin() + std::min(patch.new_vertices.size(), i + max_entries));
-  for (std::size_t i = 0; i < patch.triangles.size(); i += max_entries)
-    part().triangles.assign(patch.triangles.begin() + i,
-                            patch.triangles.begin() + std::min(patch.triangles.size(), i + max_entries));
+  for (std::size_t i = 0; i < patch.triangles.size(); i += max_entries) {
+    streaming::Patch& p = part();
+    p.triangles.assign(patch.triangles.begin() + i, patch.triangles.begin() + std::min(patch.triangles.size(), i + max_entries));
+    if (i < patch.triangle_sheets.size())
+      p.triangle_sheets.assign(patch.triangle_sheets.begin() + i,
+                               patch.triangle_sheets.begin() + std::min(patch.triangle_sheets.size(), i + max_entries));
+  }
   for (std::size_t i = 0; i < patch.retired.size(); i += max_entries)
     part().retired.assign(patch.retired.begin() + i, patch.retired.begin() + std::min(patch.retired.size(), i + max_entries));
   parts.back().announce_floor = patch.announce_floor;  // the others' stay at minus infinity: more may come
+  parts.back().turned_sheets = std::move(patch.turned_sheets);  // after all the triangles
   return parts;
 }
 

@@ -81,6 +81,7 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   stats.max_samples = writer.max_samples();
   t0 = Clock::now();
   writer.finish();
+  stats.turned_sheets = writer.turned_sheets();
   stats.write_seconds = seconds_since(t0);
   return stats;
 }

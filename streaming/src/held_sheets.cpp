@@ -182,8 +182,14 @@ std::uint64_t HeldSheets::take_complete(Patch& patch, std::size_t min_sheet, std
     const std::vector<std::uint32_t> slots = std::move(sheet->second);
     members_.erase(sheet);
     open_corners_.erase(r);
-    if (r == writing_) writing_ = kNone;
-    decide(slots, false, patch, min_sheet, fill_holes, kept, count);
+    if (r != writing_) {
+      decide(slots, false, patch, min_sheet, fill_holes, kept, count, 0);
+      continue;
+    }
+    // The last of a sheet written in parts: the whole faces as core::orient_sheets turns a sheet.
+    writing_ = kNone;
+    decide(slots, false, patch, min_sheet, fill_holes, kept, count, sheet_tag_);
+    if (!core::faces_forward(written_)) patch.turned_sheets.push_back(sheet_tag_);
   }
   return count;
 }
@@ -207,7 +213,11 @@ std::uint64_t HeldSheets::take_settled(Patch& patch, std::size_t min_sheet, std:
         std::count_if(slots.begin(), slots.end(), [&](std::uint32_t s) { return facets_[s].unretired == 0; }));
     if (settled < least) continue;
     const std::size_t held = slots.size();
-    const std::vector<std::uint32_t> rest = decide(slots, true, patch, min_sheet, fill_holes, kept, count);
+    if (writing_ == kNone) {  // a new sheet written in parts
+      sheet_tag_ = ++sheet_tags_;
+      written_ = {};
+    }
+    const std::vector<std::uint32_t> rest = decide(slots, true, patch, min_sheet, fill_holes, kept, count, sheet_tag_);
     // The rest, one sheet now (it may fall apart without the part: it then completes as one).
     const std::uint32_t open = open_corners_.at(r);
     members_.erase(r);
@@ -225,7 +235,8 @@ std::uint64_t HeldSheets::take_settled(Patch& patch, std::size_t min_sheet, std:
 
 std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& slots, bool as_it_stands, Patch& patch,
                                               std::size_t min_sheet, std::size_t fill_holes,
-                                              const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count) {
+                                              const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count,
+                                              std::uint32_t sheet) {
   std::vector<core::IdTriangle> thin, bubbles;
   std::vector<std::uint32_t> thin_slots, bubble_slots;
   for (std::uint32_t s : slots) {
@@ -322,6 +333,11 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
       if (v.announced) continue;
       v.announced = true;
       patch.new_vertices.push_back({id, v.position});
+    }
+    if (sheet != 0) {
+      patch.triangle_sheets.resize(patch.triangles.size(), 0);
+      patch.triangle_sheets.push_back(sheet);
+      written_.add(vertices_.at(t[0]).position, vertices_.at(t[1]).position, vertices_.at(t[2]).position);
     }
     patch.triangles.push_back({t[0], t[1], t[2]});
     // Along the rest: one more surface triangle there, and the way it goes.

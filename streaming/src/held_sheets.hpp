@@ -107,9 +107,11 @@ class HeldSheets {
   /// Decides the facets in `slots`, a whole sheet; `as_it_stands` (take_settled()): those on
   /// retired vertices only, the sheet's other facets as they stand holding the edges a later facet
   /// may join. Returns the facets left (their slots).
+  /// Written triangles are marked as of `sheet` (Patch::triangle_sheets; 0: none).
   std::vector<std::uint32_t> decide(const std::vector<std::uint32_t>& slots, bool as_it_stands, Patch& patch,
                                     std::size_t min_sheet, std::size_t fill_holes,
-                                    const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count);
+                                    const std::function<void(std::uint32_t)>& kept, std::uint64_t& kept_count,
+                                    std::uint32_t sheet);
 
   std::vector<Facet> facets_;        // by slot; a decided sheet's slots are reused
   std::vector<std::uint32_t> parent_;  // union-find over slots
@@ -130,6 +132,10 @@ class HeldSheets {
   /// The root of the sheet take_settled() writes in parts (kNone: none yet, or it completed).
   static constexpr std::uint32_t kNone = ~std::uint32_t{0};
   std::uint32_t writing_ = kNone;
+  /// Its mark in the patches (Patch::triangle_sheets), the marks made so far, and its triangles
+  /// written so far, as written.
+  std::uint32_t sheet_tag_ = 0, sheet_tags_ = 0;
+  core::SheetMeasure written_;
   std::uint64_t settled_facets_ = 0;
   std::uint64_t settled_parts_ = 0;
   std::uint64_t bubble_sides_ = 0;

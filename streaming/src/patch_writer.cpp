@@ -49,7 +49,9 @@ void PatchWriter::take(const Patch& p) {
     }
     if (!fresh) throw core::InvalidInput(where + "vertex " + std::to_string(v.id) + " announced twice");
   }
-  for (const auto& t : p.triangles) take_triangle(t, where);
+  for (std::size_t i = 0; i < p.triangles.size(); ++i)
+    take_triangle(p.triangles[i], i < p.triangle_sheets.size() ? p.triangle_sheets[i] : 0, where);
+  turned_.insert(p.turned_sheets.begin(), p.turned_sheets.end());
   max_open_ = std::max<std::uint64_t>(max_open_, split_ ? open_.size() : index_.size());
   for (std::uint64_t id : p.retired) {
     if (split_) {
@@ -61,7 +63,7 @@ void PatchWriter::take(const Patch& p) {
   if (split_) settle();
 }
 
-void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where) {
+void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, std::uint32_t sheet, const std::string& where) {
   auto missing = [&](std::uint64_t id) {
     return core::InvalidInput(where + "triangle on vertex " + std::to_string(id) + ", not announced or retired");
   };
@@ -72,10 +74,10 @@ void PatchWriter::take_triangle(const std::array<std::uint64_t, 3>& t, const std
       if (it == index_.end()) throw missing(t[k]);
       tri[k] = it->second;
     }
-    writer_.add_triangle(tri);
+    writer_.add_triangle(tri, sheet);
     return;
   }
-  Waiting w{{}, {kUnset, kUnset, kUnset}};
+  Waiting w{{}, {kUnset, kUnset, kUnset}, sheet};
   std::array<Open*, 3> ends{};
   for (int k = 0; k < 3; ++k) {
     auto it = open_.find(t[k]);
@@ -455,20 +457,31 @@ void PatchWriter::write_fans(std::uint64_t id, const std::vector<std::uint32_t>&
   auto corner = [&](std::uint32_t slot) { return corner_of(id, slot); };
   std::vector<std::vector<std::array<core::Vec3, 3>>> triangles(star.size());
   for (std::uint32_t i = 0; i < star.size(); ++i) triangles[fan[i]].push_back(output(star[i]));
+  // A fan's sheet: that of all its triangles; a sheet sharing a fan with others is never turned.
+  constexpr std::uint32_t kMixed = kUnset - 1;
+  std::vector<std::uint32_t> fan_sheet(star.size(), kUnset);
+  for (std::uint32_t i = 0; i < star.size(); ++i) {
+    std::uint32_t& sheet = fan_sheet[fan[i]];
+    const std::uint32_t own = waiting_[star[i]].sheet;
+    sheet = sheet == kUnset || sheet == own ? own : kMixed;
+  }
+  for (std::uint32_t i = 0; i < star.size(); ++i)
+    if (fan_sheet[fan[i]] == kMixed && waiting_[star[i]].sheet != 0) pinned_.insert(waiting_[star[i]].sheet);
   std::vector<std::uint32_t> fan_vertex(star.size(), kUnset);
   bool first = true;
   for (std::uint32_t i = 0; i < star.size(); ++i) {
     std::uint32_t& out = fan_vertex[fan[i]];
     if (out == kUnset) {
       const core::Vec3 normal = core::fan_normal(triangles[fan[i]]);
-      out = writer_.add_vertex(output(star[i])[corner(star[i])], &normal);
+      const std::uint32_t sheet = fan_sheet[fan[i]] == kMixed ? 0 : fan_sheet[fan[i]];
+      out = writer_.add_vertex(output(star[i])[corner(star[i])], &normal, sheet);
       added_vertices_ += !first;
       first = false;
     }
     Waiting& w = waiting_[star[i]];
     w.out[corner(star[i])] = out;
     if (std::find(w.out.begin(), w.out.end(), kUnset) == w.out.end()) {
-      writer_.add_triangle({w.out[0], w.out[1], w.out[2]});
+      writer_.add_triangle({w.out[0], w.out[1], w.out[2]}, w.sheet);
       free_slots_.push_back(star[i]);
       for (std::uint32_t c : w.corner) release_corner(c);
     }
@@ -484,6 +497,11 @@ void PatchWriter::finish() {
   if (!open_.empty())
     throw core::InvalidInput(std::to_string(open_.size()) +
                              " vertices were announced and never retired (or wait for a neighbour that never was)");
+  for (std::uint32_t sheet : turned_)
+    if (!pinned_.count(sheet)) {
+      writer_.reverse(sheet);
+      ++turned_count_;
+    }
   writer_.finish();
 }
 

@@ -1043,6 +1043,15 @@ TEST(ConvectdLimits, FrameLimitAfterAccepted) {
       dir, "convect-replay", {"--connect", server.address(), in.path, output, "--slice-points", "500", "--quiet"});
   EXPECT_EQ(replay.exit_code, 0) << describe(replay);
   EXPECT_TRUE(same_triangles(triangles_of_mesh(output), local_stream(dir, in.path, {"--slice-points", "500"})));
+  // The shark's sheet, written in parts and turned once complete (Patch.turned_sheets): the
+  // patches cut to fit the frames keep each triangle's sheet mark and the turn after them.
+  const std::string shark = dir.file("shark.ply");
+  const std::vector<std::string> shark_flags{"--axis", "x", "--slice-points", "300"};
+  const RunResult shark_replay = run_tool(
+      dir, "convect-replay",
+      concat({"--connect", server.address(), dataset_path("mech-holes-shark.off"), shark, "--quiet"}, shark_flags));
+  EXPECT_EQ(shark_replay.exit_code, 0) << describe(shark_replay);
+  EXPECT_TRUE(same_triangles(triangles_of_mesh(shark), local_stream(dir, dataset_path("mech-holes-shark.off"), shark_flags)));
   // A replay whose slices cannot fit is refused before anything is written.
   const std::string too_wide = dir.file("too_wide.ply");
   const RunResult refused = run_tool(

@@ -258,3 +258,55 @@ TEST(PatchWriter, AVertexWaitingForItsPinchedNeighbourTakesNoTriangle) {
 
 }  // namespace
 }  // namespace convect::test
+
+namespace convect::test {
+namespace {
+
+/// Triangles and normals of `m` by position: a vertex a triangle uses with its normal, a triangle by key_of.
+std::pair<std::multiset<Key>, std::multiset<std::array<double, 6>>> oriented(const Mesh& m) {
+  std::vector<bool> used(m.vertices.size(), false);
+  for (const core::Triangle& t : m.triangles)
+    for (std::uint32_t v : t) used[v] = true;
+  std::multiset<std::array<double, 6>> normals;
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    if (used[i])
+      normals.insert({m.vertices[i].x, m.vertices[i].y, m.vertices[i].z, m.normals[i].x, m.normals[i].y, m.normals[i].z});
+  return {triangle_set(m), normals};
+}
+
+TEST(PatchWriter, ATurnedSheetIsWrittenReversedUnlessItSharesAFan) {
+  // A strip of three triangles; the first two marked as sheet 1, written in parts, then turned
+  // once complete. Apart from the third (a vertex between them), the two are written reversed
+  // with their vertices' normals turned, as in-core would write them facing the other way; joined
+  // to the third across an edge (one fan around two of their vertices), turning them alone would
+  // leave that fan facing two ways: they stay as written.
+  for (bool joined : {false, true}) {
+    Mesh input{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.2}, {2, 1, 0}, {2, 0, 0.1}}, {}, {{0, 1, 2}, {1, 3, 2}, {1, 5, 4}}};
+    if (joined) input.triangles[2] = {1, 5, 3};
+    core::test::TempDir dir;
+    const std::string path = dir.file("out.ply");
+    streaming::PatchWriter w(path, core::MeshFormat::ply_binary, true);
+    streaming::Patch first = whole(input);
+    first.triangles.resize(1);
+    first.triangle_sheets = {1};
+    streaming::Patch second;
+    second.triangles = {{1, 3, 2}, {input.triangles[2][0], input.triangles[2][1], input.triangles[2][2]}};
+    second.triangle_sheets = {1};  // the third: none
+    for (std::uint64_t v = 0; v < input.vertices.size(); ++v) second.retired.push_back(v);
+    second.turned_sheets = {1};
+    w.take(first);
+    w.take(second);
+    w.finish();
+    EXPECT_EQ(w.turned_sheets(), joined ? 0u : 1u);
+    Mesh expected = input;
+    if (!joined)
+      for (int i = 0; i < 2; ++i) std::swap(expected.triangles[i][1], expected.triangles[i][2]);
+    core::split_non_manifold(expected);
+    expected.normals = core::vertex_normals(expected);
+    core::write_mesh(dir.file("expected.ply"), expected, core::MeshFormat::ply_binary);  // normals as floats
+    EXPECT_TRUE(oriented(core::read_mesh(path)) == oriented(core::read_mesh(dir.file("expected.ply")))) << joined;
+  }
+}
+
+}  // namespace
+}  // namespace convect::test

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <set>
@@ -420,8 +421,9 @@ TEST(ConvectCliStream, ThinsByDefaultWhereTheNoiseIsThick) {
 TEST(ConvectCliStream, DenoisingMendsANoisyOpenSheet) {
   // The shark (a surface with holes) at 0.2% noise, 20,000 points: the noise band, a fifth of
   // the spacing, tears the sheet into tens of pieces; --denoise 24 moves every point onto its
-  // neighbours' plane first and the sheet comes out whole, in-core as streamed (the same
-  // triangles in the exact regime, whatever the slicing).
+  // neighbours' plane first and the sheet comes out whole (but for two 3-triangle fans the
+  // manifold split cuts off where the sheet, facing outward, touches itself), in-core as streamed
+  // (the same triangles in the exact regime, whatever the slicing).
   TempDir dir;
   const std::string scan = sampled_scan(dir, "shark.ply", "mech-holes-shark.off", "--points 20000 --noise 0.002 --seed 3");
   ASSERT_EQ(run_convect(scan + " " + dir.file("plain.ply") + " --quiet --denoise 0", dir).exit_code, 0);
@@ -430,7 +432,8 @@ TEST(ConvectCliStream, DenoisingMendsANoisyOpenSheet) {
   const core::MeshQuality plain = core::evaluate_mesh(core::read_mesh(dir.file("plain.ply")));
   const core::MeshQuality denoised = core::evaluate_mesh(core::read_mesh(dir.file("core.ply")));
   EXPECT_GT(plain.components, 20u);
-  EXPECT_LE(denoised.components, 2u);
+  EXPECT_LE(denoised.components, 3u);
+  EXPECT_GT(denoised.signed_volume, 0);  // outward: the sheet nearly closes (core::faces_forward)
   EXPECT_LT(3 * denoised.boundary_edges, plain.boundary_edges);
   EXPECT_EQ(denoised.non_manifold_edges, 0u);
   EXPECT_EQ(denoised.non_manifold_vertices, 0u);
@@ -633,6 +636,33 @@ TEST(ConvectCliStream, TheBoundedStreamDropsTheBubblesInCoreDrops) {
   const core::MeshQuality q = core::evaluate_mesh(streamed);
   EXPECT_EQ(q.non_manifold_edges, 0u);
   EXPECT_LT(q.components, 30u);
+}
+
+TEST(ConvectCliStream, TheBoundedStreamTurnsASheetWrittenInPartsAsInCore) {
+  // The shark at 0.05% noise (another rotation than above) streamed in slices of 1,000 along x:
+  // the bounded regime writes its one sheet in parts, the first facing the way that part alone
+  // would (inward here). Once the sheet is complete the writer turns it as in-core
+  // turns the whole (outward, as it nearly closes: core::faces_forward), so the oriented
+  // triangles differ from in-core's only as much as the triangles themselves (0.5% here; all of
+  // them, turned the other way, without the turn).
+  TempDir dir;
+  const std::string scan =
+      sampled_scan(dir, "shark.ply", "mech-holes-shark.off", "--points 20000 --noise 0.0005 --rotate --seed 2 --sort x");
+  ASSERT_EQ(run_convect(scan + " " + dir.file("core.ply") + " --quiet --axis x", dir).exit_code, 0);
+  const RunResult r = run_convect(
+      scan + " " + dir.file("stream.ply") + " --quiet --stream --axis x --slice-points 1000 --stats " + dir.file("s.json"), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(stat_of(dir.file("s.json"), "sheet_parts"), 5);
+  EXPECT_EQ(stat_of(dir.file("s.json"), "turned_sheets"), 1);
+  const auto in_core = triangles_of(dir.file("core.ply")), streamed = triangles_of(dir.file("stream.ply"));
+  std::vector<std::array<std::array<double, 3>, 3>> differing;
+  std::set_symmetric_difference(in_core.begin(), in_core.end(), streamed.begin(), streamed.end(), std::back_inserter(differing));
+  EXPECT_LT(differing.size(), in_core.size() / 100);
+  const core::MeshQuality q = core::evaluate_mesh(core::read_mesh(dir.file("stream.ply")));
+  EXPECT_GT(q.signed_volume, 0);
+  EXPECT_GT(core::evaluate_mesh(core::read_mesh(dir.file("core.ply"))).signed_volume, 0);
+  EXPECT_EQ(q.inconsistent_edges, 0u);
+  EXPECT_EQ(q.non_manifold_edges, 0u);
 }
 
 TEST(ConvectCliStream, MinSpacingDropsPointsCloserThanItToAKeptOne) {

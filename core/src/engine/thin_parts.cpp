@@ -1,6 +1,7 @@
 #include "convect/core/thin_parts.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <queue>
 
 #include "convect/core/delaunay.hpp"
@@ -311,6 +312,29 @@ std::size_t drop_sheet_fins(const std::vector<IdTriangle>& thin, const TriangleE
   return dropped;
 }
 
+void SheetMeasure::add(const Vec3& a, const Vec3& b, const Vec3& c) {
+  if (count == 0) origin = a;
+  const Vec3 n = cross(sub(b, a), sub(c, a));
+  using core::add;  // not this member
+  normal = add(normal, n);
+  area += std::sqrt(dot(n, n));
+  moment += dot(sub(a, origin), n);
+  corners = add(corners, add(add(sub(a, origin), sub(b, origin)), sub(c, origin)));
+  count += 3;
+}
+
+bool faces_forward(const SheetMeasure& m) {
+  if (std::sqrt(dot(m.normal, m.normal)) < m.area / 2) {
+    const Vec3 mean{m.corners.x / m.count, m.corners.y / m.count, m.corners.z / m.count};
+    return m.moment - dot(mean, m.normal) >= 0;
+  }
+  const Vec3& n = m.normal;
+  const double lean = std::abs(n.x) >= std::max(std::abs(n.y), std::abs(n.z)) ? n.x
+                      : std::abs(n.y) >= std::abs(n.z)                        ? n.y
+                                                                              : n.z;
+  return lean >= 0;
+}
+
 void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std::uint32_t)>& position,
                    const EdgeDirection& traversed) {
   // In the order of sorted vertex ids, whatever order, rotation and orientation the facets come
@@ -371,7 +395,7 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
     }
     spread(0);
   }
-  // Elsewhere each connected sheet faces the positive side of the axis its normal leans on most.
+  // Elsewhere each connected sheet faces forward.
   for (std::uint32_t root = 0; root < sheets.size(); ++root) {
     if (done[root]) continue;
     done[root] = true;
@@ -379,16 +403,12 @@ void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std
     const std::size_t first = queue.size();
     queue.push_back(root);
     spread(first);
-    Vec3 normal{0, 0, 0};
+    SheetMeasure measure;
     for (std::size_t q = first; q < queue.size(); ++q) {
       const IdTriangle& t = sheets[queue[q]];
-      const Vec3 a = position(t[0]);
-      normal = add(normal, cross(sub(position(t[1]), a), sub(position(t[2]), a)));
+      measure.add(position(t[0]), position(t[1]), position(t[2]));
     }
-    const double lean = std::abs(normal.x) >= std::max(std::abs(normal.y), std::abs(normal.z)) ? normal.x
-                        : std::abs(normal.y) >= std::abs(normal.z)                             ? normal.y
-                                                                                               : normal.z;
-    if (lean < 0)
+    if (!faces_forward(measure))
       for (std::size_t q = first; q < queue.size(); ++q) std::swap(sheets[queue[q]][1], sheets[queue[q]][2]);
   }
 }

@@ -186,6 +186,29 @@ TEST(ThinParts, SheetsAreOrientedConsistently) {
   EXPECT_EQ(evaluate_mesh(mesh).inconsistent_edges, 0u);
 }
 
+TEST(ThinParts, ANearlyClosedSheetFacesOutward) {
+  // A unit box without its top (a cup; an object scanned with a hole): its normal, the missing
+  // top's turned down, leans on -z, but it nearly closes (that normal is a fifth of its area), so
+  // it faces outward, every triangle away from the box's center, whatever way its triangles came.
+  const std::vector<Vec3> corners{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  const std::vector<IdTriangle> faces{{0, 2, 1}, {0, 3, 2}, {0, 1, 5}, {0, 5, 4}, {1, 2, 6},
+                                      {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  auto position = [&](std::uint32_t id) { return corners[id]; };
+  std::mt19937 rng(5);
+  for (int round = 0; round < 8; ++round) {
+    std::vector<IdTriangle> cup = faces;
+    for (IdTriangle& t : cup)
+      if (rng() % 2) std::swap(t[1], t[2]);
+    std::shuffle(cup.begin(), cup.end(), rng);
+    core::orient_sheets(cup, position);
+    for (const IdTriangle& t : cup) {
+      const Vec3 a = corners[t[0]], b = corners[t[1]], c = corners[t[2]];
+      const Vec3 middle{(a.x + b.x + c.x) / 3 - 0.5, (a.y + b.y + c.y) / 3 - 0.5, (a.z + b.z + c.z) / 3 - 0.5};
+      EXPECT_GT(core::dot(core::cross(core::sub(b, a), core::sub(c, a)), middle), 0) << round;
+    }
+  }
+}
+
 TEST(ThinParts, ASheetContinuesTheTrianglesWrittenAlongItsEdges) {
   // A strip of 2n triangles along x, the lower row of vertices 0, 2, 4, ... and the upper 1, 3,
   // 5, ...; triangles written before (parts of the sheet decided earlier) along its lower side.

@@ -485,6 +485,36 @@ TEST(MeshStreamWriter, WritesTheSameFileAsWriteMesh) {
   EXPECT_EQ(dir.entries().size(), 6u);
 }
 
+TEST(MeshStreamWriter, AReversedGroupIsWrittenTurned) {
+  // Triangles 0 and 2 and vertices 1 and 3 in group 7, triangle 1 in group 8, the rest in none:
+  // reversing group 7 turns exactly those triangles and those vertices' normals.
+  TempDir dir;
+  const Mesh mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0.1}, {0, 0, 1}},
+                  {{0, 0, 1}, {0, 1, 0}, {1, 0, 0}, {0.6, 0, 0.8}},
+                  {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+  const std::uint32_t vertex_group[] = {0, 7, 0, 7}, triangle_group[] = {7, 8, 7, 0};
+  const std::string path = dir.file("a.ply");
+  MeshStreamWriter w(path, MeshFormat::ply_ascii, true);
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) w.add_vertex(mesh.vertices[i], &mesh.normals[i], vertex_group[i]);
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) w.add_triangle(mesh.triangles[i], triangle_group[i]);
+  w.reverse(7);
+  w.finish();
+  const Mesh got = read_mesh(path);
+  ASSERT_EQ(got.triangles.size(), 4u);
+  EXPECT_EQ(got.triangles[0], (Triangle{0, 1, 2}));
+  EXPECT_EQ(got.triangles[1], mesh.triangles[1]);
+  EXPECT_EQ(got.triangles[2], (Triangle{1, 3, 2}));
+  EXPECT_EQ(got.triangles[3], mesh.triangles[3]);
+  ASSERT_EQ(got.normals.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double sign = vertex_group[i] == 7 ? -1 : 1;
+    EXPECT_EQ(got.normals[i].x, sign * mesh.normals[i].x) << i;
+    EXPECT_EQ(got.normals[i].y, sign * mesh.normals[i].y) << i;
+    EXPECT_EQ(got.normals[i].z, sign * mesh.normals[i].z) << i;
+    EXPECT_EQ(got.vertices[i].z, mesh.vertices[i].z);
+  }
+}
+
 TEST(MeshStreamWriter, AbandonedWriterLeavesNothing) {
   TempDir dir;
   {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <unordered_set>
 
 #include "convect/core/geometry_types.hpp"
 #include "convect/core/mesh_io.hpp"
@@ -23,10 +24,13 @@ class MeshStreamWriter {
   MeshStreamWriter& operator=(const MeshStreamWriter&) = delete;
 
   /// Appends a vertex (and its normal, which must be given exactly when the writer has normals);
-  /// returns its index in the output.
-  std::uint32_t add_vertex(const Vec3& position, const Vec3* normal = nullptr);
+  /// returns its index in the output. A `group` other than 0 names vertices and triangles whose
+  /// orientation reverse() may turn before finish().
+  std::uint32_t add_vertex(const Vec3& position, const Vec3* normal = nullptr, std::uint32_t group = 0);
   /// Appends a triangle of indices returned by add_vertex.
-  void add_triangle(const Triangle& triangle);
+  void add_triangle(const Triangle& triangle, std::uint32_t group = 0);
+  /// The triangles of `group` are written reversed, and its vertices' normals turned.
+  void reverse(std::uint32_t group) { reversed_.insert(group); }
   /// Writes the final file (same formats and guarantees as write_mesh).
   void finish();
 
@@ -41,6 +45,10 @@ class MeshStreamWriter {
   bool normals_;
   ScratchFile vertex_file_;
   ScratchFile triangle_file_;
+  /// The vertices and triangles of a group, by index (increasing): few, most have none.
+  ScratchFile vertex_groups_;
+  ScratchFile triangle_groups_;
+  std::unordered_set<std::uint32_t> reversed_;
   std::uint64_t vertices_ = 0, triangles_ = 0;
   bool all_float_ = true;
 };

@@ -185,9 +185,10 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
 
 /// Sorts `sheets` by their sorted vertex ids and orients them consistently: across every edge
 /// exactly two of them share, the two traverse it in opposite directions where the sheet allows
-/// (a Moebius band does not). Each connected sheet then faces the positive side of the axis its
-/// area-weighted normal leans on most (a terrain faces up; a sheet whose normals cancel keeps the
-/// orientation of its first facet in that order with its ids increasing), so the result does not
+/// (a Moebius band does not). Each connected sheet then faces forward (faces_forward: outward
+/// where it nearly closes, else the positive side of the axis its area-weighted normal leans on
+/// most; a sheet that measures neither way keeps the orientation of its first facet in that order
+/// with its ids increasing), so the result does not
 /// depend on the order, rotation or orientation the facets come in, and two parts of one sheet
 /// oriented apart agree where they are alike (the stream decides a long sheet in parts).
 /// `traversed(a, b)`, when given, says how triangles written before (a part of the sheet decided
@@ -196,6 +197,21 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
 /// on a noisy sheet a few are ambiguous, two written triangles on one edge), and its sheet
 /// spreads from all such triangles at once (where they disagree, the two ways meet in between).
 using EdgeDirection = std::function<int(std::uint32_t, std::uint32_t)>;
+/// The sums over a sheet's triangles, as they are oriented, that decide which way it faces.
+struct SheetMeasure {
+  Vec3 normal{0, 0, 0};  // the triangles' area vectors (cross products)
+  double area = 0;       // their lengths
+  Vec3 origin{0, 0, 0};  // the first corner added, which the sums below are taken from
+  double moment = 0;     // (a - origin) . n: six times the volume of the cones from the origin
+  Vec3 corners{0, 0, 0}; // the corners less the origin
+  double count = 0;      // corners
+  void add(const Vec3& a, const Vec3& b, const Vec3& c);
+};
+/// Whether a sheet so measured faces the way orient_sheets wants: where it nearly closes (its
+/// normal less than half its area: an object scanned with holes, a cup), outward, the cones from
+/// the mean of its corners to its triangles enclosing a positive volume; elsewhere toward the
+/// positive side of the axis its normal leans on most (a terrain faces up).
+bool faces_forward(const SheetMeasure& m);
 void orient_sheets(std::vector<IdTriangle>& sheets, const std::function<Vec3(std::uint32_t)>& position,
                    const EdgeDirection& traversed = {});
 

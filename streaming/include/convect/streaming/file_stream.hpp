@@ -45,6 +45,7 @@ struct FileStreamStats {
   std::uint64_t max_samples = 0;        // the most samples the smoothing held at once
   std::uint64_t split_vertices = 0;     // copies made by the manifold split (default mode)
   std::uint64_t untangled_edges = 0;    // edges the split paired another way (core::split_non_manifold)
+  std::uint64_t turned_sheets = 0;      // sheets written in parts, turned once complete (PatchWriter)
   std::uint64_t sorted_runs = 0;  // 0: the file was already sorted
   std::uint64_t points_dropped = 0;  // by --min-spacing
   double min_spacing = 0;            // given or decided (SliceSource::min_spacing)

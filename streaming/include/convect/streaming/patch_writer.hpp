@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "convect/core/mesh_io.hpp"
@@ -61,6 +62,9 @@ class PatchWriter {
   std::uint64_t added_vertices() const { return added_vertices_; }
   /// Split mode: edges paired another way to untangle them (core::split_non_manifold).
   std::uint64_t untangled_edges() const { return untangled_edges_; }
+  /// Sheets written in parts that finish() turned (Patch::turned_sheets). A sheet that shares a
+  /// fan with other triangles stays as it was written: turned alone, the fan would face two ways.
+  std::uint64_t turned_sheets() const { return turned_count_; }
   /// Smoothing: vertices written at their targets, and left where they were (core::SmoothingCounts).
   std::uint64_t smoothed_vertices() const { return smoothed_; }
   std::uint64_t smoothing_held() const { return smoothing_held_; }
@@ -79,6 +83,7 @@ class PatchWriter {
   struct Waiting {
     std::array<std::uint32_t, 3> corner;  // in corners_
     std::array<std::uint32_t, 3> out;     // output vertex of each corner, once its vertex retired
+    std::uint32_t sheet;                  // Patch::triangle_sheets
   };
   /// A group of an edge's triangles (slots, ascending) that are all of one fan at this end.
   struct Candidate {
@@ -126,7 +131,7 @@ class PatchWriter {
     std::vector<std::uint64_t>* knots = nullptr;   // other ends of edges that may be tangled
     const SlotPairs* trial = nullptr;              // pairs to assume for one edge
   };
-  void take_triangle(const std::array<std::uint64_t, 3>& t, const std::string& where);
+  void take_triangle(const std::array<std::uint64_t, 3>& t, std::uint32_t sheet, const std::string& where);
   void retire(std::uint64_t id);
   /// Which corner of triangle `slot` vertex `id` is.
   int corner_of(std::uint64_t id, std::uint32_t slot) const;
@@ -168,7 +173,8 @@ class PatchWriter {
   std::vector<Waiting> waiting_;
   std::vector<std::uint32_t> free_slots_;
   std::vector<std::uint64_t> unsettled_;  // retired, not written: waiting for pinches or knots
-  std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0, untangled_edges_ = 0;
+  std::uint64_t patches_ = 0, max_open_ = 0, added_vertices_ = 0, untangled_edges_ = 0, turned_count_ = 0;
+  std::unordered_set<std::uint32_t> turned_, pinned_;  // sheets to turn; sheets in a fan with others
   std::unique_ptr<SampleWindow> window_;  // smoothing
   /// Smoothing: by slot of waiting_, where the triangle's corners are written (moved once placed).
   std::vector<std::array<core::Vec3, 3>> output_;

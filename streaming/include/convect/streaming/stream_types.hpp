@@ -102,6 +102,12 @@ struct Patch {
   std::vector<PatchVertex> new_vertices;
   /// Oriented triangles (normal by the right-hand rule, pointing out of the object) as vertex ids.
   std::vector<std::array<std::uint64_t, 3>> triangles;
+  /// The bounded regime writes a long sheet in parts (held_sheets.hpp), its orientation known
+  /// once it is complete: triangle i belongs to sheet triangle_sheets[i] (0: none; the triangles
+  /// past the end of this list to none), and the sheets in turned_sheets, complete now, face the
+  /// other way: every triangle of theirs, in this patch and earlier ones, is to be reversed.
+  std::vector<std::uint32_t> triangle_sheets;
+  std::vector<std::uint32_t> turned_sheets;
   /// Ids of announced vertices that no later triangle will use.
   std::vector<std::uint64_t> retired;
   /// With StreamOptions::announce_floor: no later patch announces a vertex whose sweep
