@@ -55,6 +55,18 @@ std::multiset<std::pair<Vec3Key, std::vector<Key>>> fans_of(const Mesh& m) {
   return out;
 }
 
+/// Triangles and normals of `m` by position: a vertex a triangle uses with its normal, a triangle by key_of.
+std::pair<std::multiset<Key>, std::multiset<std::array<double, 6>>> oriented(const Mesh& m) {
+  std::vector<bool> used(m.vertices.size(), false);
+  for (const core::Triangle& t : m.triangles)
+    for (std::uint32_t v : t) used[v] = true;
+  std::multiset<std::array<double, 6>> normals;
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    if (used[i])
+      normals.insert({m.vertices[i].x, m.vertices[i].y, m.vertices[i].z, m.normals[i].x, m.normals[i].y, m.normals[i].z});
+  return {triangle_set(m), normals};
+}
+
 /// All of `m`'s vertices and triangles in one patch.
 streaming::Patch whole(const Mesh& m) {
   streaming::Patch p;
@@ -205,17 +217,9 @@ TEST(PatchWriter, SplitWritesTheInCoreNormals) {
   std::reverse(order.begin(), order.end());
   const Mesh got = written(input, order, true, dir);
   ASSERT_EQ(got.normals.size(), got.vertices.size());
-  auto pairs = [](const Mesh& m, bool used_only) {
-    std::vector<bool> used(m.vertices.size(), !used_only);
-    for (const core::Triangle& t : m.triangles)
-      for (std::uint32_t v : t) used[v] = true;
-    std::multiset<std::array<double, 6>> out;
-    for (std::size_t i = 0; i < m.vertices.size(); ++i)
-      if (used[i])
-        out.insert({m.vertices[i].x, m.vertices[i].y, m.vertices[i].z, m.normals[i].x, m.normals[i].y, m.normals[i].z});
-    return out;
-  };
-  EXPECT_TRUE(pairs(got, false) == pairs(want, true));
+  EXPECT_TRUE(oriented(got).second == oriented(want).second);
+  // Every vertex written has triangles.
+  EXPECT_EQ(oriented(got).second.size(), got.vertices.size());
 }
 
 TEST(PatchWriter, PlainModeKeepsTheVerticesShared) {
@@ -254,24 +258,6 @@ TEST(PatchWriter, AVertexWaitingForItsPinchedNeighbourTakesNoTriangle) {
   streaming::Patch late;
   late.triangles = {{0, 1, 2}};
   EXPECT_THROW(w.take(late), core::InvalidInput);
-}
-
-}  // namespace
-}  // namespace convect::test
-
-namespace convect::test {
-namespace {
-
-/// Triangles and normals of `m` by position: a vertex a triangle uses with its normal, a triangle by key_of.
-std::pair<std::multiset<Key>, std::multiset<std::array<double, 6>>> oriented(const Mesh& m) {
-  std::vector<bool> used(m.vertices.size(), false);
-  for (const core::Triangle& t : m.triangles)
-    for (std::uint32_t v : t) used[v] = true;
-  std::multiset<std::array<double, 6>> normals;
-  for (std::size_t i = 0; i < m.vertices.size(); ++i)
-    if (used[i])
-      normals.insert({m.vertices[i].x, m.vertices[i].y, m.vertices[i].z, m.normals[i].x, m.normals[i].y, m.normals[i].z});
-  return {triangle_set(m), normals};
 }
 
 TEST(PatchWriter, ATurnedSheetIsWrittenReversedUnlessItSharesAFan) {
