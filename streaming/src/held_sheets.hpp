@@ -17,9 +17,12 @@
 // scan: the whole surface is one sheet) and decides it in parts (take_settled): the sheet is
 // decided as it stands, every edge a later facet may still join (a vertex not retired) held as if
 // one more triangle had it, and the facets on retired vertices a few facets away from the others
-// are written; the rest then counts the written triangles as surface on the edges it shares with
-// them and orients itself along them. A forced decision: once the rest is complete, the
-// convection on thin parts might have reached a written facet through it.
+// are written (but small holes and bubbles reaching the rest, which wait whole); the rest then
+// counts the written triangles as surface on the edges it shares with them and orients itself
+// along them. The sheet's triangles are marked in the patches, and once it is complete the last
+// patch turns them all if the whole faces the other way than in-core (Patch::turned_sheets). A
+// forced decision: once the rest is complete, the convection on thin parts might have reached a
+// written facet through it.
 #include <cstdint>
 #include <functional>
 #include <unordered_map>
