@@ -254,14 +254,18 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
   // Written: the facets on retired vertices farther than kSettledMargin facets from any other,
   // which the convection on thin parts might reach from the rest once it is complete.
   std::unordered_set<std::uint32_t> near;
+  const std::uint32_t sheet_root = slots.empty() ? kNone : root(slots.front());
   auto hold_near = [&](std::unordered_set<std::uint32_t> reach) {  // `reach` and kSettledMargin rings around it
-    for (int ring = 0; ring < kSettledMargin; ++ring) {
+    std::vector<std::uint32_t> ring(reach.begin(), reach.end());
+    for (int r = 0; r < kSettledMargin; ++r) {
       std::vector<std::uint32_t> grown;
-      for (std::uint32_t s : slots) {
-        const core::IdTriangle& t = facets_[s].ids;
-        if (reach.count(t[0]) || reach.count(t[1]) || reach.count(t[2])) grown.insert(grown.end(), t.begin(), t.end());
-      }
-      reach.insert(grown.begin(), grown.end());
+      for (std::uint32_t v : ring)
+        for (std::uint32_t s : vertices_.at(v).facets) {
+          if (root(s) != sheet_root) continue;  // another sheet's
+          for (std::uint32_t w : facets_[s].ids)
+            if (reach.insert(w).second) grown.push_back(w);
+        }
+      ring.swap(grown);
     }
     near.insert(reach.begin(), reach.end());
   };
