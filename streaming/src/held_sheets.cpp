@@ -5,8 +5,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "convect/core/bubble_sides.hpp"
 #include "convect/core/sheet_decision.hpp"
-#include "convect/core/union_find.hpp"
 
 namespace convect::streaming {
 namespace {
@@ -17,11 +17,8 @@ namespace {
 std::unordered_set<std::uint32_t> free_edges_near(const std::vector<core::IdTriangle>& sheets,
                                                   const std::unordered_set<std::uint32_t>& from, std::size_t steps,
                                                   const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on) {
-  std::unordered_map<std::uint64_t, std::uint32_t> uses;
-  for (const core::IdTriangle& t : sheets)
-    for (int k = 0; k < 3; ++k) ++uses[core::edge_key(t[k], t[(k + 1) % 3])];
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> along;  // vertex: its free edges' other ends
-  for (const auto& [key, count] : uses) {
+  for (const auto& [key, count] : core::edge_uses(sheets)) {
     const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
     if (count != 1 || others_on(a, b) != 0) continue;
     along[a].push_back(b);
@@ -45,13 +42,7 @@ std::unordered_set<std::uint32_t> free_edges_near(const std::vector<core::IdTria
 /// `written` refuses.
 std::unordered_set<std::uint32_t> unwritten_bubbles(const std::vector<core::IdTriangle>& bubbles,
                                                     const std::function<bool(const core::IdTriangle&)>& written) {
-  core::UnionFind parts(bubbles.size());
-  std::unordered_map<std::uint64_t, std::uint32_t> first_on;
-  for (std::uint32_t i = 0; i < bubbles.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const auto [at, fresh] = first_on.emplace(core::edge_key(bubbles[i][k], bubbles[i][(k + 1) % 3]), i);
-      if (!fresh) parts.join(i, at->second);
-    }
+  core::UnionFind parts = core::TriangleEdges(bubbles).components();
   std::unordered_set<std::uint32_t> waiting_parts;
   for (std::uint32_t i = 0; i < bubbles.size(); ++i)
     if (!written(bubbles[i])) waiting_parts.insert(parts.root(i));

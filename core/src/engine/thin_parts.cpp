@@ -148,6 +148,17 @@ std::vector<std::uint32_t> TriangleEdges::across() const {
   return out;
 }
 
+UnionFind TriangleEdges::components() const {
+  const auto n = static_cast<std::uint32_t>(edge_of.size() / 3);
+  UnionFind out(n);
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t first = on[start[edge_of[3 * i + k]]];
+      if (first != i) out.join(i, first);
+    }
+  return out;
+}
+
 PerEdge count_on_edges(const TriangleEdges& edges, const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& on) {
   PerEdge counts(edges.size());
   for (std::uint32_t e = 0; e < edges.size(); ++e) {
@@ -423,12 +434,7 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
   // The edges and the pieces: the facets and `also` joined across their edges. A sample counts as
   // held within its piece only, as the stream, deciding one piece at a time, sees it.
   const TriangleEdges edges(all);
-  UnionFind pieces(all.size());
-  for (std::uint32_t i = 0; i < all.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t first = edges.on[edges.start[edges.edge_of[3 * i + k]]];
-      if (first != i) pieces.join(i, first);
-    }
+  UnionFind pieces = edges.components();
   // A vertex of a piece, numbered: the pairs (piece, vertex) of the corners, sorted.
   std::vector<std::uint32_t> vertex_of(3 * all.size());
   std::uint32_t piece_vertices = 0;

@@ -112,13 +112,8 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
   // The sheets' components (joined across edges) and the triangles on each edge. Everything below
   // stays inside one component (a vertex two of them share counts apart in each), so that the
   // streaming engine, which decides components apart, finds the same holes.
-  UnionFind components(sheets.size());
   const TriangleEdges edges(sheets);
-  for (std::uint32_t i = 0; i < sheets.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t first = edges.on[edges.start[edges.edge_of[3 * i + k]]];
-      if (first != i) components.join(i, first);
-    }
+  UnionFind components = edges.components();
   auto on_edge = [&](std::uint32_t a, std::uint32_t b) { return on_edge_of(edges, edges.find(edge_key(a, b))); };
   auto root = [&](std::uint32_t i) { return components.root(i); };
   using Corner = std::pair<std::uint32_t, std::uint32_t>;  // component, vertex

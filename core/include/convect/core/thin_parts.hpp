@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "convect/core/geometry_types.hpp"
+#include "convect/core/union_find.hpp"
 
 namespace convect::core {
 
@@ -108,6 +109,8 @@ struct TriangleEdges {
   std::pair<std::uint32_t, std::uint32_t> ends(std::uint32_t e) const {
     return {static_cast<std::uint32_t>(keys[e] >> 32), static_cast<std::uint32_t>(keys[e])};
   }
+  /// The triangles' components, joined across their edges (each to the first on each edge).
+  UnionFind components() const;
 };
 
 /// A count per edge of `edges`, by edge number: on(a, b) for each edge (a, b). The sheet steps
