@@ -584,8 +584,10 @@ void StreamEngine::State::update_finality() {
 
 bool StreamEngine::State::certainly_closed(Cell_handle from, Cell_handle into) {
   // `into` is final, so the half-facet toward it has a fixed hidden apex: its openness is certain
-  // unless the density rule still waits for a rho.
-  return convection->openable({from, from->index(into)}) == Convection::Openness::no;
+  // unless the density rule still waits for a rho. One the convection rejected was found closed
+  // for good: with a final hidden cell, or a settled half-ball no later apex can enter.
+  const int i = from->index(into);
+  return convection->rejected(from, i) || convection->openable({from, i}) == Convection::Openness::no;
 }
 
 bool StreamEngine::State::has_scaffold(Cell_handle c) const {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 #include "convect/core/error.hpp"
 #include "convect/core/predicates.hpp"
@@ -99,7 +98,7 @@ Convection::Openness Convection::openable(const HalfFacet& h, Rho rho) {
   return density_openness(h.vertex(0), h.vertex(1), h.vertex(2), rho);
 }
 
-bool Convection::sample_in_half_ball(const HalfFacet& h) const {
+bool Convection::sample_in_half_ball(const HalfFacet& h) {
   // Breadth-first over the cells that may meet the open half-ball: a cell with a vertex strictly
   // on the hidden side whose circumball meets the diametral ball (a cell lies in its circumball).
   // The half-ball is convex, so the cells meeting it are connected through facets, and every
@@ -111,8 +110,11 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) const {
   const CGAL::Orientation side = CGAL::orientation(a, b, c, hidden->vertex(hidden->index(h.cell))->point());
   const Point center = CGAL::circumcenter(a, b, c);
   const double radius = std::sqrt(CGAL::squared_radius(a, b, c));
-  std::vector<Cell_handle> queue{hidden};
-  std::unordered_set<Cell_handle> seen{h.cell, hidden};
+  std::vector<Cell_handle>& queue = ball_queue_;
+  queue.assign(1, hidden);
+  ball_seen_.clear();
+  ball_seen_.insert(h.cell);
+  ball_seen_.insert(hidden);
   for (std::size_t q = 0; q < queue.size(); ++q) {
     Cell_handle t = queue[q];
     for (int i = 0; i < 4; ++i) {
@@ -122,7 +124,7 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) const {
     }
     for (int i = 0; i < 4; ++i) {
       Cell_handle n = t->neighbor(i);
-      if (dt_.is_infinite(n) || !seen.insert(n).second) continue;
+      if (dt_.is_infinite(n) || !ball_seen_.insert(n)) continue;
       bool on_side = false;
       for (int k = 0; k < 4; ++k) on_side = on_side || CGAL::orientation(a, b, c, n->vertex(k)->point()) == side;
       if (!on_side) continue;

@@ -29,6 +29,7 @@
 #include <optional>
 #include <vector>
 
+#include "convect/core/cell_set.hpp"
 #include "convect/core/delaunay.hpp"
 #include "convect/core/local_density.hpp"
 #include "convect/core/progress.hpp"
@@ -188,7 +189,7 @@ class Convection {
   /// True when a sample vertex lies strictly inside the diametral ball of h's facet, on the side
   /// of its hidden cell: the oriented Gabriel test of paper 000 (Definition 3) read off the samples
   /// alone, for a hidden apex that is a scaffolding point inside that ball.
-  bool sample_in_half_ball(const HalfFacet& h) const;
+  bool sample_in_half_ball(const HalfFacet& h);
   /// The density rule alone for the facet (a, b, c): no when it is off.
   Openness density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c, Rho rho);
   void mark_open(const HalfFacet& h);
@@ -207,6 +208,8 @@ class Convection {
   std::vector<HalfFacet> front_;
   std::vector<HalfFacet> pending_;   // waiting for a final hidden cell or a final rho
   std::vector<HalfFacet> rejected_;  // in-core: half-facets tested and found not openable
+  std::vector<Cell_handle> ball_queue_;  // sample_in_half_ball's search, kept between calls
+  CellSet ball_seen_;
   ConvectionCounts counts_;
 };
 
