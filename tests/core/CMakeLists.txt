@@ -15,6 +15,7 @@ gtest_discover_tests(core_io_tests DISCOVERY_MODE PRE_TEST)
 
 # Engine tests.
 add_executable(core_engine_tests
+  engine/cell_set_test.cpp
   engine/convection_test.cpp
   engine/delaunay_insertion_test.cpp
   engine/degenerate_input_test.cpp
