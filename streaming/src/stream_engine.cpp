@@ -84,7 +84,10 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// The bounded regime's insertions (core::HoleObserver): see boundary_facet().
   void boundary_facet(Cell_handle c, int i) override;
   void inserted(Vertex_handle v) override;
-  void advance();
+  /// The steps after a slice (or at the end), then the eviction unless `last`: at the end the
+  /// triangulation goes with the engine, and rebuilding it without its dead vertices, the box's
+  /// corners on its hull among them (CGAL's removal), cost a tenth of the 1M terrain stream.
+  void advance(bool last = false);
   /// Marks what became final and runs the convection as far as it can go.
   void sweep_final();
   void start_convection();
@@ -280,7 +283,7 @@ void StreamEngine::State::compact_waiting() {
   waiting.erase_if([&](Cell_handle c) { return !dt.tds().cells().is_used(c) || convection->final(c); });
 }
 
-void StreamEngine::State::advance() {
+void StreamEngine::State::advance(bool last) {
   if (dt.dimension() < 3) return;
   StreamStats::Seconds& t = stats.seconds;
   timed(t.convection, [&] {
@@ -297,7 +300,7 @@ void StreamEngine::State::advance() {
     retire();
     if (nesting()) decide_nested();
   });
-  timed(t.eviction, [&] { evict(); });
+  if (!last) timed(t.eviction, [&] { evict(); });
 }
 
 void StreamEngine::State::sweep_final() {
@@ -1357,7 +1360,7 @@ Patch StreamEngine::finish() {
   ++s.stats.slices;
   s.future.close();
   s.density.next_slice();
-  s.advance();
+  s.advance(true);
   const std::uint64_t unretired =
       s.dt.number_of_vertices() - s.scaffold_alive + s.stats.evicted_vertices - s.stats.retired_vertices;
   if (!s.waiting.empty() || unretired != 0 || !s.unsealed.empty() || s.convection->pending() != 0 ||

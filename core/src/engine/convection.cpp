@@ -116,17 +116,20 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) {
   ball_seen_.insert(h.cell);
   ball_seen_.insert(hidden);
   for (std::size_t q = 0; q < queue.size(); ++q) {
-    Cell_handle t = queue[q];
+    Cell_handle t = queue[q];  // finite
+    std::array<bool, 4> beyond;  // each vertex of t strictly on the hidden side
     for (int i = 0; i < 4; ++i) {
       Vertex_handle v = t->vertex(i);
-      if (dt_.is_infinite(v) || v->info().scaffold) continue;
-      if (CGAL::orientation(a, b, c, v->point()) == side && in_diametral_sphere(a, b, c, v->point())) return true;
+      beyond[i] = CGAL::orientation(a, b, c, v->point()) == side;
+      if (beyond[i] && !v->info().scaffold && in_diametral_sphere(a, b, c, v->point())) return true;
     }
     for (int i = 0; i < 4; ++i) {
       Cell_handle n = t->neighbor(i);
       if (dt_.is_infinite(n) || !ball_seen_.insert(n)) continue;
+      // n has the three vertices of t other than vertex i, and one more.
       bool on_side = false;
-      for (int k = 0; k < 4; ++k) on_side = on_side || CGAL::orientation(a, b, c, n->vertex(k)->point()) == side;
+      for (int k = 0; k < 4; ++k) on_side = on_side || (k != i && beyond[k]);
+      if (!on_side) on_side = CGAL::orientation(a, b, c, n->vertex(n->index(t))->point()) == side;
       if (!on_side) continue;
       const Point cc = CGAL::circumcenter(n->vertex(0)->point(), n->vertex(1)->point(), n->vertex(2)->point(),
                                           n->vertex(3)->point());
