@@ -435,31 +435,36 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
   // held within its piece only, as the stream, deciding one piece at a time, sees it.
   const TriangleEdges edges(all);
   UnionFind pieces = edges.components();
-  // A vertex of a piece, numbered: the pairs (piece, vertex) of the corners, sorted.
-  std::vector<std::uint32_t> vertex_of(3 * all.size());
-  std::uint32_t piece_vertices = 0;
-  {
-    std::vector<std::uint64_t> corners(3 * all.size());
-    for (std::uint32_t i = 0; i < all.size(); ++i)
-      for (int k = 0; k < 3; ++k) corners[3 * i + k] = std::uint64_t(pieces.root(i)) << 32 | all[i][k];
-    const std::vector<std::uint32_t> order = sort_keys(corners);
-    for (std::size_t p = 0; p < corners.size(); ++p) {
-      piece_vertices += p == 0 || corners[p] != corners[p - 1];
-      vertex_of[order[p]] = piece_vertices - 1;
-    }
-  }
-  std::vector<std::uint32_t> kept_on(edges.size(), 0), kept_at(piece_vertices, 0);  // kept and `also`
-  auto count = [&](std::uint32_t i) {
-    for (int k = 0; k < 3; ++k) ++kept_on[edges.edge_of[3 * i + k]], ++kept_at[vertex_of[3 * i + k]];
-  };
+  // The samples a dropped facet may hold alone: its corners as pairs (piece, vertex), numbered;
+  // only theirs are counted (on a clean sheet a few thousand of millions of corners).
   std::vector<std::pair<IdTriangle, std::uint32_t>> order;  // the dropped facets by sorted ids
-  for (std::uint32_t i = 0; i < all.size(); ++i) {
-    if (i >= n || kept[i]) {
-      count(i);
-    } else {
-      order.emplace_back(sorted_ids(thin[i]), i);
+  std::vector<bool> at_dropped;                              // by vertex id
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (kept[i]) continue;
+    order.emplace_back(sorted_ids(thin[i]), i);
+    for (std::uint32_t v : thin[i]) {
+      if (v >= at_dropped.size()) at_dropped.resize(std::size_t(v) + 1, false);
+      at_dropped[v] = true;
     }
   }
+  auto corner_key = [&](std::uint32_t i, int k) { return (std::uint64_t(pieces.root(i)) << 32 | all[i][k]) + 1; };  // never 0
+  EdgeIndex corners(3 * order.size());
+  for (const auto& [ids, i] : order)
+    for (int k = 0; k < 3; ++k) corners.insert(corner_key(i, k));
+  auto corner = [&](std::uint32_t i, int k) {  // its number, or kNone for a corner no dropped facet has
+    const std::uint32_t v = all[i][k];
+    return v < at_dropped.size() && at_dropped[v] ? corners.find(corner_key(i, k)) : EdgeIndex::kNone;
+  };
+  std::vector<std::uint32_t> kept_on(edges.size(), 0), kept_at(corners.size(), 0);  // kept and `also`
+  auto count = [&](std::uint32_t i) {
+    for (int k = 0; k < 3; ++k) {
+      ++kept_on[edges.edge_of[3 * i + k]];
+      const std::uint32_t c = corner(i, k);
+      if (c != EdgeIndex::kNone) ++kept_at[c];
+    }
+  };
+  for (std::uint32_t i = 0; i < all.size(); ++i)
+    if (i >= n || kept[i]) count(i);
   std::sort(order.begin(), order.end());
   std::vector<std::uint32_t> rank_of(n, EdgeIndex::kNone);  // a dropped facet's place in `order`
   for (std::uint32_t r = 0; r < order.size(); ++r) rank_of[order[r].second] = r;
@@ -467,7 +472,7 @@ std::size_t restore_rim_samples(const std::vector<IdTriangle>& thin, std::vector
   auto ear = [&](std::uint32_t i, int k) {
     const IdTriangle& t = thin[i];
     const std::uint32_t a = t[k], b = t[(k + 1) % 3], w = t[(k + 2) % 3];
-    return kept_on[edges.edge_of[3 * i + k]] == 1 && kept_at[vertex_of[3 * i + (k + 2) % 3]] == 0 &&
+    return kept_on[edges.edge_of[3 * i + k]] == 1 && kept_at[corner(i, (k + 2) % 3)] == 0 &&
            others_on(a, b) == 0 && others_on(b, w) == 0 && others_on(w, a) == 0;
   };
   auto qualifies = [&](std::uint32_t i) { return i < n && !kept[i] && (ear(i, 0) || ear(i, 1) || ear(i, 2)); };

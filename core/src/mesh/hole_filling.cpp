@@ -68,16 +68,18 @@ OnEdge on_edge_of(const TriangleEdges& edges, std::uint32_t e) {
   return {first, count > 1 ? edges.on[edges.start[e] + 1] : first, count};
 }
 
-/// Whether each sheet triangle is to be read reversed, so that triangles across an edge of two
-/// go through it in opposite directions: breadth first from each component's triangle of least
-/// sorted ids, across its edges in sorted order, so that where a component is not orientable the
-/// edges left inconsistent depend on neither the order nor the rotation of `sheets`.
-std::vector<bool> orientation(const std::vector<IdTriangle>& sheets, const TriangleEdges& edges) {
+/// Whether each sheet triangle of the components `wanted` names (by a triangle of theirs) is to
+/// be read reversed, so that triangles across an edge of two go through it in opposite
+/// directions: breadth first from each component's triangle of least sorted ids, across its edges
+/// in sorted order, so that where a component is not orientable the edges left inconsistent
+/// depend on neither the order nor the rotation of `sheets`.
+std::vector<bool> orientation(const std::vector<IdTriangle>& sheets, const TriangleEdges& edges,
+                              const std::function<bool(std::uint32_t)>& wanted) {
   const std::vector<std::uint32_t> across = edges.across();
   std::vector<bool> flipped(sheets.size(), false), seen(sheets.size(), false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t start : order_by_sorted_ids(sheets)) {
-    if (seen[start]) continue;
+    if (seen[start] || !wanted(start)) continue;
     seen[start] = true;
     queue.assign(1, start);
     for (std::size_t q = 0; q < queue.size(); ++q) {
@@ -128,7 +130,13 @@ std::vector<IdTriangle> hole_fillers(const std::vector<IdTriangle>& sheets,
     free_at[{c, b}].push_back(a);
   }
   for (auto& [corner, ends] : free_at) std::sort(ends.begin(), ends.end());
-  const std::vector<bool> flipped = orientation(sheets, edges);
+  // Only where two fans meet at a vertex does a free edge's direction matter (below).
+  std::unordered_set<std::uint32_t> pinched;  // components
+  for (const auto& [corner, ends] : free_at)
+    if (ends.size() == 4) pinched.insert(corner.first);
+  const std::vector<bool> flipped =
+      pinched.empty() ? std::vector<bool>(sheets.size(), false)
+                      : orientation(sheets, edges, [&](std::uint32_t t) { return pinched.count(root(t)) != 0; });
 
   // How the free edges at a vertex continue one another along a hole. Where a vertex is on two,
   // they join. Where two holes (or a hole and the rim) touch at a vertex, the sheet triangles
