@@ -78,10 +78,10 @@ void HeldSheets::add(const std::array<PatchVertex, 3>& vertices, const std::arra
   }
   for (int k = 0; k < 3; ++k) {
     const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
-    const auto [first, fresh] = first_on_edge_.emplace(key, slot);
-    if (!fresh) {
+    HeldEdge& edge = held_edges_[key];
+    if (edge.first != kNone) {
       // Join the two sheets: the smaller's slots go to the larger.
-      std::uint32_t a = root(slot), b = root(first->second);
+      std::uint32_t a = root(slot), b = root(edge.first);
       if (a == b) continue;
       if (members_[a].size() < members_[b].size()) std::swap(a, b);
       if (b == writing_) writing_ = a;
@@ -93,11 +93,11 @@ void HeldSheets::add(const std::array<PatchVertex, 3>& vertices, const std::arra
       parent_[b] = a;
       continue;
     }
-    // A new edge of held facets: the surface facets already on it move to thin_edges_.
-    std::uint32_t& on = thin_edges_[key];
+    // A new edge of held facets: the surface facets already on it move to held_edges_.
+    edge.first = slot;
     auto surface = surface_edges_.find(key);
     if (surface == surface_edges_.end()) continue;
-    on = surface->second;
+    edge.surface = surface->second;
     surface_edges_.erase(surface);
   }
 }
@@ -111,9 +111,8 @@ void HeldSheets::add_surface(const std::array<std::uint64_t, 3>& ids) {
   for (int k = 0; k < 3; ++k) {
     const auto a = static_cast<std::uint32_t>(ids[k]), b = static_cast<std::uint32_t>(ids[(k + 1) % 3]);
     const std::uint64_t key = core::edge_key(a, b);
-    auto thin = thin_edges_.find(key);
-    if (thin != thin_edges_.end()) {
-      ++thin->second;
+    if (HeldEdge* thin = held_edges_.find(key)) {
+      ++thin->surface;
       continue;
     }
     ++surface_edges_[key];
@@ -275,7 +274,7 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
       return w == written_along_.end() ? 0 : w->second.first == a ? 1 : w->second.first == b ? -1 : 0;
     };
   const core::SheetDecision d = core::decide_sheets(
-      thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return thin_edges_.at(core::edge_key(a, b)); },
+      thin, bubbles, [&](std::uint32_t a, std::uint32_t b) { return held_edges_.at(core::edge_key(a, b)).surface; },
       [&](std::uint32_t id) { return vertices_.at(id).position; }, min_sheet, fill_holes, boundary);
   if (as_it_stands) {
     // A small hole whose rim reaches the facets not written yet is closed once it is decided whole:
@@ -283,8 +282,8 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
     // bubble fills a hole as a whole (core/bubble_sides.hpp). Both wait, with the margin around.
     std::unordered_set<std::uint32_t> waiting = free_edges_near(
         d.sheets, near, fill_holes, [&](std::uint32_t a, std::uint32_t b) {
-          const auto on = thin_edges_.find(core::edge_key(a, b));
-          return on == thin_edges_.end() ? 0u : on->second;
+          const HeldEdge* on = held_edges_.find(core::edge_key(a, b));
+          return on ? on->surface : 0u;
         });
     const std::unordered_set<std::uint32_t> bubbles_left = unwritten_bubbles(bubbles, written);
     waiting.insert(bubbles_left.begin(), bubbles_left.end());
@@ -339,7 +338,7 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
     for (int k = 0; k < 3; ++k) {
       const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
       if (!rest_edges.count(key)) continue;
-      ++thin_edges_.at(key);
+      ++held_edges_.at(key).surface;
       const auto [along, fresh] = written_along_.emplace(key, std::make_pair(t[k], t[(k + 1) % 3]));
       if (!fresh && along->second.first != t[k]) along->second = {kNone, kNone};  // both ways: says neither
     }
@@ -352,10 +351,11 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
     for (int k = 0; k < 3; ++k) {
       // An edge of retired vertices gets no later facet; one the rest shares stays for it.
       const std::uint64_t key = core::edge_key(t[k], t[(k + 1) % 3]);
-      first_on_edge_.erase(key);
       if (!rest_edges.count(key)) {
-        thin_edges_.erase(key);
+        held_edges_.erase(key);
         written_along_.erase(key);
+      } else if (HeldEdge* edge = held_edges_.find(key)) {
+        edge->first = kNone;  // the rest's own facets on it come again as new
       }
       auto v = vertices_.find(t[k]);
       if (v == vertices_.end()) continue;

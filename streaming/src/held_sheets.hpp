@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "convect/core/thin_parts.hpp"
+#include "flat_map.hpp"
 #include "convect/streaming/stream_types.hpp"
 
 namespace convect::streaming {
@@ -122,8 +123,13 @@ class HeldSheets {
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> members_;
   std::unordered_map<std::uint32_t, std::uint32_t> open_corners_;
   std::vector<std::uint32_t> free_slots_, complete_;  // complete_: roots of complete sheets
-  std::unordered_map<std::uint64_t, std::uint32_t> thin_edges_;    // edge of a held facet: surface facets on it
-  std::unordered_map<std::uint64_t, std::uint32_t> first_on_edge_; // edge of a held facet: a slot on it
+  /// An edge of a held facet: a slot of a held facet on it (kNone once that part is written and
+  /// the edge stays for the rest), and how many surface facets have it.
+  struct HeldEdge {
+    std::uint32_t first = kNone;
+    std::uint32_t surface = 0;
+  };
+  FlatMap<HeldEdge> held_edges_;
   /// Other surface edges: those of vertices not retired, and some of retired ones not forgotten yet.
   std::unordered_map<std::uint64_t, std::uint32_t> surface_edges_;
   std::size_t surface_edges_kept_ = 0;               // by the last purge
