@@ -18,9 +18,10 @@ std::unordered_set<std::uint32_t> free_edges_near(const std::vector<core::IdTria
                                                   const std::unordered_set<std::uint32_t>& from, std::size_t steps,
                                                   const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& others_on) {
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> along;  // vertex: its free edges' other ends
-  for (const auto& [key, count] : core::edge_uses(sheets)) {
-    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
-    if (count != 1 || others_on(a, b) != 0) continue;
+  const core::TriangleEdges edges(sheets);
+  for (std::uint32_t e = 0; e < edges.size(); ++e) {
+    const auto [a, b] = edges.ends(e);
+    if (edges.count(e) != 1 || others_on(a, b) != 0) continue;
     along[a].push_back(b);
     along[b].push_back(a);
   }
