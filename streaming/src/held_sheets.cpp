@@ -356,7 +356,7 @@ std::vector<std::uint32_t> HeldSheets::decide(const std::vector<std::uint32_t>& 
         held_edges_.erase(key);
         written_along_.erase(key);
       } else if (HeldEdge* edge = held_edges_.find(key)) {
-        edge->first = kNone;  // the rest's own facets on it come again as new
+        edge->first = kNone;  // its written facet is gone: a later facet on it joins no sheet there
       }
       auto v = vertices_.find(t[k]);
       if (v == vertices_.end()) continue;

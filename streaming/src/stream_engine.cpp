@@ -85,8 +85,9 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void boundary_facet(Cell_handle c, int i) override;
   void inserted(Vertex_handle v) override;
   /// The steps after a slice (or at the end), then the eviction unless `last`: at the end the
-  /// triangulation goes with the engine, and rebuilding it without its dead vertices, the box's
-  /// corners on its hull among them (CGAL's removal), cost a tenth of the 1M terrain stream.
+  /// triangulation goes at once (release_triangulation), and rebuilding it without its dead
+  /// vertices, the box's corners on its hull among them (CGAL's removal), cost a tenth of the 1M
+  /// terrain stream.
   void advance(bool last = false);
   /// Marks what became final and runs the convection as far as it can go.
   void sweep_final();
@@ -128,6 +129,9 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// Frees the vertices in `to_evict` once they are many enough (rebuild_without_evicted).
   void evict();
   void rebuild_without_evicted();
+  /// At the end, once every decision in it is made: frees the whole triangulation, its vertices
+  /// counted as evicted, before the held sheets' last decision adds to the peak.
+  void release_triangulation();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
   /// Hands a thin facet, or a bubble's facet, to `held` (holding()).
   void hold(const std::array<Vertex_handle, 3>& triangle, bool bubble);
@@ -1123,6 +1127,16 @@ void StreamEngine::State::rebuild_without_evicted() {
   }
 }
 
+void StreamEngine::State::release_triangulation() {
+  stats.evicted_vertices += dt.number_of_vertices() - scaffold_alive;
+  scaffold_alive = 0;
+  to_evict.clear();
+  refinement.clear();
+  waiting.clear();
+  dt.clear();
+  return_free_memory();
+}
+
 void StreamEngine::State::evict_if_dead(Vertex_handle v) {
   std::uint8_t& f = v->info().flags;
   if (evicting() && !(f & (kEvicting | kNestedWait)) &&
@@ -1369,6 +1383,7 @@ Patch StreamEngine::finish() {
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
                            std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()) +
                            ", nested candidates " + std::to_string(s.nested_candidates.waiting().size()));
+  if (!s.nesting()) s.release_triangulation();  // a nested pass reads its vertices
   if (s.holding()) s.take_sheets(true);
   if (s.nesting()) s.feed_nested(true);
   return s.take_patch();

@@ -121,7 +121,8 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) {
     for (int i = 0; i < 4; ++i) {
       Vertex_handle v = t->vertex(i);
       beyond[i] = CGAL::orientation(a, b, c, v->point()) == side;
-      if (beyond[i] && !v->info().scaffold && in_diametral_sphere(a, b, c, v->point())) return true;
+      if (beyond[i] && !v->info().scaffold && in_diametral_sphere(a, b, c, v->point()))
+        return end_half_ball_search(true);
     }
     for (int i = 0; i < 4; ++i) {
       Cell_handle n = t->neighbor(i);
@@ -137,7 +138,13 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) {
       if (std::sqrt(CGAL::squared_distance(cc, center)) <= reach * (1 + 1e-9)) queue.push_back(n);
     }
   }
-  return false;
+  return end_half_ball_search(false);
+}
+
+bool Convection::end_half_ball_search(bool found) {
+  ball_seen_.release();
+  if (ball_queue_.capacity() > (1u << 14)) std::vector<Cell_handle>().swap(ball_queue_);
+  return found;
 }
 
 Convection::Openness Convection::density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c, Rho rho) {

@@ -1,8 +1,8 @@
 #pragma once
 // A set of cells for one small search at a time (Convection's half-ball search): a flat
 // open-addressing table kept from search to search, emptied in constant time by a generation
-// count. A node-based set cost an allocation per cell and a quarter of the 1M terrain stream's
-// convection (thirty-third session).
+// count. A node-based set cost an allocation per cell and about 30% of the 1M terrain stream's
+// convection (thirty-third session); a large table is given back after its search (release()).
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +20,15 @@ class CellSet {
     if (++generation_ != 0) return;
     for (Slot& s : slots_) s.generation = 0;  // wrapped around: forget every stamp
     generation_ = 1;
+  }
+
+  /// Empties the set and, when a large search grew it, gives its table back (a sliver facet's
+  /// half-ball search can visit a million cells; its table would stay for every later search).
+  void release() {
+    if (slots_.size() <= kKept) return clear();
+    std::vector<Slot>(kLeast).swap(slots_);
+    generation_ = 1;
+    size_ = 0;
   }
 
   /// Inserts c; false when it was in the set already.
@@ -42,6 +51,7 @@ class CellSet {
     std::uint32_t generation = 0;  // the slot holds a member when it equals generation_
   };
   static constexpr std::size_t kLeast = 64;
+  static constexpr std::size_t kKept = 1u << 14;  // slots release() keeps
 
   static std::size_t home(const void* cell) {
     return static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(cell) >> 4) * 0x9E3779B97F4A7C15ull >> 32);

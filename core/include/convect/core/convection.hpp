@@ -190,6 +190,8 @@ class Convection {
   /// of its hidden cell: the oriented Gabriel test of paper 000 (Definition 3) read off the samples
   /// alone, for a hidden apex that is a scaffolding point inside that ball.
   bool sample_in_half_ball(const HalfFacet& h);
+  /// sample_in_half_ball()'s answer `found`, once its search's memory is given back when large.
+  bool end_half_ball_search(bool found);
   /// The density rule alone for the facet (a, b, c): no when it is off.
   Openness density_openness(Vertex_handle a, Vertex_handle b, Vertex_handle c, Rho rho);
   void mark_open(const HalfFacet& h);
