@@ -129,8 +129,9 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// Frees the vertices in `to_evict` once they are many enough (rebuild_without_evicted).
   void evict();
   void rebuild_without_evicted();
-  /// At the end, once every decision in it is made: frees the whole triangulation, its vertices
-  /// counted as evicted, before the held sheets' last decision adds to the peak.
+  /// At the end of an evicting stream, once every decision in it is made: frees the whole
+  /// triangulation, its vertices counted as evicted (as the rebuild would have), before the held
+  /// sheets' last decision adds to the peak.
   void release_triangulation();
   void emit(const std::array<Vertex_handle, 3>& triangle, bool thin);
   /// Hands a thin facet, or a bubble's facet, to `held` (holding()).
@@ -1383,7 +1384,7 @@ Patch StreamEngine::finish() {
                            ", unretired " + std::to_string(unretired) + ", unsealed " +
                            std::to_string(s.unsealed.size()) + ", pending " + std::to_string(s.convection->pending()) +
                            ", nested candidates " + std::to_string(s.nested_candidates.waiting().size()));
-  if (!s.nesting()) s.release_triangulation();  // a nested pass reads its vertices
+  if (s.evicting() && !s.nesting()) s.release_triangulation();  // a nested pass reads its vertices
   if (s.holding()) s.take_sheets(true);
   if (s.nesting()) s.feed_nested(true);
   return s.take_patch();
