@@ -28,15 +28,13 @@ class FlatMap {
     const std::size_t at = slot_of(key);
     return at == kNone ? nullptr : &slots_[at].value;
   }
-  const Value* find(std::uint64_t key) const { return const_cast<FlatMap*>(this)->find(key); }
-  bool contains(std::uint64_t key) const { return find(key) != nullptr; }
+  bool contains(std::uint64_t key) const { return slot_of(key) != kNone; }
   /// The value of `key`, which must be there (std::out_of_range otherwise).
   Value& at(std::uint64_t key) {
     Value* v = find(key);
     if (!v) throw std::out_of_range("FlatMap::at: no such key");
     return *v;
   }
-  const Value& at(std::uint64_t key) const { return const_cast<FlatMap*>(this)->at(key); }
 
   /// The value of `key`, made from `value` when the key was not there; and whether it was made.
   std::pair<Value*, bool> try_emplace(std::uint64_t key, Value value = Value()) {

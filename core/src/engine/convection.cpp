@@ -143,7 +143,7 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) {
 
 bool Convection::end_half_ball_search(bool found) {
   ball_seen_.release();
-  if (ball_queue_.capacity() > (1u << 14)) std::vector<Cell_handle>().swap(ball_queue_);
+  if (ball_queue_.capacity() > CellSet::kKept) std::vector<Cell_handle>().swap(ball_queue_);
   return found;
 }
 

@@ -12,6 +12,9 @@ namespace convect::core {
 
 class CellSet {
  public:
+  /// The table size release() keeps; a search's other scratch may keep as much.
+  static constexpr std::size_t kKept = 1u << 14;
+
   CellSet() : slots_(kLeast) {}
 
   /// Empties the set.
@@ -51,7 +54,6 @@ class CellSet {
     std::uint32_t generation = 0;  // the slot holds a member when it equals generation_
   };
   static constexpr std::size_t kLeast = 64;
-  static constexpr std::size_t kKept = 1u << 14;  // slots release() keeps
 
   static std::size_t home(const void* cell) {
     return static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(cell) >> 4) * 0x9E3779B97F4A7C15ull >> 32);
