@@ -94,7 +94,10 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void start_convection();
   void wait_for_new_cells();
   void refine();
-  bool acceptable(const core::Point& p, Cell_handle near, double clearance);
+  /// Whether refinement may insert p, a point for the cell `near` (refine()). `refused_by` is a
+  /// cell that refused an earlier point for `near` (or none), tested first, and set to the cell
+  /// that refuses p.
+  bool acceptable(const core::Point& p, Cell_handle near, double clearance, Cell_handle& refused_by);
   void remove_scaffold_above();
   void wait_for_fresh(Cell_handle seed);
   void wait_for(Cell_handle c);
@@ -390,7 +393,6 @@ void StreamEngine::State::refine() {
         if (area > largest) largest = area, entered = i;
       }
       if (entered < 0) continue;
-      std::optional<core::Point> p = refinement_point(t, scaffold_box);
       // Clear of the samples by twice the cell's longest edge between samples too: scaffolding
       // next to the sampled surface could break its facets and let the sweep through.
       double spacing = 0;
@@ -399,13 +401,22 @@ void StreamEngine::State::refine() {
           if (!t->vertex(a)->info().scaffold && !t->vertex(b)->info().scaffold)
             spacing = std::max(spacing, std::sqrt(CGAL::squared_distance(t->vertex(a)->point(), t->vertex(b)->point())));
       const double keep = std::max(clearance, 2 * spacing);
-      if (!p || !acceptable(*p, t, keep)) p = inner_refinement_point(t, entered, scaffold_box);
-      // Both may lie in the circumsphere of a swept cell behind: the third choice moves toward
-      // the bound, away from them (the 16M triceratops scan in 50k slices, first 4.2M points:
-      // without it the outside above the back waited behind refused cells from slice 50 on,
-      // every sample held, peak 2,214,584 vertices; with it 734,905).
-      if (!p || !acceptable(*p, t, keep)) p = pole_refinement_point(t, bound - keep, options.axis, scaffold_box);
-      if (!p || !acceptable(*p, t, keep)) {
+      // The first acceptable of three points, each tested once (the test walks the point's
+      // conflict region): the cell's circumcenter, a facet's (refinement_point and
+      // inner_refinement_point), and, where both lie in the circumsphere of a swept cell behind,
+      // the circumcenter moved toward the bound, away from them (the 16M triceratops scan in 50k
+      // slices, first 4.2M points: without it the outside above the back waited behind refused
+      // cells from slice 50 on, every sample held, peak 2,214,584 vertices; with it 734,905).
+      std::optional<core::Point> p;
+      Cell_handle refused_by;
+      for (int choice = 0; choice < 3 && !p; ++choice) {
+        const std::optional<core::Point> q =
+            choice == 0   ? refinement_point(t, scaffold_box)
+            : choice == 1 ? inner_refinement_point(t, entered, scaffold_box)
+                          : pole_refinement_point(t, bound - keep, options.axis, scaffold_box);
+        if (q && acceptable(*q, t, keep, refused_by)) p = q;
+      }
+      if (!p) {
         // What refused the points stays while t does: a swept or sealed cell in conflict stays
         // (refinement never destroys one), and points only come closer.
         t->info().bits |= kRefused;
@@ -426,7 +437,8 @@ void StreamEngine::State::refine() {
   }
 }
 
-bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, double clearance) {
+bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, double clearance,
+                                     Cell_handle& refused_by) {
   // Far enough from every point, and destroying no decision: no finite swept cell and no sealed
   // cell may be in conflict with p. A final unswept cell that is not sealed may: nothing was
   // decided behind its facets that depends on it (a rejection depends on the half-ball alone), it
@@ -453,13 +465,20 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
   // 98%): looked at first, it spares the search below a walk through the whole conflict region,
   // which is connected and would find that cell too (often after thousands of cells). Not around
   // scaffolding: a corner of the box has cells all along the box (that look took 90% of the
-  // refinement's time at 1M).
+  // refinement's time at 1M). The three points tried for one cell lie close together: the cell
+  // that refused one often refuses the next (4M triceratops: 411k of 740k refusals), and is
+  // looked at first.
+  auto in_conflict = [&](Cell_handle t) { return dt.side_of_sphere(t, p, true) == CGAL::ON_BOUNDED_SIDE; };
+  if (refused_by != Cell_handle() && in_conflict(refused_by)) return false;
   for (int k = 0; k < 4; ++k) {
     if (dt.is_infinite(near->vertex(k)) || near->vertex(k)->info().scaffold) continue;
     scratch.clear();
     dt.incident_cells(near->vertex(k), std::back_inserter(scratch));
     for (Cell_handle t : scratch)
-      if (forbidden(t) && dt.side_of_sphere(t, p, true) == CGAL::ON_BOUNDED_SIDE) return false;
+      if (forbidden(t) && in_conflict(t)) {
+        refused_by = t;
+        return false;
+      }
   }
   core::Delaunay::Locate_type type;
   int li = 0, lj = 0;
@@ -473,7 +492,10 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
   std::size_t destroyed_final = 0, destroyed_unsealed = 0;
   for (std::size_t q = 0; q < scratch.size() && ok; ++q) {
     Cell_handle t = scratch[q];
-    if (forbidden(t)) ok = false;
+    if (forbidden(t)) {
+      ok = false;
+      refused_by = t;
+    }
     destroyed_final += convection->final(t);
     destroyed_unsealed += convection->final(t) && !dt.is_infinite(t);
     for (int k = 0; k < 4; ++k)
@@ -482,7 +504,7 @@ bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, dou
     for (int i = 0; i < 4 && ok; ++i) {
       Cell_handle n = t->neighbor(i);
       if (n->info().bits & kMark) continue;
-      if (dt.side_of_sphere(n, p, true) != CGAL::ON_BOUNDED_SIDE) {
+      if (!in_conflict(n)) {
         if (convection->swept(n) && sample_facet(t, i) && convection->openable({n, n->index(t)}) == Convection::Openness::yes)
           ok = false;  // the front would open into p's star
         continue;
