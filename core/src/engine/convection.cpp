@@ -33,6 +33,21 @@ class KdTreeDensity : public DensitySource {
 
 }  // namespace
 
+bool sample_in_half_ball_by_scan(const Delaunay& dt, const Point& a, const Point& b, const Point& c,
+                                 CGAL::Orientation side) {
+  // Vertices farther from the ball's center than its radius by more than rounding can bear are
+  // skipped before the exact tests.
+  const Point center = CGAL::circumcenter(a, b, c);
+  const double radius = std::sqrt(CGAL::squared_radius(a, b, c));
+  const double slack = 1e-9 * (radius + std::abs(center.x()) + std::abs(center.y()) + std::abs(center.z()));
+  const double reach2 = (radius + slack) * (radius + slack);
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    if (v->info().scaffold || CGAL::squared_distance(v->point(), center) > reach2) continue;
+    if (CGAL::orientation(a, b, c, v->point()) == side && in_diametral_sphere(a, b, c, v->point())) return true;
+  }
+  return false;
+}
+
 std::array<Vertex_handle, 3> outward_facet(Cell_handle c, int i) {
   // For a positively oriented cell, (i+1, i+2, i+3) is outward when i is even.
   Vertex_handle a = c->vertex((i + 1) & 3), b = c->vertex((i + 2) & 3), d = c->vertex((i + 3) & 3);
@@ -102,7 +117,10 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) {
   // Breadth-first over the cells that may meet the open half-ball: a cell with a vertex strictly
   // on the hidden side whose circumball meets the diametral ball (a cell lies in its circumball).
   // The half-ball is convex, so the cells meeting it are connected through facets, and every
-  // point inside it is a vertex of one of them.
+  // point inside it is a vertex of one of them. A sliver's ball may hold most of the band (the
+  // 1M terrain stream: 69 searches visited 15M cells, up to 608,762 for one): once the search
+  // has taken a quarter as many cells as there are vertices (a cell costs several vertices'
+  // tests), every vertex is asked instead.
   const Point& a = h.vertex(0)->point();
   const Point& b = h.vertex(1)->point();
   const Point& c = h.vertex(2)->point();
@@ -115,7 +133,12 @@ bool Convection::sample_in_half_ball(const HalfFacet& h) {
   ball_seen_.clear();
   ball_seen_.insert(h.cell);
   ball_seen_.insert(hidden);
+  const std::size_t budget = std::max<std::size_t>(64, dt_.number_of_vertices() / 4);
   for (std::size_t q = 0; q < queue.size(); ++q) {
+    if (q == budget) {
+      ++counts_.half_ball_scans;
+      return end_half_ball_search(sample_in_half_ball_by_scan(dt_, a, b, c, side));
+    }
     Cell_handle t = queue[q];  // finite
     std::array<bool, 4> beyond;  // each vertex of t strictly on the hidden side
     for (int i = 0; i < 4; ++i) {

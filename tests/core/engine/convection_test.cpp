@@ -151,7 +151,8 @@ TEST(DefaultSurface, NormalsAreThoseOfTheSplitMeshFans) {
 // Scaffolding points (streaming, bounded regime) are not samples: a facet through one always
 // opens, and a sample facet opens exactly when a sample lies strictly inside its half-ball on the
 // hidden side, whatever scaffolding lies there too. Checked on every half-facet against a scan of
-// all samples.
+// all samples; the search through the cells gives way to a pass over the vertices for large balls
+// (more cells than a quarter of the vertices), and both ways are taken here.
 TEST(ScaffoldConvection, OpensByTheSamplesAlone) {
   std::vector<Vec3> points = random_in_cube(300, 11);
   core::Delaunay dt;
@@ -161,7 +162,7 @@ TEST(ScaffoldConvection, OpensByTheSamplesAlone) {
     v->info().scaffold = i % 5 == 0;
   }
   core::Convection convection(dt, {});
-  std::size_t scaffold_apex_inside = 0, opened = 0;
+  std::size_t scaffold_apex_inside = 0, opened = 0, scans_taken = 0;
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
     for (int i = 0; i < 4; ++i) {
       const core::HalfFacet h{c, i};
@@ -179,12 +180,44 @@ TEST(ScaffoldConvection, OpensByTheSamplesAlone) {
         ++scaffold_apex_inside;
       const bool expected = through_scaffold || sample_inside;
       opened += expected;
+      const std::uint64_t scans = convection.counts().half_ball_scans;
       ASSERT_EQ(convection.openable(h) == core::Convection::Openness::yes, expected);
+      scans_taken += convection.counts().half_ball_scans > scans;
     }
   }
   // The interesting case, a scaffold apex inside the ball, occurred often enough to matter.
   EXPECT_GT(scaffold_apex_inside, 20u);
+  EXPECT_GT(scans_taken, 0u);
+  EXPECT_LT(scans_taken, scaffold_apex_inside);
   EXPECT_GT(opened, 0u);
+}
+
+// The half-ball question put to every vertex (the search's way for large balls), against the
+// definition without its shortcut (the distance bound before the exact tests): the triangulation's
+// facets on either side, and a sliver beside each (a ball larger than the cube), with half the
+// vertices scaffolding.
+TEST(ScaffoldConvection, TheVertexScanFindsASampleExactlyWhenOneIsInTheHalfBall) {
+  const std::vector<Vec3> points = random_in_cube(300, 17);
+  core::Delaunay dt;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    dt.insert(core::Point(points[i].x, points[i].y, points[i].z))->info().scaffold = i % 2 == 0;
+  std::size_t found = 0, empty = 0;
+  for (auto t = dt.finite_cells_begin(); t != dt.finite_cells_end(); ++t) {
+    const core::Point &a = t->vertex(1)->point(), &b = t->vertex(2)->point();
+    const core::Point slivers_corner = CGAL::midpoint(a, b) + CGAL::Vector_3<core::Kernel>(1e-3, -2e-3, 1e-3);
+    for (const core::Point& c : {t->vertex(3)->point(), slivers_corner}) {
+      for (const CGAL::Orientation side : {CGAL::POSITIVE, CGAL::NEGATIVE}) {
+        bool inside = false;
+        for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+          inside = inside || (!v->info().scaffold && CGAL::orientation(a, b, c, v->point()) == side &&
+                              core::in_diametral_sphere(a, b, c, v->point()));
+        ASSERT_EQ(core::sample_in_half_ball_by_scan(dt, a, b, c, side), inside);
+        ++(inside ? found : empty);
+      }
+    }
+  }
+  EXPECT_GT(found, 100u);
+  EXPECT_GT(empty, 100u);
 }
 
 // The density rule on the largest rho of a facet's vertices, with some rho not known yet (the

@@ -102,6 +102,13 @@ struct RawTriangle {
   Cell_handle inside;
 };
 
+/// Whether a sample vertex of `dt` (not scaffolding) lies strictly inside the diametral ball of
+/// (a, b, c) and strictly on `side` of its plane, asked of every vertex: the half-ball search of
+/// Convection (a scaffolding apex inside a sample facet's ball) for balls so large that a pass
+/// over the vertices costs less than the search through the cells meeting them.
+bool sample_in_half_ball_by_scan(const Delaunay& dt, const Point& a, const Point& b, const Point& c,
+                                 CGAL::Orientation side);
+
 /// Counts of what SHRINK did.
 struct ConvectionCounts {
   std::uint64_t swept_cells = 0;   // finite cells swept
@@ -110,6 +117,9 @@ struct ConvectionCounts {
   /// Tests that met a scaffolding point (streaming, bounded regime): the facet or its hidden
   /// cell has one, so the decision was forced rather than read off the samples' triangulation.
   std::uint64_t scaffold_tests = 0;
+  /// Half-ball searches for a sample (a scaffolding apex inside a sample facet's ball) whose
+  /// ball was so large that every vertex was asked instead of the cells meeting it.
+  std::uint64_t half_ball_scans = 0;
 };
 
 /// Runs SHRINK on a triangulation whose cell states it owns.
