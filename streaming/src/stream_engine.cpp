@@ -402,8 +402,8 @@ void StreamEngine::State::refine() {
             spacing = std::max(spacing, std::sqrt(CGAL::squared_distance(t->vertex(a)->point(), t->vertex(b)->point())));
       const double keep = std::max(clearance, 2 * spacing);
       // The first acceptable of three points, each tested once (the test walks the point's
-      // conflict region): the cell's circumcenter, a facet's (refinement_point and
-      // inner_refinement_point), and, where both lie in the circumsphere of a swept cell behind,
+      // conflict region): the paper's (refinement_point), a point inside t clear of the front
+      // (inner_refinement_point), and, where both lie in the circumsphere of a swept cell behind,
       // the circumcenter moved toward the bound, away from them (the 16M triceratops scan in 50k
       // slices, first 4.2M points: without it the outside above the back waited behind refused
       // cells from slice 50 on, every sample held, peak 2,214,584 vertices; with it 734,905).
