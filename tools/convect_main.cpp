@@ -276,6 +276,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"peak_band\": {\"evictable\": " << s.engine.peak_evictable << ", \"unretired\": " << s.engine.peak_unretired
     << ", \"held_by\": {\"cell_not_final\": " << s.engine.peak_held_by.cell_not_final
     << ", \"of_them_scaffolding\": " << s.engine.peak_held_by.scaffolding
+    << ", \"of_them_behind_horizon\": " << s.engine.peak_held_by.behind_horizon
     << ", \"cell_unswept\": " << s.engine.peak_held_by.cell_unswept
     << ", \"facet_undecided\": " << s.engine.peak_held_by.facet_undecided << "}},\n"
     << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"

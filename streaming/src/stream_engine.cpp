@@ -1235,6 +1235,7 @@ void StreamEngine::State::count_holders() {
           for (int k = 1; k < 4; ++k) mark(c->vertex((i + k) & 3), kUndecided);
     }
   }
+  const std::optional<double> horizon_at = horizon();
   StreamStats::Holders& h = stats.peak_held_by;
   h = {};
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
@@ -1243,6 +1244,7 @@ void StreamEngine::State::count_holders() {
     if (what & kNotFinal) {
       ++h.cell_not_final;
       if (what & kNextToScaffolding) ++h.scaffolding;
+      if (horizon_at && coordinate(v->point(), options.axis) < *horizon_at) ++h.behind_horizon;
     } else if (what & kUnswept) {
       ++h.cell_unswept;
     } else if (what & kUndecided) {

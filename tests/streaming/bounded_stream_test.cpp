@@ -153,14 +153,19 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   // What keeps those still to retire, each counted once, the three adding up (else retire()
   // missed one). Every sample of a capsule lies on its convex hull, whose cells the exact regime
   // leaves waiting to the end (the hull still grows): all have a cell not final. The bounded
-  // regime's box corners close the hull at once; measured at ratio 0 (8): 362 (368) held by a
-  // cell not final, 174 (266) of them next to scaffolding, and 48 (74) by a final cell not swept
+  // regime's box corners close the hull at once; measured at ratio 0 (8): 350 (291) held by a
+  // cell not final, 178 (178) of them next to scaffolding, and 49 (89) by a final cell not swept
   // or sealed.
   for (const PatchChecker* run : {&exact, &bounded}) {
     const streaming::StreamStats::Holders& h = run->stats.peak_held_by;
     EXPECT_EQ(h.cell_not_final + h.cell_unswept + h.facet_undecided, run->stats.peak_unretired);
   }
   EXPECT_EQ(exact.stats.peak_held_by.cell_not_final, exact.stats.peak_unretired);
+  EXPECT_EQ(exact.stats.peak_held_by.behind_horizon, 0u);  // no horizon
+  // Some of the bounded regime's are older than the horizon (measured 98 of 350 at ratio 0, 39
+  // of 291 at 8): the cells there wait for the bound to pass their circumspheres.
+  EXPECT_GT(bounded.stats.peak_held_by.behind_horizon, 0u);
+  EXPECT_LT(bounded.stats.peak_held_by.behind_horizon, bounded.stats.peak_held_by.cell_not_final);
   EXPECT_GT(bounded.stats.peak_held_by.scaffolding, 0u);
   EXPECT_LT(bounded.stats.peak_held_by.scaffolding, bounded.stats.peak_held_by.cell_not_final);
   EXPECT_GT(bounded.stats.peak_held_by.cell_unswept, 0u);

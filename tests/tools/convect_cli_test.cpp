@@ -765,6 +765,7 @@ TEST(ConvectCliStream, StatsTellTheSortAndWhatHeldThePeak) {
   EXPECT_GT(unretired, 0u);
   EXPECT_EQ(figure("cell_not_final") + figure("cell_unswept") + figure("facet_undecided"), unretired) << s;
   EXPECT_LE(figure("of_them_scaffolding"), figure("cell_not_final")) << s;
+  EXPECT_LE(figure("of_them_behind_horizon"), figure("cell_not_final")) << s;
 }
 
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {

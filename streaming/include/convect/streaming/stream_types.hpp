@@ -159,13 +159,15 @@ struct StreamStats {
   std::uint64_t peak_evictable = 0;
   std::uint64_t peak_unretired = 0;
   /// The samples still to retire at that peak, by what keeps them (each counted once, by the first
-  /// that applies): a cell around them neither final nor sealed (`scaffolding`: of those, how
-  /// many have such a cell with a scaffolding vertex), a final cell around them neither swept
-  /// nor sealed, or else a facet through them between a swept cell and another still undecided.
-  /// Counted at each new peak (in seconds.retirement).
+  /// that applies): a cell around them neither final nor sealed (of those, `scaffolding`: how
+  /// many have such a cell with a scaffolding vertex, and `behind_horizon`: how many lie behind
+  /// the bounded regime's horizon, loaded at least max_lag slices before), a final cell around
+  /// them neither swept nor sealed, or else a facet through them between a swept cell and another
+  /// still undecided. Counted at each new peak (in seconds.retirement).
   struct Holders {
     std::uint64_t cell_not_final = 0;
     std::uint64_t scaffolding = 0;
+    std::uint64_t behind_horizon = 0;
     std::uint64_t cell_unswept = 0;
     std::uint64_t facet_undecided = 0;
   } peak_held_by;
