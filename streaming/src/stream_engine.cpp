@@ -877,13 +877,16 @@ void StreamEngine::State::seal_cells(const std::vector<Cell_handle>& cells, bool
 
 void StreamEngine::State::seal_inside(double horizon_at) {
   // The inside of a closed object behind the horizon, sealed as it stands before it is final:
-  // cells loaded before the horizon that seal()'s search did not reach from the waiting front
-  // (kMark, still set), linked by half-facets that may open to a sealed cell. A later point that
-  // destroys one leaves sealed cells in its place where a decision depends on it
-  // (boundary_facet()).
+  // cells beyond the horizon (a vertex behind it) that seal()'s search did not reach from the
+  // waiting front (kMark, still set), linked by half-facets that may open to a sealed cell. A
+  // later point that destroys one leaves sealed cells in its place where a decision depends on
+  // it (boundary_facet()). The cells that straddle the horizon count too: the inside's long
+  // cells reaching from behind it into the newest slices held their older samples (the 16M
+  // triceratops scan in 50k slices: 205,540 of the 598,294 vertices at the peak; README
+  // "The inside sealed as it stands").
   auto stands = [&](Cell_handle c) {
-    return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && !convection->final(c) &&
-           settled_long_ago(c, horizon_at) && !has_scaffold(c);  // settled_long_ago: finite
+    return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at) &&
+           !has_scaffold(c);  // beyond_horizon: finite, not final
   };
   const std::size_t first = scratch.size();
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {

@@ -142,7 +142,8 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   // cells kept their vertices from going.
   EXPECT_LT(bounded.stats.peak_vertices, points.size() / 5);
   // The peak's parts: done and waiting for the rebuild, still to retire, and the rest (retired
-  // samples whose cells are not all done, scaffolding not done): measured 344 and 355 of 740.
+  // samples whose cells are not all done, scaffolding not done): measured 300 and 399 of 740 at
+  // ratio 0.
   // The exact regime's peak is samples still to retire (5,703 of 6,000, the other 297 waiting
   // for the rebuild).
   EXPECT_GT(bounded.stats.peak_evictable, 0u);
@@ -153,8 +154,8 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   // What keeps those still to retire, each counted once, the three adding up (else retire()
   // missed one). Every sample of a capsule lies on its convex hull, whose cells the exact regime
   // leaves waiting to the end (the hull still grows): all have a cell not final. The bounded
-  // regime's box corners close the hull at once; measured at ratio 0 (8): 350 (291) held by a
-  // cell not final, 178 (178) of them next to scaffolding, and 49 (89) by a final cell not swept
+  // regime's box corners close the hull at once; measured at ratio 0 (5): 350 (260) held by a
+  // cell not final, 178 (178) of them next to scaffolding, and 49 (120) by a final cell not swept
   // or sealed.
   for (const PatchChecker* run : {&exact, &bounded}) {
     const streaming::StreamStats::Holders& h = run->stats.peak_held_by;
@@ -162,10 +163,16 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   }
   EXPECT_EQ(exact.stats.peak_held_by.cell_not_final, exact.stats.peak_unretired);
   EXPECT_EQ(exact.stats.peak_held_by.behind_horizon, 0u);  // no horizon
-  // Some of the bounded regime's are older than the horizon (measured 98 of 350 at ratio 0, 39
-  // of 291 at 8): the cells there wait for the bound to pass their circumspheres.
+  // Some of the bounded regime's are older than the horizon (measured 98 of 350 at ratio 0, 8
+  // of 260 at 5): the cells there wait for the bound to pass their circumspheres.
   EXPECT_GT(bounded.stats.peak_held_by.behind_horizon, 0u);
   EXPECT_LT(bounded.stats.peak_held_by.behind_horizon, bounded.stats.peak_held_by.cell_not_final);
+  // With the density rule the inside is one region reaching the newest slice, and its cells
+  // that straddle the horizon are sealed as they stand (seal_inside): while only the cells wholly
+  // behind it were, 39 of 291 were held behind the horizon.
+  if (ratio > 0) {
+    EXPECT_LT(bounded.stats.peak_held_by.behind_horizon * 10, bounded.stats.peak_held_by.cell_not_final);
+  }
   EXPECT_GT(bounded.stats.peak_held_by.scaffolding, 0u);
   EXPECT_LT(bounded.stats.peak_held_by.scaffolding, bounded.stats.peak_held_by.cell_not_final);
   EXPECT_GT(bounded.stats.peak_held_by.cell_unswept, 0u);
