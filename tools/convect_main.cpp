@@ -327,6 +327,13 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   // keeps their allocations in the heap the engine trims after each rebuild (1M: 255 MB against
   // 265 MB with an arena per thread).
   mallopt(M_ARENA_MAX, 1);
+  // Blocks of 512 KB and more from the system, back to it when freed: the peak is set inside an
+  // eviction's rebuild, whose plan and archive reuse the room that the steps before freed only
+  // where it fits, and glibc's own threshold grows with the largest block freed (up to 32 MB),
+  // so the heap kept every step's largest lists at once. Measured (triceratops scans in 50k
+  // slices, the same files): 1M 219 -> 208 MB, 4M 284 -> 275 MB at no cost in time; 128 KB
+  // saves a little more (205 and 262 MB) but slows the evictions by a third.
+  mallopt(M_MMAP_THRESHOLD, 512 * 1024);
 #endif
   tools::ProgressPrinter progress(!o.quiet);
   streaming::FileStreamOptions so;

@@ -71,9 +71,11 @@ class FinalityQueue {
     }
   }
 
-  /// Empties it, keeping the buckets' memory for the cells pushed back next.
+  /// Empties it and gives its entries' memory back (an eviction's rebuild refills it only once
+  /// its own tables are gone).
   void clear() {
-    for (std::vector<Entry>& entries : buckets_) entries.clear();
+    for (std::vector<Entry>& entries : buckets_) entries = {};
+    retry_ = {};
     size_ = 0;
     next_ = 0;
   }

@@ -75,6 +75,7 @@ bool HoleRefill::plan() {
     points.emplace_back(around[k]->point(), info);
   }
   local.insert(points.begin(), points.end());
+  points = {};  // the plan sets a streamed 4M scan's peak: what it no longer needs goes at once
   if (local.dimension() < 3 || local.number_of_vertices() != around.size()) return false;
   // The boundary facets by their vertices' numbers, in a flat table; each is a facet of the local
   // triangulation, found by one pass over its finite cells (every facet has one). CGAL's is_facet
@@ -89,22 +90,24 @@ bool HoleRefill::plan() {
     return (a * n + b) * n + c;  // never 0: the three differ
   };
   auto number = [](Cell_handle c, int k) -> std::uint64_t { return c->vertex(k & 3)->info().archive_number; };
-  core::EdgeIndex by_key(faces.size());  // face position by key
-  for (const Face& f : faces) {
-    const std::size_t before = by_key.size();
-    by_key.insert(key(number(f.hole, f.index + 1), number(f.hole, f.index + 2), number(f.hole, f.index + 3)));
-    if (by_key.size() == before) return false;  // two boundary facets on the same vertices
-  }
   struct LocalFacet {
     Cell_handle cell;
     int index = 0;
   };
   std::vector<LocalFacet> local_facet(faces.size());
-  for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c) {
-    for (int i = 0; i < 4; ++i) {
-      const std::uint32_t at = by_key.find(key(c->vertex((i + 1) & 3)->info().id, c->vertex((i + 2) & 3)->info().id,
-                                               c->vertex((i + 3) & 3)->info().id));
-      if (at != core::EdgeIndex::kNone && local_facet[at].cell == Cell_handle()) local_facet[at] = {c, i};
+  {
+    core::EdgeIndex by_key(faces.size());  // face position by key
+    for (const Face& f : faces) {
+      const std::size_t before = by_key.size();
+      by_key.insert(key(number(f.hole, f.index + 1), number(f.hole, f.index + 2), number(f.hole, f.index + 3)));
+      if (by_key.size() == before) return false;  // two boundary facets on the same vertices
+    }
+    for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c) {
+      for (int i = 0; i < 4; ++i) {
+        const std::uint32_t at = by_key.find(key(c->vertex((i + 1) & 3)->info().id,
+                                                 c->vertex((i + 2) & 3)->info().id, c->vertex((i + 3) & 3)->info().id));
+        if (at != core::EdgeIndex::kNone && local_facet[at].cell == Cell_handle()) local_facet[at] = {c, i};
+      }
     }
   }
 

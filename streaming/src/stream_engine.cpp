@@ -1109,6 +1109,14 @@ void StreamEngine::State::rebuild_without_evicted() {
   // cell may be dead now, and shrink() would skip it anyway.
   unsealed.erase(std::remove_if(unsealed.begin(), unsealed.end(), [&](Cell_handle c) { return !candidate(c); }),
                  unsealed.end());
+  // What is refilled after the rebuild, and the scratch lists' room from their largest use, go
+  // before the refill's plan and the archive take theirs: the stream's peak is set here (4M
+  // triceratops scan in 50k slices: the waiting queue held 16 MB, `unsealed` and `scratch` 8 MB
+  // each, beside the plan's 40 MB).
+  waiting.clear();
+  refinement = {};
+  scratch = {};
+  unsealed.shrink_to_fit();
   convection->erase_pending_if([&](const core::HalfFacet& h) { return convection->open(h.cell, h.index); });
   for (Vertex_handle v : to_evict) {
     if (v->info().scaffold) {
@@ -1127,8 +1135,6 @@ void StreamEngine::State::rebuild_without_evicted() {
   ++stats.eviction_rebuilds;
   stats.rebuilds_triangulated += !archive.copies();
   to_evict.clear();
-  waiting.clear();
-  refinement.clear();
   archive.rebuild(dt);
 
   final_alive = 0;
