@@ -331,8 +331,8 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   // eviction's rebuild, whose plan and archive reuse the room that the steps before freed only
   // where it fits, and glibc's own threshold grows with the largest block freed (up to 32 MB),
   // so the heap kept every step's largest lists at once. Measured (triceratops scans in 50k
-  // slices, the same files): 1M 219 -> 208 MB, 4M 284 -> 275 MB at no cost in time; 128 KB
-  // saves a little more (205 and 262 MB) but slows the evictions by a third.
+  // slices, the same files): 1M 224 -> 206 MB, 4M 284 -> 262 MB, the 1M evictions about 10%
+  // longer; 128 KB: 1M 205 MB, its evictions 40% longer.
   mallopt(M_MMAP_THRESHOLD, 512 * 1024);
 #endif
   tools::ProgressPrinter progress(!o.quiet);
