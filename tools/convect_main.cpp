@@ -274,9 +274,11 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"evicted_vertices\": " << s.engine.evicted_vertices << ",\n"
     << "  \"peak_vertices\": " << s.engine.peak_vertices << ",\n"
     << "  \"peak_band\": {\"evictable\": " << s.engine.peak_evictable << ", \"unretired\": " << s.engine.peak_unretired
+    << ", \"scaffolding\": " << s.engine.peak_scaffolding
     << ", \"held_by\": {\"cell_not_final\": " << s.engine.peak_held_by.cell_not_final
     << ", \"of_them_scaffolding\": " << s.engine.peak_held_by.scaffolding
     << ", \"of_them_behind_horizon\": " << s.engine.peak_held_by.behind_horizon
+    << ", \"of_them_scaffolding_behind_horizon\": " << s.engine.peak_held_by.scaffolding_behind_horizon
     << ", \"cell_unswept\": " << s.engine.peak_held_by.cell_unswept
     << ", \"facet_undecided\": " << s.engine.peak_held_by.facet_undecided << "}},\n"
     << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"

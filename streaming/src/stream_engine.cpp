@@ -1213,6 +1213,7 @@ void StreamEngine::State::retire() {
     stats.peak_vertices = dt.number_of_vertices();
     stats.peak_evictable = to_evict.size();
     stats.peak_unretired = dt.number_of_vertices() - scaffold_alive - (stats.retired_vertices - stats.evicted_vertices);
+    stats.peak_scaffolding = scaffold_alive;
     count_holders();
   }
   stats.peak_cells = std::max<std::uint64_t>(stats.peak_cells, dt.number_of_cells());
@@ -1252,8 +1253,11 @@ void StreamEngine::State::count_holders() {
     const std::uint8_t what = seen[v->info().archive_number];
     if (what & kNotFinal) {
       ++h.cell_not_final;
-      if (what & kNextToScaffolding) ++h.scaffolding;
-      if (horizon_at && coordinate(v->point(), options.axis) < *horizon_at) ++h.behind_horizon;
+      const bool scaffolding = (what & kNextToScaffolding) != 0;
+      const bool behind = horizon_at && coordinate(v->point(), options.axis) < *horizon_at;
+      h.scaffolding += scaffolding;
+      h.behind_horizon += behind;
+      h.scaffolding_behind_horizon += scaffolding && behind;
     } else if (what & kUnswept) {
       ++h.cell_unswept;
     } else if (what & kUndecided) {

@@ -3,6 +3,7 @@
 // stream goes on and memory follows the active band. Checked against the definition of a good
 // surface (closed, manifold, oriented), against the in-core result, and against the exact regime
 // on the same input.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -175,6 +176,11 @@ TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {
   }
   EXPECT_GT(bounded.stats.peak_held_by.scaffolding, 0u);
   EXPECT_LT(bounded.stats.peak_held_by.scaffolding, bounded.stats.peak_held_by.cell_not_final);
+  const std::uint64_t both = bounded.stats.peak_held_by.scaffolding_behind_horizon;
+  EXPECT_LE(both, std::min(bounded.stats.peak_held_by.scaffolding, bounded.stats.peak_held_by.behind_horizon));
+  EXPECT_EQ(exact.stats.peak_held_by.scaffolding_behind_horizon, 0u);
+  EXPECT_GE(bounded.stats.peak_scaffolding, 8u);  // the box's corners at least
+  EXPECT_EQ(exact.stats.peak_scaffolding, 0u);
   EXPECT_GT(bounded.stats.peak_held_by.cell_unswept, 0u);
   EXPECT_EQ(exact.stats.forced_seals + exact.stats.forced_decisions + exact.stats.scaffold_inserted, 0u);
   expect_closed_manifold(bounded, 2);

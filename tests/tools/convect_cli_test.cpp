@@ -766,6 +766,11 @@ TEST(ConvectCliStream, StatsTellTheSortAndWhatHeldThePeak) {
   EXPECT_EQ(figure("cell_not_final") + figure("cell_unswept") + figure("facet_undecided"), unretired) << s;
   EXPECT_LE(figure("of_them_scaffolding"), figure("cell_not_final")) << s;
   EXPECT_LE(figure("of_them_behind_horizon"), figure("cell_not_final")) << s;
+  const std::uint64_t both = figure("of_them_scaffolding_behind_horizon");
+  EXPECT_LE(both, figure("of_them_scaffolding")) << s;
+  EXPECT_LE(both, figure("of_them_behind_horizon")) << s;
+  EXPECT_GE(both + figure("cell_not_final"), figure("of_them_scaffolding") + figure("of_them_behind_horizon")) << s;
+  EXPECT_NE(figure("scaffolding"), ~std::uint64_t{0}) << s;
 }
 
 TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {

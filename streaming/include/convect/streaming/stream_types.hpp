@@ -158,16 +158,19 @@ struct StreamStats {
   /// still to retire.
   std::uint64_t peak_evictable = 0;
   std::uint64_t peak_unretired = 0;
+  std::uint64_t peak_scaffolding = 0;  // scaffolding points in the triangulation then (corners too)
   /// The samples still to retire at that peak, by what keeps them (each counted once, by the first
   /// that applies): a cell around them neither final nor sealed (of those, `scaffolding`: how
-  /// many have such a cell with a scaffolding vertex, and `behind_horizon`: how many lie behind
-  /// the bounded regime's horizon, loaded at least max_lag slices before), a final cell around
+  /// many have such a cell with a scaffolding vertex, `behind_horizon`: how many lie behind
+  /// the bounded regime's horizon, loaded at least max_lag slices before, and
+  /// `scaffolding_behind_horizon`: how many are both), a final cell around
   /// them neither swept nor sealed, or else a facet through them between a swept cell and another
   /// still undecided. Counted at each new peak (in seconds.retirement).
   struct Holders {
     std::uint64_t cell_not_final = 0;
     std::uint64_t scaffolding = 0;
     std::uint64_t behind_horizon = 0;
+    std::uint64_t scaffolding_behind_horizon = 0;
     std::uint64_t cell_unswept = 0;
     std::uint64_t facet_undecided = 0;
   } peak_held_by;
