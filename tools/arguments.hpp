@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <new>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 
 namespace convect::tools {
@@ -57,7 +58,11 @@ class Arguments {
   double number(double min) {
     const std::string flag = argv_[i_];
     const double v = parse_number(flag, value());
-    if (v < min) throw UsageError(flag + " must be at least " + std::to_string(min));
+    if (v < min) {
+      std::ostringstream least;
+      least << min;
+      throw UsageError(flag + " must be at least " + least.str());
+    }
     return v;
   }
 

@@ -80,6 +80,7 @@ CliOptions parse_cli(int argc, char** argv) {
   check_shared_flags(o);
   o.input = positional[0];
   o.output = positional[1];
+  check_paths(o.input, o.output, o.stats_path);
   return o;
 }
 

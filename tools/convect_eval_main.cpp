@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
         return 0;
       } else if (arg == "--samples") {
         samples = static_cast<std::size_t>(args.number(0));
+        if (samples > 100000000) throw tools::UsageError("--samples must be at most 100000000");
       } else if (arg == "--seed") {
         seed = static_cast<std::uint64_t>(args.number(0));
       } else if (arg == "--json") {
@@ -148,7 +149,12 @@ int main(int argc, char** argv) {
     }
     json << "\n}\n";
     std::fputs(text.str().c_str(), stdout);
-    if (!json_path.empty()) std::ofstream(json_path, std::ios::trunc) << json.str();
+    if (!json_path.empty()) {
+      std::ofstream out(json_path, std::ios::trunc);
+      out << json.str();
+      out.close();
+      if (!out) throw core::OutputError(json_path, "cannot write the JSON file");
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstdio>
 #include <fstream>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -131,6 +132,9 @@ int main(int argc, char** argv) {
     else
       core::write_mesh(output, cloud, core::mesh_format_for_path(output));
     return 0;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory (the points are held in memory, 24 bytes each)\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "arguments.hpp"
@@ -42,7 +43,11 @@ server::ServerOptions parse(int argc, char** argv, bool& help, bool& quiet) {
   auto whole = [&](double min, double max) {
     const std::string flag = args.current();
     const double v = args.number(min);
-    if (v != std::floor(v) || v > max) throw tools::UsageError(flag + " expects a whole number up to " + std::to_string(max));
+    if (v != std::floor(v) || v > max) {
+      std::ostringstream most;
+      most << max;
+      throw tools::UsageError(flag + " expects a whole number up to " + most.str());
+    }
     return v;
   };
   while (args.next()) {

@@ -1,6 +1,7 @@
 #include "replay_client.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <mutex>
@@ -36,6 +37,9 @@ class Receiver {
     sent_.push_back(Clock::now());
     if (samples) unfed_.push_back({*samples, next_lower_bound});
   }
+
+  /// The stream's end goes out: a summary may come now.
+  void finish_sent() { finish_sent_ = true; }
 
   void run() {
     try {
@@ -87,6 +91,7 @@ class Receiver {
         return;
       }
       case proto::ServerMessage::kSummary:
+        if (!finish_sent_) throw core::Error("the server sent its summary before the stream's end");
         stats_.server_peak_vertices = m.summary().figures().peak_vertices();
         stats_.server_evicted_vertices = m.summary().figures().evicted_vertices();
         stats_.server_lag_median = m.summary().figures().lag_median();
@@ -126,6 +131,7 @@ class Receiver {
   std::uint64_t patches_ = 0;
   std::string error_;
   bool done_ = false;
+  std::atomic<bool> finish_sent_{false};
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -156,6 +162,7 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
 
   t0 = Clock::now();
   proto::Connection connection(o.address);
+  connection.set_receive_timeout(o.timeout_s);
   proto::ClientMessage open;
   *open.mutable_open() = proto::open_message(so, o.client_name, o.compress);
   connection.send(open);
@@ -205,6 +212,7 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
       }
     }
     m.mutable_finish();
+    receiver.finish_sent();
     connection.send(m);
   } catch (const core::InputError&) {
     connection.interrupt();

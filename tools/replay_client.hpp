@@ -24,6 +24,8 @@ struct ReplayOptions {
   /// Points per second to send at; 0: as fast as the server accepts them.
   double rate = 0;
   bool compress = false;
+  /// Seconds of silence from the server after which the replay fails.
+  double timeout_s = 600;
   std::string client_name = "convect-replay";
   std::function<void(const ReplayProgress&)> on_progress;
 };

@@ -30,6 +30,8 @@ flags:
   --rate P              send at most P points per second (default: as fast as the server
                         accepts them)
   --compress            zstd-compress frames in both directions
+  --timeout S           give up when the server sends nothing for S seconds (default 600:
+                        a slice's patches, or its progress, come sooner than that)
   --name NAME           the client name the server logs (default convect-replay)
   --stats FILE.json     write figures: points, slices, patches, triangles, bytes, lag between a
                         slice sent and its processing reported (median, 99th percentile, max),
@@ -66,6 +68,8 @@ Command parse(int argc, char** argv) {
       c.replay.rate = args.number(1);
     } else if (arg == "--compress") {
       c.replay.compress = true;
+    } else if (arg == "--timeout") {
+      c.replay.timeout_s = args.number(0.001);
     } else if (arg == "--name") {
       c.replay.client_name = args.value();
     } else if (arg == "--stats") {
@@ -84,6 +88,7 @@ Command parse(int argc, char** argv) {
   tools::check_shared_flags(c.replay.flags);
   c.replay.input = positional[0];
   c.replay.output = positional[1];
+  tools::check_paths(c.replay.input, c.replay.output, c.stats_path);
   return c;
 }
 

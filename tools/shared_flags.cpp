@@ -1,6 +1,7 @@
 #include "shared_flags.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "convect/core/nested_passes.hpp"
 
@@ -74,6 +75,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
   } else if (arg == "--slice-points") {
     const double n = parse_number(arg, args.value());
     if (n < 1 || n != std::floor(n)) throw UsageError("--slice-points must be a positive integer");
+    if (n > 4294967294.0) throw UsageError("--slice-points must be at most 4294967294 (a stream's most points)");
     f.slice_points = static_cast<std::uint64_t>(n);
   } else if (arg == "--slice-thickness") {
     f.slice_thickness = parse_number(arg, args.value());
@@ -87,6 +89,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
   } else if (arg == "--memory-limit") {
     const double mb = parse_number(arg, args.value());
     if (mb < 1 || mb != std::floor(mb)) throw UsageError("--memory-limit must be a whole number of MB >= 1");
+    if (mb > 1073741824.0) throw UsageError("--memory-limit must be at most 1073741824 MB");
     f.memory_limit_mb = static_cast<std::uint64_t>(mb);
   } else if (arg == "--bbox") {
     f.bounds = parse_box(args.value());
@@ -232,12 +235,41 @@ Options surface_options(const SharedFlags& f) {
 
 void check_shared_flags(const SharedFlags& f) {
   if (f.horizon_depth && f.max_lag == 0) throw UsageError("--horizon-depth applies to the bounded regime, not to --exact");
+  std::error_code ec;
+  if (!f.tmp_dir.empty() && !std::filesystem::is_directory(f.tmp_dir, ec))
+    throw UsageError("--tmp-dir " + f.tmp_dir + ": no such directory");
   if (f.mode != core::SurfaceMode::raw) return;
   if (f.nested) throw UsageError("--nested applies to the default surface, not to --raw");
   if (f.smooth.value_or(0) > 0) throw UsageError("--smooth applies to the default surface, not to --raw");
   if (f.open || f.closed)
     throw UsageError(std::string(f.open ? "--open" : "--closed") +
                      " applies to the default surface, not to --raw (which keeps every thin facet)");
+}
+
+void check_paths(const std::string& input, const std::string& output, const std::string& stats) {
+  namespace fs = std::filesystem;
+  auto same = [](const std::string& a, const std::string& b) {
+    std::error_code ec, ea, eb;
+    if (fs::equivalent(a, b, ec)) return true;
+    const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+    return !ea && !eb && ca == cb;
+  };
+  auto replaceable = [](const std::string& path, const std::string& what) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (fs::exists(status) && !fs::is_regular_file(status))
+      throw UsageError(what + " " + path + " exists and is not a regular file");
+  };
+  replaceable(output, "OUTPUT");
+  if (same(input, output)) throw UsageError("OUTPUT " + output + " is the input file");
+  if (stats.empty()) return;
+  replaceable(stats, "--stats");
+  if (same(stats, input)) throw UsageError("--stats " + stats + " is the input file");
+  if (same(stats, output)) throw UsageError("--stats " + stats + " is the output file");
+  fs::path folder = fs::path(stats).parent_path();
+  std::error_code ec;
+  if (!folder.empty() && !fs::is_directory(folder, ec))
+    throw UsageError("--stats " + stats + ": no such directory " + folder.string());
 }
 
 core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {

@@ -55,8 +55,14 @@ struct SharedFlags {
 bool parse_shared_flag(Arguments& args, SharedFlags& f);
 
 /// Throws UsageError for shared flags that exclude each other (the default surface's flags with
-/// --raw), once all are parsed.
+/// --raw), once all are parsed, and for a --tmp-dir that is no directory.
 void check_shared_flags(const SharedFlags& f);
+
+/// Throws UsageError when writing OUTPUT or the statistics file (`stats`, empty for none) would
+/// destroy something: either names the input or the other, or an existing file that is not a
+/// regular one (a device, a directory), which the finished file would replace; or when the
+/// statistics file's folder does not exist (found at the end, after the mesh was written).
+void check_paths(const std::string& input, const std::string& output, const std::string& stats);
 
 /// Help lines for the reconstruction and format flags.
 std::string reconstruction_flags_help();

@@ -3,7 +3,13 @@
 #include <boost/asio/connect.hpp>
 #include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
+#include <poll.h>
+
+#include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstring>
+#include <sstream>
 
 namespace convect::proto {
 
@@ -37,16 +43,35 @@ void Connection::send(const ClientMessage& message) {
   bytes_sent_ += frame.size();
 }
 
+bool Connection::read_fully(void* buffer, std::size_t size, const char* where) {
+  auto* bytes = static_cast<char*>(buffer);
+  for (std::size_t got = 0; got < size;) {
+    if (receive_timeout_s_ > 0) {
+      pollfd fd{socket_.native_handle(), POLLIN, 0};
+      const int ready = ::poll(&fd, 1, static_cast<int>(std::ceil(receive_timeout_s_ * 1000)));
+      if (ready == 0) {
+        std::ostringstream s;
+        s << "the server sent nothing for " << receive_timeout_s_ << " s " << where;
+        throw core::Error(s.str());
+      }
+      if (ready < 0 && errno != EINTR) throw core::Error(std::string("connection lost ") + where + ": " + std::strerror(errno));
+      if (ready < 0) continue;
+    }
+    boost::system::error_code ec;
+    got += socket_.read_some(asio::buffer(bytes + got, size - got), ec);
+    if (ec == asio::error::eof && got == 0) return false;
+    if (ec) throw core::Error(std::string("connection lost ") + where + ": " + ec.message());
+  }
+  return true;
+}
+
 bool Connection::receive(ServerMessage& message) {
   std::array<std::uint8_t, kHeaderBytes> header;
-  boost::system::error_code ec;
-  const std::size_t got = asio::read(socket_, asio::buffer(header), ec);
-  if (ec == asio::error::eof && got == 0) return false;
-  if (ec) throw core::Error("connection lost while receiving: " + ec.message());
+  if (!read_fully(header.data(), header.size(), "while receiving")) return false;
   const FrameHeader h = parse_header(header, max_frame_bytes_, compress_);
   std::string payload(h.length, '\0');
-  asio::read(socket_, asio::buffer(payload), ec);
-  if (ec) throw core::Error("connection lost inside a frame: " + ec.message());
+  if (h.length > 0 && !read_fully(payload.data(), payload.size(), "inside a frame"))
+    throw core::Error("connection lost inside a frame: the server closed it");
   bytes_received_ += kHeaderBytes + h.length;
   decode_payload(h, payload, max_frame_bytes_, message);
   return true;

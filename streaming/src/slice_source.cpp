@@ -228,6 +228,9 @@ bool SliceSource::next(Slice& out) {
       if (c >= s.band_top) {
         out.next_lower_bound = s.band_top;
         s.band_top += o.slice_thickness * std::floor((c - s.band_top) / o.slice_thickness + 1);
+        if (!(s.band_top > c))  // the thickness is lost in the coordinate's rounding there
+          throw core::InvalidInput("slice thickness " + format(o.slice_thickness) +
+                                   " is below the precision of the coordinates near " + format(c));
         s.peeked.emplace(p, position);
         return true;  // p opens the next slice
       }

@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <random>
 #include <regex>
+#include <thread>
 
 #include "convect/core/bubbles.hpp"
 #include "convect/core/reconstruct.hpp"
@@ -799,6 +801,73 @@ TEST_F(Convectd, ReplayKilledMidStreamThenTheServerServes) {
   EXPECT_LE(wait_for_sessions_at_most(address(), baseline), baseline);
 }
 
+/// A listener on 127.0.0.1 that accepts one client and then plays `act` on its socket.
+class FakeServer {
+ public:
+  explicit FakeServer(std::function<void(int)> act) {
+    listener_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(listener_, 1) != 0)
+      throw std::runtime_error("cannot listen");
+    socklen_t len = sizeof a;
+    ::getsockname(listener_, reinterpret_cast<sockaddr*>(&a), &len);
+    address_ = "127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+    thread_ = std::thread([this, act] {
+      const int client = ::accept(listener_, nullptr, nullptr);
+      if (client < 0) return;
+      act(client);
+      char sink[4096];
+      while (::read(client, sink, sizeof sink) > 0) {
+      }  // until the client goes
+      ::close(client);
+    });
+  }
+  ~FakeServer() {
+    thread_.join();
+    ::close(listener_);
+  }
+  const std::string& address() const { return address_; }
+
+ private:
+  int listener_ = -1;
+  std::string address_;
+  std::thread thread_;
+};
+
+TEST(ReplayAgainstAFakeServer, ASilentServerTimesOut) {
+  // It accepts the connection and never answers: the replay gives up after --timeout.
+  TempDir dir;
+  FakeServer server([](int) {});
+  const std::string output = dir.file("never.ply");
+  const RunResult r = run_tool(dir, "convect-replay", {"--connect", server.address(), "--timeout", "0.5", "--quiet",
+                                                       dataset_path("blobby.xyz"), output});
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  EXPECT_NE(r.err.find("the server sent nothing for 0.5 s"), std::string::npos) << describe(r);
+  EXPECT_FALSE(std::filesystem::exists(output));
+}
+
+TEST(ReplayAgainstAFakeServer, ASummaryBeforeTheEndIsAnError) {
+  // It accepts the stream and sends its summary at once, before any slice: no empty mesh
+  // passes for the result.
+  TempDir dir;
+  FakeServer server([](int client) {
+    proto::ServerMessage accepted, summary;
+    accepted.mutable_accepted()->mutable_limits()->set_max_frame_bytes(proto::kDefaultMaxFrameBytes);
+    summary.mutable_summary();
+    const std::string frames = proto::encode_frame(accepted, false, proto::kDefaultMaxFrameBytes) +
+                               proto::encode_frame(summary, false, proto::kDefaultMaxFrameBytes);
+    if (::write(client, frames.data(), frames.size()) != static_cast<ssize_t>(frames.size())) return;
+  });
+  const std::string output = dir.file("never.ply");
+  const RunResult r = run_tool(dir, "convect-replay", {"--connect", server.address(), "--quiet", "--slice-points", "200",
+                                                       dataset_path("blobby.xyz"), output});
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  EXPECT_NE(r.err.find("summary before the stream's end"), std::string::npos) << describe(r);
+  EXPECT_FALSE(std::filesystem::exists(output));
+}
+
 TEST_F(Convectd, ReplayOfAnUnreachableServerFailsAndWritesNothing) {
   // A port nobody listens on: bound, then released.
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -832,6 +901,18 @@ TEST_F(Convectd, ReplayUsageErrorsExitWithTwo) {
     EXPECT_EQ(r.exit_code, 2) << describe(r);
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << describe(r);
   }
+  EXPECT_FALSE(std::filesystem::exists(dir_.file("o.ply")));
+  // Nothing written over the input (a copy here), by the mesh or by the statistics.
+  const std::string copy = dir_.file("copy.xyz");
+  std::filesystem::copy_file(dataset_path("blobby.xyz"), copy);
+  const auto size = std::filesystem::file_size(copy);
+  for (const std::string& args : {"--connect " + address() + " " + copy + " " + copy,
+                                  "--connect " + address() + " " + copy + out + " --stats " + copy}) {
+    const RunResult r = run_tool(dir_, "convect-replay", split_words(args));
+    EXPECT_EQ(r.exit_code, 2) << describe(r);
+    EXPECT_NE(r.err.find("is the input file"), std::string::npos) << describe(r);
+  }
+  EXPECT_EQ(std::filesystem::file_size(copy), size);
   EXPECT_FALSE(std::filesystem::exists(dir_.file("o.ply")));
   EXPECT_TRUE(serves(address()));
 }

@@ -332,6 +332,58 @@ TEST(ConvectCli, MalformedCommandLinesExitWithTwo) {
   }
 }
 
+TEST(ConvectCli, NothingIsWrittenOverTheInputOrANonRegularFile) {
+  // Each refused before any work, exit 2, naming the file; the input and the others untouched.
+  TempDir dir;
+  const std::string in = torus_xyz(dir), original = file_text(in);
+  const std::string out = dir.file("out.ply");
+  std::filesystem::create_directory(dir.file("folder"));
+  std::filesystem::create_symlink(in, dir.file("link.ply"));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {in + " " + in, "is the input file"},
+      {in + " " + dir.file("link.ply"), "is the input file"},
+      {in + " " + in + " --stream", "is the input file"},
+      {in + " " + dir.file("folder") + " --format ply", "is not a regular file"},
+      {in + " " + out + " --stats " + in, "is the input file"},
+      {in + " " + out + " --stats " + out, "is the output file"},
+      {in + " " + out + " --stats " + dir.file("folder"), "is not a regular file"},
+      {in + " " + out + " --stats " + dir.file("no/s.json"), "no such directory"},
+      {in + " " + out + " --stream --tmp-dir " + dir.file("no"), "--tmp-dir"},
+      {in + " " + out + " --stream --slice-points 1e20", "--slice-points must be at most"},
+      {in + " " + out + " --stream --memory-limit 17592186044416", "--memory-limit must be at most"}};
+  for (const auto& [args, message] : cases) {
+    const RunResult r = run_convect(args + " --quiet", dir);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_EQ(file_text(in), original);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("no")));
+  EXPECT_TRUE(std::filesystem::is_directory(dir.file("folder")));
+}
+
+TEST(ConvectCliStream, ASliceThinnerThanTheCoordinatesPrecisionIsAnError) {
+  // Thinner than the coordinates' rounding, the slices would stop advancing: an error, not a
+  // stream of empty slices that never ends.
+  TempDir dir;
+  const RunResult r = run_convect(torus_xyz(dir) + " " + dir.file("out.ply") + " --quiet --stream --slice-thickness 1e-17", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("slice thickness 1e-17 is below the precision of the coordinates"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.ply")));
+}
+
+TEST(ConvectEval, AJsonFileThatCannotBeWrittenIsAnError) {
+  TempDir dir;
+  const std::string mesh = dir.file("m.ply");
+  ASSERT_EQ(run_convect(torus_xyz(dir) + " " + mesh + " --quiet", dir).exit_code, 0);
+  RunResult r = run_tool("convect-eval", mesh + " --json " + dir.file("no/x.json"), dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no/x.json: cannot write the JSON file"), std::string::npos) << r.err;
+  r = run_tool("convect-eval", mesh + " " + mesh + " --samples 1e12", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--samples must be at most"), std::string::npos) << r.err;
+}
+
 TEST(ConvectCli, UnknownOutputExtensionIsAnError) {
   TempDir dir;
   const RunResult r = run_convect(torus_xyz(dir) + " " + dir.file("out.stl"), dir);

@@ -141,6 +141,7 @@ PlyHeader parse_ply_header(TextScanner& text) {
       have_format = true;
     } else if (keyword == "element") {
       const auto [name, count] = arguments<2>(text, tokens, "element NAME COUNT");
+      if (header.find(std::string(name)) != nullptr) text.fail("second element '" + std::string(name) + "'");
       PlyElement element;
       element.name = name;
       element.count = text.count(count, "element count");

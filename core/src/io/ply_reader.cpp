@@ -80,8 +80,12 @@ class PlyPointReader final : public PointReader {
       batch.points.push_back(point);
       if (layout_.normals) batch.normals.push_back(normal);
     }
-    // After the last element, check that nothing follows; data of later elements is left unread.
-    if (batch.points.size() < max_points && layout_.element == &header_.elements.back()) body_.next_element();
+    // Once the vertices are read, the later elements are walked (fixed-size binary records
+    // skipped unread) so that a file cut short in them is an error too, and after the last one
+    // only blank lines may follow (ascii).
+    if (batch.points.size() < max_points)
+      while (body_.next_element() != nullptr) {
+      }
     return batch.points.size();
   }
 

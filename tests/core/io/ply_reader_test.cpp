@@ -71,6 +71,19 @@ TEST(PlyAscii, SkipsFaceElementBeforeVertices) {
   EXPECT_EQ(read_all_points(path).points, (std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}));
 }
 
+TEST(PlyAscii, RejectsTruncatedElementAfterVertices) {
+  TempDir dir;
+  const auto path = dir.write("p.ply", header("ascii", kXyzFloat + "element face 2\nproperty list uchar int vertex_indices\n") +
+                                           "1 2 3\n4 5 6\n3 0 1 1\n");
+  EXPECT_TRUE(error_is(input_error([&] { read_all_points(path); }), path, "", "truncated: expected 2 faces, file ends after 1"));
+}
+
+TEST(PlyAscii, RejectsASecondElementOfTheSameName) {
+  TempDir dir;
+  const auto path = dir.write("p.ply", header("ascii", kXyzFloat + kXyzFloat) + "1 2 3\n4 5 6\n1 2 3\n4 5 6\n");
+  EXPECT_TRUE(error_is(input_error([&] { read_all_points(path); }), path, "line 7", "second element 'vertex'"));
+}
+
 TEST(PlyAscii, RejectsFewerVertexLinesThanDeclared) {
   TempDir dir;
   const auto path =
@@ -206,13 +219,27 @@ TEST_P(PlyBinary, SkipsFixedSizeElementBeforeVertices) {
   EXPECT_EQ(read_all_points(dir.write("p.ply", b.str())).points, (std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}));
 }
 
-TEST_P(PlyBinary, IgnoresElementsAfterVertices) {
+TEST_P(PlyBinary, SkipsElementsAfterVertices) {
   TempDir dir;
   Bytes b = bytes();
-  b.text(head(kXyzFloat + "element face 1\nproperty list uchar int vertex_indices\n"));
+  b.text(head(kXyzFloat + "element face 1\nproperty list uchar int vertex_indices\nelement camera 2\nproperty double a\n"));
   b.put(1.0f).put(2.0f).put(3.0f).put(4.0f).put(5.0f).put(6.0f);
-  b.put(std::uint8_t{3}).put(0).put(1);  // a truncated face does not matter to the point reader
+  b.put(std::uint8_t{3}).put(0).put(1).put(1);
+  b.put(1.0).put(2.0);
   EXPECT_EQ(read_all_points(dir.write("p.ply", b.str())).points, (std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}));
+}
+
+TEST_P(PlyBinary, RejectsTruncatedElementAfterVertices) {
+  // The file is cut short after its vertices: read, they would pass for the whole.
+  TempDir dir;
+  Bytes b = bytes();
+  b.text(head(kXyzFloat + "element face 2\nproperty list uchar int vertex_indices\n"));
+  const std::size_t body = b.size();
+  b.put(1.0f).put(2.0f).put(3.0f).put(4.0f).put(5.0f).put(6.0f);
+  b.put(std::uint8_t{3}).put(0).put(1).put(1).put(std::uint8_t{3}).put(0);
+  const auto path = dir.write("p.ply", b.str());
+  EXPECT_TRUE(error_is(input_error([&] { read_all_points(path); }), path, "byte " + std::to_string(body + 24 + 13),
+                       "truncated: expected 2 faces, file ends after 1"));
 }
 
 TEST_P(PlyBinary, ReadsListPropertyInsideVertexElement) {

@@ -26,6 +26,8 @@ class Connection {
     max_frame_bytes_ = max_frame_bytes;
     compress_ = compress;
   }
+  /// A receive that hears nothing for `seconds` (> 0) throws core::Error; 0 waits forever.
+  void set_receive_timeout(double seconds) { receive_timeout_s_ = seconds; }
   /// Half-closes: no more sends.
   void shutdown_send();
   /// Shuts both directions down, so that a send or receive blocked in another thread returns
@@ -43,6 +45,10 @@ class Connection {
   std::uint32_t max_frame_bytes_ = kDefaultMaxFrameBytes;
   bool compress_ = false;
   std::uint64_t bytes_sent_ = 0, bytes_received_ = 0;
+  double receive_timeout_s_ = 0;
+
+  /// Fills `buffer` from the socket; false at a clean end of the stream before its first byte.
+  bool read_fully(void* buffer, std::size_t size, const char* where);
 };
 
 /// Splits "host:port"; throws core::InvalidInput naming the text when it is not of that form.
