@@ -836,22 +836,27 @@ class FakeServer {
   std::thread thread_;
 };
 
+/// Replays a small dataset to `server` with `flags`: it must fail with `message`, writing nothing.
+void expect_replay_fails(const FakeServer& server, const std::vector<std::string>& flags, const std::string& message) {
+  TempDir dir;
+  const std::string output = dir.file("never.ply");
+  std::vector<std::string> args{"--connect", server.address(), "--quiet", dataset_path("blobby.xyz"), output};
+  args.insert(args.end(), flags.begin(), flags.end());
+  const RunResult r = run_tool(dir, "convect-replay", args);
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  EXPECT_NE(r.err.find(message), std::string::npos) << describe(r);
+  EXPECT_FALSE(std::filesystem::exists(output));
+}
+
 TEST(ReplayAgainstAFakeServer, ASilentServerTimesOut) {
   // It accepts the connection and never answers: the replay gives up after --timeout.
-  TempDir dir;
   FakeServer server([](int) {});
-  const std::string output = dir.file("never.ply");
-  const RunResult r = run_tool(dir, "convect-replay", {"--connect", server.address(), "--timeout", "0.5", "--quiet",
-                                                       dataset_path("blobby.xyz"), output});
-  EXPECT_EQ(r.exit_code, 1) << describe(r);
-  EXPECT_NE(r.err.find("the server sent nothing for 0.5 s"), std::string::npos) << describe(r);
-  EXPECT_FALSE(std::filesystem::exists(output));
+  expect_replay_fails(server, {"--timeout", "0.5"}, "the server sent nothing for 0.5 s");
 }
 
 TEST(ReplayAgainstAFakeServer, ASummaryBeforeTheEndIsAnError) {
   // It accepts the stream and sends its summary at once, before any slice: no empty mesh
   // passes for the result.
-  TempDir dir;
   FakeServer server([](int client) {
     proto::ServerMessage accepted, summary;
     accepted.mutable_accepted()->mutable_limits()->set_max_frame_bytes(proto::kDefaultMaxFrameBytes);
@@ -860,12 +865,7 @@ TEST(ReplayAgainstAFakeServer, ASummaryBeforeTheEndIsAnError) {
                                proto::encode_frame(summary, false, proto::kDefaultMaxFrameBytes);
     if (::write(client, frames.data(), frames.size()) != static_cast<ssize_t>(frames.size())) return;
   });
-  const std::string output = dir.file("never.ply");
-  const RunResult r = run_tool(dir, "convect-replay", {"--connect", server.address(), "--quiet", "--slice-points", "200",
-                                                       dataset_path("blobby.xyz"), output});
-  EXPECT_EQ(r.exit_code, 1) << describe(r);
-  EXPECT_NE(r.err.find("summary before the stream's end"), std::string::npos) << describe(r);
-  EXPECT_FALSE(std::filesystem::exists(output));
+  expect_replay_fails(server, {"--slice-points", "200"}, "summary before the stream's end");
 }
 
 TEST_F(Convectd, ReplayOfAnUnreachableServerFailsAndWritesNothing) {
