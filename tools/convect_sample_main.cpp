@@ -132,6 +132,9 @@ int main(int argc, char** argv) {
     else
       core::write_mesh(output, cloud, core::mesh_format_for_path(output));
     return 0;
+  } catch (const tools::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "error: out of memory (the points are held in memory, 24 bytes each)\n");
     return 1;

@@ -84,6 +84,11 @@ Command parse(int argc, char** argv) {
   }
   if (c.help || !c.status_address.empty()) return c;
   if (c.replay.address.empty()) throw tools::UsageError("--connect HOST:PORT is required (see --help)");
+  try {
+    proto::split_address(c.replay.address);
+  } catch (const core::InvalidInput& e) {
+    throw tools::UsageError(std::string("--connect: ") + e.what());
+  }
   if (positional.size() != 2) throw tools::UsageError("expected INPUT and OUTPUT (see --help)");
   tools::check_shared_flags(c.replay.flags);
   c.replay.input = positional[0];

@@ -896,7 +896,8 @@ TEST_F(Convectd, ReplayUsageErrorsExitWithTwo) {
   for (const std::string& args : std::vector<std::string>{"", "--connect " + address(), start, start + out + " --bogus",
                                                           start + out + " --axis w", start + out + " --slice-points 0",
                                                           start + out + " --rate x", start + out + " --nested --raw",
-                                                          start + out + " --open --raw", "--status"}) {
+                                                          start + out + " --open --raw", "--status",
+                                                          "--connect localhost " + dataset_path("blobby.xyz") + out}) {
     const RunResult r = run_tool(dir_, "convect-replay", split_words(args));
     EXPECT_EQ(r.exit_code, 2) << describe(r);
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << describe(r);

@@ -362,6 +362,17 @@ TEST(ConvectCli, NothingIsWrittenOverTheInputOrANonRegularFile) {
   EXPECT_TRUE(std::filesystem::is_directory(dir.file("folder")));
 }
 
+TEST(ConvectSample, MalformedCommandLinesExitWithTwo) {
+  TempDir dir;
+  for (const std::string& args : {std::string("sphere"), "sphere " + dir.file("s.xyz") + " --points 0",
+                                  "sphere " + dir.file("s.xyz") + " --sort w", "sphere " + dir.file("s.xyz") + " --bogus"}) {
+    const RunResult r = run_tool("convect-sample", args, dir);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s.xyz")));
+}
+
 TEST(ConvectCliStream, ASliceThinnerThanTheCoordinatesPrecisionIsAnError) {
   // Thinner than the coordinates' rounding, the slices would stop advancing: an error, not a
   // stream of empty slices that never ends.
