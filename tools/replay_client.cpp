@@ -40,6 +40,11 @@ class Receiver {
 
   /// The stream's end goes out: a summary may come now.
   void finish_sent() { finish_sent_ = true; }
+  /// Whether the server owes an answer: a slice's progress, or the summary.
+  bool owed() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return finish_sent_ || lags_.size() < sent_.size();
+  }
 
   void run() {
     try {
@@ -174,6 +179,7 @@ ReplayStats replay(const ReplayOptions& o, const core::ProgressCallback& progres
   connection.set_limits(max_frame, reply.accepted().compress());
 
   Receiver receiver(connection, writer, stats);
+  connection.set_receive_timeout(o.timeout_s, [&] { return receiver.owed(); });
   std::thread receiving([&] { receiver.run(); });
   try {
     streaming::Slice slice;

@@ -5,6 +5,7 @@
 #include <boost/asio/write.hpp>
 #include <poll.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -45,17 +46,24 @@ void Connection::send(const ClientMessage& message) {
 
 bool Connection::read_fully(void* buffer, std::size_t size, const char* where) {
   auto* bytes = static_cast<char*>(buffer);
+  // Waits in steps of at most a quarter second, counting only the steps in which an answer is owed.
+  const int step_ms = static_cast<int>(std::ceil(std::min(receive_timeout_s_, 0.25) * 1000));
+  double silent_s = 0;
   for (std::size_t got = 0; got < size;) {
     if (receive_timeout_s_ > 0) {
       pollfd fd{socket_.native_handle(), POLLIN, 0};
-      const int ready = ::poll(&fd, 1, static_cast<int>(std::ceil(receive_timeout_s_ * 1000)));
-      if (ready == 0) {
-        std::ostringstream s;
-        s << "the server sent nothing for " << receive_timeout_s_ << " s " << where;
-        throw core::Error(s.str());
-      }
+      const int ready = ::poll(&fd, 1, step_ms);
       if (ready < 0 && errno != EINTR) throw core::Error(std::string("connection lost ") + where + ": " + std::strerror(errno));
-      if (ready < 0) continue;
+      if (ready <= 0) {
+        if (ready == 0 && (!awaiting_ || awaiting_())) silent_s += step_ms / 1000.0;
+        if (silent_s >= receive_timeout_s_) {
+          std::ostringstream s;
+          s << "the server sent nothing for " << receive_timeout_s_ << " s " << where;
+          throw core::Error(s.str());
+        }
+        continue;
+      }
+      silent_s = 0;
     }
     boost::system::error_code ec;
     got += socket_.read_some(asio::buffer(bytes + got, size - got), ec);

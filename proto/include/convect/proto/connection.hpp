@@ -2,6 +2,7 @@
 // A blocking frame connection over TCP, for clients (convect-replay, tests): one thread may
 // send while another receives.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <boost/asio/ip/tcp.hpp>
@@ -26,8 +27,14 @@ class Connection {
     max_frame_bytes_ = max_frame_bytes;
     compress_ = compress;
   }
-  /// A receive that hears nothing for `seconds` (> 0) throws core::Error; 0 waits forever.
-  void set_receive_timeout(double seconds) { receive_timeout_s_ = seconds; }
+  /// A receive that hears nothing for `seconds` (> 0) while `awaiting()` holds (always, when
+  /// none is given) throws core::Error; 0 waits forever. The silence counts only while the peer
+  /// owes an answer: a client sending at a scanner's slow pace owes the server nothing between
+  /// slices. `awaiting` is called from the receiving thread.
+  void set_receive_timeout(double seconds, std::function<bool()> awaiting = {}) {
+    receive_timeout_s_ = seconds;
+    awaiting_ = std::move(awaiting);
+  }
   /// Half-closes: no more sends.
   void shutdown_send();
   /// Shuts both directions down, so that a send or receive blocked in another thread returns
@@ -46,6 +53,7 @@ class Connection {
   bool compress_ = false;
   std::uint64_t bytes_sent_ = 0, bytes_received_ = 0;
   double receive_timeout_s_ = 0;
+  std::function<bool()> awaiting_;
 
   /// Fills `buffer` from the socket; false at a clean end of the stream before its first byte.
   bool read_fully(void* buffer, std::size_t size, const char* where);
