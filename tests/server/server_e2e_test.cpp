@@ -868,6 +868,17 @@ TEST(ReplayAgainstAFakeServer, ASummaryBeforeTheEndIsAnError) {
   expect_replay_fails(server, {"--slice-points", "200"}, "summary before the stream's end");
 }
 
+TEST_F(Convectd, ASlowReplayIsNoTimeout) {
+  // At a scanner's slow pace (--rate) the client pauses longer than --timeout between slices;
+  // the server owes nothing then, and the replay completes as a local stream does.
+  const std::string input = write_xyz(dir_, "torus.xyz", random_on_torus(1200, 1, 1.0, 0.35, 0.002));
+  const std::string out = dir_.file("slow.ply");
+  const std::vector<std::string> flags = {"--slice-points", "300", "--axis", "x"};
+  const RunResult r = replay(input, out, concat(flags, {"--rate", "400", "--timeout", "0.3", "--quiet"}));
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_TRUE(same_triangles(triangles_of_mesh(out), local_stream(dir_, input, local_flags(flags))));
+}
+
 TEST_F(Convectd, ReplayOfAnUnreachableServerFailsAndWritesNothing) {
   // A port nobody listens on: bound, then released.
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
