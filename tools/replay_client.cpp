@@ -41,10 +41,7 @@ class Receiver {
   /// The stream's end goes out: a summary may come now.
   void finish_sent() { finish_sent_ = true; }
   /// Whether the server owes an answer: a slice's progress, or the summary.
-  bool owed() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return finish_sent_ || lags_.size() < sent_.size();
-  }
+  bool owed() { return finish_sent_ || progress_owed(); }
 
   void run() {
     try {
@@ -96,7 +93,8 @@ class Receiver {
         return;
       }
       case proto::ServerMessage::kSummary:
-        if (!finish_sent_) throw core::Error("the server sent its summary before the stream's end");
+        // A server reports every slice, then sums up.
+        if (!finish_sent_ || progress_owed()) throw core::Error("the server sent its summary before the stream's end");
         stats_.server_peak_vertices = m.summary().figures().peak_vertices();
         stats_.server_evicted_vertices = m.summary().figures().evicted_vertices();
         stats_.server_lag_median = m.summary().figures().lag_median();
@@ -109,6 +107,12 @@ class Receiver {
       default:
         throw core::Error("the server sent an unexpected message");
     }
+  }
+
+  /// Whether a slice sent still waits for its progress.
+  bool progress_owed() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lags_.size() < sent_.size();
   }
 
   /// The samples of slices 0 .. completed (all of them after Finish) into the writer, before

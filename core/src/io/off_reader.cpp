@@ -60,36 +60,6 @@ void read_off_vertex(TextScanner& text, const OffHeader& header, std::uint64_t i
   if (header.normals) normal = {v[3], v[4], v[5]};
 }
 
-class OffPointReader final : public PointReader {
- public:
-  explicit OffPointReader(InputFile file)
-      : PointReader(file.path(), PointFormat::off, file.size()),
-        file_(std::move(file)),
-        text_(file_),
-        header_(read_off_header(text_)) {}
-
-  std::size_t read(PointBatch& batch, std::size_t max_points) override {
-    start_batch(batch, max_points);
-    Vec3 point, normal;
-    while (batch.points.size() < max_points && next_ < header_.vertices) {
-      read_off_vertex(text_, header_, next_++, point, normal);
-      batch.points.push_back(point);
-      if (header_.normals) batch.normals.push_back(normal);
-    }
-    return batch.points.size();
-  }
-
-  std::optional<std::uint64_t> declared_count() const override { return header_.vertices; }
-  bool has_normals() const override { return header_.normals; }
-  std::uint64_t bytes_read() const override { return file_.offset(); }
-
- private:
-  InputFile file_;
-  TextScanner text_;
-  OffHeader header_;
-  std::uint64_t next_ = 0;  // the index of the next vertex
-};
-
 // Reads face `index` into `corners`; colours after the vertex indices are ignored.
 void read_off_face(TextScanner& text, const OffHeader& header, std::uint64_t index,
                    std::vector<std::uint32_t>& corners) {
@@ -112,6 +82,44 @@ void read_off_face(TextScanner& text, const OffHeader& header, std::uint64_t ind
     corners.push_back(static_cast<std::uint32_t>(vertex));
   }
 }
+
+class OffPointReader final : public PointReader {
+ public:
+  explicit OffPointReader(InputFile file)
+      : PointReader(file.path(), PointFormat::off, file.size()),
+        file_(std::move(file)),
+        text_(file_),
+        header_(read_off_header(text_)) {}
+
+  std::size_t read(PointBatch& batch, std::size_t max_points) override {
+    start_batch(batch, max_points);
+    Vec3 point, normal;
+    while (batch.points.size() < max_points && next_ < header_.vertices) {
+      read_off_vertex(text_, header_, next_++, point, normal);
+      batch.points.push_back(point);
+      if (header_.normals) batch.normals.push_back(normal);
+    }
+    // Once the vertices are read, the face lines are checked as read_off_mesh reads them: a
+    // file cut short or garbled after its vertices is an error too.
+    if (batch.points.size() < max_points && !faces_checked_) {
+      std::vector<std::uint32_t> corners;
+      for (std::uint64_t i = 0; i < header_.faces; ++i) read_off_face(text_, header_, i, corners);
+      faces_checked_ = true;
+    }
+    return batch.points.size();
+  }
+
+  std::optional<std::uint64_t> declared_count() const override { return header_.vertices; }
+  bool has_normals() const override { return header_.normals; }
+  std::uint64_t bytes_read() const override { return file_.offset(); }
+
+ private:
+  InputFile file_;
+  TextScanner text_;
+  OffHeader header_;
+  std::uint64_t next_ = 0;  // the index of the next vertex
+  bool faces_checked_ = false;
+};
 
 }  // namespace
 

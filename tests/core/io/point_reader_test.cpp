@@ -148,7 +148,7 @@ TEST(XyzReader, ReadsGarbageWithoutCrashing) {
 
 // ---- OFF ----
 
-TEST(OffReader, ReadsDeclaredVerticesAndIgnoresFaces) {
+TEST(OffReader, ReadsDeclaredVerticesAndSkipsFaces) {
   TempDir dir;
   const auto path =
       dir.write("m.off", "OFF\n# comment\n3 1 0\n\n1 2 3\n-4.5 0.25 1e-3 # trailing comment\n7 8 9\n3 0 1 2\n");
@@ -156,6 +156,19 @@ TEST(OffReader, ReadsDeclaredVerticesAndIgnoresFaces) {
   EXPECT_EQ(reader->declared_count(), 3u);
   EXPECT_FALSE(reader->has_normals());
   EXPECT_EQ(read_all_points(path).points, kThree);
+}
+
+TEST(OffReader, RejectsBadOrMissingFacesAfterTheVertices) {
+  // Read for points, the file must still hold the faces it declares, well formed.
+  TempDir dir;
+  const std::string vertices = "OFF\n3 2 0\n1 2 3\n4 5 6\n7 8 9\n3 0 1 2\n";
+  const auto out_of_range = dir.write("a.off", vertices + "3 0 1 99999\n");
+  EXPECT_TRUE(error_is(input_error([&] { read_all_points(out_of_range); }), out_of_range, "line 7",
+                       "face 1: vertex index 99999 out of range (3 vertices)"));
+  const auto garbled = dir.write("b.off", vertices + "abc\n");
+  EXPECT_TRUE(error_is(input_error([&] { read_all_points(garbled); }), garbled, "line 7", "face size"));
+  const auto cut = dir.write("c.off", vertices);
+  EXPECT_TRUE(error_is(input_error([&] { read_all_points(cut); }), cut, "", "truncated: expected 2 faces, file ends after 1"));
 }
 
 TEST(OffReader, AcceptsCountsOnTheHeaderLine) {
