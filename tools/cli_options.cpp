@@ -71,6 +71,7 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.help || o.version) return o;
   if (positional.size() != 2) throw UsageError("expected INPUT and OUTPUT (see --help)");
   if (o.horizon_depth && !o.stream) throw UsageError("--horizon-depth needs --stream");
+  if (o.bounds && !o.stream) throw UsageError("--bbox needs --stream (in-core, the points' own box is used)");
   if (!o.refine && (!o.stream || o.max_lag == 0))
     throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");
   if (o.plug_tunnels && o.stream) throw UsageError("--plug-tunnels is in-core only for now (it cannot be used with --stream)");

@@ -1,5 +1,7 @@
 #include "shared_flags.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 
@@ -266,10 +268,10 @@ void check_paths(const std::string& input, const std::string& output, const std:
   replaceable(stats, "--stats");
   if (same(stats, input)) throw UsageError("--stats " + stats + " is the input file");
   if (same(stats, output)) throw UsageError("--stats " + stats + " is the output file");
-  fs::path folder = fs::path(stats).parent_path();
+  const fs::path folder = fs::path(stats).parent_path().empty() ? fs::path(".") : fs::path(stats).parent_path();
   std::error_code ec;
-  if (!folder.empty() && !fs::is_directory(folder, ec))
-    throw UsageError("--stats " + stats + ": no such directory " + folder.string());
+  if (!fs::is_directory(folder, ec)) throw UsageError("--stats " + stats + ": no such directory " + folder.string());
+  if (::access(folder.c_str(), W_OK) != 0) throw UsageError("--stats " + stats + ": cannot write in " + folder.string());
 }
 
 core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {

@@ -844,7 +844,7 @@ TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
                            "a b --stream --horizon-depth -1", "a b --stream --exact --horizon-depth 0.01",
                            "a b --no-refinement", "a b --stream --exact --no-refinement",
                            "a b --stream --min-spacing -1",
-                           "a b --bbox 1,1,1,0,0,0"})
+                           "a b --bbox 1,1,1,0,0,0", "a b --bbox 0,0,0,1,1,1"})
     EXPECT_EQ(run_convect(args, dir).exit_code, 2) << args;
 }
 
