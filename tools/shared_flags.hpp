@@ -61,7 +61,8 @@ void check_shared_flags(const SharedFlags& f);
 /// Throws UsageError when writing OUTPUT or the statistics file (`stats`, empty for none) would
 /// destroy something: either names the input or the other, or an existing file that is not a
 /// regular one (a device, a directory), which the finished file would replace; or when the
-/// statistics file's folder does not exist (found at the end, after the mesh was written).
+/// statistics file's folder does not exist or cannot be written (found at the end, after the
+/// mesh was written).
 void check_paths(const std::string& input, const std::string& output, const std::string& stats);
 
 /// Help lines for the reconstruction and format flags.
