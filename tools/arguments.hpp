@@ -31,6 +31,13 @@ int run_reporting_errors(Work&& work) {
   return 1;
 }
 
+/// `v` as a message shows it: 1 rather than 1.000000, 0.5 rather than 0.500000.
+inline std::string plain_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 /// `text` as a finite number, or UsageError naming `flag`.
 inline double parse_number(const std::string& flag, const std::string& text) {
   double value = 0;
@@ -58,11 +65,7 @@ class Arguments {
   double number(double min) {
     const std::string flag = argv_[i_];
     const double v = parse_number(flag, value());
-    if (v < min) {
-      std::ostringstream least;
-      least << min;
-      throw UsageError(flag + " must be at least " + least.str());
-    }
+    if (v < min) throw UsageError(flag + " must be at least " + plain_number(min));
     return v;
   }
 

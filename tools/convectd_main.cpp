@@ -5,7 +5,6 @@
 #include <csignal>
 #include <cstdio>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 #include "arguments.hpp"
@@ -43,11 +42,8 @@ server::ServerOptions parse(int argc, char** argv, bool& help, bool& quiet) {
   auto whole = [&](double min, double max) {
     const std::string flag = args.current();
     const double v = args.number(min);
-    if (v != std::floor(v) || v > max) {
-      std::ostringstream most;
-      most << max;
-      throw tools::UsageError(flag + " expects a whole number up to " + most.str());
-    }
+    if (v != std::floor(v) || v > max)
+      throw tools::UsageError(flag + " expects a whole number up to " + tools::plain_number(max));
     return v;
   };
   while (args.next()) {

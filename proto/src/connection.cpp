@@ -1,7 +1,6 @@
 #include "convect/proto/connection.hpp"
 
 #include <boost/asio/connect.hpp>
-#include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
 #include <poll.h>
 
