@@ -6,7 +6,7 @@ add_executable(convect convect_main.cpp cli_options.cpp shared_flags.cpp)
 target_link_libraries(convect PRIVATE convect_streaming)
 
 add_executable(convect-sample convect_sample_main.cpp)
-target_link_libraries(convect-sample PRIVATE convect_tools_support)
+target_link_libraries(convect-sample PRIVATE convect_tools_support convect_streaming)
 
 add_executable(convect-bench convect_bench_main.cpp)
 target_link_libraries(convect-bench PRIVATE convect_tools_support)

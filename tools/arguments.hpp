@@ -2,11 +2,11 @@
 // Command-line parsing shared by the tools: a cursor over argv and number parsing that names the
 // flag at fault.
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <new>
 #include <stdexcept>
-#include <sstream>
 #include <string>
 
 namespace convect::tools {
@@ -33,9 +33,8 @@ int run_reporting_errors(Work&& work) {
 
 /// `v` as a message shows it: 1 rather than 1.000000, 0.5 rather than 0.500000.
 inline std::string plain_number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  char digits[32];
+  return std::string(digits, std::to_chars(digits, digits + sizeof digits, v).ptr);
 }
 
 /// `text` as a finite number, or UsageError naming `flag`.
@@ -47,6 +46,9 @@ inline double parse_number(const std::string& flag, const std::string& text) {
     throw UsageError(flag + " expects a number, got '" + text + "'");
   return value;
 }
+
+/// The largest --seed: every whole number up to it is exactly a double.
+constexpr double kMaxSeed = 9007199254740992.0;
 
 /// Walks argv: `next()` moves to the next argument, `value()` takes the one after it.
 class Arguments {
@@ -67,6 +69,14 @@ class Arguments {
     const double v = parse_number(flag, value());
     if (v < min) throw UsageError(flag + " must be at least " + plain_number(min));
     return v;
+  }
+  /// The next value as a whole number from min to max; `why` (if any) says where max comes from.
+  std::uint64_t whole_number(double min, double max, const std::string& why = {}) {
+    const std::string flag = argv_[i_];
+    const double v = number(min);
+    if (v != std::floor(v)) throw UsageError(flag + " must be a whole number");
+    if (v > max) throw UsageError(flag + " must be at most " + plain_number(max) + why);
+    return static_cast<std::uint64_t>(v);
   }
 
  private:

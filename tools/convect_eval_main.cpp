@@ -78,10 +78,9 @@ int main(int argc, char** argv) {
         std::fputs(kHelp, stdout);
         return 0;
       } else if (arg == "--samples") {
-        samples = static_cast<std::size_t>(args.number(0));
-        if (samples > 100000000) throw tools::UsageError("--samples must be at most 100000000");
+        samples = args.whole_number(0, 1e8);
       } else if (arg == "--seed") {
-        seed = static_cast<std::uint64_t>(args.number(0));
+        seed = args.whole_number(0, tools::kMaxSeed);
       } else if (arg == "--json") {
         json_path = args.value();
       } else if (arg.size() > 1 && arg[0] == '-') {

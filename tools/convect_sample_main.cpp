@@ -1,16 +1,21 @@
 // `convect-sample`: the scan simulator. Writes an area-weighted random sample of an analytic
-// shape or of a mesh file, with noise and rotation, as a point file (.xyz, or .ply/.off/.obj).
-#include <algorithm>
-#include <charconv>
+// shape or of a mesh file, with noise and rotation, as a point file (.xyz, or .ply/.off/.obj),
+// without holding the points: they are drawn in batches (SampleStream) and written as they come,
+// or, sorted along an axis, go through the out-of-core sort that `convect --stream` uses.
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
+#include <memory>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "convect/core/error.hpp"
 #include "convect/core/mesh_io.hpp"
+#include "convect/core/mesh_stream_writer.hpp"
+#include "convect/streaming/external_sort.hpp"
 #include "arguments.hpp"
+#include "progress_printer.hpp"
 #include "surface_sampler.hpp"
 
 namespace {
@@ -27,46 +32,41 @@ SOURCE  an analytic shape: sphere, torus, two-spheres, cube, terrain (open); or 
 OUTPUT  .xyz (text), .ply (binary), .off or .obj; written to a temporary file, then renamed
 
 flags:
-  --points N     number of points (default 100000)
+  --points N     number of points (default 100000, at most 4294967294)
   --noise F      Gaussian noise, standard deviation F times the bounding-box diagonal (default 0)
   --rotate       apply a random rotation (seeded)
   --seed S       random seed (default 1)
   --sort AXIS    write the points in the order a scanner sweeping x, y or z delivers them
+                 (points at the same coordinate in the order drawn): sorted out of core,
+                 zstd-compressed runs of at most --memory-limit in --tmp-dir
+  --tmp-dir DIR  where to sort (default: the system's temporary folder); the files have no
+                 name once open: none is left, however the run ends
+  --memory-limit MB
+                 memory for one sorted run (default 1024); without --sort, memory does not
+                 depend on --points
   --reference-out FILE
                  (mesh SOURCE only) also write the source mesh turned by the rotation the
                  points received (unchanged without --rotate), .ply/.off/.obj: the true
                  surface of the scan, as a reference for convect-eval
+  --quiet        no progress on stderr
   --help         this text
 )";
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+/// The output's format from its extension: .xyz, or a mesh format (mesh_format_for_path).
+core::MeshFormat point_format_for_path(const std::string& path) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  return extension == ".xyz" || extension == ".XYZ" ? core::MeshFormat::xyz : core::mesh_format_for_path(path);
 }
 
-void write_xyz(const std::string& path, const std::vector<core::Vec3>& points) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    char line[128];
-    for (const core::Vec3& p : points) {
-      char* end = line;
-      for (double c : {p.x, p.y, p.z}) {
-        end = std::to_chars(end, line + sizeof line, c).ptr;
-        *end++ = ' ';
-      }
-      end[-1] = '\n';
-      out.write(line, end - line);
-    }
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw core::OutputError(path, "cannot write");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw core::OutputError(path, "cannot rename the temporary file into place");
-  }
+/// Writes the points `source` hands out to `output` (kept out of memory until finished), then
+/// says so: joining the spooled points into the file is the last, silent stage.
+void write_points(const streaming::PointSource& source, const std::string& output, tools::ProgressPrinter& progress) {
+  core::MeshStreamWriter writer(output, point_format_for_path(output));
+  std::vector<core::Vec3> batch;
+  while (source(batch, 1u << 16) > 0)
+    for (const core::Vec3& p : batch) writer.add_vertex(p);
+  progress.note("writing " + output);
+  writer.finish();
 }
 
 }  // namespace
@@ -74,8 +74,10 @@ void write_xyz(const std::string& path, const std::vector<core::Vec3>& points) {
 int main(int argc, char** argv) {
   try {
     tools::SampleOptions o;
-    std::string source, output, reference_out;
+    std::string source, output, reference_out, tmp_dir;
+    std::uint64_t memory_limit_mb = 1024;
     int sort_axis = -1;
+    bool quiet = false;
     tools::Arguments args(argc, argv);
     while (args.next()) {
       const std::string a = args.current();
@@ -83,11 +85,11 @@ int main(int argc, char** argv) {
         std::fputs(kHelp, stdout);
         return 0;
       } else if (a == "--points") {
-        o.points = static_cast<std::uint64_t>(args.number(1));
+        o.points = args.whole_number(1, 4294967294.0, " (a stream's most points)");
       } else if (a == "--noise") {
         o.noise = args.number(0);
       } else if (a == "--seed") {
-        o.seed = static_cast<std::uint64_t>(args.number(0));
+        o.seed = args.whole_number(0, tools::kMaxSeed);
       } else if (a == "--sort") {
         const std::string axis = args.value();
         if (axis != "x" && axis != "y" && axis != "z") throw tools::UsageError("--sort must be x, y or z");
@@ -96,6 +98,12 @@ int main(int argc, char** argv) {
         o.random_rotation = true;
       } else if (a == "--reference-out") {
         reference_out = args.value();
+      } else if (a == "--tmp-dir") {
+        tmp_dir = args.value();
+      } else if (a == "--memory-limit") {
+        memory_limit_mb = args.whole_number(1, 1073741824.0, " MB");
+      } else if (a == "--quiet") {
+        quiet = true;
       } else if (a.size() > 1 && a[0] == '-') {
         throw tools::UsageError("unknown flag " + a + " (see --help)");
       } else if (source.empty()) {
@@ -110,33 +118,56 @@ int main(int argc, char** argv) {
     bool analytic = false;
     for (const std::string& s : tools::analytic_shapes()) analytic = analytic || s == source;
     if (analytic && !reference_out.empty()) throw tools::UsageError("--reference-out needs a mesh file as SOURCE");
-    core::Mesh cloud;
+    std::error_code ec;
+    if (!tmp_dir.empty() && !std::filesystem::is_directory(tmp_dir, ec))
+      throw tools::UsageError("--tmp-dir " + tmp_dir + ": no such directory");
+    point_format_for_path(output);  // an unknown extension fails before any work
+    if (!reference_out.empty()) core::mesh_format_for_path(reference_out);
+
+    tools::ProgressPrinter progress(!quiet);
+    const core::ProgressCallback report = [&](const core::Progress& p) { progress.report(p, "points"); };
+    core::Mesh reference;
+    std::unique_ptr<tools::SampleStream> sample;
     if (analytic) {
-      cloud.vertices = tools::sample_shape(source, o);
+      sample = std::make_unique<tools::SampleStream>(source, o, report);
     } else {
-      core::Mesh reference = core::read_mesh(source);
-      tools::Rotation rotation;
-      cloud.vertices = tools::sample_mesh(reference, o, &rotation);
+      reference = core::read_mesh(source);
+      sample = std::make_unique<tools::SampleStream>(reference, o, report);
       if (!reference_out.empty()) {
-        for (core::Vec3& v : reference.vertices) v = rotation(v);
-        for (core::Vec3& n : reference.normals) n = rotation(n);
-        core::write_mesh(reference_out, reference, core::mesh_format_for_path(reference_out));
+        core::Mesh turned = reference;
+        for (core::Vec3& v : turned.vertices) v = sample->rotation()(v);
+        for (core::Vec3& n : turned.normals) n = sample->rotation()(n);
+        core::write_mesh(reference_out, turned, core::mesh_format_for_path(reference_out));
       }
     }
-    if (sort_axis >= 0)
-      std::stable_sort(cloud.vertices.begin(), cloud.vertices.end(), [sort_axis](const core::Vec3& p, const core::Vec3& q) {
-        return (sort_axis == 0 ? p.x : sort_axis == 1 ? p.y : p.z) < (sort_axis == 0 ? q.x : sort_axis == 1 ? q.y : q.z);
-      });
-    if (ends_with(output, ".xyz"))
-      write_xyz(output, cloud.vertices);
-    else
-      core::write_mesh(output, cloud, core::mesh_format_for_path(output));
+    std::uint64_t drawn = 0;
+    const streaming::PointSource draw = [&](std::vector<core::Vec3>& out, std::size_t max) {
+      drawn += sample->next(out, max);
+      report({sort_axis < 0 ? "write" : "sort", drawn, o.points});
+      return out.size();
+    };
+    if (sort_axis < 0) {
+      write_points(draw, output, progress);
+    } else {
+      streaming::ExternalSort sorted(draw, static_cast<streaming::Axis>(sort_axis),
+                                     tmp_dir.empty() ? std::filesystem::temp_directory_path().string() : tmp_dir,
+                                     memory_limit_mb << 20);
+      std::vector<std::uint32_t> positions;
+      std::uint64_t written = 0;
+      write_points(
+          [&](std::vector<core::Vec3>& out, std::size_t max) {
+            written += sorted.read(out, positions, max);
+            report({"write", written, o.points});
+            return out.size();
+          },
+          output, progress);
+    }
     return 0;
   } catch (const tools::UsageError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "error: out of memory (the points are held in memory, 24 bytes each)\n");
+    std::fprintf(stderr, "error: out of memory (with --sort, a lower --memory-limit needs less)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

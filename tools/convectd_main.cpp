@@ -39,13 +39,6 @@ flags:
 server::ServerOptions parse(int argc, char** argv, bool& help, bool& quiet) {
   server::ServerOptions o;
   tools::Arguments args(argc, argv);
-  auto whole = [&](double min, double max) {
-    const std::string flag = args.current();
-    const double v = args.number(min);
-    if (v != std::floor(v) || v > max)
-      throw tools::UsageError(flag + " expects a whole number up to " + tools::plain_number(max));
-    return v;
-  };
   while (args.next()) {
     const std::string arg = args.current();
     if (arg == "--help" || arg == "-h") {
@@ -55,15 +48,15 @@ server::ServerOptions parse(int argc, char** argv, bool& help, bool& quiet) {
     } else if (arg == "--listen") {
       o.listen = args.value();
     } else if (arg == "--threads") {
-      o.threads = static_cast<unsigned>(whole(1, 256));
+      o.threads = static_cast<unsigned>(args.whole_number(1, 256));
     } else if (arg == "--max-sessions") {
-      o.max_sessions = static_cast<unsigned>(whole(1, 1e6));
+      o.max_sessions = static_cast<unsigned>(args.whole_number(1, 1e6));
     } else if (arg == "--max-session-memory") {
-      o.max_session_memory_bytes = static_cast<std::uint64_t>(whole(1, 1e9)) << 20;
+      o.max_session_memory_bytes = static_cast<std::uint64_t>(args.whole_number(1, 1e9)) << 20;
     } else if (arg == "--max-points") {
-      o.max_points = static_cast<std::uint64_t>(whole(1, 4294967294.0));
+      o.max_points = static_cast<std::uint64_t>(args.whole_number(1, 4294967294.0));
     } else if (arg == "--max-frame-bytes") {
-      o.max_frame_bytes = static_cast<std::uint32_t>(whole(1024, 1u << 30));
+      o.max_frame_bytes = static_cast<std::uint32_t>(args.whole_number(1024, 1u << 30));
     } else if (arg == "--idle-timeout") {
       const double s = args.number(0.001);
       o.idle_timeout = std::chrono::milliseconds(static_cast<long long>(s * 1000));

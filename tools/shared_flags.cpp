@@ -75,10 +75,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     f.input_format = parse_point_format(name);
     if (!f.input_format) throw UsageError("unknown input format '" + name + "' (ply, xyz, off, obj)");
   } else if (arg == "--slice-points") {
-    const double n = parse_number(arg, args.value());
-    if (n < 1 || n != std::floor(n)) throw UsageError("--slice-points must be a positive integer");
-    if (n > 4294967294.0) throw UsageError("--slice-points must be at most 4294967294 (a stream's most points)");
-    f.slice_points = static_cast<std::uint64_t>(n);
+    f.slice_points = args.whole_number(1, 4294967294.0, " (a stream's most points)");
   } else if (arg == "--slice-thickness") {
     f.slice_thickness = parse_number(arg, args.value());
     if (f.slice_thickness <= 0) throw UsageError("--slice-thickness must be > 0");
@@ -89,10 +86,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
   } else if (arg == "--tmp-dir") {
     f.tmp_dir = args.value();
   } else if (arg == "--memory-limit") {
-    const double mb = parse_number(arg, args.value());
-    if (mb < 1 || mb != std::floor(mb)) throw UsageError("--memory-limit must be a whole number of MB >= 1");
-    if (mb > 1073741824.0) throw UsageError("--memory-limit must be at most 1073741824 MB");
-    f.memory_limit_mb = static_cast<std::uint64_t>(mb);
+    f.memory_limit_mb = args.whole_number(1, 1073741824.0, " MB");
   } else if (arg == "--bbox") {
     f.bounds = parse_box(args.value());
   } else if (arg == "--min-spacing") {

@@ -119,12 +119,25 @@ struct ExternalSort::State {
 ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFormat> format, Axis axis,
                            const std::string& tmp_dir, std::uint64_t memory_limit_bytes,
                            const core::ProgressCallback& progress)
+    : ExternalSort(
+          [reader = std::shared_ptr<core::PointReader>(core::open_point_reader(input, format)), &progress,
+           batch = std::make_shared<core::PointBatch>()](std::vector<core::Vec3>& out, std::size_t max) {
+            reader->read(*batch, max);
+            out.swap(batch->points);
+            if (progress) progress({"sort", reader->bytes_read(), reader->file_size()});
+            return out.size();
+          },
+          axis, tmp_dir, memory_limit_bytes) {
+  if (state_->points == 0) throw core::InputError(input, "", "no points");
+}
+
+ExternalSort::ExternalSort(const PointSource& source, Axis axis, const std::string& tmp_dir,
+                           std::uint64_t memory_limit_bytes)
     : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.axis = axis;
   s.heads = decltype(s.heads)(State::Later{axis});
   const std::size_t capacity = std::max<std::uint64_t>(1024, memory_limit_bytes / (2 * sizeof(Record)));
-  auto reader = core::open_point_reader(input, format);
   auto by_key = [axis](const Record& a, const Record& b) {
     const double ka = key(a, axis), kb = key(b, axis);
     return ka != kb ? ka < kb : a.position < b.position;
@@ -141,15 +154,13 @@ ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFo
     s.readers.push_back(std::make_unique<RunReader>(write_run(tmp_dir, run), tmp_dir));
     run.clear();
   };
-  core::PointBatch batch;
-  while (reader->read(batch, 1u << 16) > 0) {
-    for (const core::Vec3& p : batch.points) {
+  std::vector<core::Vec3> batch;
+  while (source(batch, 1u << 16) > 0) {
+    for (const core::Vec3& p : batch) {
       if (run.size() == capacity) flush();
       run.push_back({p, s.points++});
     }
-    if (progress) progress({"sort", reader->bytes_read(), reader->file_size()});
   }
-  if (s.points == 0) throw core::InputError(input, "", "no points");
   if (s.readers.empty()) {
     std::sort(run.begin(), run.end(), by_key);
     s.memory_run = std::move(run);

@@ -55,6 +55,39 @@ TEST(ExternalSort, MergedRunsEqualTheStableSort) {
   EXPECT_EQ(at, points.size());
 }
 
+TEST(ExternalSort, SortsWhatASourceHandsOut) {
+  // The scan simulator's way in: points drawn in batches, never in a file. Their positions are
+  // their ranks in the source.
+  Scratch dir;
+  const auto points = random_in_cube(5000, 9);
+  std::size_t given = 0;
+  const streaming::PointSource source = [&](std::vector<Vec3>& out, std::size_t max) {
+    out.assign(points.begin() + given, points.begin() + std::min(points.size(), given + std::min<std::size_t>(max, 333)));
+    given += out.size();
+    return out.size();
+  };
+  streaming::ExternalSort sort(source, streaming::Axis::z, dir.path.string(), 64 * 1024);
+  EXPECT_EQ(sort.runs(), 5u);
+  EXPECT_EQ(sort.points(), points.size());
+  std::vector<std::uint32_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return points[a].z < points[b].z; });
+  std::vector<Vec3> batch;
+  std::vector<std::uint32_t> positions;
+  std::size_t at = 0;
+  while (sort.read(batch, positions, 1000) > 0)
+    for (std::size_t i = 0; i < batch.size(); ++i, ++at) {
+      ASSERT_EQ(positions[i], order[at]);
+      ASSERT_EQ(batch[i], points[order[at]]);
+    }
+  EXPECT_EQ(at, points.size());
+
+  // A source with nothing to give sorts to nothing.
+  streaming::ExternalSort none([](std::vector<Vec3>& out, std::size_t) { out.clear(); return std::size_t{0}; },
+                               streaming::Axis::z, dir.path.string(), 64 * 1024);
+  EXPECT_EQ(none.read(batch, positions, 10), 0u);
+}
+
 TEST(ExternalSort, RunsAreNamelessWhileOpenAndFreedWhenDone) {
   Scratch dir;
   const std::string file = dir.write("in.xyz", random_in_cube(3000, 5));

@@ -365,12 +365,34 @@ TEST(ConvectCli, NothingIsWrittenOverTheInputOrANonRegularFile) {
 TEST(ConvectSample, MalformedCommandLinesExitWithTwo) {
   TempDir dir;
   for (const std::string& args : {std::string("sphere"), "sphere " + dir.file("s.xyz") + " --points 0",
-                                  "sphere " + dir.file("s.xyz") + " --sort w", "sphere " + dir.file("s.xyz") + " --bogus"}) {
+                                  "sphere " + dir.file("s.xyz") + " --sort w", "sphere " + dir.file("s.xyz") + " --bogus",
+                                  "sphere " + dir.file("s.xyz") + " --points 1e20", "sphere " + dir.file("s.xyz") + " --points 2.5",
+                                  "sphere " + dir.file("s.xyz") + " --seed 1e300"}) {
     const RunResult r = run_tool("convect-sample", args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(dir.file("s.xyz")));
+}
+
+TEST(ConvectSample, SortedOutputIsTheStableSortOfTheUnsortedOne) {
+  // --sort goes through the out-of-core sort: 1 MB holds 16,384 points per run, so 60,000 make
+  // four runs. Points at the same coordinate keep the order drawn (the cube has many at x = 1).
+  TempDir dir;
+  const std::string flags = " --points 60000 --seed 4 --quiet";
+  ASSERT_EQ(run_tool("convect-sample", "cube " + dir.file("drawn.ply") + flags, dir).exit_code, 0);
+  const RunResult r = run_tool("convect-sample", "cube " + dir.file("sorted.xyz") + flags + " --sort x --memory-limit 1 --tmp-dir " + dir.file("."), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<core::Vec3> expected = core::read_all_points(dir.file("drawn.ply")).points;
+  ASSERT_EQ(expected.size(), 60000u);
+  std::stable_sort(expected.begin(), expected.end(), [](const core::Vec3& a, const core::Vec3& b) { return a.x < b.x; });
+  EXPECT_EQ(core::read_all_points(dir.file("sorted.xyz")).points, expected);
+  // Nothing left of the sort, nor of the spooled output.
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"drawn.ply", "sorted.xyz", "stderr.txt", "stdout.txt"}));
+
+  const RunResult missing = run_tool("convect-sample", "cube " + dir.file("x.xyz") + " --sort x --tmp-dir " + dir.file("no"), dir);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("--tmp-dir"), std::string::npos) << missing.err;
 }
 
 TEST(ConvectCliStream, ASliceThinnerThanTheCoordinatesPrecisionIsAnError) {

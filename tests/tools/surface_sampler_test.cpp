@@ -1,7 +1,9 @@
 // The scan simulator: samples lie on their surface, are area-weighted, and repeat with the seed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "surface_sampler.hpp"
 
@@ -37,6 +39,49 @@ TEST(SurfaceSampler, SameSeedSameSampleOtherSeedOtherSample) {
   const auto c = tools::sample_shape("sphere", o);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+TEST(SurfaceSampler, BatchSizesDoNotChangeTheSample) {
+  tools::SampleOptions o;
+  o.points = 3000;
+  o.noise = 0.001;
+  o.random_rotation = true;
+  const auto whole = tools::sample_shape("torus", o);
+  for (const std::size_t batch_size : {std::size_t{1}, std::size_t{7}, std::size_t{2999}}) {
+    tools::SampleStream stream("torus", o);
+    std::vector<core::Vec3> got, batch;
+    while (stream.next(batch, batch_size) > 0) {
+      EXPECT_LE(batch.size(), batch_size);
+      got.insert(got.end(), batch.begin(), batch.end());
+    }
+    EXPECT_EQ(got, whole) << batch_size;
+  }
+}
+
+TEST(SurfaceSampler, NoiseDeviationIsRelativeToTheBoxOfThePointsOnTheSurface) {
+  // The noise moves each point off the noise-free sample of the same seed by a Gaussian offset
+  // whose deviation per coordinate is `noise` times the diagonal of that sample's bounding box.
+  tools::SampleOptions o;
+  o.points = 30000;
+  const auto clean = tools::sample_shape("terrain", o);
+  core::Vec3 lo = clean[0], hi = clean[0];
+  for (const core::Vec3& p : clean) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  o.noise = 0.002;
+  const auto noisy = tools::sample_shape("terrain", o);
+  ASSERT_EQ(noisy.size(), clean.size());
+  double sum = 0, sum_squares = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i)
+    for (const double d : {noisy[i].x - clean[i].x, noisy[i].y - clean[i].y, noisy[i].z - clean[i].z}) {
+      sum += d;
+      sum_squares += d * d;
+    }
+  const double n = 3.0 * static_cast<double>(clean.size());
+  const double deviation = std::sqrt(sum_squares / n - (sum / n) * (sum / n));
+  EXPECT_NEAR(deviation, 0.002 * core::norm(core::sub(hi, lo)), 0.02 * 0.002 * core::norm(core::sub(hi, lo)));
+  EXPECT_NEAR(sum / n, 0, 0.05 * deviation);
 }
 
 TEST(SurfaceSampler, RotationKeepsDistancesToTheCenter) {

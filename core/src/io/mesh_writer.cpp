@@ -1,4 +1,4 @@
-// write_mesh: PLY (binary little endian or ascii), OFF and OBJ through a temporary file.
+// write_mesh: PLY (binary little endian or ascii), OFF, OBJ and XYZ through a temporary file.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -308,6 +308,8 @@ bool is_float(const Vec3& p) {
 }
 
 void write_mesh_data(const std::string& path, const MeshData& mesh, MeshFormat format) {
+  if (format == MeshFormat::xyz && mesh.triangle_count() > 0)
+    throw std::invalid_argument("write_mesh: an xyz file holds no triangles");
   OutputFile out(path);
   switch (format) {
     case MeshFormat::ply_binary:
@@ -319,6 +321,9 @@ void write_mesh_data(const std::string& path, const MeshData& mesh, MeshFormat f
       break;
     case MeshFormat::obj:
       write_obj(out, mesh);
+      break;
+    case MeshFormat::xyz:
+      mesh.vertices([&](const Vec3& p, const Vec3* n) { write_text_vertex(out, p, n); });
       break;
   }
   out.commit();

@@ -117,9 +117,20 @@ INSTANTIATE_TEST_SUITE_P(Formats, MeshRoundTrip,
                                return std::string("Off");
                              case MeshFormat::obj:
                                return std::string("Obj");
+                             case MeshFormat::xyz:
+                               return std::string("Xyz");
                            }
                            return std::string("Unknown");
                          });
+
+TEST(WriteMesh, XyzHoldsThePointsExactlyAndNoTriangles) {
+  TempDir dir;
+  Mesh points{{{0.1, -2e-300, 3}, {1.0 / 3, 7, -0.0}}, {}, {}};
+  write_mesh(dir.file("p.xyz"), points, MeshFormat::xyz);
+  EXPECT_EQ(read_all_points(dir.file("p.xyz")).points, points.vertices);
+  EXPECT_THROW(write_mesh(dir.file("t.xyz"), double_tetrahedron(), MeshFormat::xyz), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("t.xyz")));
+}
 
 TEST(WriteMesh, PlyNormalsRoundTripAsFloats) {
   TempDir dir;

@@ -1,6 +1,6 @@
 #pragma once
-// Mesh files: writing PLY (binary little endian, the default, or ascii), OFF and OBJ; reading
-// PLY, OFF and OBJ meshes (reference surfaces for tests and evaluation).
+// Mesh files: writing PLY (binary little endian, the default, or ascii), OFF and OBJ, and point
+// sets as XYZ; reading PLY, OFF and OBJ meshes (reference surfaces for tests and evaluation).
 #include <optional>
 #include <string>
 
@@ -8,7 +8,8 @@
 
 namespace convect::core {
 
-enum class MeshFormat { ply_binary, ply_ascii, off, obj };
+/// `xyz` holds points only: one "x y z[ nx ny nz]" line per vertex.
+enum class MeshFormat { ply_binary, ply_ascii, off, obj, xyz };
 
 /// The format for `path` from its extension: .ply -> ply_binary, .off, .obj. Throws OutputError
 /// for any other extension.
@@ -26,7 +27,8 @@ std::optional<MeshFormat> parse_mesh_format(const std::string& name);
 /// normals are written when `mesh.normals` is not empty (as floats: PLY nx ny nz, NOFF, OBJ vn).
 /// Text formats write the shortest decimal form that reads back as the same double. A mesh that is
 /// not well formed (a triangle index >= vertices.size(), a normal count other than the vertex
-/// count, a non-finite vertex) throws std::invalid_argument before anything is written.
+/// count, a non-finite vertex, triangles for `xyz`) throws std::invalid_argument before anything
+/// is written.
 void write_mesh(const std::string& path, const Mesh& mesh, MeshFormat format);
 
 /// Reads a mesh (vertices and faces; polygons are split into fans of triangles). Normals are read

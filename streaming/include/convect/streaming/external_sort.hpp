@@ -4,6 +4,7 @@
 // (core/scratch_file.hpp: nameless once open, so no run outlives the process, however it ends),
 // then merged on the fly. Ties keep file order: the result is the file's stable sort.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,8 +16,15 @@
 
 namespace convect::streaming {
 
+/// Points in input order: replaces `out` with the next ones, at most `max`, and returns how many
+/// (0 at the end).
+using PointSource = std::function<std::size_t(std::vector<core::Vec3>& out, std::size_t max)>;
+
 class ExternalSort {
  public:
+  /// Sorts the points `source` hands out (position = their rank in it), as the constructor below
+  /// sorts a file's; no points is no error (read() then ends at once).
+  ExternalSort(const PointSource& source, Axis axis, const std::string& tmp_dir, std::uint64_t memory_limit_bytes);
   /// Reads `input` once into sorted runs of at most `memory_limit_bytes` each (written as
   /// temporary files in `tmp_dir` when more than one is needed). Throws core::InputError for the
   /// input, core::OutputError when the temporary files cannot be written.
