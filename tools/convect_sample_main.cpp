@@ -142,9 +142,10 @@ int main(int argc, char** argv) {
     }
     std::uint64_t drawn = 0;
     const streaming::PointSource draw = [&](std::vector<core::Vec3>& out, std::size_t max) {
-      drawn += sample->next(out, max);
-      report({sort_axis < 0 ? "write" : "sort", drawn, o.points});
-      return out.size();
+      const std::size_t n = sample->next(out, max);
+      drawn += n;
+      if (n > 0) report({sort_axis < 0 ? "write" : "sort", drawn, o.points});
+      return n;
     };
     if (sort_axis < 0) {
       write_points(draw, output, progress);
@@ -156,9 +157,10 @@ int main(int argc, char** argv) {
       std::uint64_t written = 0;
       write_points(
           [&](std::vector<core::Vec3>& out, std::size_t max) {
-            written += sorted.read(out, positions, max);
-            report({"write", written, o.points});
-            return out.size();
+            const std::size_t n = sorted.read(out, positions, max);
+            written += n;
+            if (n > 0) report({"write", written, o.points});
+            return n;
           },
           output, progress);
     }
