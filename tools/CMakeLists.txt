@@ -5,7 +5,7 @@ target_link_libraries(convect_tools_support PUBLIC convect_core)
 add_executable(convect convect_main.cpp cli_options.cpp shared_flags.cpp)
 target_link_libraries(convect PRIVATE convect_streaming)
 
-add_executable(convect-sample convect_sample_main.cpp)
+add_executable(convect-sample convect_sample_main.cpp shared_flags.cpp)
 target_link_libraries(convect-sample PRIVATE convect_tools_support convect_streaming)
 
 add_executable(convect-bench convect_bench_main.cpp)

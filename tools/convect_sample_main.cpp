@@ -2,6 +2,7 @@
 // shape or of a mesh file, with noise and rotation, as a point file (.xyz, or .ply/.off/.obj),
 // without holding the points: they are drawn in batches (SampleStream) and written as they come,
 // or, sorted along an axis, go through the out-of-core sort that `convect --stream` uses.
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "convect/streaming/external_sort.hpp"
 #include "arguments.hpp"
 #include "progress_printer.hpp"
+#include "shared_flags.hpp"
 #include "surface_sampler.hpp"
 
 namespace {
@@ -52,16 +54,19 @@ flags:
   --help         this text
 )";
 
-/// The output's format from its extension: .xyz, or a mesh format (mesh_format_for_path).
+/// The output's format from its extension (any case): .xyz, .ply (binary), .off or .obj.
 core::MeshFormat point_format_for_path(const std::string& path) {
-  const std::string extension = std::filesystem::path(path).extension().string();
-  return extension == ".xyz" || extension == ".XYZ" ? core::MeshFormat::xyz : core::mesh_format_for_path(path);
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".xyz") return core::MeshFormat::xyz;
+  if (extension == ".ply" || extension == ".off" || extension == ".obj") return core::mesh_format_for_path(path);
+  throw core::OutputError(path, "unknown point file format (expected a .xyz, .ply, .off or .obj file name)");
 }
 
-/// Writes the points `source` hands out to `output` (kept out of memory until finished), then
-/// says so: joining the spooled points into the file is the last, silent stage.
-void write_points(const streaming::PointSource& source, const std::string& output, tools::ProgressPrinter& progress) {
-  core::MeshStreamWriter writer(output, point_format_for_path(output));
+/// Writes the points `source` hands out (spooled out of memory until finished), then says so:
+/// joining the spooled points into the file is the last, silent stage.
+void write_points(const streaming::PointSource& source, core::MeshStreamWriter& writer, const std::string& output,
+                  tools::ProgressPrinter& progress) {
   std::vector<core::Vec3> batch;
   while (source(batch, 1u << 16) > 0)
     for (const core::Vec3& p : batch) writer.add_vertex(p);
@@ -121,8 +126,10 @@ int main(int argc, char** argv) {
     std::error_code ec;
     if (!tmp_dir.empty() && !std::filesystem::is_directory(tmp_dir, ec))
       throw tools::UsageError("--tmp-dir " + tmp_dir + ": no such directory");
-    point_format_for_path(output);  // an unknown extension fails before any work
+    tools::check_paths(analytic ? std::string() : source, output, reference_out, "--reference-out");
     if (!reference_out.empty()) core::mesh_format_for_path(reference_out);
+    // Before any work: an unknown extension, a missing folder.
+    core::MeshStreamWriter writer(output, point_format_for_path(output));
 
     tools::ProgressPrinter progress(!quiet);
     const core::ProgressCallback report = [&](const core::Progress& p) { progress.report(p, "points"); };
@@ -148,7 +155,7 @@ int main(int argc, char** argv) {
       return n;
     };
     if (sort_axis < 0) {
-      write_points(draw, output, progress);
+      write_points(draw, writer, output, progress);
     } else {
       streaming::ExternalSort sorted(draw, static_cast<streaming::Axis>(sort_axis),
                                      tmp_dir.empty() ? std::filesystem::temp_directory_path().string() : tmp_dir,
@@ -162,7 +169,7 @@ int main(int argc, char** argv) {
             if (n > 0) report({"write", written, o.points});
             return n;
           },
-          output, progress);
+          writer, output, progress);
     }
     return 0;
   } catch (const tools::UsageError& e) {

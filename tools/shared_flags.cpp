@@ -242,7 +242,8 @@ void check_shared_flags(const SharedFlags& f) {
                      " applies to the default surface, not to --raw (which keeps every thin facet)");
 }
 
-void check_paths(const std::string& input, const std::string& output, const std::string& stats) {
+void check_paths(const std::string& input, const std::string& output, const std::string& side,
+                 const std::string& side_flag) {
   namespace fs = std::filesystem;
   auto same = [](const std::string& a, const std::string& b) {
     std::error_code ec, ea, eb;
@@ -258,14 +259,15 @@ void check_paths(const std::string& input, const std::string& output, const std:
   };
   replaceable(output, "OUTPUT");
   if (same(input, output)) throw UsageError("OUTPUT " + output + " is the input file");
-  if (stats.empty()) return;
-  replaceable(stats, "--stats");
-  if (same(stats, input)) throw UsageError("--stats " + stats + " is the input file");
-  if (same(stats, output)) throw UsageError("--stats " + stats + " is the output file");
-  const fs::path folder = fs::path(stats).parent_path().empty() ? fs::path(".") : fs::path(stats).parent_path();
+  if (side.empty()) return;
+  const std::string named = side_flag + " " + side;
+  replaceable(side, side_flag);
+  if (same(side, input)) throw UsageError(named + " is the input file");
+  if (same(side, output)) throw UsageError(named + " is the output file");
+  const fs::path folder = fs::path(side).parent_path().empty() ? fs::path(".") : fs::path(side).parent_path();
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) throw UsageError("--stats " + stats + ": no such directory " + folder.string());
-  if (::access(folder.c_str(), W_OK) != 0) throw UsageError("--stats " + stats + ": cannot write in " + folder.string());
+  if (!fs::is_directory(folder, ec)) throw UsageError(named + ": no such directory " + folder.string());
+  if (::access(folder.c_str(), W_OK) != 0) throw UsageError(named + ": cannot write in " + folder.string());
 }
 
 core::ReconstructionOptions reconstruction_options(const SharedFlags& f) {

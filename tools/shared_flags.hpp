@@ -58,12 +58,13 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f);
 /// --raw), once all are parsed, and for a --tmp-dir that is no directory.
 void check_shared_flags(const SharedFlags& f);
 
-/// Throws UsageError when writing OUTPUT or the statistics file (`stats`, empty for none) would
-/// destroy something: either names the input or the other, or an existing file that is not a
-/// regular one (a device, a directory), which the finished file would replace; or when the
-/// statistics file's folder does not exist or cannot be written (found at the end, after the
-/// mesh was written).
-void check_paths(const std::string& input, const std::string& output, const std::string& stats);
+/// Throws UsageError when writing OUTPUT or a second file (`side`, empty for none, given by the
+/// flag `side_flag`: the statistics file by default) would destroy something: either names the
+/// input or the other, or an existing file that is not a regular one (a device, a directory),
+/// which the finished file would replace; or when the second file's folder does not exist or
+/// cannot be written (for --stats found only at the end, after the mesh was written).
+void check_paths(const std::string& input, const std::string& output, const std::string& side,
+                 const std::string& side_flag = "--stats");
 
 /// Help lines for the reconstruction and format flags.
 std::string reconstruction_flags_help();

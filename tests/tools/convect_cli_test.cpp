@@ -395,6 +395,31 @@ TEST(ConvectSample, SortedOutputIsTheStableSortOfTheUnsortedOne) {
   EXPECT_NE(missing.err.find("--tmp-dir"), std::string::npos) << missing.err;
 }
 
+TEST(ConvectSample, NothingIsWrittenOverTheSourceAndBadOutputsFailBeforeAnyWork) {
+  TempDir dir;
+  const std::string mesh = dir.write("m.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const std::string original = file_text(mesh);
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {mesh + " " + mesh, "OUTPUT " + mesh + " is the input file"},
+      {mesh + " " + dir.file("p.ply") + " --reference-out " + mesh, "--reference-out " + mesh + " is the input file"},
+      {mesh + " " + dir.file("p.ply") + " --reference-out " + dir.file("p.ply"), "is the output file"},
+      {mesh + " " + dir.file("p.ply") + " --reference-out " + dir.file("no/r.ply"), "no such directory"},
+      {"sphere " + dir.file("."), "exists and is not a regular file"}};
+  for (const auto& [args, message] : cases) {
+    const RunResult r = run_tool("convect-sample", args + " --quiet", dir);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+  // Found by the writer, before the sample is drawn (a large --points would be drawn twice).
+  for (const std::string& output : {dir.file("p.stl"), dir.file("no/p.ply")}) {
+    const RunResult r = run_tool("convect-sample", "sphere " + output + " --points 4000000000 --quiet", dir);
+    EXPECT_EQ(r.exit_code, 1) << output;
+    EXPECT_NE(r.err.find(output), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(file_text(mesh), original);
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"m.off", "stderr.txt", "stdout.txt"}));
+}
+
 TEST(ConvectCliStream, ASliceThinnerThanTheCoordinatesPrecisionIsAnError) {
   // Thinner than the coordinates' rounding, the slices would stop advancing: an error, not a
   // stream of empty slices that never ends.

@@ -64,7 +64,7 @@ PlyBody::PlyBody(TextScanner& text, const PlyHeader& header)
 const PlyElement* PlyBody::next_element() {
   if (element_ != nullptr) skip_rest();
   if (next_element_ == header_.elements.size()) {
-    if (!finished_ && !binary_) check_trailing_text();
+    if (!finished_) check_trailing_data();
     finished_ = true;
     element_ = nullptr;
     return nullptr;
@@ -191,7 +191,14 @@ void PlyBody::skip_rest() {
   }
 }
 
-void PlyBody::check_trailing_text() {
+void PlyBody::check_trailing_data() {
+  if (binary_) {
+    if (file_.offset() < file_.size())
+      throw InputError(file_.path(), byte_location(file_.offset()),
+                       "more data than the header declares (" + std::to_string(file_.size() - file_.offset()) +
+                           " bytes after the last element)");
+    return;
+  }
   std::string_view line;
   while (text_.next_line(line))
     if (!is_blank(line)) text_.fail("more data than the header declares");

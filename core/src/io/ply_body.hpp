@@ -48,7 +48,8 @@ class PlyBody {
   void read_binary(double* scalars, std::vector<double>* list);
   double take(PlyType type);
   void skip_rest();
-  void check_trailing_text();
+  /// Past the last element: nothing but blank lines (ascii) or nothing at all (binary) may follow.
+  void check_trailing_data();
   [[noreturn]] void fail_truncated() const;
 
   TextScanner& text_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "convect/core/error.hpp"
+#include "convect/core/mesh_io.hpp"
 #include "convect/core/point_reader.hpp"
 #include "io_test_support.hpp"
 
@@ -240,6 +241,20 @@ TEST_P(PlyBinary, RejectsTruncatedElementAfterVertices) {
   const auto path = dir.write("p.ply", b.str());
   EXPECT_TRUE(error_is(input_error([&] { read_all_points(path); }), path, "byte " + std::to_string(body + 24 + 13),
                        "truncated: expected 2 faces, file ends after 1"));
+}
+
+TEST_P(PlyBinary, RejectsBytesAfterTheLastElement) {
+  // More vertices than the header declares (a wrong count) must not be dropped unseen.
+  TempDir dir;
+  Bytes b = bytes();
+  b.text(head(kXyzFloat));
+  const std::size_t body = b.size();
+  b.put(1.0f).put(2.0f).put(3.0f).put(4.0f).put(5.0f).put(6.0f).put(7.0f).put(8.0f).put(9.0f);
+  const auto path = dir.write("p.ply", b.str());
+  EXPECT_TRUE(error_is(input_error([&] { read_all_points(path); }), path, "byte " + std::to_string(body + 24),
+                       "more data than the header declares (12 bytes after the last element)"));
+  EXPECT_TRUE(error_is(input_error([&] { read_mesh(path); }), path, "byte " + std::to_string(body + 24),
+                       "more data than the header declares"));
 }
 
 TEST_P(PlyBinary, ReadsListPropertyInsideVertexElement) {
