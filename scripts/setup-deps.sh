@@ -8,6 +8,7 @@ packages=(
   libprotobuf-dev protobuf-compiler
   libzstd-dev
   libgtest-dev googletest
+  time  # /usr/bin/time, peak RSS in tools/bench-sample.sh
 )
 missing=()
 for p in "${packages[@]}"; do
