@@ -33,6 +33,7 @@ int run_reporting_errors(Work&& work) {
 
 /// `v` as a message shows it: 1 rather than 1.000000, 0.5 rather than 0.500000.
 inline std::string plain_number(double v) {
+  if (v == std::floor(v) && std::fabs(v) < 1e18) return std::to_string(static_cast<long long>(v));
   char digits[32];
   return std::string(digits, std::to_chars(digits, digits + sizeof digits, v).ptr);
 }
@@ -46,9 +47,6 @@ inline double parse_number(const std::string& flag, const std::string& text) {
     throw UsageError(flag + " expects a number, got '" + text + "'");
   return value;
 }
-
-/// The largest --seed: every whole number up to it is exactly a double.
-constexpr double kMaxSeed = 9007199254740992.0;
 
 /// Walks argv: `next()` moves to the next argument, `value()` takes the one after it.
 class Arguments {
@@ -70,13 +68,23 @@ class Arguments {
     if (v < min) throw UsageError(flag + " must be at least " + plain_number(min));
     return v;
   }
-  /// The next value as a whole number from min to max; `why` (if any) says where max comes from.
-  std::uint64_t whole_number(double min, double max, const std::string& why = {}) {
+  /// The next value as a whole number from min to max, exactly (digits) or as a number that is
+  /// whole (1e6); `why` (if any) says where max comes from.
+  std::uint64_t whole_number(std::uint64_t min, std::uint64_t max, const std::string& why = {}) {
     const std::string flag = argv_[i_];
-    const double v = number(min);
-    if (v != std::floor(v)) throw UsageError(flag + " must be a whole number");
-    if (v > max) throw UsageError(flag + " must be at most " + plain_number(max) + why);
-    return static_cast<std::uint64_t>(v);
+    const std::string text = value();
+    std::uint64_t n = 0;
+    const char* end = text.data() + text.size();
+    auto [ptr, ec] = std::from_chars(text.data(), end, n);
+    if (ec != std::errc() || ptr != end) {
+      const double v = parse_number(flag, text);
+      if (v < 0 || v != std::floor(v)) throw UsageError(flag + " must be a whole number, got '" + text + "'");
+      if (v >= 18446744073709551616.0) throw UsageError(flag + " must be at most " + std::to_string(max) + why);
+      n = static_cast<std::uint64_t>(v);
+    }
+    if (n < min) throw UsageError(flag + " must be at least " + std::to_string(min));
+    if (n > max) throw UsageError(flag + " must be at most " + std::to_string(max) + why);
+    return n;
   }
 
  private:

@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       } else if (a == "--shape") {
         shape = args.value();
       } else if (a == "--points") {
-        sample.points = args.whole_number(5, 4294967294.0);
+        sample.points = args.whole_number(5, 2147483647, " (the most vertices the output files take)");
       } else if (a == "--noise") {
         sample.noise = args.number(0);
       } else if (a == "--input") {

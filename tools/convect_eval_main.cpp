@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "arguments.hpp"
@@ -78,9 +79,9 @@ int main(int argc, char** argv) {
         std::fputs(kHelp, stdout);
         return 0;
       } else if (arg == "--samples") {
-        samples = args.whole_number(0, 1e8);
+        samples = args.whole_number(0, 100000000);
       } else if (arg == "--seed") {
-        seed = args.whole_number(0, tools::kMaxSeed);
+        seed = args.whole_number(0, std::numeric_limits<std::uint64_t>::max());
       } else if (arg == "--json") {
         json_path = args.value();
       } else if (arg.size() > 1 && arg[0] == '-') {

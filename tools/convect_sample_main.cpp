@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <new>
 #include <stdexcept>
@@ -34,8 +35,9 @@ SOURCE  an analytic shape: sphere, torus, two-spheres, cube, terrain (open); or 
 OUTPUT  .xyz (text), .ply (binary), .off or .obj; written to a temporary file, then renamed
 
 flags:
-  --points N     number of points (default 100000, at most 4294967294)
-  --noise F      Gaussian noise, standard deviation F times the bounding-box diagonal (default 0)
+  --points N     number of points (default 100000, at most 2147483647)
+  --noise F      Gaussian noise, standard deviation F times the bounding-box diagonal (default 0,
+                 at most 1)
   --rotate       apply a random rotation (seeded)
   --seed S       random seed (default 1)
   --sort AXIS    write the points in the order a scanner sweeping x, y or z delivers them
@@ -90,11 +92,12 @@ int main(int argc, char** argv) {
         std::fputs(kHelp, stdout);
         return 0;
       } else if (a == "--points") {
-        o.points = args.whole_number(1, 4294967294.0, " (a stream's most points)");
+        o.points = args.whole_number(1, 2147483647, " (the most vertices the output files take)");
       } else if (a == "--noise") {
         o.noise = args.number(0);
+        if (o.noise > 1) throw tools::UsageError("--noise must be at most 1 (a share of the bounding box's diagonal)");
       } else if (a == "--seed") {
-        o.seed = args.whole_number(0, tools::kMaxSeed);
+        o.seed = args.whole_number(0, std::numeric_limits<std::uint64_t>::max());
       } else if (a == "--sort") {
         const std::string axis = args.value();
         if (axis != "x" && axis != "y" && axis != "z") throw tools::UsageError("--sort must be x, y or z");
@@ -106,7 +109,7 @@ int main(int argc, char** argv) {
       } else if (a == "--tmp-dir") {
         tmp_dir = args.value();
       } else if (a == "--memory-limit") {
-        memory_limit_mb = args.whole_number(1, 1073741824.0, " MB");
+        memory_limit_mb = args.whole_number(1, 1073741824, " MB");
       } else if (a == "--quiet") {
         quiet = true;
       } else if (a.size() > 1 && a[0] == '-') {
@@ -126,6 +129,7 @@ int main(int argc, char** argv) {
     std::error_code ec;
     if (!tmp_dir.empty() && !std::filesystem::is_directory(tmp_dir, ec))
       throw tools::UsageError("--tmp-dir " + tmp_dir + ": no such directory");
+    if (sort_axis >= 0 && tmp_dir.empty()) tmp_dir = streaming::default_sort_folder();
     tools::check_paths(analytic ? std::string() : source, output, reference_out, "--reference-out");
     if (!reference_out.empty()) core::mesh_format_for_path(reference_out);
     // Before any work: an unknown extension, a missing folder.
@@ -158,7 +162,7 @@ int main(int argc, char** argv) {
       write_points(draw, writer, output, progress);
     } else {
       streaming::ExternalSort sorted(draw, static_cast<streaming::Axis>(sort_axis),
-                                     tmp_dir.empty() ? std::filesystem::temp_directory_path().string() : tmp_dir,
+                                     tmp_dir,
                                      memory_limit_mb << 20);
       std::vector<std::uint32_t> positions;
       std::uint64_t written = 0;

@@ -50,11 +50,11 @@ server::ServerOptions parse(int argc, char** argv, bool& help, bool& quiet) {
     } else if (arg == "--threads") {
       o.threads = static_cast<unsigned>(args.whole_number(1, 256));
     } else if (arg == "--max-sessions") {
-      o.max_sessions = static_cast<unsigned>(args.whole_number(1, 1e6));
+      o.max_sessions = static_cast<unsigned>(args.whole_number(1, 1000000));
     } else if (arg == "--max-session-memory") {
-      o.max_session_memory_bytes = static_cast<std::uint64_t>(args.whole_number(1, 1e9)) << 20;
+      o.max_session_memory_bytes = static_cast<std::uint64_t>(args.whole_number(1, 1000000000)) << 20;
     } else if (arg == "--max-points") {
-      o.max_points = static_cast<std::uint64_t>(args.whole_number(1, 4294967294.0));
+      o.max_points = static_cast<std::uint64_t>(args.whole_number(1, 4294967294u));
     } else if (arg == "--max-frame-bytes") {
       o.max_frame_bytes = static_cast<std::uint32_t>(args.whole_number(1024, 1u << 30));
     } else if (arg == "--idle-timeout") {

@@ -75,7 +75,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
     f.input_format = parse_point_format(name);
     if (!f.input_format) throw UsageError("unknown input format '" + name + "' (ply, xyz, off, obj)");
   } else if (arg == "--slice-points") {
-    f.slice_points = args.whole_number(1, 4294967294.0, " (a stream's most points)");
+    f.slice_points = args.whole_number(1, 4294967294u, " (a stream's most points)");
   } else if (arg == "--slice-thickness") {
     f.slice_thickness = parse_number(arg, args.value());
     if (f.slice_thickness <= 0) throw UsageError("--slice-thickness must be > 0");
@@ -86,7 +86,7 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f) {
   } else if (arg == "--tmp-dir") {
     f.tmp_dir = args.value();
   } else if (arg == "--memory-limit") {
-    f.memory_limit_mb = args.whole_number(1, 1073741824.0, " MB");
+    f.memory_limit_mb = args.whole_number(1, 1073741824, " MB");
   } else if (arg == "--bbox") {
     f.bounds = parse_box(args.value());
   } else if (arg == "--min-spacing") {
@@ -248,7 +248,9 @@ void check_paths(const std::string& input, const std::string& output, const std:
   auto same = [](const std::string& a, const std::string& b) {
     std::error_code ec, ea, eb;
     if (fs::equivalent(a, b, ec)) return true;
-    const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+    // Paths to a file still to be made: compared once absolute (weakly_canonical leaves a
+    // relative path that names nothing relative).
+    const fs::path ca = fs::weakly_canonical(fs::absolute(a, ea), ea), cb = fs::weakly_canonical(fs::absolute(b, eb), eb);
     return !ea && !eb && ca == cb;
   };
   auto replaceable = [](const std::string& path, const std::string& what) {

@@ -103,6 +103,7 @@ SampleStream::SampleStream(const core::Mesh& mesh, const SampleOptions& options,
     cumulative_area_.push_back(total);
   }
   if (!(total > 0)) throw std::invalid_argument("the mesh has no triangle of positive area to sample");
+  if (!std::isfinite(total)) throw std::invalid_argument("the mesh's area is too large to sample (it overflows)");
   surface_point_ = [&mesh, this, total](Rng& rng) {
     std::uniform_real_distribution<double> u(0, 1);
     const std::size_t i = std::min<std::size_t>(

@@ -176,7 +176,7 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
     s.reader = core::open_point_reader(o.input, o.input_format);
   } else {
     s.sorter = std::make_unique<ExternalSort>(o.input, o.input_format, o.axis,
-                                              o.tmp_dir.empty() ? std::filesystem::temp_directory_path().string() : o.tmp_dir,
+                                              o.tmp_dir.empty() ? default_sort_folder() : o.tmp_dir,
                                               o.memory_limit_bytes, progress);
     s.runs = s.sorter->runs();
   }

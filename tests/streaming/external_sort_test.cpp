@@ -88,6 +88,41 @@ TEST(ExternalSort, SortsWhatASourceHandsOut) {
   EXPECT_EQ(none.read(batch, positions, 10), 0u);
 }
 
+TEST(ExternalSort, ManyRunsAreMergedInACascadeWithFewFilesOpen) {
+  // 64 KB: runs of 1024 records, merged two at a time as they come (a merge's readers take 512
+  // KB each against the other half of the limit): 118 runs, whatever their number only a level's
+  // worth of files open, and the result still the stable sort.
+  if (!fs::is_directory("/proc/self/fd")) GTEST_SKIP() << "needs /proc to count the open files";
+  Scratch dir;
+  auto points = random_in_cube(120000, 6);
+  for (int i = 0; i < 20000; ++i) points[i * 6].x = 0.5;  // ties keep the order drawn
+  std::size_t given = 0, most_open = 0;
+  auto open_files = [] { return static_cast<std::size_t>(std::distance(fs::directory_iterator("/proc/self/fd"), {})); };
+  const std::size_t before = open_files();
+  const streaming::PointSource source = [&](std::vector<Vec3>& out, std::size_t max) {
+    most_open = std::max(most_open, open_files());
+    out.assign(points.begin() + given, points.begin() + std::min(points.size(), given + std::min<std::size_t>(max, 1000)));
+    given += out.size();
+    return out.size();
+  };
+  streaming::ExternalSort sort(source, streaming::Axis::x, dir.path.string(), 64 * 1024);
+  EXPECT_EQ(sort.runs(), 118u);
+  EXPECT_LE(most_open, before + 8);  // log2(118) levels, one file each
+  EXPECT_LE(open_files(), before + 2);  // the final merge: at most two runs
+  std::vector<std::uint32_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return points[a].x < points[b].x; });
+  std::vector<Vec3> batch;
+  std::vector<std::uint32_t> positions;
+  std::size_t at = 0;
+  while (sort.read(batch, positions, 4096) > 0)
+    for (std::size_t i = 0; i < batch.size(); ++i, ++at) {
+      ASSERT_EQ(positions[i], order[at]);
+      ASSERT_EQ(batch[i], points[order[at]]);
+    }
+  EXPECT_EQ(at, points.size());
+}
+
 TEST(ExternalSort, RunsAreNamelessWhileOpenAndFreedWhenDone) {
   Scratch dir;
   const std::string file = dir.write("in.xyz", random_in_cube(3000, 5));

@@ -367,7 +367,8 @@ TEST(ConvectSample, MalformedCommandLinesExitWithTwo) {
   for (const std::string& args : {std::string("sphere"), "sphere " + dir.file("s.xyz") + " --points 0",
                                   "sphere " + dir.file("s.xyz") + " --sort w", "sphere " + dir.file("s.xyz") + " --bogus",
                                   "sphere " + dir.file("s.xyz") + " --points 1e20", "sphere " + dir.file("s.xyz") + " --points 2.5",
-                                  "sphere " + dir.file("s.xyz") + " --seed 1e300"}) {
+                                  "sphere " + dir.file("s.xyz") + " --seed 1e300", "sphere " + dir.file("s.xyz") + " --seed 1.5",
+                                  "sphere " + dir.file("s.xyz") + " --noise 2"}) {
     const RunResult r = run_tool("convect-sample", args, dir);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;
@@ -412,10 +413,17 @@ TEST(ConvectSample, NothingIsWrittenOverTheSourceAndBadOutputsFailBeforeAnyWork)
   }
   // Found by the writer, before the sample is drawn (a large --points would be drawn twice).
   for (const std::string& output : {dir.file("p.stl"), dir.file("no/p.ply")}) {
-    const RunResult r = run_tool("convect-sample", "sphere " + output + " --points 4000000000 --quiet", dir);
+    const RunResult r = run_tool("convect-sample", "sphere " + output + " --points 2000000000 --quiet", dir);
     EXPECT_EQ(r.exit_code, 1) << output;
     EXPECT_NE(r.err.find(output), std::string::npos) << r.err;
   }
+  // Two spellings of a file still to be made, relative to the working folder.
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.file("."));
+  const RunResult relative = run_tool("convect-sample", "m.off p.ply --reference-out ./p.ply --quiet", dir);
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(relative.exit_code, 2);
+  EXPECT_NE(relative.err.find("--reference-out ./p.ply is the output file"), std::string::npos) << relative.err;
   EXPECT_EQ(file_text(mesh), original);
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"m.off", "stderr.txt", "stdout.txt"}));
 }

@@ -119,6 +119,8 @@ std::uint32_t MeshStreamWriter::add_vertex(const Vec3& position, const Vec3* nor
   if (vertices_ >= std::numeric_limits<std::int32_t>::max()) throw OutputError(path_, "too many vertices");
   if ((normal != nullptr) != normals_)
     throw std::invalid_argument(normals_ ? "MeshStreamWriter: a vertex without its normal" : "MeshStreamWriter: a normal for a writer without normals");
+  if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z))
+    throw std::invalid_argument("MeshStreamWriter: vertex " + std::to_string(vertices_) + " is not finite");
   all_float_ = all_float_ && io::is_float(position);
   write(vertex_file_.get(), &position, sizeof position);
   if (normal) write(vertex_file_.get(), normal, sizeof *normal);

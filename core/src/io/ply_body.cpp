@@ -1,5 +1,6 @@
 #include "io/ply_body.hpp"
 
+#include <cctype>
 #include <cstring>
 
 #include "convect/core/error.hpp"
@@ -193,10 +194,17 @@ void PlyBody::skip_rest() {
 
 void PlyBody::check_trailing_data() {
   if (binary_) {
-    if (file_.offset() < file_.size())
-      throw InputError(file_.path(), byte_location(file_.offset()),
-                       "more data than the header declares (" + std::to_string(file_.size() - file_.offset()) +
-                           " bytes after the last element)");
+    // White space only (a writer's closing newline) may follow; anything else is data the
+    // header does not declare, a count too small.
+    const std::uint64_t at = file_.offset();
+    for (std::size_t n; (n = file_.fill(1 << 16)) > 0; file_.consume(n))
+      for (std::size_t k = 0; k < n; ++k)
+        if (!std::isspace(static_cast<unsigned char>(file_.data()[k]))) {
+          const std::uint64_t extra = file_.size() - at;
+          throw InputError(file_.path(), byte_location(at),
+                           "more data than the header declares (" + std::to_string(extra) +
+                               (extra == 1 ? " byte" : " bytes") + " after the last element)");
+        }
     return;
   }
   std::string_view line;

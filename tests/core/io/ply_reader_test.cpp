@@ -255,6 +255,11 @@ TEST_P(PlyBinary, RejectsBytesAfterTheLastElement) {
                        "more data than the header declares (12 bytes after the last element)"));
   EXPECT_TRUE(error_is(input_error([&] { read_mesh(path); }), path, "byte " + std::to_string(body + 24),
                        "more data than the header declares"));
+  // A closing newline is no data.
+  Bytes closed = bytes();
+  closed.text(head(kXyzFloat));
+  closed.put(1.0f).put(2.0f).put(3.0f).put(4.0f).put(5.0f).put(6.0f).text("\r\n");
+  EXPECT_EQ(read_all_points(dir.write("q.ply", closed.str())).points, (std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}));
 }
 
 TEST_P(PlyBinary, ReadsListPropertyInsideVertexElement) {

@@ -23,7 +23,8 @@ class MeshStreamWriter {
   MeshStreamWriter(const MeshStreamWriter&) = delete;
   MeshStreamWriter& operator=(const MeshStreamWriter&) = delete;
 
-  /// Appends a vertex (and its normal, which must be given exactly when the writer has normals);
+  /// Appends a vertex (and its normal, which must be given exactly when the writer has normals;
+  /// std::invalid_argument otherwise, or for a coordinate that is not finite);
   /// returns its index in the output. A `group` other than 0 names vertices and triangles whose
   /// orientation reverse() may turn before finish().
   std::uint32_t add_vertex(const Vec3& position, const Vec3* normal = nullptr, std::uint32_t group = 0);

@@ -2,7 +2,9 @@
 // Out-of-core sorting of a point file along the sweep axis, so that files of any size can be
 // streamed: sorted runs that fit the memory limit are written zstd-compressed to temporary files
 // (core/scratch_file.hpp: nameless once open, so no run outlives the process, however it ends),
-// then merged on the fly. Ties keep file order: the result is the file's stable sort.
+// merged a few dozen at a time as they come (so that merging stays within the memory limit and
+// the open files few, however many runs), and the last few merged on the fly. Ties keep file
+// order: the result is the file's stable sort.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -20,14 +22,19 @@ namespace convect::streaming {
 /// (0 at the end).
 using PointSource = std::function<std::size_t(std::vector<core::Vec3>& out, std::size_t max)>;
 
+/// Where to sort without a folder given: the system's temporary folder (TMPDIR, else /tmp).
+/// Throws core::OutputError naming it when it is not a folder.
+std::string default_sort_folder();
+
 class ExternalSort {
  public:
   /// Sorts the points `source` hands out (position = their rank in it), as the constructor below
   /// sorts a file's; no points is no error (read() then ends at once).
   ExternalSort(const PointSource& source, Axis axis, const std::string& tmp_dir, std::uint64_t memory_limit_bytes);
-  /// Reads `input` once into sorted runs of at most `memory_limit_bytes` each (written as
-  /// temporary files in `tmp_dir` when more than one is needed). Throws core::InputError for the
-  /// input, core::OutputError when the temporary files cannot be written.
+  /// Reads `input` once into sorted runs of half `memory_limit_bytes` each (written as temporary
+  /// files in `tmp_dir` when more than one is needed; the other half is for merging them).
+  /// Throws core::InputError for the input, core::OutputError when the temporary files cannot be
+  /// written.
   ExternalSort(const std::string& input, std::optional<core::PointFormat> format, Axis axis,
                const std::string& tmp_dir, std::uint64_t memory_limit_bytes, const core::ProgressCallback& progress);
   /// Closes (so frees) the temporary files.
@@ -39,6 +46,7 @@ class ExternalSort {
   /// their indices in the file; returns how many (0 at the end).
   std::size_t read(std::vector<core::Vec3>& out, std::vector<std::uint32_t>& positions, std::size_t max);
 
+  /// The sorted runs the input made (1 when it fit in memory).
   std::size_t runs() const;
   std::uint64_t points() const;
 
