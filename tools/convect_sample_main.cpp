@@ -46,7 +46,8 @@ flags:
   --tmp-dir DIR  where to sort (default: the system's temporary folder); the files have no
                  name once open: none is left, however the run ends
   --memory-limit MB
-                 memory for one sorted run (default 1024); without --sort, memory does not
+                 memory for sorting: half for a sorted run, half to merge runs (default
+                 1024); without --sort, memory does not
                  depend on --points
   --reference-out FILE
                  (mesh SOURCE only) also write the source mesh turned by the rotation the

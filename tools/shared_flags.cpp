@@ -174,7 +174,8 @@ std::string slicing_flags_help() {
   --tmp-dir DIR         where to sort an unsorted INPUT (default: the system's temporary
                         folder); the files have no name once open: none is left, however the
                         run ends
-  --memory-limit MB     memory for one sorted run (default 1024)
+  --memory-limit MB     memory for sorting: half for a sorted run, half to merge runs
+                        (default 1024)
   --min-spacing S|auto  drop a point closer than S to a point already kept, the points taken
                         along the axis: simplification, for noise thicker than the sampling;
                         0 keeps every point; auto (the default, but for --raw): where the
