@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <numeric>
 
 #include "../core/engine/test_points.hpp"
@@ -30,29 +32,52 @@ struct Scratch {
   std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
 };
 
+/// Reads `sort` to its end in batches of `batch` and checks it hands out `points` in their
+/// stable sort along `axis`, each with its position.
+void expect_stable_sort(streaming::ExternalSort& sort, const std::vector<Vec3>& points, streaming::Axis axis,
+                        std::size_t batch) {
+  std::vector<std::uint32_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return streaming::coordinate(points[a], axis) < streaming::coordinate(points[b], axis);
+  });
+  std::vector<Vec3> got;
+  std::vector<std::uint32_t> positions;
+  std::size_t at = 0;
+  while (sort.read(got, positions, batch) > 0) {
+    ASSERT_LE(got.size(), batch);
+    for (std::size_t i = 0; i < got.size(); ++i, ++at) {
+      ASSERT_LT(at, points.size());
+      ASSERT_EQ(positions[i], order[at]);
+      ASSERT_EQ(got[i], points[order[at]]);
+    }
+  }
+  EXPECT_EQ(at, points.size());
+}
+
+/// A source handing out `points` in batches of at most `most`; `before_each` runs first.
+streaming::PointSource batches_of(const std::vector<Vec3>& points, std::size_t most,
+                                  std::function<void()> before_each = {}) {
+  auto given = std::make_shared<std::size_t>(0);
+  return [&points, most, given, before_each](std::vector<Vec3>& out, std::size_t max) {
+    if (before_each) before_each();
+    const std::size_t n = std::min({max, most, points.size() - *given});
+    out.assign(points.begin() + *given, points.begin() + *given + n);
+    *given += n;
+    return n;
+  };
+}
+
 TEST(ExternalSort, MergedRunsEqualTheStableSort) {
   Scratch dir;
   auto points = random_in_cube(6000, 4);
   for (int i = 0; i < 500; ++i) points[i * 11].y = 0.25;  // ties keep file order
   const std::string file = dir.write("in.xyz", points);
-  std::vector<std::uint32_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return points[a].y < points[b].y; });
-
   // 1024 records (32 bytes each, two buffers) per run: six runs.
   streaming::ExternalSort sort(file, std::nullopt, streaming::Axis::y, dir.path.string(), 64 * 1024, {});
   EXPECT_EQ(sort.runs(), 6u);
   EXPECT_EQ(dir.entries(), 1u);  // the input: the runs are open but nameless
-  std::vector<Vec3> batch;
-  std::vector<std::uint32_t> positions;
-  std::size_t at = 0;
-  while (sort.read(batch, positions, 777) > 0) {
-    for (std::size_t i = 0; i < batch.size(); ++i, ++at) {
-      ASSERT_EQ(positions[i], order[at]);
-      ASSERT_EQ(batch[i], points[order[at]]);
-    }
-  }
-  EXPECT_EQ(at, points.size());
+  expect_stable_sort(sort, points, streaming::Axis::y, 777);
 }
 
 TEST(ExternalSort, SortsWhatASourceHandsOut) {
@@ -60,32 +85,15 @@ TEST(ExternalSort, SortsWhatASourceHandsOut) {
   // their ranks in the source.
   Scratch dir;
   const auto points = random_in_cube(5000, 9);
-  std::size_t given = 0;
-  const streaming::PointSource source = [&](std::vector<Vec3>& out, std::size_t max) {
-    out.assign(points.begin() + given, points.begin() + std::min(points.size(), given + std::min<std::size_t>(max, 333)));
-    given += out.size();
-    return out.size();
-  };
-  streaming::ExternalSort sort(source, streaming::Axis::z, dir.path.string(), 64 * 1024);
+  streaming::ExternalSort sort(batches_of(points, 333), streaming::Axis::z, dir.path.string(), 64 * 1024);
   EXPECT_EQ(sort.runs(), 5u);
   EXPECT_EQ(sort.points(), points.size());
-  std::vector<std::uint32_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return points[a].z < points[b].z; });
-  std::vector<Vec3> batch;
-  std::vector<std::uint32_t> positions;
-  std::size_t at = 0;
-  while (sort.read(batch, positions, 1000) > 0)
-    for (std::size_t i = 0; i < batch.size(); ++i, ++at) {
-      ASSERT_EQ(positions[i], order[at]);
-      ASSERT_EQ(batch[i], points[order[at]]);
-    }
-  EXPECT_EQ(at, points.size());
+  expect_stable_sort(sort, points, streaming::Axis::z, 1000);
 
   // A source with nothing to give sorts to nothing.
-  streaming::ExternalSort none([](std::vector<Vec3>& out, std::size_t) { out.clear(); return std::size_t{0}; },
-                               streaming::Axis::z, dir.path.string(), 64 * 1024);
-  EXPECT_EQ(none.read(batch, positions, 10), 0u);
+  const std::vector<Vec3> nothing;
+  streaming::ExternalSort none(batches_of(nothing, 10), streaming::Axis::z, dir.path.string(), 64 * 1024);
+  expect_stable_sort(none, nothing, streaming::Axis::z, 10);
 }
 
 TEST(ExternalSort, ManyRunsAreMergedInACascadeWithFewFilesOpen) {
@@ -96,31 +104,15 @@ TEST(ExternalSort, ManyRunsAreMergedInACascadeWithFewFilesOpen) {
   Scratch dir;
   auto points = random_in_cube(120000, 6);
   for (int i = 0; i < 20000; ++i) points[i * 6].x = 0.5;  // ties keep the order drawn
-  std::size_t given = 0, most_open = 0;
+  std::size_t most_open = 0;
   auto open_files = [] { return static_cast<std::size_t>(std::distance(fs::directory_iterator("/proc/self/fd"), {})); };
   const std::size_t before = open_files();
-  const streaming::PointSource source = [&](std::vector<Vec3>& out, std::size_t max) {
-    most_open = std::max(most_open, open_files());
-    out.assign(points.begin() + given, points.begin() + std::min(points.size(), given + std::min<std::size_t>(max, 1000)));
-    given += out.size();
-    return out.size();
-  };
-  streaming::ExternalSort sort(source, streaming::Axis::x, dir.path.string(), 64 * 1024);
+  streaming::ExternalSort sort(batches_of(points, 1000, [&] { most_open = std::max(most_open, open_files()); }),
+                               streaming::Axis::x, dir.path.string(), 64 * 1024);
   EXPECT_EQ(sort.runs(), 118u);
   EXPECT_LE(most_open, before + 8);  // log2(118) levels, one file each
   EXPECT_LE(open_files(), before + 2);  // the final merge: at most two runs
-  std::vector<std::uint32_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return points[a].x < points[b].x; });
-  std::vector<Vec3> batch;
-  std::vector<std::uint32_t> positions;
-  std::size_t at = 0;
-  while (sort.read(batch, positions, 4096) > 0)
-    for (std::size_t i = 0; i < batch.size(); ++i, ++at) {
-      ASSERT_EQ(positions[i], order[at]);
-      ASSERT_EQ(batch[i], points[order[at]]);
-    }
-  EXPECT_EQ(at, points.size());
+  expect_stable_sort(sort, points, streaming::Axis::x, 4096);
 }
 
 TEST(ExternalSort, RunsAreNamelessWhileOpenAndFreedWhenDone) {
