@@ -42,13 +42,12 @@ flags:
   --seed S       random seed (default 1)
   --sort AXIS    write the points in the order a scanner sweeping x, y or z delivers them
                  (points at the same coordinate in the order drawn): sorted out of core,
-                 zstd-compressed runs of at most --memory-limit in --tmp-dir
+                 in zstd-compressed runs in --tmp-dir, within --memory-limit
   --tmp-dir DIR  where to sort (default: the system's temporary folder); the files have no
                  name once open: none is left, however the run ends
   --memory-limit MB
                  memory for sorting: half for a sorted run, half to merge runs (default
-                 1024); without --sort, memory does not
-                 depend on --points
+                 1024); without --sort, memory does not depend on --points
   --reference-out FILE
                  (mesh SOURCE only) also write the source mesh turned by the rotation the
                  points received (unchanged without --rotate), .ply/.off/.obj: the true
