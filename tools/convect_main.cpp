@@ -372,9 +372,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
 int run(const tools::CliOptions& o) {
   const auto start = Clock::now();
   const core::MeshFormat format = o.output_format ? *o.output_format : core::mesh_format_for_path(o.output);
-  const auto out_dir = std::filesystem::absolute(o.output).parent_path();
-  if (!std::filesystem::is_directory(out_dir))
-    throw core::OutputError(o.output, "the output folder " + out_dir.string() + " does not exist");
+  tools::check_output_folder(o.output);
   if (o.stream) return run_stream(o, format);
 #ifdef __GLIBC__
   // In-core, the extraction's arrays (tens of MB for a million triangles, each step its own) come

@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
     tools::check_paths(analytic ? std::string() : source, output, reference_out, "--reference-out");
     if (!reference_out.empty()) core::mesh_format_for_path(reference_out);
     // Before any work: an unknown extension, a missing folder.
+    tools::check_output_folder(output);
     core::MeshStreamWriter writer(output, point_format_for_path(output));
 
     tools::ProgressPrinter progress(!quiet);

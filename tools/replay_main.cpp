@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
   }
   return tools::run_reporting_errors([&] {
     if (!c.status_address.empty()) return print_status(c.status_address);
+    tools::check_output_folder(c.replay.output);
     tools::ProgressPrinter progress(!c.quiet);
     c.replay.on_progress = [&](const tools::ReplayProgress& p) {
       char detail[128];

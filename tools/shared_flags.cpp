@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "convect/core/error.hpp"
 #include "convect/core/nested_passes.hpp"
 
 namespace convect::tools {
@@ -241,6 +242,12 @@ void check_shared_flags(const SharedFlags& f) {
   if (f.open || f.closed)
     throw UsageError(std::string(f.open ? "--open" : "--closed") +
                      " applies to the default surface, not to --raw (which keeps every thin facet)");
+}
+
+void check_output_folder(const std::string& output) {
+  const auto folder = std::filesystem::absolute(output).parent_path();
+  if (!std::filesystem::is_directory(folder))
+    throw core::OutputError(output, "the output folder " + folder.string() + " does not exist");
 }
 
 void check_paths(const std::string& input, const std::string& output, const std::string& side,

@@ -58,6 +58,9 @@ bool parse_shared_flag(Arguments& args, SharedFlags& f);
 /// --raw), once all are parsed, and for a --tmp-dir that is no directory.
 void check_shared_flags(const SharedFlags& f);
 
+/// Throws core::OutputError when the folder OUTPUT would be written in does not exist.
+void check_output_folder(const std::string& output);
+
 /// Throws UsageError when writing OUTPUT or a second file (`side`, empty for none, given by the
 /// flag `side_flag`: the statistics file by default) would destroy something: either names the
 /// input or the other, or an existing file that is not a regular one (a device, a directory),

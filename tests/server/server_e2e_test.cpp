@@ -926,6 +926,11 @@ TEST_F(Convectd, ReplayUsageErrorsExitWithTwo) {
   }
   EXPECT_EQ(std::filesystem::file_size(copy), size);
   EXPECT_FALSE(std::filesystem::exists(dir_.file("o.ply")));
+  // An output folder that does not exist is named before the replay starts (exit 1, as convect).
+  const RunResult missing = run_tool(dir_, "convect-replay", split_words(start + " " + dir_.file("no/o.ply")));
+  EXPECT_EQ(missing.exit_code, 1) << describe(missing);
+  EXPECT_NE(missing.err.find("the output folder " + dir_.file("no") + " does not exist"), std::string::npos)
+      << describe(missing);
   EXPECT_TRUE(serves(address()));
 }
 

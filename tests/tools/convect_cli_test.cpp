@@ -411,11 +411,13 @@ TEST(ConvectSample, NothingIsWrittenOverTheSourceAndBadOutputsFailBeforeAnyWork)
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
   }
-  // Found by the writer, before the sample is drawn (a large --points would be drawn twice).
-  for (const std::string& output : {dir.file("p.stl"), dir.file("no/p.ply")}) {
+  // Found before the sample is drawn (a large --points would be drawn twice).
+  for (const auto& [output, message] : std::vector<std::pair<std::string, std::string>>{
+           {dir.file("p.stl"), "unknown point file format"}, {dir.file("no/p.ply"), "does not exist"}}) {
     const RunResult r = run_tool("convect-sample", "sphere " + output + " --points 2000000000 --quiet", dir);
     EXPECT_EQ(r.exit_code, 1) << output;
-    EXPECT_NE(r.err.find(output), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(output + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
   }
   // Two spellings of a file still to be made, relative to the working folder.
   const std::filesystem::path cwd = std::filesystem::current_path();
