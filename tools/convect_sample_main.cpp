@@ -65,6 +65,18 @@ core::MeshFormat point_format_for_path(const std::string& path) {
   throw core::OutputError(path, "unknown point file format (expected a .xyz, .ply, .off or .obj file name)");
 }
 
+/// `source`, reporting to `report` how many of `total` points it handed out, as stage `stage`.
+streaming::PointSource counted(streaming::PointSource source, const char* stage, std::uint64_t total,
+                               const core::ProgressCallback& report) {
+  return [source = std::move(source), stage, total, &report, done = std::uint64_t{0}](
+             std::vector<core::Vec3>& out, std::size_t max) mutable {
+    const std::size_t n = source(out, max);
+    done += n;
+    if (n > 0) report({stage, done, total});
+    return n;
+  };
+}
+
 /// Writes the points `source` hands out (spooled out of memory until finished), then says so:
 /// joining the spooled points into the file is the last, silent stage.
 void write_points(const streaming::PointSource& source, core::MeshStreamWriter& writer, const std::string& output,
@@ -152,29 +164,19 @@ int main(int argc, char** argv) {
         core::write_mesh(reference_out, turned, core::mesh_format_for_path(reference_out));
       }
     }
-    std::uint64_t drawn = 0;
     const streaming::PointSource draw = [&](std::vector<core::Vec3>& out, std::size_t max) {
-      const std::size_t n = sample->next(out, max);
-      drawn += n;
-      if (n > 0) report({sort_axis < 0 ? "write" : "sort", drawn, o.points});
-      return n;
+      return sample->next(out, max);
     };
     if (sort_axis < 0) {
-      write_points(draw, writer, output, progress);
+      write_points(counted(draw, "write", o.points, report), writer, output, progress);
     } else {
-      streaming::ExternalSort sorted(draw, static_cast<streaming::Axis>(sort_axis),
-                                     tmp_dir,
-                                     memory_limit_mb << 20);
+      streaming::ExternalSort sorted(counted(draw, "sort", o.points, report), static_cast<streaming::Axis>(sort_axis),
+                                     tmp_dir, memory_limit_mb << 20);
       std::vector<std::uint32_t> positions;
-      std::uint64_t written = 0;
-      write_points(
-          [&](std::vector<core::Vec3>& out, std::size_t max) {
-            const std::size_t n = sorted.read(out, positions, max);
-            written += n;
-            if (n > 0) report({"write", written, o.points});
-            return n;
-          },
-          writer, output, progress);
+      const streaming::PointSource read_sorted = [&](std::vector<core::Vec3>& out, std::size_t max) {
+        return sorted.read(out, positions, max);
+      };
+      write_points(counted(read_sorted, "write", o.points, report), writer, output, progress);
     }
     return 0;
   } catch (const tools::UsageError& e) {

@@ -20,7 +20,14 @@ struct Record {
   std::uint64_t position;
 };
 
-double key(const Record& r, Axis a) { return coordinate(r.point, a); }
+/// The sorted order: by coordinate along the axis, ties by position.
+struct Earlier {
+  Axis axis;
+  bool operator()(const Record& a, const Record& b) const {
+    const double ka = coordinate(a.point, axis), kb = coordinate(b.point, axis);
+    return ka != kb ? ka < kb : a.position < b.position;
+  }
+};
 
 /// Writes records to a new zstd-compressed scratch file in `tmp_dir` (core/scratch_file.hpp:
 /// nameless, so no run outlives the process), as they come.
@@ -151,10 +158,7 @@ class Merge {
   };
   struct Later {
     Axis axis;
-    bool operator()(const Head& a, const Head& b) const {
-      const double ka = key(a.record, axis), kb = key(b.record, axis);
-      return ka != kb ? ka > kb : a.record.position > b.record.position;
-    }
+    bool operator()(const Head& a, const Head& b) const { return Earlier{axis}(b.record, a.record); }
   };
   std::vector<std::unique_ptr<RunReader>> readers_;
   std::priority_queue<Head, std::vector<Head>, Later> heads_;
@@ -210,10 +214,6 @@ ExternalSort::ExternalSort(const PointSource& source, Axis axis, const std::stri
   // hold (fan_in - 1 each).
   const std::size_t capacity = std::max<std::uint64_t>(1024, memory_limit_bytes / (2 * sizeof(Record)));
   const std::size_t fan_in = std::clamp<std::uint64_t>(memory_limit_bytes / (2 * kReaderBytes), 2, 64);
-  auto by_key = [axis](const Record& a, const Record& b) {
-    const double ka = key(a, axis), kb = key(b, axis);
-    return ka != kb ? ka < kb : a.position < b.position;
-  };
   std::vector<std::vector<core::ScratchFile>> levels;
   auto merge_into_one = [&](std::vector<core::ScratchFile> runs) {
     Merge merge(std::move(runs), axis, tmp_dir);
@@ -241,9 +241,10 @@ ExternalSort::ExternalSort(const PointSource& source, Axis axis, const std::stri
   };
   std::vector<Record> run;
   run.reserve(std::min<std::size_t>(capacity, 1u << 20));
+  std::size_t written = 0;
   auto flush = [&] {
-    std::sort(run.begin(), run.end(), by_key);
-    if (s.runs == 1 && levels.empty()) {  // --tmp-dir may name a folder still to make
+    std::sort(run.begin(), run.end(), Earlier{axis});
+    if (written++ == 0) {  // --tmp-dir may name a folder still to make
       std::error_code ec;
       std::filesystem::create_directories(tmp_dir, ec);
       if (ec) throw core::OutputError(tmp_dir, "cannot create the folder for sorting: " + ec.message());
@@ -254,25 +255,18 @@ ExternalSort::ExternalSort(const PointSource& source, Axis axis, const std::stri
     run.clear();
   };
   std::vector<core::Vec3> batch;
-  std::size_t written = 0;
   while (source(batch, 1u << 16) > 0) {
     for (const core::Vec3& p : batch) {
-      if (run.size() == capacity) {
-        flush();
-        ++written;
-      }
+      if (run.size() == capacity) flush();
       run.push_back({p, s.points++});
     }
   }
   if (written == 0) {
-    std::sort(run.begin(), run.end(), by_key);
+    std::sort(run.begin(), run.end(), Earlier{axis});
     s.memory_run = std::move(run);
     return;
   }
-  if (!run.empty()) {
-    flush();
-    ++written;
-  }
+  if (!run.empty()) flush();
   std::vector<Record>().swap(run);
   s.runs = written;
   // The final merge takes at most fan_in runs: the lowest levels' (the shortest) are merged
