@@ -349,11 +349,13 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   const streaming::FileStreamStats s = streaming::stream_file(
       so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort
       [&](const streaming::SliceProgress& p) {
-        char detail[160];
-        std::snprintf(detail, sizeof detail, "  slice %llu, %llu patches, %llu triangles, band %llu vertices, %llu MB",
+        char detail[192];
+        std::snprintf(detail, sizeof detail,
+                      "  slice %llu, %llu patches, %llu triangles, band %llu vertices + %llu scaffolding, %llu MB",
                       static_cast<unsigned long long>(p.engine.slices), static_cast<unsigned long long>(p.patches),
                       static_cast<unsigned long long>(p.engine.triangles),
                       static_cast<unsigned long long>(p.engine.vertices),
+                      static_cast<unsigned long long>(p.engine.scaffold_points),
                       static_cast<unsigned long long>(tools::rss_bytes() >> 20));
         progress.report({"stream", p.points_read, p.total_points ? p.total_points : p.points_read}, "points", detail);
       });
