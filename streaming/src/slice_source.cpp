@@ -174,6 +174,8 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
   t0 = Clock::now();
   if (sorted) {
     s.reader = core::open_point_reader(o.input, o.input_format);
+    // With the box given there was no first pass: the header's count, where it has one.
+    if (o.bounds) s.total = s.reader->declared_count().value_or(0);
   } else {
     s.sorter = std::make_unique<ExternalSort>(o.input, o.input_format, o.axis,
                                               o.tmp_dir.empty() ? default_sort_folder() : o.tmp_dir,

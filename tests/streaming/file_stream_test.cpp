@@ -3,6 +3,7 @@
 
 #include <fstream>
 
+#include "convect/core/mesh_io.hpp"
 #include "convect/streaming/file_stream.hpp"
 #include "core/io/io_test_support.hpp"
 #include "stream_test_support.hpp"
@@ -42,6 +43,27 @@ TEST(FileStream, ReportsEverySliceWithTheActiveBand) {
   // The band is narrower than what was read once the bounded regime frees vertices.
   EXPECT_LT(band.back(), read.back());
   EXPECT_EQ(s.patches, read.size() + 1);  // and the one finish() returns
+}
+
+TEST(FileStream, AGivenBoxReportsTheHeadersCountAsTheTotal) {
+  // No first pass with --bbox: the progress's total is the PLY header's count, none for XYZ.
+  const core::test::TempDir dir;
+  const auto points = sorted_along(random_on_torus(2000, 7), Axis::x);
+  core::write_mesh(dir.file("torus.ply"), {points, {}, {}}, core::MeshFormat::ply_binary);
+  core::write_mesh(dir.file("torus.xyz"), {points, {}, {}}, core::MeshFormat::xyz);
+  for (const char* name : {"torus.ply", "torus.xyz"}) {
+    streaming::FileStreamOptions o;
+    o.source.input = dir.file(name);
+    o.source.axis = Axis::x;
+    o.source.slice_points = 500;
+    o.source.bounds = bounding_box(points);
+    o.output = dir.file("out.ply");
+    std::vector<std::uint64_t> totals;
+    streaming::stream_file(o, {}, [&](const streaming::SliceProgress& p) { totals.push_back(p.total_points); });
+    ASSERT_EQ(totals.size(), 4u) << name;
+    const std::uint64_t expected = std::string(name) == "torus.ply" ? points.size() : 0;
+    for (std::uint64_t t : totals) EXPECT_EQ(t, expected) << name;
+  }
 }
 
 }  // namespace

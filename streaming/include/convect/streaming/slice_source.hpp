@@ -80,7 +80,8 @@ class SliceSource {
   /// The points' bounding box, grown by denoise_radius(): a projection moves a point at most
   /// that far.
   const Box& bounds() const;
-  /// Points in the file (0 when a given box skipped the first pass).
+  /// Points in the file: counted by the first pass, or the header's count when a given box skipped
+  /// it (0 for a headerless file then).
   std::uint64_t total_points() const;
   /// Points read so far, dropped ones included.
   std::uint64_t points_read() const;
