@@ -357,8 +357,9 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
                       static_cast<unsigned long long>(p.engine.vertices),
                       static_cast<unsigned long long>(p.engine.scaffold_points),
                       static_cast<unsigned long long>(tools::rss_bytes() >> 20));
-        progress.report({"stream", p.points_read, p.total_points ? p.total_points : p.points_read}, "points", detail);
+        progress.report({"stream", p.points_read, p.total_points}, "points", detail);
       });
+  progress.end_line();
   if (!o.stats_path.empty()) write_stream_stats(o, s, seconds_since(start));
   warn_if_open(o, s.engine.thin_facets - s.engine.thin_kept, s.engine.triangles);
   report_thinning(o, thinning_of(s));

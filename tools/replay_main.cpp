@@ -147,9 +147,10 @@ int main(int argc, char** argv) {
       std::snprintf(detail, sizeof detail, " sent; %llu patches back, %llu slices done, lag %.2f s",
                     static_cast<unsigned long long>(p.patches_received),
                     static_cast<unsigned long long>(p.slices_processed), p.last_lag_s);
-      progress.report({"replay", p.points_sent, p.points_total ? p.points_total : p.points_sent}, "points", detail);
+      progress.report({"replay", p.points_sent, p.points_total}, "points", detail);
     };
     const tools::ReplayStats s = tools::replay(c.replay, [&](const core::Progress& p) { progress.report(p, "bytes"); });
+    progress.end_line();
     if (!c.stats_path.empty()) write_stats(c.stats_path, s);
     if (!c.quiet)
       std::fprintf(stderr, "%s: %llu points in %llu slices -> %llu triangles in %llu patches, %.2f s; lag median %.3f s, p99 %.3f s\n",
