@@ -239,7 +239,6 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"forced_seals\": " << s.engine.forced_seals << ",\n"
     << "  \"sealed_unfinished\": " << s.engine.sealed_unfinished << ",\n"
     << "  \"resealed\": " << s.engine.resealed << ",\n"
-    << "  \"passed_through\": " << s.engine.passed_through << ",\n"
     << "  \"scaffold_inserted\": " << s.engine.scaffold_inserted << ",\n"
     << "  \"scaffold_removed\": " << s.engine.scaffold_removed << ",\n"
     << "  \"scaffold_refills_refused\": " << s.engine.scaffold_refills_refused << ",\n"

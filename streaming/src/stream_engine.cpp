@@ -91,8 +91,6 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void advance(bool last = false);
   /// Marks what became final and runs the convection as far as it can go.
   void sweep_final();
-  /// At the end: sweeps the cells behind open facets that the front has not entered.
-  void pass_through_replaced();
   void start_convection();
   void wait_for_new_cells();
   void refine();
@@ -315,31 +313,8 @@ void StreamEngine::State::advance(bool last) {
 
 void StreamEngine::State::sweep_final() {
   update_finality();
-  if (finished) pass_through_replaced();
   convection->retry_pending();
   convection->shrink(this);
-}
-
-void StreamEngine::State::pass_through_replaced() {
-  // No later point can be in conflict with a swept cell, but the eviction's fillers
-  // (cell_archive.hpp), sealed in the place of swept cells, have circumspheres of their own: a
-  // point in one destroys it, and the new cell behind a facet the front went through is not
-  // entered through it (it is open). The front usually reaches that cell from elsewhere; at the
-  // end, what it has not is swept as the open facet decided (the 16M triceratops scan with face
-  // scaffolding: one such cell held 91,165 behind it to the end).
-  std::vector<core::HalfFacet> through;
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    if (!convection->swept(c)) continue;
-    for (int i = 0; i < 4; ++i) {
-      Cell_handle n = c->neighbor(i);
-      if (convection->open(c, i) && !convection->swept(n) && !(n->info().bits & kSealed)) through.push_back({c, i});
-    }
-  }
-  for (const core::HalfFacet& h : through) {
-    if (convection->swept(h.hidden())) continue;
-    convection->pass_through(h, this);
-    ++stats.passed_through;
-  }
 }
 
 void StreamEngine::State::start_convection() {

@@ -88,14 +88,6 @@ void Convection::finalize(Cell_handle c) {
   front_.push_back({c, c->index(dt_.infinite_vertex())});
 }
 
-void Convection::pass_through(const HalfFacet& h, ConvectionObserver* observer) {
-  Cell_handle hidden = h.hidden();
-  if (observer) observer->before_open(h);
-  mark_open(h);
-  sweep(hidden, hidden->index(h.cell));
-  if (observer) observer->after_open(h);
-}
-
 void Convection::retry_pending() {
   front_.insert(front_.end(), pending_.begin(), pending_.end());
   pending_.clear();

@@ -2,8 +2,6 @@
 // (brute_force_convection.hpp) on random, degenerate and real inputs.
 #include <gtest/gtest.h>
 
-#include <optional>
-
 #include "brute_force_convection.hpp"
 #include "convect/core/convection.hpp"
 #include "convect/core/error.hpp"
@@ -280,49 +278,6 @@ TEST(DensityConvection, OneLargeRhoDecidesBeforeTheOthersAreKnown) {
   // Each answer occurred, and so did the early "no" of a facet with a rho missing.
   for (std::size_t n : counts) EXPECT_GT(n, 10u);
   EXPECT_GT(early_no, 10u);
-}
-
-// Streaming, at the end: a cell behind a half-facet the front went through, which a later point
-// made anew, is swept through it as decided, and the front goes on from it by the Gabriel test
-// (and the density rule, which keeps the sphere's inside from the front).
-// Here a facet of a sampled sphere rejected from outside (a hull facet: an infinite cell's) stands
-// for such a half-facet.
-TEST(StreamingConvection, PassThroughSweepsTheCellBehindAndGoesOn) {
-  core::Delaunay dt;
-  for (const Vec3& p : random_on_sphere(2000, 4)) dt.insert(core::Point(p.x, p.y, p.z));
-  core::Convection convection(dt, {core::kDefaultPocketRatio, 4}, core::Convection::Regime::streaming);
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) convection.finalize(c);
-  convection.shrink(nullptr);
-  std::optional<core::HalfFacet> wall;
-  std::size_t unswept = 0;
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    unswept += !convection.swept(c);
-    for (int i = 0; i < 4 && !wall; ++i)
-      if (convection.swept(c) && !convection.swept(c->neighbor(i))) wall = core::HalfFacet{c, i};
-  }
-  ASSERT_TRUE(wall);
-  ASSERT_GT(unswept, 100u);  // the inside
-  ASSERT_TRUE(convection.rejected(wall->cell, wall->index));
-  core::Cell_handle inside = wall->hidden();
-  convection.pass_through(*wall, nullptr);
-  EXPECT_TRUE(convection.swept(inside));
-  EXPECT_TRUE(convection.open(wall->cell, wall->index));
-  EXPECT_TRUE(convection.open(inside, inside->index(wall->cell)));
-  convection.shrink(nullptr);
-  // Every facet of the entered cell was decided from it by the Gabriel test: open into a swept
-  // cell, or rejected with the apex behind it outside its diametral ball.
-  for (int i = 0; i < 4; ++i) {
-    core::Cell_handle n = inside->neighbor(i);
-    const bool open = convection.open(inside, i), rejected = convection.rejected(inside, i);
-    EXPECT_NE(open, rejected) << i;
-    if (open) {
-      EXPECT_TRUE(convection.swept(n)) << i;
-    } else {
-      EXPECT_FALSE(core::in_diametral_sphere(inside->vertex((i + 1) & 3)->point(), inside->vertex((i + 2) & 3)->point(),
-                                             inside->vertex((i + 3) & 3)->point(), n->vertex(n->index(inside))->point()))
-          << i;
-    }
-  }
 }
 
 }  // namespace

@@ -142,9 +142,6 @@ class Convection {
   void finalize(Cell_handle c);
   /// Gives the pending half-facets another chance at the next shrink() (streaming).
   void retry_pending();
-  /// Streaming, at the end: `h`, a half-facet the front went through, has an unswept cell behind
-  /// it (a later point destroyed the one it opened into): that cell is swept, as decided.
-  void pass_through(const HalfFacet& h, ConvectionObserver* observer);
   std::size_t pending() const { return pending_.size(); }
   const std::vector<HalfFacet>& pending_half_facets() const { return pending_; }
   /// Replaces each pending half-facet h by f(h) (streaming, when the caller rebuilds the

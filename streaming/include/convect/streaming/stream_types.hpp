@@ -193,8 +193,6 @@ struct StreamStats {
                                          // could still open them (those below included)
   std::uint64_t sealed_unfinished = 0;   // of those, the inside's cells sealed before they were final
   std::uint64_t resealed = 0;            // cells sealed where a later point destroyed a sealed cell
-  std::uint64_t passed_through = 0;      // half-facets the front went through whose cell behind, new
-                                         // since, it entered at the end (pass_through_replaced())
   // Nested passes (StreamOptions::nested_passes); `triangles`, `bubble_triangles` and
   // `thin_kept` count theirs too.
   std::uint64_t nested_passes = 0;       // passes whose points spanned three dimensions so far
