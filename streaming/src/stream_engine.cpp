@@ -615,9 +615,15 @@ void StreamEngine::State::update_finality() {
 bool StreamEngine::State::certainly_closed(Cell_handle from, Cell_handle into) {
   // `into` is final, so the half-facet toward it has a fixed hidden apex: its openness is certain
   // unless the density rule still waits for a rho. One the convection rejected was found closed
-  // for good: with a final hidden cell, or a settled half-ball no later apex can enter.
+  // for good: with a final hidden cell, or a settled half-ball no later apex can enter. One the
+  // front went through (open) with `into` unswept lets the front into nothing more: the
+  // convection never tests an open half-facet again. That happens where a later point destroyed
+  // the cell the front had entered, an eviction's filler in its place ("Eviction"); counted as
+  // a link, the new cell there tied the object's inside to the front to the end (the 16M
+  // triceratops scan with face scaffolding, forty-first session).
   const int i = from->index(into);
-  return convection->rejected(from, i) || convection->openable({from, i}) == Convection::Openness::no;
+  return convection->rejected(from, i) || convection->open(from, i) ||
+         convection->openable({from, i}) == Convection::Openness::no;
 }
 
 bool StreamEngine::State::has_scaffold(Cell_handle c) const {
