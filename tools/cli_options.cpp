@@ -29,6 +29,8 @@ streaming (paper 001):
                         memory, more time; the bounded regime always does; README "Eviction")
   --no-refinement       bounded regime without refinement by scaffolding points (forced
                         sealing alone), to measure what refinement buys
+  --no-face-scaffolding bounded regime without the scaffolding on the box's faces ahead of
+                        the bound (README "Face scaffolding"), to measure what it buys
   --quiet               no progress on stderr
   --help                this text
   --version             the version
@@ -60,6 +62,8 @@ CliOptions parse_cli(int argc, char** argv) {
       o.evict = true;
     } else if (arg == "--no-refinement") {
       o.refine = false;
+    } else if (arg == "--no-face-scaffolding") {
+      o.face_scaffolding = false;
     } else if (arg == "--plug-tunnels") {
       o.plug_tunnels = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
@@ -74,6 +78,8 @@ CliOptions parse_cli(int argc, char** argv) {
   if (o.bounds && !o.stream) throw UsageError("--bbox needs --stream (in-core, the points' own box is used)");
   if (!o.refine && (!o.stream || o.max_lag == 0))
     throw UsageError("--no-refinement applies to the bounded streaming regime (--stream without --exact)");
+  if (!o.face_scaffolding && (!o.stream || o.max_lag == 0))
+    throw UsageError("--no-face-scaffolding applies to the bounded streaming regime (--stream without --exact)");
   if (o.plug_tunnels && o.stream) throw UsageError("--plug-tunnels is in-core only for now (it cannot be used with --stream)");
   if (o.plug_tunnels && (o.mode == core::SurfaceMode::raw || o.open))
     throw UsageError(std::string("--plug-tunnels applies to the default surface with its thin facets dropped, not to ") +

@@ -15,6 +15,7 @@ struct CliOptions : SharedFlags {
   bool stream = false;
   bool evict = false;
   bool refine = true;  // --no-refinement clears it (to measure what refinement buys)
+  bool face_scaffolding = true;  // --no-face-scaffolding clears it (to measure what it buys)
   bool plug_tunnels = false;
   bool quiet = false;
   bool help = false;

@@ -245,6 +245,8 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"eviction_rebuilds\": " << s.engine.eviction_rebuilds << ",\n"
     << "  \"rebuilds_triangulated\": " << s.engine.rebuilds_triangulated << ",\n"
     << "  \"refinement_refused\": " << s.engine.refinement_refused << ",\n"
+    << "  \"face_scaffold_inserted\": " << s.engine.face_scaffold_inserted << ",\n"
+    << "  \"face_scaffold_refused\": " << s.engine.face_scaffold_refused << ",\n"
     << "  \"points_read\": " << s.engine.points + s.points_dropped << ",\n"
     << "  \"points_dropped\": " << s.points_dropped << ",\n"
     << "  \"duplicates_merged\": " << s.engine.duplicates_merged << ",\n"
@@ -345,6 +347,7 @@ int run_stream(const tools::CliOptions& o, core::MeshFormat format) {
   so.stream = tools::stream_options(o);
   so.stream.evict = o.evict;
   so.stream.refine = o.refine;
+  so.stream.face_scaffolding = o.face_scaffolding;
   so.smooth = o.smooth;
   const streaming::FileStreamStats s = streaming::stream_file(
       so, [&](const core::Progress& p) { progress.report(p, "bytes"); },  // first pass, sort

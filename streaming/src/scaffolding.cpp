@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace convect::streaming {
 namespace {
@@ -31,6 +32,56 @@ std::array<core::Point, 8> box_corners(const Box& box) {
   std::array<core::Point, 8> out;
   for (int k = 0; k < 8; ++k)
     out[k] = core::Point(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y, k & 4 ? box.max.z : box.min.z);
+  return out;
+}
+
+std::vector<core::Point> face_points(const Box& bounds, Axis axis, double from, double to, double spacing) {
+  const Box grid = scaffolding_box(bounds);
+  const double margin = 0.5 * (bounds.min.x - grid.min.x);
+  const core::Vec3 lo = core::sub(bounds.min, {margin, margin, margin}), hi = core::add(bounds.max, {margin, margin, margin});
+  const int a = static_cast<int>(axis), u = (a + 1) % 3, w = (a + 2) % 3;
+  auto get = [](const core::Vec3& p, int k) { return coordinate(p, static_cast<Axis>(k)); };
+  auto steps = [&](int k) { return std::max(1, static_cast<int>(std::ceil((get(hi, k) - get(lo, k)) / spacing))); };
+  // A number in [-0.25, 0.25) from the grid place (a splitmix64 step).
+  auto jitter = [](std::uint64_t key) {
+    key += 0x9e3779b97f4a7c15ull;
+    key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ull;
+    key = (key ^ (key >> 27)) * 0x94d049bb133111ebull;
+    key ^= key >> 31;
+    return static_cast<double>(key >> 11) / 9007199254740992.0 * 0.5 - 0.25;
+  };
+  // The point at grid place (i, j) of a face spanning coordinates k and l, the third fixed.
+  std::vector<core::Point> out;
+  auto add = [&](int face, int k, int l, int i, int j, int fixed, double at) {
+    const std::uint64_t key = (static_cast<std::uint64_t>(face) << 56) ^ (static_cast<std::uint64_t>(i) << 28) ^
+                              static_cast<std::uint64_t>(j);
+    const double sk = (get(hi, k) - get(lo, k)) / steps(k), sl = (get(hi, l) - get(lo, l)) / steps(l);
+    double c[3];
+    c[k] = get(lo, k) + (i + 0.5 + jitter(key)) * sk;
+    c[l] = get(lo, l) + (j + 0.5 + jitter(~key)) * sl;
+    c[fixed] = at;
+    if (c[a] > from && c[a] <= to) out.emplace_back(c[0], c[1], c[2]);
+  };
+  // The four faces along the axis, at the grid places whose axis coordinate may fall in (from, to].
+  const double sa = (get(hi, a) - get(lo, a)) / steps(a);
+  from = std::max(from, get(lo, a) - sa);  // the first slice's is minus infinity
+  to = std::min(to, get(hi, a) + sa);
+  const int first = std::max(0, static_cast<int>(std::floor((from - get(lo, a)) / sa)) - 1);
+  const int last = std::min(steps(a) - 1, static_cast<int>(std::ceil((to - get(lo, a)) / sa)) + 1);
+  for (int side = 0; side < 2; ++side)
+    for (int across : {u, w}) {
+      const int along = across == u ? w : u;
+      const int face = 2 * across + side;
+      for (int i = first; i <= last; ++i)
+        for (int j = 0; j < steps(along); ++j) add(face, a, along, i, j, across, get(side ? hi : lo, across));
+    }
+  // The two faces across the axis, once the interval reaches their plane.
+  for (int side = 0; side < 2; ++side) {
+    const double at = get(side ? hi : lo, a);
+    if (!(at > from && at <= to)) continue;
+    for (int i = 0; i < steps(u); ++i)
+      for (int j = 0; j < steps(w); ++j) add(6 + side, u, w, i, j, a, at);
+  }
   return out;
 }
 

@@ -5,6 +5,7 @@
 // (core::Convection::openable).
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "convect/core/delaunay.hpp"
 #include "convect/streaming/stream_types.hpp"
@@ -21,6 +22,15 @@ Box scaffolding_box(const Box& bounds);
 
 /// The eight corners of `box`.
 std::array<core::Point, 8> box_corners(const Box& box);
+
+/// The face scaffolding: points on the faces of the stream's box grown by half the scaffolding
+/// box's margin (outside the stream's box, so no sample comes near them, and inside the
+/// scaffolding box, off its hull), about `spacing` apart (a grid, each point moved by up to a
+/// quarter of the spacing from a hash of its place, so that no four are cocircular), those whose
+/// coordinate along `axis` lies in (from, to]. The empty space between the sampled surface and
+/// the box then has cells reaching the nearest face, instead of cells
+/// reaching the box's far corners, which wait long to be final (README "Face scaffolding").
+std::vector<core::Point> face_points(const Box& bounds, Axis axis, double from, double to, double spacing);
 
 /// The paper's refinement point for bad cell `t` (finite): its circumcenter when that lies in
 /// `box`; otherwise the circumcenter of a facet of t that the cell's circumcenter sees (lies

@@ -50,6 +50,7 @@ constexpr std::uint8_t kEvicting = 8;   // listed in `to_evict`
 constexpr std::uint8_t kCorner = 16;    // a scaffolding corner of the box: stays to the end
 constexpr std::uint8_t kRemoving = 32;  // scratch: scaffolding removed together (remove_scaffold_above)
 constexpr std::uint8_t kNestedWait = 64;  // retired unreached, waiting in `nested_candidates` (kept from eviction)
+constexpr std::uint8_t kFace = 128;     // face scaffolding (face_points): stays until evicted
 
 
 std::string describe(const core::Vec3& p) {
@@ -94,6 +95,9 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void start_convection();
   void wait_for_new_cells();
   void refine();
+  /// Inserts the face scaffolding (face_points, README "Face scaffolding") between the current
+  /// bound and `next_bound`, in the slab the slice just loaded, before the bound rises.
+  void insert_face_points(double next_bound);
   /// Whether refinement may insert p, a point for the cell `near` (refine()). `refused_by` is a
   /// cell that refused an earlier point for `near` (or none), tested first, and set to the cell
   /// that refuses p.
@@ -114,6 +118,7 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void measure_spacing(const std::vector<Vertex_handle>& fresh);
   bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
   bool has_scaffold(Cell_handle c) const;
+  int scaffold_vertices(Cell_handle c) const;
   bool settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const;
   /// True when a vertex of facet i of c lies behind the horizon.
   bool facet_behind_horizon(Cell_handle c, int i, double horizon_at) const;
@@ -437,6 +442,66 @@ void StreamEngine::State::refine() {
   }
 }
 
+void StreamEngine::State::insert_face_points(double next_bound) {
+  if (!options.refine || !options.face_scaffolding || spacing.count == 0) return;
+  const double grid = kFaceSpacing * core::norm(core::sub(options.bounds.max, options.bounds.min));
+  // Only far from the samples (the grid lies half the scaffolding margin outside the box): a
+  // grid a few spacings away changes the surface's decisions (kFaceSafeSpacings). Only
+  // where the box is wide across the sweep: around an object thinner than the grid the cells
+  // are no smaller with it, and its points ahead of the bound hold the newest cells longer.
+  const double margin = 0.5 * (options.bounds.min.x - scaffold_box.min.x);
+  const int a = static_cast<int>(options.axis);
+  const core::Vec3 extent = core::sub(options.bounds.max, options.bounds.min);
+  const double across = std::min(coordinate(extent, static_cast<Axis>((a + 1) % 3)), coordinate(extent, static_cast<Axis>((a + 2) % 3)));
+  const double least = std::max(options.face_least_spacings, kFaceSafeSpacings);
+  if (margin < least * spacing.mean() || across < kFaceLeastCells * grid) return;
+  if (next_bound <= bound) return;
+  // Once the convection runs, a point goes in only where it destroys cells of empty space
+  // alone: cells with two scaffolding vertices (the point's facets always open: in a star of
+  // samples it would let the sweep into space that in-core stays behind facets of samples; with
+  // one, the 16M triceratops scan held 470,746 vertices at its peak, 209,145 of them by final
+  // cells neither swept nor sealed, against 377,349 with two: README "Face scaffolding"),
+  // none final (a final cell's circumsphere may reach outside the stream's box ahead of the
+  // bound, where these points lie), none sealed (a sealed cell's replacements would be sealed
+  // too, with the point in facets toward swept cells: output).
+  auto clear = [&](const core::Point& p, Cell_handle& hint) {
+    if (!convection) return true;
+    core::Delaunay::Locate_type type;
+    int li = 0, lj = 0;
+    hint = dt.locate(p, type, li, lj, hint);
+    if (type == core::Delaunay::VERTEX) return false;
+    scratch.assign(1, hint);
+    hint->info().bits |= kMark;
+    bool ok = true;
+    for (std::size_t q = 0; q < scratch.size() && ok; ++q) {
+      Cell_handle t = scratch[q];
+      ok = !dt.is_infinite(t) && scaffold_vertices(t) >= 2 && !(t->info().bits & kSealed) && !convection->final(t);
+      for (int i = 0; i < 4 && ok; ++i) {
+        Cell_handle n = t->neighbor(i);
+        if ((n->info().bits & kMark) || dt.side_of_sphere(n, p, true) != CGAL::ON_BOUNDED_SIDE) continue;
+        n->info().bits |= kMark;
+        scratch.push_back(n);
+      }
+    }
+    for (Cell_handle t : scratch) t->info().bits &= ~kMark;
+    return ok;
+  };
+  Cell_handle hint;
+  for (const core::Point& p : face_points(options.bounds, options.axis, bound, next_bound, grid)) {
+    if (!clear(p, hint)) {
+      ++stats.face_scaffold_refused;
+      continue;
+    }
+    Vertex_handle v = dt.insert(p, hint);
+    hint = v->cell();
+    v->info().scaffold = true;
+    v->info().flags |= kFace;
+    created.push_back(v);
+    ++scaffold_alive;
+    ++stats.face_scaffold_inserted;
+  }
+}
+
 bool StreamEngine::State::acceptable(const core::Point& p, Cell_handle near, double clearance,
                                      Cell_handle& refused_by) {
   // Far enough from every point, and destroying no decision: no finite swept cell and no sealed
@@ -624,6 +689,12 @@ bool StreamEngine::State::certainly_closed(Cell_handle from, Cell_handle into) {
   const int i = from->index(into);
   return convection->rejected(from, i) || convection->open(from, i) ||
          convection->openable({from, i}) == Convection::Openness::no;
+}
+
+int StreamEngine::State::scaffold_vertices(Cell_handle c) const {
+  int n = 0;
+  for (int k = 0; k < 4; ++k) n += c->vertex(k)->info().scaffold;
+  return n;
 }
 
 bool StreamEngine::State::has_scaffold(Cell_handle c) const {
@@ -1160,7 +1231,7 @@ void StreamEngine::State::rebuild_without_evicted() {
   });
   nested_candidates.forget_handles();
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
-    if (v->info().scaffold && !(v->info().flags & kCorner)) refinement.push_back(v);
+    if (v->info().scaffold && !(v->info().flags & (kCorner | kFace))) refinement.push_back(v);
     if (v->info().flags & kNestedWait) nested_candidates.add(v);
   }
 }
@@ -1394,6 +1465,7 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
   const std::vector<Vertex_handle> fresh(s.created.begin() + known, s.created.end());
   for (Vertex_handle v : fresh) v->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(s.stats.slices, UINT32_MAX));
   if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing(fresh);
+  if (s.bounded()) timed(s.stats.seconds.insertion, [&] { s.insert_face_points(next_lower_bound); });
   s.bound = next_lower_bound;
   s.future.raise(next_lower_bound);
   s.recent_bounds.push_back(next_lower_bound);

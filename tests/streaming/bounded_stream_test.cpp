@@ -261,6 +261,29 @@ TEST(BoundedStream, TheHorizonKeepsAtMost27SpacingsOnADenseScan) {
   }
 }
 
+TEST(BoundedStream, FaceScaffoldingStaysOutOfTheOutputAndOffTheSurface) {
+  // The face scaffolding goes in only where half the scaffolding margin is a number of sample
+  // spacings (here the least allowed, kFaceSafeSpacings; by default more, where it pays) and the
+  // box is 4 grid spacings wide across the sweep (kFaceLeastCells): a capsule 10 long and 0.5
+  // wide, densely sampled (8.8 spacings), in a scanner's box reaching 5 beyond its ends and 0.5
+  // beyond its sides. Measured: 1,040 face points, peak 31,936 vertices against 56,016
+  // without, lag max 13 both, 0 of 239,996 triangles differing from in-core either way.
+  const auto points = sorted_along(random_on_capsule(120000, 25, 10.0, 0.25), Axis::x);
+  const auto slices = equal_slices(points.size(), 30);
+  streaming::StreamOptions o = defaults_along_x(points);
+  o.bounds = {{-5.25, -0.75, -0.75}, {15.25, 0.75, 0.75}};
+  const PatchChecker without = stream(points, slices, o);  // the default: too few spacings
+  o.face_least_spacings = streaming::kFaceSafeSpacings;
+  const PatchChecker with = stream(points, slices, o);
+  EXPECT_GT(with.stats.face_scaffold_inserted, 0u);
+  EXPECT_EQ(without.stats.face_scaffold_inserted, 0u);
+  EXPECT_LE(with.stats.peak_vertices, without.stats.peak_vertices);
+  for (const auto& [id, position] : with.announced) ASSERT_LT(id, points.size());
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
+  EXPECT_LE(differing(with.triangles, expected), expected.size() / 1000);
+  expect_closed_manifold(with, 2);
+}
+
 TEST(BoundedStream, ADentNextToTheHorizonWaitsInThinSlices) {
   // A dense scan in thin slices (about 170 of 300 points): the horizon is its depth, 2% of the
   // diagonal (the default until the fifteenth session), a few slices. The feet's dents next to

@@ -106,7 +106,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
-                           "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--exact", "--max-lag", "--horizon-depth", "--min-spacing", "--bubble-cells", "--nested", "--open",
+                           "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--no-face-scaffolding", "--exact", "--max-lag", "--horizon-depth", "--min-spacing", "--bubble-cells", "--nested", "--open",
                            "--closed", "--plug-tunnels", "--smooth"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
@@ -900,6 +900,7 @@ TEST(ConvectCliStream, BadStreamFlagsExitWithTwo) {
                            "a b --horizon-depth 0.01", "a b --stream --horizon-depth 1.5",
                            "a b --stream --horizon-depth -1", "a b --stream --exact --horizon-depth 0.01",
                            "a b --no-refinement", "a b --stream --exact --no-refinement",
+                           "a b --no-face-scaffolding", "a b --stream --exact --no-face-scaffolding",
                            "a b --stream --min-spacing -1",
                            "a b --bbox 1,1,1,0,0,0", "a b --bbox 0,0,0,1,1,1"})
     EXPECT_EQ(run_convect(args, dir).exit_code, 2) << args;

@@ -42,6 +42,21 @@ constexpr unsigned kDefaultMaxLag = 2;
 constexpr double kHorizonDiagonalShare = 0.005;
 constexpr double kHorizonSpacings = 27;
 constexpr double kHorizonLeastSpacings = 10;
+/// The bounded regime's face scaffolding (README "Face scaffolding"; streaming/src/scaffolding.hpp,
+/// face_points): a grid this share of the box's diagonal apart, half the scaffolding margin
+/// outside the box, inserted only where that half margin is at least
+/// StreamOptions::face_least_spacings sample spacings and the box's extents across the sweep are
+/// at least kFaceLeastCells grid spacings (around a capsule 1,000 times longer than wide the band
+/// held 830 vertices with it, 645 without). The least spacings: by default kFaceLeastSpacings,
+/// where the grid pays (the triceratops scans: at 1M, 13.5 spacings, 46.2 s and lag max 13 with
+/// it against 37.0 s and 6 without, fortieth session; at 16M, 54 spacings, 392 MB against 420 MB;
+/// at 100M, 138, the band flat where it grew tenfold without); never below kFaceSafeSpacings
+/// (closer, it changes the surface: the shared shark's 4,000-point scan differed from in-core by
+/// 49% of its triangles).
+constexpr double kFaceSpacing = 0.01;
+constexpr double kFaceLeastSpacings = 32;
+constexpr double kFaceSafeSpacings = 8;
+constexpr double kFaceLeastCells = 4;
 /// `--horizon-depth`: a least depth besides, as a fraction of the box's diagonal (until the
 /// twenty-sixth session it replaced the 0.5%, which was its default).
 constexpr double kDefaultHorizonDepth = 0;
@@ -76,6 +91,12 @@ struct StreamOptions {
   /// Bounded regime: refine with scaffolding points; false leaves forced sealing alone (to
   /// measure what refinement buys, README "Bounded regime").
   bool refine = true;
+  /// Bounded regime, with refinement: scaffolding on the faces of the box, in the slab each
+  /// slice loads (kFaceSpacing); false to measure what it buys (README "Face scaffolding").
+  bool face_scaffolding = true;
+  /// ... only where half the scaffolding margin is at least this many sample spacings (at
+  /// least kFaceSafeSpacings).
+  double face_least_spacings = kFaceLeastSpacings;
   /// Surface mode: how many more SHRINK passes run on the points each pass leaves unreached, the
   /// surfaces nested inside (core/nested_passes.hpp; `--nested` asks for
   /// core::kMaxNestedPasses). Each pass is a stream of its own, fed the unreached points as
@@ -187,6 +208,9 @@ struct StreamStats {
   std::uint64_t scaffold_refills_refused = 0;  // removals one by one: the refill was not possible (HoleRefill::possible)
   std::uint64_t refinement_refused = 0;  // cells not refined: their refinement point was too close
                                          // to a point, or would undo a decision
+  std::uint64_t face_scaffold_inserted = 0;  // face scaffolding points inserted so far (kFaceSpacing)
+  std::uint64_t face_scaffold_refused = 0;   // face scaffolding points left out: they would destroy a
+                                             // cell of four samples, a final or a sealed one
   std::uint64_t forced_decisions = 0;    // half-facet tests that met a scaffolding point (those of
                                          // the sealing search included)
   std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
