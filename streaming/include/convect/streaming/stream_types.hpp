@@ -47,7 +47,7 @@ constexpr double kHorizonLeastSpacings = 10;
 /// outside the box, inserted only where that half margin is at least
 /// StreamOptions::face_least_spacings sample spacings and the box's extents across the sweep are
 /// at least kFaceLeastCells grid spacings (around a capsule 1,000 times longer than wide the band
-/// held 830 vertices with it, 645 without). The least spacings: by default kFaceLeastSpacings,
+/// held 830 vertices with it, 645 without, fortieth session). The least spacings: by default kFaceLeastSpacings,
 /// where the grid pays (the triceratops scans: at 1M, 13.5 spacings, 46.2 s and lag max 13 with
 /// it against 37.0 s and 6 without, fortieth session; at 16M, 54 spacings, 392 MB against 420 MB;
 /// at 100M, 138, the band flat where it grew tenfold without); never below kFaceSafeSpacings
