@@ -29,8 +29,9 @@ streaming (paper 001):
                         memory, more time; the bounded regime always does; README "Eviction")
   --no-refinement       bounded regime without refinement by scaffolding points (forced
                         sealing alone), to measure what refinement buys
-  --no-face-scaffolding bounded regime without the scaffolding on the box's faces ahead of
-                        the bound (README "Face scaffolding"), to measure what it buys
+  --no-face-scaffolding bounded regime without the scaffolding grid on the box's faces,
+                        inserted in each slice's slab (README "Face scaffolding"), to measure
+                        what it buys
   --quiet               no progress on stderr
   --help                this text
   --version             the version

@@ -697,11 +697,7 @@ int StreamEngine::State::scaffold_vertices(Cell_handle c) const {
   return n;
 }
 
-bool StreamEngine::State::has_scaffold(Cell_handle c) const {
-  for (int k = 0; k < 4; ++k)
-    if (c->vertex(k)->info().scaffold) return true;
-  return false;
-}
+bool StreamEngine::State::has_scaffold(Cell_handle c) const { return scaffold_vertices(c) > 0; }
 
 std::optional<double> StreamEngine::State::horizon() const {
   // The promise of max_lag slices ago, and at least horizon_room() behind the bound: thin slices
