@@ -204,7 +204,9 @@ std::string regime_flags_help() {
                         follows the active band; counted in --stats (see README "Bounded
                         regime")
   --horizon-depth F     bounded regime: the horizon lies at least F times the box's diagonal
-                        behind the newest slice, besides its own depth (default 0).
+                        behind the newest slice, besides its own depth (default 0.002:
+                        deeper than 27 spacings only on scans denser than 13,500 spacings
+                        a diagonal).
                         Deeper holds more and lags more but forces fewer decisions (measured
                         in README "Bounded regime")
   --exact               exact regime: decisions wait as long as they must, and the output

@@ -690,7 +690,7 @@ TEST(ConvectCliStream, RegimeIsBoundedByDefaultAndReported) {
   TempDir dir;
   const std::string in = sorted_torus_xyz(dir);
   for (const auto& [flags, expected] : std::vector<std::pair<std::string, std::string>>{
-           {"", "\"regime\": \"bounded\",\n  \"max_lag\": 2,\n  \"horizon_depth\": 0,\n  \"sample_spacing\": 0."},
+           {"", "\"regime\": \"bounded\",\n  \"max_lag\": 2,\n  \"horizon_depth\": 0.002,\n  \"sample_spacing\": 0."},
            {"--max-lag 5 --horizon-depth 0.005", "\"regime\": \"bounded\",\n  \"max_lag\": 5,\n  \"horizon_depth\": 0.005,"},
            {"--exact", "\"regime\": \"exact\",\n  \"max_lag\": 0,"}}) {
     const RunResult r = run_convect(in + " " + dir.file("o.ply") + " --quiet --stream --slice-points 50 " + flags +

@@ -58,8 +58,13 @@ constexpr double kFaceLeastSpacings = 32;
 constexpr double kFaceSafeSpacings = 8;
 constexpr double kFaceLeastCells = 4;
 /// `--horizon-depth`: a least depth besides, as a fraction of the box's diagonal (until the
-/// twenty-sixth session it replaced the 0.5%, which was its default).
-constexpr double kDefaultHorizonDepth = 0;
+/// twenty-sixth session it replaced the 0.5%, which was its default). By default 0.2%, which
+/// only scans denser than 13,500 spacings a diagonal reach (27 spacings less than 0.2%): there
+/// the 27 spacings left refinement so little room that it filled the space behind a face across
+/// the sweep with scaffolding (the 100M triceratops scan: 444,146 scaffolding vertices and
+/// 426 MB at slice 230, rising; README "Horizon depth", forty-third session). The 16M scan
+/// (10,900 spacings a diagonal) and sparser ones keep their 27.
+constexpr double kDefaultHorizonDepth = 0.002;
 
 /// Everything a stream is opened with.
 struct StreamOptions {
