@@ -35,9 +35,10 @@ std::array<core::Point, 8> box_corners(const Box& box) {
   return out;
 }
 
+double face_margin(const Box& bounds) { return 0.5 * (bounds.min.x - scaffolding_box(bounds).min.x); }
+
 std::vector<core::Point> face_points(const Box& bounds, Axis axis, double from, double to, double spacing) {
-  const Box grid = scaffolding_box(bounds);
-  const double margin = 0.5 * (bounds.min.x - grid.min.x);
+  const double margin = face_margin(bounds);
   const core::Vec3 lo = core::sub(bounds.min, {margin, margin, margin}), hi = core::add(bounds.max, {margin, margin, margin});
   const int a = static_cast<int>(axis), u = (a + 1) % 3, w = (a + 2) % 3;
   auto get = [](const core::Vec3& p, int k) { return coordinate(p, static_cast<Axis>(k)); };

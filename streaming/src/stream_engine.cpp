@@ -449,7 +449,7 @@ void StreamEngine::State::insert_face_points(double next_bound) {
   // grid a few spacings away changes the surface's decisions (kFaceSafeSpacings). Only
   // where the box is wide across the sweep: around an object thinner than the grid the cells
   // are no smaller with it, and its points ahead of the bound hold the newest cells longer.
-  const double margin = 0.5 * (options.bounds.min.x - scaffold_box.min.x);
+  const double margin = face_margin(options.bounds);
   const int a = static_cast<int>(options.axis);
   const core::Vec3 extent = core::sub(options.bounds.max, options.bounds.min);
   const double across = std::min(coordinate(extent, static_cast<Axis>((a + 1) % 3)), coordinate(extent, static_cast<Axis>((a + 2) % 3)));

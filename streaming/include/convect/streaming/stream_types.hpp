@@ -215,7 +215,8 @@ struct StreamStats {
                                          // to a point, or would undo a decision
   std::uint64_t face_scaffold_inserted = 0;  // face scaffolding points inserted so far (kFaceSpacing)
   std::uint64_t face_scaffold_refused = 0;   // face scaffolding points left out: they would destroy a
-                                             // cell of four samples, a final or a sealed one
+                                             // cell with fewer than two scaffolding vertices, a
+                                             // final or a sealed one
   std::uint64_t forced_decisions = 0;    // half-facet tests that met a scaffolding point (those of
                                          // the sealing search included)
   std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
