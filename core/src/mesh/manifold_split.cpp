@@ -223,24 +223,38 @@ std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a,
   // backward triangle followed by a forward one bounds an inside wedge: the two are the same
   // solid's surface continuing across the edge. (With the axis reversed, the order and the
   // directions both reverse: the same pairs.)
-  const Vec3 axis = sub(b, a);
+  // The arithmetic is the same whichever end is `a` and whatever the order of `around`: the axis
+  // runs from the lesser end (by coordinates) and the angles start at the least apex. Sheets
+  // folded flat on each other tie in angle up to rounding, and the two ends of the edge (the
+  // streaming writer asks each) must still pair the triangles alike.
+  const bool flip = std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z);
+  const Vec3& from = flip ? b : a;
+  auto ahead = [&](std::size_t k) { return around[k].forward != flip; };  // traverses from -> to
+  std::vector<std::size_t> rank(around.size());
+  std::iota(rank.begin(), rank.end(), 0);
+  std::sort(rank.begin(), rank.end(), [&](std::size_t x, std::size_t y) {
+    const Vec3 &p = around[x].apex, &q = around[y].apex;
+    return std::make_tuple(p.x, p.y, p.z, ahead(x)) < std::make_tuple(q.x, q.y, q.z, ahead(y));
+  });
+  const Vec3 axis = sub(flip ? a : b, from);
   const double axis2 = dot(axis, axis);
   auto perpendicular = [&](const Vec3& apex) {
-    const Vec3 w = sub(apex, a);
+    const Vec3 w = sub(apex, from);
     const double s = dot(w, axis) / axis2;
     return Vec3{w.x - s * axis.x, w.y - s * axis.y, w.z - s * axis.z};
   };
-  const Vec3 e1 = perpendicular(around[0].apex), e2 = cross(axis, e1);
+  const Vec3 e1 = perpendicular(around[rank[0]].apex), e2 = cross(axis, e1);
   std::vector<std::tuple<double, bool, std::size_t>> order;
-  for (std::size_t k = 0; k < around.size(); ++k) {
-    const Vec3 w = perpendicular(around[k].apex);
-    order.emplace_back(std::atan2(dot(w, e2), dot(w, e1)), around[k].forward, k);
+  for (std::size_t r = 0; r < rank.size(); ++r) {
+    const Vec3 w = perpendicular(around[rank[r]].apex);
+    order.emplace_back(std::atan2(dot(w, e2), dot(w, e1)), ahead(rank[r]), r);
   }
   std::sort(order.begin(), order.end());
   for (std::size_t k = 0; k < order.size(); ++k) {
-    const std::size_t here = std::get<2>(order[k]), next = std::get<2>(order[(k + 1) % order.size()]);
-    if (!around[here].forward && around[next].forward) pairs.emplace_back(here, next);
+    const std::size_t here = rank[std::get<2>(order[k])], next = rank[std::get<2>(order[(k + 1) % order.size()])];
+    if (!ahead(here) && ahead(next)) flip ? pairs.emplace_back(next, here) : pairs.emplace_back(here, next);
   }
+  std::sort(pairs.begin(), pairs.end());
   // A tunnel plug (tunnel_plugs.hpp) written on both sides: two of the four triangles coincide,
   // opposite. Ordered backward first (the tie above), the rule pairs them with each other, which
   // would part the plug from the surface; each is paired instead with the triangle its side faces,

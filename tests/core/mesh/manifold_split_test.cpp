@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 
 #include "convect/core/manifold_split.hpp"
 #include "convect/core/mesh_quality.hpp"
@@ -201,6 +203,39 @@ TEST(ManifoldSplit, PairingsComeInAnOrderSetByTheApexes) {
   EXPECT_EQ(named(shuffled, orientable_pairings(shuffled)), first);
   for (const auto& pairs : orientable_pairings(around))
     for (const auto& [backward, forward] : pairs) EXPECT_TRUE(!around[backward].forward && around[forward].forward);
+}
+
+TEST(ManifoldSplit, BothEndsOfAFlatFoldPairItsTrianglesAlike) {
+  // Four triangles around a short edge, two sheets folded flat: the apexes of one backward and one
+  // forward triangle lie on one ray from the edge (up to rounding), the other two nearly opposite.
+  // Asked from either end, with the triangles in any order, continuing_pairs gives the same pairs
+  // (the streaming writer asks each end; a difference left a vertex with two fans at 100M points).
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Vec3 a{4 * u(random), 4 * u(random), 4 * u(random)};
+    const Vec3 b{a.x + 1e-3 * u(random), a.y + 1e-3 * u(random), a.z + 1e-3 * u(random)};
+    const Vec3 ray{u(random), u(random), u(random)};
+    auto along = [&](double s, double jitter) {
+      return Vec3{a.x + s * ray.x + jitter * u(random), a.y + s * ray.y + jitter * u(random),
+                  a.z + s * ray.z + jitter * u(random)};
+    };
+    const double s1 = 1e-3 * (1 + u(random)), s2 = 1e-3 * (1 + u(random));
+    const std::vector<EdgeTriangle> around{
+        {false, along(s1, 0)}, {true, along(-s2, 1e-4)}, {true, along(s2, 0)}, {false, along(-s1, 1e-4)}};
+    std::vector<std::size_t> order(4);  // the other end's listing: around[order[k]], reversed
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), random);
+    std::vector<EdgeTriangle> other;
+    for (std::size_t k : order) other.push_back({!around[k].forward, around[k].apex});
+    auto unordered = [](std::vector<std::pair<std::size_t, std::size_t>> pairs, const std::vector<std::size_t>& name) {
+      for (auto& [x, y] : pairs) std::tie(x, y) = std::minmax(name[x], name[y]);
+      std::sort(pairs.begin(), pairs.end());
+      return pairs;
+    };
+    ASSERT_EQ(unordered(continuing_pairs(b, a, other), order), unordered(continuing_pairs(a, b, around), {0, 1, 2, 3}))
+        << "trial " << trial;
+  }
 }
 
 }  // namespace

@@ -43,8 +43,9 @@ struct EdgeTriangle {
 
 /// The rule split_non_manifold applies at one edge, for callers that see a vertex's triangles
 /// one vertex at a time (the streaming writer): the pairs of indices into `around` whose
-/// triangles continue each other across the edge from `a` to `b`. The result does not depend on
-/// which end is called `a`.
+/// triangles continue each other across the edge from `a` to `b`, ascending. The result does not
+/// depend on which end is called `a` nor on the order of `around`, even where apexes tie in
+/// angle up to rounding: both ends of an edge must pair its triangles alike.
 std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a, const Vec3& b,
                                                                   const std::vector<EdgeTriangle>& around);
 
