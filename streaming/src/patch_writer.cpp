@@ -436,7 +436,7 @@ bool PatchWriter::untangle(std::uint64_t a, std::uint64_t b) {
   }
   std::size_t best = count(nullptr, nullptr, false);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> chosen;
-  for (const auto& pairs : core::orientable_pairings(around)) {
+  for (const auto& pairs : core::orientable_pairings(position(oa), position(ob), around)) {
     SlotPairs at_a{b, {}}, at_b{a, {}};
     for (const auto& [x, y] : pairs) at_a.second.emplace_back(slots[x], slots[y]);
     at_b.second = at_a.second;

@@ -143,7 +143,7 @@ std::uint64_t untangle(const Mesh& m, std::vector<Shared>& shared, const Fan& fa
     };
     std::size_t best = count(e.pairs);
     std::vector<std::pair<std::size_t, std::size_t>> chosen = e.pairs;
-    for (const auto& pairs : orientable_pairings(e.around)) {
+    for (const auto& pairs : orientable_pairings(m.vertices[e.lo], m.vertices[e.hi], e.around)) {
       const std::size_t n = count(pairs);
       if (n < best) best = n, chosen = pairs;
     }
@@ -174,15 +174,19 @@ std::pair<bool, std::vector<std::pair<std::size_t, std::size_t>>> restricted_pin
 
 }  // namespace
 
-std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const std::vector<EdgeTriangle>& around) {
-  // Enumerated over the triangles ranked by apex (then direction), and the smaller direction
-  // matched into the larger (on a tie, the direction of the first ranked), so that the order of
-  // `around` and the naming of the edge's ends do not change which pairing comes first.
+std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const Vec3& a, const Vec3& b,
+                                                                                  const std::vector<EdgeTriangle>& around) {
+  // Enumerated over the triangles ranked by apex (then direction from the lesser end), and the
+  // smaller direction matched into the larger (on a tie, the direction of the first ranked), so
+  // that the order of `around` and the naming of the edge's ends do not change which pairing
+  // comes first.
+  const bool flip = std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z);
   std::vector<std::size_t> rank(around.size());
   std::iota(rank.begin(), rank.end(), 0);
-  std::sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) {
-    const Vec3 &p = around[a].apex, &q = around[b].apex;
-    return std::tie(p.x, p.y, p.z, around[a].forward) < std::tie(q.x, q.y, q.z, around[b].forward);
+  std::sort(rank.begin(), rank.end(), [&](std::size_t x, std::size_t y) {
+    const Vec3 &p = around[x].apex, &q = around[y].apex;
+    return std::make_tuple(p.x, p.y, p.z, around[x].forward != flip) <
+           std::make_tuple(q.x, q.y, q.z, around[y].forward != flip);
   });
   std::vector<std::size_t> one, other;  // positions in `rank`, ascending
   for (std::size_t r = 0; r < rank.size(); ++r)
@@ -194,8 +198,8 @@ std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairing
   do {
     std::vector<std::pair<std::size_t, std::size_t>> pairs;
     for (std::size_t i = 0; i < few.size(); ++i) {
-      const std::size_t a = rank[few[i]], b = rank[many[i]];
-      pairs.emplace_back(around[a].forward ? b : a, around[a].forward ? a : b);  // (backward, forward)
+      const std::size_t x = rank[few[i]], y = rank[many[i]];
+      pairs.emplace_back(around[x].forward ? y : x, around[x].forward ? x : y);  // (backward, forward)
     }
     std::sort(pairs.begin(), pairs.end());
     if (std::find(out.begin(), out.end(), pairs) == out.end()) out.push_back(pairs);

@@ -182,26 +182,33 @@ TEST(ManifoldSplit, AnEdgeWhoseFanPassesItThreeTimesIsUntangled) {
 }
 
 TEST(ManifoldSplit, PairingsComeInAnOrderSetByTheApexes) {
-  // Six triangles around an edge, three each way: 6 pairings. Listed in another order, or seen
-  // from the other end (every direction reversed), the same pairings come in the same order.
+  // Six triangles around an edge, three each way, two of them on one apex (a triangle written on
+  // both sides): 6 pairings. Listed in another order, or seen from the other end (every direction
+  // reversed), the same pairings come in the same order.
+  const Vec3 a{0, 0, -1}, b{0, 0, 1};
   std::vector<EdgeTriangle> around;
   for (int k = 0; k < 6; ++k) around.push_back({k % 2 == 0, {std::cos(k * 1.1), std::sin(k * 1.1), 0.1 * k}});
-  auto named = [](const std::vector<EdgeTriangle>& a, const std::vector<std::vector<std::pair<std::size_t, std::size_t>>>& pairings) {
-    std::vector<std::vector<std::pair<double, double>>> out;  // each pair by its two apexes' x
+  around[0].apex = around[3].apex;  // 0 forward, 3 backward, first by apex
+  // Each pairing as the pairs of the triangles' indices in `around` (name: of each index in the list).
+  auto named = [](const std::vector<std::vector<std::pair<std::size_t, std::size_t>>>& pairings,
+                  const std::vector<std::size_t>& name) {
+    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> out;
     for (const auto& pairs : pairings) {
       out.emplace_back();
-      for (const auto& [x, y] : pairs) out.back().emplace_back(std::minmax(a[x].apex.x, a[y].apex.x));
+      for (const auto& [x, y] : pairs) out.back().emplace_back(std::minmax(name[x], name[y]));
       std::sort(out.back().begin(), out.back().end());
     }
     return out;
   };
-  const auto first = named(around, orientable_pairings(around));
+  const auto first = named(orientable_pairings(a, b, around), {0, 1, 2, 3, 4, 5});
   ASSERT_EQ(first.size(), 6u);
-  std::vector<EdgeTriangle> shuffled = {around[3], around[0], around[5], around[1], around[4], around[2]};
-  EXPECT_EQ(named(shuffled, orientable_pairings(shuffled)), first);
+  const std::vector<std::size_t> order{3, 0, 5, 1, 4, 2};
+  std::vector<EdgeTriangle> shuffled;
+  for (std::size_t k : order) shuffled.push_back(around[k]);
+  EXPECT_EQ(named(orientable_pairings(a, b, shuffled), order), first);
   for (EdgeTriangle& t : shuffled) t.forward = !t.forward;
-  EXPECT_EQ(named(shuffled, orientable_pairings(shuffled)), first);
-  for (const auto& pairs : orientable_pairings(around))
+  EXPECT_EQ(named(orientable_pairings(b, a, shuffled), order), first);
+  for (const auto& pairs : orientable_pairings(a, b, around))
     for (const auto& [backward, forward] : pairs) EXPECT_TRUE(!around[backward].forward && around[forward].forward);
 }
 

@@ -74,12 +74,14 @@ std::vector<std::pair<std::size_t, std::size_t>> pinch_pairs(const std::vector<E
 /// grow as the factorial of half of them).
 constexpr std::size_t kMaxUntangledTriangles = 6;
 
-/// Every pairing of an edge's triangles in which each pair joins a backward one with a forward
-/// one (pairs as (backward, forward) indices into `around`, ascending) and as many as possible are
-/// paired. The order is fixed by the triangles' apexes, whatever the order of `around` and
-/// whichever end is called a: split_non_manifold takes the first that untangles an edge, and the
-/// streaming writer, which sees the triangles in another order, must take the same.
-std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const std::vector<EdgeTriangle>& around);
+/// Every pairing of the triangles `around` the edge from `a` to `b` in which each pair joins a
+/// backward one with a forward one (pairs as (backward, forward) indices into `around`,
+/// ascending) and as many as possible are paired. The order is fixed by the triangles' apexes
+/// (two on one apex by their direction from the edge's lesser end), whatever the order of
+/// `around` and whichever end is called a: split_non_manifold takes the first that untangles an
+/// edge, and the streaming writer, which sees the triangles in another order, must take the same.
+std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const Vec3& a, const Vec3& b,
+                                                                                  const std::vector<EdgeTriangle>& around);
 
 /// Whether more than two of an edge's triangles lie between the same fans of its ends: ends[k]
 /// names the fans of triangle k at the edge's two ends (a tangled edge, split_non_manifold).
