@@ -26,8 +26,9 @@ std::array<core::Point, 8> box_corners(const Box& box);
 /// How far outside the stream's box the face scaffolding lies: half the scaffolding box's margin.
 double face_margin(const Box& bounds);
 
-/// The face scaffolding: points on the faces of the stream's box grown by face_margin() (outside the stream's box, so no sample comes near them, and inside the
-/// scaffolding box, off its hull), about `spacing` apart (a grid, each point moved by up to a
+/// The face scaffolding: points on the faces of the stream's box grown by face_margin() (outside
+/// the stream's box, so no sample comes near them, and inside the scaffolding box, off its
+/// hull), about `spacing` apart (a grid, each point moved by up to a
 /// quarter of the spacing from a hash of its place, so that no four are cocircular), those whose
 /// coordinate along `axis` lies in (from, to]. The empty space between the sampled surface and
 /// the box then has cells reaching the nearest face, instead of cells

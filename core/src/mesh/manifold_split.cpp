@@ -172,6 +172,25 @@ std::pair<bool, std::vector<std::pair<std::size_t, std::size_t>>> restricted_pin
   return {repaired != sub_pairs, out};
 }
 
+/// An edge seen from its lesser end (by coordinates): `flip` when that is `b`, and the indices of
+/// `around` ranked by apex, then by direction from that end. Neither the order of `around` nor
+/// which end is called `a` changes it, so both ends of an edge (the streaming writer asks each)
+/// compute alike from it (continuing_pairs, orientable_pairings).
+struct FromLesserEnd {
+  bool flip;
+  std::vector<std::size_t> rank;
+};
+FromLesserEnd from_lesser_end(const Vec3& a, const Vec3& b, const std::vector<EdgeTriangle>& around) {
+  FromLesserEnd e{std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z), std::vector<std::size_t>(around.size())};
+  std::iota(e.rank.begin(), e.rank.end(), 0);
+  std::sort(e.rank.begin(), e.rank.end(), [&](std::size_t x, std::size_t y) {
+    const Vec3 &p = around[x].apex, &q = around[y].apex;
+    return std::make_tuple(p.x, p.y, p.z, around[x].forward != e.flip) <
+           std::make_tuple(q.x, q.y, q.z, around[y].forward != e.flip);
+  });
+  return e;
+}
+
 }  // namespace
 
 std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairings(const Vec3& a, const Vec3& b,
@@ -180,14 +199,7 @@ std::vector<std::vector<std::pair<std::size_t, std::size_t>>> orientable_pairing
   // smaller direction matched into the larger (on a tie, the direction of the first ranked), so
   // that the order of `around` and the naming of the edge's ends do not change which pairing
   // comes first.
-  const bool flip = std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z);
-  std::vector<std::size_t> rank(around.size());
-  std::iota(rank.begin(), rank.end(), 0);
-  std::sort(rank.begin(), rank.end(), [&](std::size_t x, std::size_t y) {
-    const Vec3 &p = around[x].apex, &q = around[y].apex;
-    return std::make_tuple(p.x, p.y, p.z, around[x].forward != flip) <
-           std::make_tuple(q.x, q.y, q.z, around[y].forward != flip);
-  });
+  const std::vector<std::size_t> rank = from_lesser_end(a, b, around).rank;
   std::vector<std::size_t> one, other;  // positions in `rank`, ascending
   for (std::size_t r = 0; r < rank.size(); ++r)
     (around[rank[r]].forward == around[rank[0]].forward ? one : other).push_back(r);
@@ -228,18 +240,12 @@ std::vector<std::pair<std::size_t, std::size_t>> continuing_pairs(const Vec3& a,
   // solid's surface continuing across the edge. (With the axis reversed, the order and the
   // directions both reverse: the same pairs.)
   // The arithmetic is the same whichever end is `a` and whatever the order of `around`: the axis
-  // runs from the lesser end (by coordinates) and the angles start at the least apex. Sheets
-  // folded flat on each other tie in angle up to rounding, and the two ends of the edge (the
-  // streaming writer asks each) must still pair the triangles alike.
-  const bool flip = std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z);
+  // runs from the lesser end and the angles start at the first ranked apex (from_lesser_end).
+  // Sheets folded flat on each other tie in angle up to rounding, and the two ends of the edge
+  // must still pair the triangles alike.
+  const auto [flip, rank] = from_lesser_end(a, b, around);
   const Vec3& from = flip ? b : a;
-  auto ahead = [&](std::size_t k) { return around[k].forward != flip; };  // traverses from -> to
-  std::vector<std::size_t> rank(around.size());
-  std::iota(rank.begin(), rank.end(), 0);
-  std::sort(rank.begin(), rank.end(), [&](std::size_t x, std::size_t y) {
-    const Vec3 &p = around[x].apex, &q = around[y].apex;
-    return std::make_tuple(p.x, p.y, p.z, ahead(x)) < std::make_tuple(q.x, q.y, q.z, ahead(y));
-  });
+  auto ahead = [&, flip = flip](std::size_t k) { return around[k].forward != flip; };  // traverses from -> to
   const Vec3 axis = sub(flip ? a : b, from);
   const double axis2 = dot(axis, axis);
   auto perpendicular = [&](const Vec3& apex) {
