@@ -238,6 +238,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"forced_decisions\": " << s.engine.forced_decisions << ",\n"
     << "  \"forced_seals\": " << s.engine.forced_seals << ",\n"
     << "  \"sealed_unfinished\": " << s.engine.sealed_unfinished << ",\n"
+    << "  \"sealed_behind_surface\": " << s.engine.sealed_behind_surface << ",\n"
     << "  \"resealed\": " << s.engine.resealed << ",\n"
     << "  \"scaffold_inserted\": " << s.engine.scaffold_inserted << ",\n"
     << "  \"scaffold_removed\": " << s.engine.scaffold_removed << ",\n"

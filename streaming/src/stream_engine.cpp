@@ -111,7 +111,9 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// Seals `cells` (a bubble's: its facets unwritten), writing their facets the swept side rejected.
   void seal_cells(const std::vector<Cell_handle>& cells, bool bubble);
   /// Part of seal(), with its marks still set: see there.
-  void seal_inside(double horizon_at);
+  void seal_inside(double horizon_at, double dent_cells);
+  /// Part of seal_inside(): the regions behind the surface that nothing can enter as it stands.
+  void seal_behind_surface(double horizon_at, double dent_cells, std::vector<Cell_handle>& inside);
   std::optional<double> horizon() const;
   /// The least depth of the horizon behind the bound (horizon()).
   double horizon_room() const;
@@ -160,6 +162,11 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// Nested passes: the status of a sample for NestedCandidates, the samples it decided handed
   /// on, and the next pass fed them (with `last`, fed and finished), its patch joined to ours.
   NestedCandidates::Status nested_status(Vertex_handle v);
+  /// True when a triangle written with v (announced) shows that a swept cell had it: an
+  /// eviction's rebuild may have put sealed fillers in place of all its swept cells (the two
+  /// nested spheres streamed in 20 slices: 13 samples of the outer one that retired so were
+  /// handed on to the next pass and written twice).
+  static bool reached_before_eviction(Vertex_handle v) { return (v->info().flags & kAnnounced) != 0; }
   void decide_nested();
   void feed_nested(bool last);
 
@@ -926,7 +933,7 @@ void StreamEngine::State::seal() {
     seal_cells(region, verdict == core::RegionVerdict::bubble);
   }
   unsealed.resize(kept);
-  if (horizon_at) seal_inside(*horizon_at);
+  if (horizon_at) seal_inside(*horizon_at, dent_cells);
   for (Cell_handle t : scratch) t->info().bits &= ~(kMark | kHorizonMark);
 }
 
@@ -948,7 +955,7 @@ void StreamEngine::State::seal_cells(const std::vector<Cell_handle>& cells, bool
   }
 }
 
-void StreamEngine::State::seal_inside(double horizon_at) {
+void StreamEngine::State::seal_inside(double horizon_at, double dent_cells) {
   // The inside of a closed object behind the horizon, sealed as it stands before it is final:
   // cells beyond the horizon (a vertex behind it) that seal()'s search did not reach from the
   // waiting front (kMark, still set), linked by half-facets that may open to a sealed cell. A
@@ -983,10 +990,74 @@ void StreamEngine::State::seal_inside(double horizon_at) {
       scratch.push_back(u);
     }
   }
-  const std::vector<Cell_handle> inside(scratch.begin() + first, scratch.end());
+  std::vector<Cell_handle> inside(scratch.begin() + first, scratch.end());
+  seal_behind_surface(horizon_at, dent_cells, inside);
   stats.forced_seals += inside.size();
   stats.sealed_unfinished += inside.size();
   seal_cells(inside, false);
+}
+
+void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cells, std::vector<Cell_handle>& inside) {
+  // The inside that no sealed cell touches: where an object widens faster than the bound moves
+  // (the triceratops' frill), its inside is long cells, none final, all reaching past the bound;
+  // seal() has no final cell there to seal, and the inside, with the samples of the surface
+  // around it, waited for the bound to pass (the 40M scan's first 6.7M points: 193,669 samples
+  // held behind the horizon, README "The inside behind the surface"). A region of the cells
+  // beyond the horizon, not reached from the waiting front, next to a swept cell through a facet
+  // it rejected (the surface seen from inside), is sealed as it stands when nothing can enter it
+  // as the cells stand: no hull cell, no final cell still undecided, no swept or reachable cell
+  // whose half-facet into it opens (Rho::now), and it is larger than a dent (seal()). The cells
+  // in front of the horizon do not count, as in seal(). Its cells with scaffolding stay (as in
+  // seal_inside()).
+  auto member = [&](Cell_handle c) {
+    return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at);
+  };
+  auto behind_surface = [&](Cell_handle c) {
+    for (int i = 0; i < 4; ++i) {
+      Cell_handle n = c->neighbor(i);
+      if (!dt.is_infinite(n) && convection->swept(n) && convection->rejected(n, n->index(c))) return true;
+    }
+    return false;
+  };
+  // May a cell outside the region enter it through facet i of its cell t, as the cells stand?
+  auto enters = [&](Cell_handle t, int i) {
+    Cell_handle u = t->neighbor(i);
+    if (dt.is_infinite(u)) return true;
+    const bool swept = convection->swept(u);
+    if (swept ? convection->rejected(u, u->index(t)) : !(u->info().bits & kMark)) {
+      return !swept && convection->final(u);  // a final cell not decided yet; else the surface, or in front of the horizon
+    }
+    return convection->openable({u, u->index(t)}, Convection::Rho::now) == Convection::Openness::yes;
+  };
+  std::vector<Cell_handle> seeds;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
+    if (member(c) && !has_scaffold(c) && behind_surface(c)) seeds.push_back(c);
+  for (Cell_handle seed : seeds) {
+    if (!member(seed)) continue;  // in a region met before
+    const std::size_t first = scratch.size();
+    seed->info().bits |= kHorizonMark;
+    scratch.push_back(seed);
+    bool entered = false;
+    for (std::size_t q = first; q < scratch.size(); ++q) {
+      Cell_handle t = scratch[q];
+      for (int i = 0; i < 4; ++i) {
+        Cell_handle u = t->neighbor(i);
+        if (u->info().bits & (kSealed | kHorizonMark)) continue;
+        if (member(u)) {
+          if (convection->openable({t, i}) == Convection::Openness::no) continue;  // as seal_inside()'s links
+          u->info().bits |= kHorizonMark;
+          scratch.push_back(u);
+        } else if (!entered) {
+          entered = enters(t, i);
+        }
+      }
+    }
+    if (entered || static_cast<double>(scratch.size() - first) <= dent_cells) continue;
+    const std::size_t before = inside.size();
+    std::copy_if(scratch.begin() + first, scratch.end(), std::back_inserter(inside),
+                 [&](Cell_handle c) { return !has_scaffold(c); });
+    stats.sealed_behind_surface += inside.size() - before;
+  }
 }
 
 void StreamEngine::State::touch(Vertex_handle v) {
@@ -1270,7 +1341,8 @@ void StreamEngine::State::retire() {
       }
       f |= kRetired;
       ++stats.retired_vertices;
-      if (nesting() && std::none_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return convection->swept(c); })) {
+      if (nesting() && !reached_before_eviction(v) &&
+          std::none_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return convection->swept(c); })) {
         f |= kNestedWait;
         nested_candidates.add(v);
       }
@@ -1340,7 +1412,9 @@ void StreamEngine::State::count_holders() {
 }
 
 NestedCandidates::Status StreamEngine::State::nested_status(Vertex_handle v) {
-  // Reached: a swept cell has it (as core::nested_points says); unreached for good once retired.
+  // Reached: a swept cell has it (as core::nested_points says), or had it: a triangle written
+  // with it is a swept cell's facet (reached_before_eviction()); unreached for good once retired.
+  if (reached_before_eviction(v)) return NestedCandidates::Status::reached;
   scratch.clear();
   dt.incident_cells(v, std::back_inserter(scratch));
   if (std::any_of(scratch.begin(), scratch.end(), [&](Cell_handle c) { return convection->swept(c); }))

@@ -123,6 +123,22 @@ TEST(BoundedStream, TheInsideSealedBeforeItIsFinalStaysSealed) {
   EXPECT_LE(differing(got.triangles, expected), expected.size() / 1000) << differing(got.triangles, expected);
 }
 
+TEST(BoundedStream, AnInsideNoSealedCellTouchesIsFoundFromItsSurface) {
+  // A sphere's samples are cospherical: every cell inside has the sphere for circumsphere, none
+  // is final before the sphere ends, and no sealed cell touches them. Reached from the surface,
+  // the inside behind the horizon is sealed as it stands (seal_behind_surface), its samples leave.
+  const auto points = sorted_along(random_on_sphere(20000, 5), Axis::x);
+  const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
+  const PatchChecker got = stream(points, equal_slices(points.size(), 40), defaults_along_x(points));
+  EXPECT_GT(got.stats.sealed_behind_surface, 0u);
+  // Measured: 7,034 vertices at the peak, 9 samples held behind the horizon of the 1,323 held by a
+  // cell not final; without it 21,397 (all 20,000 samples held, 18,249 behind the horizon).
+  EXPECT_LT(got.stats.peak_vertices, points.size() / 2);
+  EXPECT_LT(got.stats.peak_held_by.behind_horizon * 10, got.stats.peak_held_by.cell_not_final);
+  expect_closed_manifold(got, 2);
+  EXPECT_LE(differing(got.triangles, expected), expected.size() / 1000) << differing(got.triangles, expected);
+}
+
 class BoundedStreamOnCapsule : public ::testing::TestWithParam<double> {};
 
 TEST_P(BoundedStreamOnCapsule, EmitsWhileStreamingWhereTheExactRegimeWaits) {

@@ -222,6 +222,8 @@ struct StreamStats {
   std::uint64_t forced_seals = 0;        // cells sealed because only cells beyond the horizon
                                          // could still open them (those below included)
   std::uint64_t sealed_unfinished = 0;   // of those, the inside's cells sealed before they were final
+  std::uint64_t sealed_behind_surface = 0;  // of those, the cells of an inside no sealed cell
+                                            // touched, found from the surface
   std::uint64_t resealed = 0;            // cells sealed where a later point destroyed a sealed cell
   // Nested passes (StreamOptions::nested_passes); `triangles`, `bubble_triangles` and
   // `thin_kept` count theirs too.
