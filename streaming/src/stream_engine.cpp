@@ -112,8 +112,10 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   void seal_cells(const std::vector<Cell_handle>& cells, bool bubble);
   /// Part of seal(), with its marks still set: see there.
   void seal_inside(double horizon_at, double dent_cells);
-  /// Part of seal_inside(): the regions behind the surface that nothing can enter as it stands.
-  void seal_behind_surface(double horizon_at, double dent_cells, std::vector<Cell_handle>& inside);
+  /// Part of seal_inside(): the regions behind the surface, from `seeds`, that nothing can enter
+  /// as the cells stand, added to `inside`.
+  void seal_behind_surface(double horizon_at, double dent_cells, const std::vector<Cell_handle>& seeds,
+                           std::vector<Cell_handle>& inside);
   std::optional<double> horizon() const;
   /// The least depth of the horizon behind the bound (horizon()).
   double horizon_room() const;
@@ -968,17 +970,29 @@ void StreamEngine::State::seal_inside(double horizon_at, double dent_cells) {
     return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at) &&
            !has_scaffold(c);  // beyond_horizon: finite, not final
   };
-  const std::size_t first = scratch.size();
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
-    if (!stands(c)) continue;
+  // The surface seen from inside: a swept neighbour rejected the facet toward the cell.
+  auto behind_surface = [&](Cell_handle c) {
     for (int i = 0; i < 4; ++i) {
       Cell_handle n = c->neighbor(i);
-      if (dt.is_infinite(n) || (n->info().bits & (kSealed | Convection::kBubble)) != kSealed ||
-          convection->openable({n, n->index(c)}) == Convection::Openness::no)
-        continue;
+      if (!dt.is_infinite(n) && convection->swept(n) && convection->rejected(n, n->index(c))) return true;
+    }
+    return false;
+  };
+  const std::size_t first = scratch.size();
+  std::vector<Cell_handle> surface_seeds;  // for seal_behind_surface()
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    if (!stands(c)) continue;
+    bool seeded = false;
+    for (int i = 0; i < 4 && !seeded; ++i) {
+      Cell_handle n = c->neighbor(i);
+      seeded = !dt.is_infinite(n) && (n->info().bits & (kSealed | Convection::kBubble)) == kSealed &&
+               convection->openable({n, n->index(c)}) != Convection::Openness::no;
+    }
+    if (seeded) {
       c->info().bits |= kHorizonMark;
       scratch.push_back(c);
-      break;
+    } else if (behind_surface(c)) {
+      surface_seeds.push_back(c);
     }
   }
   for (std::size_t q = first; q < scratch.size(); ++q) {
@@ -991,13 +1005,14 @@ void StreamEngine::State::seal_inside(double horizon_at, double dent_cells) {
     }
   }
   std::vector<Cell_handle> inside(scratch.begin() + first, scratch.end());
-  seal_behind_surface(horizon_at, dent_cells, inside);
+  seal_behind_surface(horizon_at, dent_cells, surface_seeds, inside);
   stats.forced_seals += inside.size();
   stats.sealed_unfinished += inside.size();
   seal_cells(inside, false);
 }
 
-void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cells, std::vector<Cell_handle>& inside) {
+void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cells,
+                                              const std::vector<Cell_handle>& seeds, std::vector<Cell_handle>& inside) {
   // The inside that no sealed cell touches: where an object widens faster than the bound moves
   // (the triceratops' frill), its inside is long cells, none final, all reaching past the bound;
   // seal() has no final cell there to seal, and the inside, with the samples of the surface
@@ -1012,28 +1027,19 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
   auto member = [&](Cell_handle c) {
     return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at);
   };
-  auto behind_surface = [&](Cell_handle c) {
-    for (int i = 0; i < 4; ++i) {
-      Cell_handle n = c->neighbor(i);
-      if (!dt.is_infinite(n) && convection->swept(n) && convection->rejected(n, n->index(c))) return true;
-    }
-    return false;
-  };
   // May a cell outside the region enter it through facet i of its cell t, as the cells stand?
   auto enters = [&](Cell_handle t, int i) {
     Cell_handle u = t->neighbor(i);
     if (dt.is_infinite(u)) return true;
-    const bool swept = convection->swept(u);
-    if (swept ? convection->rejected(u, u->index(t)) : !(u->info().bits & kMark)) {
-      return !swept && convection->final(u);  // a final cell not decided yet; else the surface, or in front of the horizon
+    if (convection->swept(u)) {
+      if (convection->rejected(u, u->index(t))) return false;  // the surface
+    } else if (!(u->info().bits & kMark)) {
+      return convection->final(u);  // a final cell not decided yet; else one in front of the horizon
     }
     return convection->openable({u, u->index(t)}, Convection::Rho::now) == Convection::Openness::yes;
   };
-  std::vector<Cell_handle> seeds;
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
-    if (member(c) && !has_scaffold(c) && behind_surface(c)) seeds.push_back(c);
   for (Cell_handle seed : seeds) {
-    if (!member(seed)) continue;  // in a region met before
+    if (!member(seed)) continue;  // in a region met before, or in seal_inside()'s
     const std::size_t first = scratch.size();
     seed->info().bits |= kHorizonMark;
     scratch.push_back(seed);
