@@ -166,7 +166,7 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   NestedCandidates::Status nested_status(Vertex_handle v);
   /// True when a triangle written with v (announced) shows that a swept cell had it: an
   /// eviction's rebuild may have put sealed fillers in place of all its swept cells (the two
-  /// nested spheres streamed in 20 slices: 13 samples of the outer one that retired so were
+  /// nested spheres streamed in 20 slices: 15 samples of the outer one retired so, and 3 were
   /// handed on to the next pass and written twice).
   static bool reached_before_eviction(Vertex_handle v) { return (v->info().flags & kAnnounced) != 0; }
   void decide_nested();
