@@ -1017,13 +1017,13 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
   // (the triceratops' frill), its inside is long cells, none final, all reaching past the bound;
   // seal() has no final cell there to seal, and the inside, with the samples of the surface
   // around it, waited for the bound to pass (the 40M scan's first 6.7M points: 193,669 samples
-  // held behind the horizon, README "The inside behind the surface"). A region of the cells
-  // beyond the horizon, not reached from the waiting front, next to a swept cell through a facet
-  // it rejected (the surface seen from inside), is sealed as it stands when nothing can enter it
-  // as the cells stand: no hull cell, no final cell still undecided, no swept or reachable cell
-  // whose half-facet into it opens (Rho::now), and it is larger than a dent (seal()). The cells
-  // in front of the horizon do not count, as in seal(). Its cells with scaffolding stay (as in
-  // seal_inside()).
+  // were held behind the horizon, now 0; README "The inside behind the surface"). A region of
+  // the cells beyond the horizon, not reached from the waiting front, next to a swept cell
+  // through a facet it rejected (the surface seen from inside), is sealed as it stands when
+  // nothing can enter it as the cells stand: no hull cell, no final cell still undecided, no
+  // swept or reached cell whose half-facet into it opens (Rho::now), and it is larger than a
+  // dent (seal()). The cells in front of the horizon do not count, as in seal(). Its cells with
+  // scaffolding stay (as in seal_inside()).
   auto member = [&](Cell_handle c) {
     return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at);
   };

@@ -125,7 +125,7 @@ TEST(BoundedStream, TheInsideSealedBeforeItIsFinalStaysSealed) {
 
 TEST(BoundedStream, AnInsideNoSealedCellTouchesIsFoundFromItsSurface) {
   // A sphere's samples are cospherical: every cell inside has the sphere for circumsphere, none
-  // is final before the sphere ends, and no sealed cell touches them. Reached from the surface,
+  // is final before the sphere ends, and no sealed cell touches them. Found from the surface,
   // the inside behind the horizon is sealed as it stands (seal_behind_surface), its samples leave.
   const auto points = sorted_along(random_on_sphere(20000, 5), Axis::x);
   const std::multiset<Triangle> expected = in_core(points, core::SurfaceMode::surface, core::kDefaultPocketRatio);
