@@ -121,6 +121,11 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   double horizon_room() const;
   void measure_spacing(const std::vector<Vertex_handle>& fresh);
   bool beyond_horizon(Cell_handle c, const std::optional<double>& horizon_at) const;
+  /// Beyond the horizon (finite, not final), not sealed, and not marked by seal()'s searches:
+  /// what seal_inside() may seal as it stands.
+  bool left_beyond_horizon(Cell_handle c, double horizon_at) const {
+    return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at);
+  }
   bool has_scaffold(Cell_handle c) const;
   int scaffold_vertices(Cell_handle c) const;
   bool settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const;
@@ -966,10 +971,7 @@ void StreamEngine::State::seal_inside(double horizon_at, double dent_cells) {
   // cells reaching from behind it into the newest slices held their older samples (the 16M
   // triceratops scan in 50k slices: 205,540 of the 598,294 vertices at the peak; README
   // "The inside sealed as it stands").
-  auto stands = [&](Cell_handle c) {
-    return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at) &&
-           !has_scaffold(c);  // beyond_horizon: finite, not final
-  };
+  auto stands = [&](Cell_handle c) { return left_beyond_horizon(c, horizon_at) && !has_scaffold(c); };
   // The surface seen from inside: a swept neighbour rejected the facet toward the cell.
   auto behind_surface = [&](Cell_handle c) {
     for (int i = 0; i < 4; ++i) {
@@ -1024,9 +1026,6 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
   // swept or reached cell whose half-facet into it opens (Rho::now), and it is larger than a
   // dent (seal()). The cells in front of the horizon do not count, as in seal(). Its cells with
   // scaffolding stay (as in seal_inside()).
-  auto member = [&](Cell_handle c) {
-    return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at);
-  };
   // May a cell outside the region enter it through facet i of its cell t, as the cells stand?
   auto enters = [&](Cell_handle t, int i) {
     Cell_handle u = t->neighbor(i);
@@ -1039,7 +1038,7 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
     return convection->openable({u, u->index(t)}, Convection::Rho::now) == Convection::Openness::yes;
   };
   for (Cell_handle seed : seeds) {
-    if (!member(seed)) continue;  // in a region met before, or in seal_inside()'s
+    if (!left_beyond_horizon(seed, horizon_at)) continue;  // in a region met before, or in seal_inside()'s
     const std::size_t first = scratch.size();
     seed->info().bits |= kHorizonMark;
     scratch.push_back(seed);
@@ -1049,7 +1048,7 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
       for (int i = 0; i < 4; ++i) {
         Cell_handle u = t->neighbor(i);
         if (u->info().bits & (kSealed | kHorizonMark)) continue;
-        if (member(u)) {
+        if (left_beyond_horizon(u, horizon_at)) {
           if (convection->openable({t, i}) == Convection::Openness::no) continue;  // as seal_inside()'s links
           u->info().bits |= kHorizonMark;
           scratch.push_back(u);
