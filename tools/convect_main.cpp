@@ -1,6 +1,7 @@
 // `convect`: reconstructs a triangle mesh from a point file (see --help).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -230,6 +231,8 @@ Thinning thinning_of(const streaming::FileStreamStats& s) {
 
 void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamStats& s, double total_s) {
   std::ostringstream j;
+  const streaming::StreamStats::RebuildHeap& heap = s.engine.largest_rebuild_heap;
+  auto mb = [](std::uint64_t bytes) { return std::round(bytes / 1e5) / 10; };  // MB, one decimal
   start_stats(j, o, thinning_of(s), s.smoothing_neighbours);
   j << "  \"regime\": \"" << (o.max_lag == 0 ? "exact" : "bounded") << "\",\n"
     << "  \"max_lag\": " << o.max_lag << ",\n"
@@ -285,6 +288,9 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << ", \"cell_unswept\": " << s.engine.peak_held_by.cell_unswept
     << ", \"facet_undecided\": " << s.engine.peak_held_by.facet_undecided << "}},\n"
     << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"
+    << "  \"largest_rebuild_heap_mb\": {\"before\": " << mb(heap.before) << ", \"planned\": " << mb(heap.planned)
+    << ", \"archived\": " << mb(heap.archived) << ", \"cleared\": " << mb(heap.cleared)
+    << ", \"rebuilt\": " << mb(heap.rebuilt) << ", \"after\": " << mb(heap.after) << "},\n"
     << "  \"rho_searches\": {\"window\": " << s.engine.rho_window_answers << ", \"walks\": " << s.engine.rho_walks
     << ", \"kept_distances\": " << s.engine.rho_distances_kept << "},\n"
     << "  \"lag_slices\": {\"median\": " << s.engine.lag_median << ", \"max\": " << s.engine.lag_max << "},\n"

@@ -38,13 +38,27 @@ void return_free_memory() {
 #endif
 }
 
+std::uint64_t heap_in_use() {
+#ifdef __GLIBC__
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+#else
+  return 0;
+#endif
+}
+
+void CellArchive::read_heap(std::uint64_t StreamStats::RebuildHeap::*field) const {
+  if (heap_) heap_->*field = heap_in_use();
+}
+
 CellArchive::CellArchive(core::Delaunay& dt, const std::vector<Vertex_handle>& going, std::uint8_t flag,
-                         std::uint16_t mark, std::uint16_t filler)
-    : filler_(filler) {
+                         std::uint16_t mark, std::uint16_t filler, StreamStats::RebuildHeap* heap)
+    : filler_(filler), heap_(heap) {
   // The refill's plan numbers vertices too: it goes first. Its own triangulation is gone by
   // then, and its memory goes back before the archive takes its own.
   const std::vector<Vertex_handle> inside = remove_from_hull(dt, going, flag);
   const HoleRefill refill(dt, inside, flag, mark);
+  if (heap_) heap_->planned = refill.heap_at_plan();
   return_free_memory();
   number_kept(dt, flag);
   if (refill.possible()) {
@@ -52,6 +66,7 @@ CellArchive::CellArchive(core::Delaunay& dt, const std::vector<Vertex_handle>& g
   } else {
     archive_by_key(dt);
   }
+  read_heap(&StreamStats::RebuildHeap::archived);
 }
 
 void CellArchive::number_kept(const core::Delaunay& dt, std::uint8_t flag) {
@@ -219,6 +234,7 @@ void CellArchive::rebuild(core::Delaunay& dt) {
   } else {
     triangulate_into(dt);
   }
+  read_heap(&StreamStats::RebuildHeap::rebuilt);
   entries_ = {};
   neighbour_ = {};
 }
@@ -230,6 +246,7 @@ void CellArchive::copy_into(core::Delaunay& dt) {
     const Vertex_handle going = v++;
     if (going->info().archive_number == kNotKept) tds.delete_vertex(going);
   }
+  read_heap(&StreamStats::RebuildHeap::cleared);
   // The cells in the order of their lowest vertex number, which is spatial (a counting sort).
   std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
   auto lowest = [](const Key& k) { return std::min(std::min(k[0], k[1]), std::min(k[2], k[3])); };
@@ -256,6 +273,7 @@ void CellArchive::triangulate_into(core::Delaunay& dt) {
   kept.reserve(vertex_.size() - 1);
   for (std::size_t n = 0; n + 1 < vertex_.size(); ++n) kept.emplace_back(vertex_[n]->point(), vertex_[n]->info());
   dt.clear();
+  read_heap(&StreamStats::RebuildHeap::cleared);
   Cell_handle hint;
   for (std::size_t n = 0; n < kept.size(); ++n) {  // numbered in spatial order
     Vertex_handle v = dt.insert(kept[n].first, hint);

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "convect/core/delaunay.hpp"
+#include "convect/streaming/stream_types.hpp"
 #include "hole_refill.hpp"
 
 namespace convect::streaming {
@@ -28,6 +29,9 @@ namespace convect::streaming {
 /// Gives the memory freed so far back to the system (glibc's malloc_trim; nothing elsewhere), so
 /// that a later peak does not add to an earlier one.
 void return_free_memory();
+/// The heap in use now, in bytes (glibc's mallinfo2: blocks in use and blocks mapped apart; 0
+/// elsewhere), to read the rebuild's stages (StreamStats::RebuildHeap).
+std::uint64_t heap_in_use();
 
 class CellArchive {
  public:
@@ -44,8 +48,10 @@ class CellArchive {
   /// archive numbers and the cells' scratch numbers. A few going vertices on the hull (at most
   /// kHullRemovals) leave `dt` at once, by CGAL's removal, so that the others' hole can be
   /// refilled: no cell of a going vertex may be used after.
+  /// `heap`, when given, gets the heap in use at each stage (its planned and archived here, the
+  /// rest in rebuild()).
   CellArchive(core::Delaunay& dt, const std::vector<core::Vertex_handle>& going, std::uint8_t flag,
-              std::uint16_t mark, std::uint16_t filler);
+              std::uint16_t mark, std::uint16_t filler, StreamStats::RebuildHeap* heap = nullptr);
 
   /// True when the rebuild copies the cells that stay (the hole could be refilled), false when
   /// it triangulates the kept vertices again.
@@ -59,7 +65,7 @@ class CellArchive {
 
   /// Clears `dt` and makes the triangulation of the kept vertices in it, each vertex with its
   /// data and each cell with its state: the old cell's with the same vertices, facet bits moved
-  /// with their opposite vertices, or the filler's.
+  /// with their opposite vertices, or the filler's. Reads the heap's cleared and rebuilt stages.
   void rebuild(core::Delaunay& dt);
 
   /// After rebuild(): the successor of a named cell.
@@ -99,7 +105,11 @@ class CellArchive {
   /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
   Key sorted(core::Cell_handle c, std::array<int, 4>& position) const;
 
+  /// Reads the heap into `field` of heap_, if given.
+  void read_heap(std::uint64_t StreamStats::RebuildHeap::*field) const;
+
   std::uint16_t filler_;
+  StreamStats::RebuildHeap* heap_;
   std::vector<core::Vertex_handle> vertex_;                      // by number, the infinite vertex last
   std::vector<Entry> entries_;                                   // by scratch number when copied, else sorted by key
   std::vector<std::array<std::uint32_t, 4>> neighbour_;          // when copied: the entries across each facet

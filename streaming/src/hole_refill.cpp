@@ -1,5 +1,7 @@
 #include "hole_refill.hpp"
 
+#include "cell_archive.hpp"
+
 #include "convect/core/thin_parts.hpp"
 
 #include <algorithm>
@@ -109,6 +111,7 @@ bool HoleRefill::plan() {
         if (at != core::EdgeIndex::kNone && local_facet[at].cell == Cell_handle()) local_facet[at] = {c, i};
       }
     }
+    heap_at_plan_ = heap_in_use();
   }
 
   // The local cells that fill the hole, numbered (their scratch) in the order they are found.

@@ -61,6 +61,9 @@ class HoleRefill {
   const std::vector<Filler>& fillers() const { return fillers_; }
   std::size_t hole_cells() const { return hole_.size(); }
   const std::vector<Boundary>& boundary() const { return boundary_; }
+  /// The heap in use (heap_in_use()) while the plan was at its largest: its local triangulation
+  /// and the boundary's facet table.
+  std::uint64_t heap_at_plan() const { return heap_at_plan_; }
 
  private:
   bool plan();
@@ -72,6 +75,7 @@ class HoleRefill {
   std::vector<core::Cell_handle> hole_;
   std::vector<Filler> fillers_;
   std::vector<Boundary> boundary_;
+  std::uint64_t heap_at_plan_ = 0;
   bool possible_ = false;
   bool applied_ = false;
 };

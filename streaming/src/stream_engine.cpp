@@ -1249,6 +1249,8 @@ void StreamEngine::State::rebuild_without_evicted() {
     to_evict.clear();
     return;
   }
+  StreamStats::RebuildHeap heap;
+  heap.before = heap_in_use();
   auto leaving = [](Vertex_handle v) { return (v->info().flags & kEvicting) != 0; };
   if (options.pocket_ratio > 0) density.keep_leaving_neighbours(leaving);
   if (nesting()) nested_candidates.keep_leaving_neighbours(leaving, [&](Vertex_handle v) { return nested_status(v); });
@@ -1274,7 +1276,7 @@ void StreamEngine::State::rebuild_without_evicted() {
       ++stats.evicted_vertices;
     }
   }
-  CellArchive archive(dt, to_evict, kEvicting, kMark, kFiller);
+  CellArchive archive(dt, to_evict, kEvicting, kMark, kFiller, &heap);
   std::vector<std::uint32_t> unsealed_tickets;
   unsealed_tickets.reserve(unsealed.size());
   for (Cell_handle c : unsealed) unsealed_tickets.push_back(archive.name(c));
@@ -1306,6 +1308,8 @@ void StreamEngine::State::rebuild_without_evicted() {
     if (v->info().scaffold && !(v->info().flags & (kCorner | kFace))) refinement.push_back(v);
     if (v->info().flags & kNestedWait) nested_candidates.add(v);
   }
+  heap.after = heap_in_use();
+  if (heap.largest() > stats.largest_rebuild_heap.largest()) stats.largest_rebuild_heap = heap;
 }
 
 void StreamEngine::State::release_triangulation() {

@@ -3,7 +3,7 @@
 // points has, and their data; every old cell made of kept vertices alone is still a cell (a
 // Delaunay cell stays Delaunay in a subset) and gets its state back, each facet bit with the
 // vertex it is opposite to; every other cell gets the filler's state; tickets lead to the cell
-// with the same vertices.
+// with the same vertices; the heap's stages read as the rebuild goes.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -82,7 +82,8 @@ void rebuild_and_check(const std::vector<Vec3>& points, const std::function<bool
 
   const std::vector<core::Vertex_handle> leaving = going(dt, kept);
   EXPECT_TRUE(streaming::CellArchive::spans_three_dimensions(dt, kGoing));
-  streaming::CellArchive archive(dt, leaving, kGoing, kMark, kFiller);
+  streaming::StreamStats::RebuildHeap heap;
+  streaming::CellArchive archive(dt, leaving, kGoing, kMark, kFiller, &heap);
   EXPECT_EQ(archive.copies(), copied);
   std::vector<std::uint32_t> tickets;
   std::size_t n = 0;
@@ -95,6 +96,12 @@ void rebuild_and_check(const std::vector<Vec3>& points, const std::function<bool
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
     EXPECT_EQ(c->info().bits & kMark, 0) << "the refill's mark is left on a cell";
   archive.rebuild(dt);
+  // The heap's stages: the old cells go before the new ones come, the archive beside both.
+  if (copied) {
+    EXPECT_GT(heap.planned, 0u);
+  }
+  EXPECT_LT(heap.cleared, heap.archived);
+  EXPECT_GT(heap.rebuilt, heap.cleared);
 
   ASSERT_TRUE(dt.is_valid());
   ASSERT_EQ(dt.number_of_vertices(), kept_points.size());

@@ -1,6 +1,7 @@
 #pragma once
 // What goes into and comes out of a stream (paper 001 section 3.2): slices of points with a
 // promise on the sweep coordinate, and patches of certain triangles.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -201,6 +202,18 @@ struct StreamStats {
     std::uint64_t facet_undecided = 0;
   } peak_held_by;
   std::uint64_t memory_bytes = 0;        // estimated: the triangulation's storage and the queues
+  /// The heap in use (glibc's mallinfo2: the allocator's blocks in use and those it mapped
+  /// apart; 0 elsewhere) at each stage of one eviction rebuild (cell_archive.hpp): the one whose
+  /// largest stage was the largest of the stream, where a stream's peak memory usually lies.
+  struct RebuildHeap {
+    std::uint64_t before = 0;    // at the rebuild's start
+    std::uint64_t planned = 0;   // the refill's plan at its largest (its local triangulation)
+    std::uint64_t archived = 0;  // the old triangulation and the archive
+    std::uint64_t cleared = 0;   // the old cells freed, the archive kept
+    std::uint64_t rebuilt = 0;   // the new cells and the archive
+    std::uint64_t after = 0;     // at the rebuild's end
+    std::uint64_t largest() const { return std::max({before, planned, archived, cleared, rebuilt, after}); }
+  } largest_rebuild_heap;
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
   /// Emission lag of the triangles so far: the slices from the one that brought a triangle's
   /// newest vertex to the one whose patch holds it (finish() counts as a slice), median and max.
