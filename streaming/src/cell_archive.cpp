@@ -96,34 +96,37 @@ void CellArchive::number_kept(const core::Delaunay& dt, std::uint8_t flag) {
 
 void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refill) {
   // The cells that stay are those of kept vertices alone (outside the hole); each takes its
-  // entry's position as its scratch number, so that its neighbours find it.
+  // position in the archive as its scratch number, so that its neighbours find it. Counted
+  // first: the packed archive is sized once.
   constexpr std::uint32_t kGoes = ~std::uint32_t{0};
   const std::vector<HoleRefill::Filler>& fillers = refill.fillers();
-  entries_.reserve(dt.number_of_cells() - refill.hole_cells() + fillers.size());
+  std::uint32_t kept = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    const Key key{number(c->vertex(0)), number(c->vertex(1)), number(c->vertex(2)), number(c->vertex(3))};
-    if (std::find(key.begin(), key.end(), kNotKept) != key.end()) {
-      c->info().set_scratch(kGoes);
-      continue;
+    c->info().set_scratch(stays(c) ? kept++ : kGoes);
+  }
+  const std::uint32_t first_filler = kept;
+  copied_ = PackedCells(first_filler + fillers.size(), static_cast<std::uint32_t>(vertex_.size()));
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    const std::uint32_t at = c->info().scratch();
+    if (at == kGoes) continue;
+    copied_.set_bits(at, c->info().bits);
+    for (int i = 0; i < 4; ++i) {
+      copied_.set_vertex(at, i, number(c->vertex(i)));
+      const std::uint32_t across = c->neighbor(i)->info().scratch();
+      if (across != kGoes) copied_.set_neighbour(at, i, across);  // a hole's: below
     }
-    c->info().set_scratch(static_cast<std::uint32_t>(entries_.size()));
-    entries_.push_back({key, c->info().bits});
   }
-  const auto first_filler = static_cast<std::uint32_t>(entries_.size());
-  neighbour_.resize(first_filler + fillers.size());
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    if (c->info().scratch() == kGoes) continue;
-    for (int i = 0; i < 4; ++i) neighbour_[c->info().scratch()][i] = c->neighbor(i)->info().scratch();  // a hole's: below
-  }
-  for (const HoleRefill::Filler& f : fillers) {
-    const auto at = static_cast<std::uint32_t>(entries_.size());
-    entries_.push_back({{number(f.vertex[0]), number(f.vertex[1]), number(f.vertex[2]), number(f.vertex[3])}, filler_});
-    for (int i = 0; i < 4; ++i)
-      if (f.neighbour[i] != HoleRefill::kBoundary) neighbour_[at][i] = first_filler + f.neighbour[i];
+  for (std::uint32_t k = 0; k < fillers.size(); ++k) {
+    const HoleRefill::Filler& f = fillers[k];
+    copied_.set_bits(first_filler + k, filler_);
+    for (int i = 0; i < 4; ++i) {
+      copied_.set_vertex(first_filler + k, i, number(f.vertex[i]));
+      if (f.neighbour[i] != HoleRefill::kBoundary) copied_.set_neighbour(first_filler + k, i, first_filler + f.neighbour[i]);
+    }
   }
   for (const HoleRefill::Boundary& b : refill.boundary()) {
-    neighbour_[b.kept->info().scratch()][b.kept_index] = first_filler + b.filler;
-    neighbour_[first_filler + b.filler][b.filler_index] = b.kept->info().scratch();
+    copied_.set_neighbour(b.kept->info().scratch(), b.kept_index, first_filler + b.filler);
+    copied_.set_neighbour(first_filler + b.filler, b.filler_index, b.kept->info().scratch());
   }
 }
 
@@ -236,7 +239,7 @@ void CellArchive::rebuild(core::Delaunay& dt) {
   }
   read_heap(&StreamStats::RebuildHeap::rebuilt);
   entries_ = {};
-  neighbour_ = {};
+  copied_ = {};
 }
 
 void CellArchive::copy_into(core::Delaunay& dt) {
@@ -248,22 +251,27 @@ void CellArchive::copy_into(core::Delaunay& dt) {
   }
   read_heap(&StreamStats::RebuildHeap::cleared);
   // The cells in the order of their lowest vertex number, which is spatial (a counting sort).
+  const std::size_t count = copied_.size();
   std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
-  auto lowest = [](const Key& k) { return std::min(std::min(k[0], k[1]), std::min(k[2], k[3])); };
-  for (const Entry& e : entries_) ++start[lowest(e.key) + 1];
+  auto lowest = [&](std::size_t e) {
+    return std::min(std::min(copied_.vertex(e, 0), copied_.vertex(e, 1)), std::min(copied_.vertex(e, 2), copied_.vertex(e, 3)));
+  };
+  for (std::size_t e = 0; e < count; ++e) ++start[lowest(e) + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> order(entries_.size());
-  for (std::uint32_t e = 0; e < entries_.size(); ++e) order[start[lowest(entries_[e].key)]++] = e;
-  named_.resize(entries_.size());
+  std::vector<std::uint32_t> order(count);
+  for (std::uint32_t e = 0; e < count; ++e) order[start[lowest(e)]++] = e;
+  start = {};
+  named_.resize(count);
   for (std::uint32_t e : order) {
-    const Key& k = entries_[e].key;
-    named_[e] = tds.create_cell(vertex_[k[0]], vertex_[k[1]], vertex_[k[2]], vertex_[k[3]]);
-    named_[e]->info().bits = entries_[e].bits;
+    named_[e] = tds.create_cell(vertex_[copied_.vertex(e, 0)], vertex_[copied_.vertex(e, 1)],
+                                vertex_[copied_.vertex(e, 2)], vertex_[copied_.vertex(e, 3)]);
+    named_[e]->info().bits = copied_.bits(e);
   }
-  for (std::uint32_t e = 0; e < entries_.size(); ++e) {
+  order = {};
+  for (std::uint32_t e = 0; e < count; ++e) {
     for (int i = 0; i < 4; ++i) {
-      named_[e]->set_neighbor(i, named_[neighbour_[e][i]]);
-      vertex_[entries_[e].key[i]]->set_cell(named_[e]);
+      named_[e]->set_neighbor(i, named_[copied_.neighbour(e, i)]);
+      named_[e]->vertex(i)->set_cell(named_[e]);
     }
   }
 }

@@ -23,6 +23,7 @@
 #include "convect/core/delaunay.hpp"
 #include "convect/streaming/stream_types.hpp"
 #include "hole_refill.hpp"
+#include "packed_cells.hpp"
 
 namespace convect::streaming {
 
@@ -55,7 +56,7 @@ class CellArchive {
 
   /// True when the rebuild copies the cells that stay (the hole could be refilled), false when
   /// it triangulates the kept vertices again.
-  bool copies() const { return !neighbour_.empty(); }
+  bool copies() const { return !copied_.empty(); }
 
   /// Before rebuild(): a ticket for a cell `c` made of kept vertices (its entry), to find its
   /// successor with after rebuild(); the same cell named twice gets the same ticket.
@@ -74,9 +75,9 @@ class CellArchive {
   core::Vertex_handle vertex(std::uint32_t n) const { return vertex_[n]; }
 
  private:
-  /// A cell by the numbers of its vertices: in the cell's own order when copied, ascending when
-  /// triangulated again (then its facet bits are in key order: bit m and 4 + m for the facet
-  /// opposite key[m]).
+  /// A cell triangulated again, by the numbers of its vertices in ascending order (its facet bits
+  /// in key order: bit m and 4 + m for the facet opposite key[m]). A copied cell keeps its own
+  /// order (copied_).
   using Key = std::array<std::uint32_t, 4>;
   struct Entry {
     Key key;
@@ -111,8 +112,8 @@ class CellArchive {
   std::uint16_t filler_;
   StreamStats::RebuildHeap* heap_;
   std::vector<core::Vertex_handle> vertex_;                      // by number, the infinite vertex last
-  std::vector<Entry> entries_;                                   // by scratch number when copied, else sorted by key
-  std::vector<std::array<std::uint32_t, 4>> neighbour_;          // when copied: the entries across each facet
+  PackedCells copied_;                                           // when copied: by scratch number, with neighbours
+  std::vector<Entry> entries_;                                   // when triangulated again: sorted by key
   std::vector<core::Cell_handle> named_;                         // after rebuild(): by entry
 };
 
