@@ -54,16 +54,18 @@ void CellArchive::read_heap(std::uint64_t StreamStats::RebuildHeap::*field) cons
 CellArchive::CellArchive(core::Delaunay& dt, const std::vector<Vertex_handle>& going, std::uint8_t flag,
                          std::uint16_t mark, std::uint16_t filler, StreamStats::RebuildHeap* heap)
     : filler_(filler), heap_(heap) {
-  // The refill's plan numbers vertices too: it goes first. Its own triangulation is gone by
-  // then, and its memory goes back before the archive takes its own.
-  const std::vector<Vertex_handle> inside = remove_from_hull(dt, going, flag);
-  const HoleRefill refill(dt, inside, flag, mark);
-  if (heap_) heap_->planned = refill.heap_at_plan();
+  // The refill's collection numbers vertices too: it goes first. What the caller freed goes back
+  // before the archive takes its room.
+  inside_ = remove_from_hull(dt, going, flag);
+  refill_.emplace(dt, inside_, flag, mark, HoleRefill::Deferred{});
   return_free_memory();
   number_kept(dt, flag);
-  if (refill.possible()) {
-    archive_copy(dt, refill);
+  copies_ = refill_->collected();
+  if (copies_) {
+    archive_copy(dt);
+    refill_->forget_hole();
   } else {
+    refill_.reset();
     archive_by_key(dt);
   }
   read_heap(&StreamStats::RebuildHeap::archived);
@@ -94,18 +96,14 @@ void CellArchive::number_kept(const core::Delaunay& dt, std::uint8_t flag) {
   vertex_ = std::move(by_number);
 }
 
-void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refill) {
+void CellArchive::archive_copy(const core::Delaunay& dt) {
   // The cells that stay are those of kept vertices alone (outside the hole); each takes its
   // position in the archive as its scratch number, so that its neighbours find it. Counted
-  // first: the packed archive is sized once.
+  // first: the packed archive is sized once (the fillers come after the plan).
   constexpr std::uint32_t kGoes = ~std::uint32_t{0};
-  const std::vector<HoleRefill::Filler>& fillers = refill.fillers();
   std::uint32_t kept = 0;
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    c->info().set_scratch(stays(c) ? kept++ : kGoes);
-  }
-  const std::uint32_t first_filler = kept;
-  copied_ = PackedCells(first_filler + fillers.size(), static_cast<std::uint32_t>(vertex_.size()));
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info().set_scratch(stays(c) ? kept++ : kGoes);
+  copied_ = PackedCells(kept, static_cast<std::uint32_t>(vertex_.size()));
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     const std::uint32_t at = c->info().scratch();
     if (at == kGoes) continue;
@@ -113,9 +111,37 @@ void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refil
     for (int i = 0; i < 4; ++i) {
       copied_.set_vertex(at, i, number(c->vertex(i)));
       const std::uint32_t across = c->neighbor(i)->info().scratch();
-      if (across != kGoes) copied_.set_neighbour(at, i, across);  // a hole's: below
+      if (across != kGoes) copied_.set_neighbour(at, i, across);  // a hole's: add_fillers()
     }
   }
+  boundary_kept_.reserve(refill_->faces().size());
+  for (const HoleRefill::Face& f : refill_->faces()) boundary_kept_.emplace_back(f.kept->info().scratch(), f.kept_index);
+}
+
+void CellArchive::free_old(core::Delaunay& dt) {
+  auto& tds = dt.tds();
+  tds.cells().clear();
+  for (auto v = tds.vertices().begin(); v != tds.vertices().end();) {
+    const Vertex_handle going = v++;
+    if (going->info().archive_number == kNotKept) tds.delete_vertex(going);
+  }
+  // Their blocks are small: glibc keeps them unless trimmed, and the plan and the new cells would
+  // then come on top of them where they take big blocks of their own.
+  return_free_memory();
+  read_heap(&StreamStats::RebuildHeap::cleared);
+}
+
+bool CellArchive::add_fillers() {
+  const bool planned = refill_->plan();
+  if (heap_) heap_->planned = refill_->heap_at_plan();
+  if (!planned) {
+    refill_.reset();
+    rekey_copied();
+    return false;
+  }
+  const std::vector<HoleRefill::Filler>& fillers = refill_->fillers();
+  const auto first_filler = static_cast<std::uint32_t>(copied_.size());
+  copied_.grow(first_filler + fillers.size());
   for (std::uint32_t k = 0; k < fillers.size(); ++k) {
     const HoleRefill::Filler& f = fillers[k];
     copied_.set_bits(first_filler + k, filler_);
@@ -124,10 +150,35 @@ void CellArchive::archive_copy(const core::Delaunay& dt, const HoleRefill& refil
       if (f.neighbour[i] != HoleRefill::kBoundary) copied_.set_neighbour(first_filler + k, i, first_filler + f.neighbour[i]);
     }
   }
-  for (const HoleRefill::Boundary& b : refill.boundary()) {
-    copied_.set_neighbour(b.kept->info().scratch(), b.kept_index, first_filler + b.filler);
-    copied_.set_neighbour(first_filler + b.filler, b.filler_index, b.kept->info().scratch());
+  const std::vector<HoleRefill::Boundary>& boundary = refill_->boundary();
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    const auto [kept, kept_index] = boundary_kept_[k];
+    copied_.set_neighbour(kept, kept_index, first_filler + boundary[k].filler);
+    copied_.set_neighbour(first_filler + boundary[k].filler, boundary[k].filler_index, kept);
   }
+  refill_.reset();
+  boundary_kept_ = {};
+  return true;
+}
+
+void CellArchive::rekey_copied() {
+  // The refill's plan failed once the old cells were gone (not expected, hole_refill.hpp): the
+  // kept vertices are triangulated again, and each new cell finds its old state by key.
+  std::vector<Entry> by_ticket(copied_.size());
+  for (std::uint32_t e = 0; e < copied_.size(); ++e) {
+    std::array<int, 4> position;
+    by_ticket[e].key = sorted(Key{copied_.vertex(e, 0), copied_.vertex(e, 1), copied_.vertex(e, 2), copied_.vertex(e, 3)},
+                              position);
+    by_ticket[e].bits = reindex(copied_.bits(e), position);
+  }
+  copied_ = {};
+  boundary_kept_ = {};
+  ticket_of_entry_.resize(by_ticket.size());
+  std::iota(ticket_of_entry_.begin(), ticket_of_entry_.end(), std::uint32_t{0});
+  std::sort(ticket_of_entry_.begin(), ticket_of_entry_.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return by_ticket[a].key < by_ticket[b].key; });
+  entries_.reserve(by_ticket.size());
+  for (std::uint32_t t : ticket_of_entry_) entries_.push_back(by_ticket[t]);
 }
 
 void CellArchive::archive_by_key(const core::Delaunay& dt) {
@@ -146,8 +197,12 @@ void CellArchive::archive_by_key(const core::Delaunay& dt) {
 }
 
 CellArchive::Key CellArchive::sorted(Cell_handle c, std::array<int, 4>& position) const {
+  return sorted(Key{number(c->vertex(0)), number(c->vertex(1)), number(c->vertex(2)), number(c->vertex(3))}, position);
+}
+
+CellArchive::Key CellArchive::sorted(const Key& numbers, std::array<int, 4>& position) {
   std::array<std::pair<std::uint32_t, int>, 4> by_number;
-  for (int i = 0; i < 4; ++i) by_number[i] = {number(c->vertex(i)), i};
+  for (int i = 0; i < 4; ++i) by_number[i] = {numbers[i], i};
   std::sort(by_number.begin(), by_number.end());
   Key k;
   for (int m = 0; m < 4; ++m) {
@@ -232,7 +287,11 @@ std::vector<Vertex_handle> CellArchive::remove_from_hull(core::Delaunay& dt, con
 }
 
 void CellArchive::rebuild(core::Delaunay& dt) {
-  if (copies()) {
+  if (copies_) {
+    free_old(dt);
+    copies_ = add_fillers();
+  }
+  if (copies_) {
     copy_into(dt);
   } else {
     triangulate_into(dt);
@@ -244,12 +303,6 @@ void CellArchive::rebuild(core::Delaunay& dt) {
 
 void CellArchive::copy_into(core::Delaunay& dt) {
   auto& tds = dt.tds();
-  tds.cells().clear();
-  for (auto v = tds.vertices().begin(); v != tds.vertices().end();) {
-    const Vertex_handle going = v++;
-    if (going->info().archive_number == kNotKept) tds.delete_vertex(going);
-  }
-  read_heap(&StreamStats::RebuildHeap::cleared);
   // The cells in the order of their lowest vertex number, which is spatial (a counting sort).
   const std::size_t count = copied_.size();
   std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
@@ -304,6 +357,11 @@ void CellArchive::triangulate_into(core::Delaunay& dt) {
     for (int i = 0; i < 4; ++i) index[position[i]] = i;
     c->info().bits = reindex(entries_[e].bits, index);
   }
+  if (ticket_of_entry_.empty()) return;
+  std::vector<Cell_handle> by_ticket(named_.size());
+  for (std::size_t e = 0; e < named_.size(); ++e) by_ticket[ticket_of_entry_[e]] = named_[e];
+  named_ = std::move(by_ticket);
+  ticket_of_entry_ = {};
 }
 
 }  // namespace convect::streaming

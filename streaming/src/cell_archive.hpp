@@ -17,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -49,14 +50,16 @@ class CellArchive {
   /// archive numbers and the cells' scratch numbers. A few going vertices on the hull (at most
   /// kHullRemovals) leave `dt` at once, by CGAL's removal, so that the others' hole can be
   /// refilled: no cell of a going vertex may be used after.
-  /// `heap`, when given, gets the heap in use at each stage (its planned and archived here, the
-  /// rest in rebuild()).
+  /// The refill's plan waits for rebuild(), once the old cells are freed, so that its own
+  /// triangulation does not add to them. `heap`, when given, gets the heap in use at each stage
+  /// (archived here, the rest in rebuild()).
   CellArchive(core::Delaunay& dt, const std::vector<core::Vertex_handle>& going, std::uint8_t flag,
               std::uint16_t mark, std::uint16_t filler, StreamStats::RebuildHeap* heap = nullptr);
 
-  /// True when the rebuild copies the cells that stay (the hole could be refilled), false when
-  /// it triangulates the kept vertices again.
-  bool copies() const { return !copied_.empty(); }
+  /// True when the rebuild copies the cells that stay (the hole can be refilled as far as its
+  /// collection tells), false when it triangulates the kept vertices again; after rebuild(), how
+  /// it did (false too if the refill's plan failed after all).
+  bool copies() const { return copies_; }
 
   /// Before rebuild(): a ticket for a cell `c` made of kept vertices (its entry), to find its
   /// successor with after rebuild(); the same cell named twice gets the same ticket.
@@ -66,7 +69,8 @@ class CellArchive {
 
   /// Clears `dt` and makes the triangulation of the kept vertices in it, each vertex with its
   /// data and each cell with its state: the old cell's with the same vertices, facet bits moved
-  /// with their opposite vertices, or the filler's. Reads the heap's cleared and rebuilt stages.
+  /// with their opposite vertices, or the filler's. Reads the heap's cleared, planned and rebuilt
+  /// stages.
   void rebuild(core::Delaunay& dt);
 
   /// After rebuild(): the successor of a named cell.
@@ -92,8 +96,16 @@ class CellArchive {
                                                     std::uint8_t flag) const;
   /// Numbers the vertices without `flag` in spatial order (vertex_), the others kNotKept.
   void number_kept(const core::Delaunay& dt, std::uint8_t flag);
-  /// Archives the cells that stay and the fillers of `refill`'s plan, with their neighbours.
-  void archive_copy(const core::Delaunay& dt, const HoleRefill& refill);
+  /// Archives the cells that stay with their neighbours, and where each of the hole's boundary
+  /// facets lies in them.
+  void archive_copy(const core::Delaunay& dt);
+  /// Frees the old cells and the going vertices.
+  void free_old(core::Delaunay& dt);
+  /// The refill's plan, its fillers added to the archive; false if it failed (then the archive
+  /// is by key, as when triangulated again).
+  bool add_fillers();
+  /// The copied archive's cells by key (entries_), their tickets in ticket_of_entry_.
+  void rekey_copied();
   /// Archives the cells made of kept vertices, not in the filler's state, by key.
   void archive_by_key(const core::Delaunay& dt);
   /// The new cells, the old ones' vertices kept where they are.
@@ -105,6 +117,8 @@ class CellArchive {
   std::size_t find(const Key& k) const;
   /// The key of `c` and, for each vertex index i of `c`, the position of its number in the key.
   Key sorted(core::Cell_handle c, std::array<int, 4>& position) const;
+  /// The same for the vertex numbers of a cell in its own order.
+  static Key sorted(const Key& numbers, std::array<int, 4>& position);
 
   /// Reads the heap into `field` of heap_, if given.
   void read_heap(std::uint64_t StreamStats::RebuildHeap::*field) const;
@@ -112,9 +126,14 @@ class CellArchive {
   std::uint16_t filler_;
   StreamStats::RebuildHeap* heap_;
   std::vector<core::Vertex_handle> vertex_;                      // by number, the infinite vertex last
+  bool copies_ = false;
+  std::vector<core::Vertex_handle> inside_;                      // the going vertices the refill removes
+  std::optional<HoleRefill> refill_;                             // when copied, until rebuild()
+  std::vector<std::pair<std::uint32_t, int>> boundary_kept_;     // by face: the kept cell's entry, the facet's index
   PackedCells copied_;                                           // when copied: by scratch number, with neighbours
   std::vector<Entry> entries_;                                   // when triangulated again: sorted by key
-  std::vector<core::Cell_handle> named_;                         // after rebuild(): by entry
+  std::vector<std::uint32_t> ticket_of_entry_;                   // when rekeyed: each entry's ticket (copied_ number)
+  std::vector<core::Cell_handle> named_;                         // after rebuild(): by ticket
 };
 
 }  // namespace convect::streaming

@@ -22,9 +22,15 @@ static_assert((core::kFreshCell & (kBoundaryFacets | kFiller)) == 0);
 }  // namespace
 
 HoleRefill::HoleRefill(core::Delaunay& dt, const std::vector<Vertex_handle>& going, std::uint8_t flag,
-                       std::uint16_t mark)
+                       std::uint16_t mark, Deferred)
     : dt_(dt), going_(going), flag_(flag), mark_(mark) {
-  possible_ = plan();
+  collected_ = collect();
+}
+
+HoleRefill::HoleRefill(core::Delaunay& dt, const std::vector<Vertex_handle>& going, std::uint8_t flag,
+                       std::uint16_t mark)
+    : HoleRefill(dt, going, flag, mark, Deferred{}) {
+  plan();
 }
 
 HoleRefill::~HoleRefill() {
@@ -32,7 +38,13 @@ HoleRefill::~HoleRefill() {
   for (Cell_handle c : hole_) c->info().bits &= ~mark_;
 }
 
-bool HoleRefill::plan() {
+void HoleRefill::forget_hole() {
+  for (Cell_handle c : hole_) c->info().bits &= ~mark_;
+  hole_ = {};
+  for (Face& f : faces_) f.kept = Cell_handle();
+}
+
+bool HoleRefill::collect() {
   // The hole is the union of the going vertices' stars: flood it from their cells, number its
   // kept vertices and list its boundary.
   auto going = [&](Vertex_handle v) { return (v->info().flags & flag_) != 0; };
@@ -42,31 +54,40 @@ bool HoleRefill::plan() {
   };
   for (Vertex_handle v : going_)
     if (!(v->cell()->info().bits & mark_)) take(v->cell());
-  struct Face {
-    Cell_handle hole;
-    int index;
-  };
-  std::vector<Face> faces;
-  std::vector<Vertex_handle> around;  // the hole's kept vertices, by their number
   for (std::size_t next = 0; next < hole_.size(); ++next) {
     Cell_handle c = hole_[next];
     if (dt_.is_infinite(c)) return false;
     for (int i = 0; i < 4; ++i) {
       Vertex_handle v = c->vertex(i);
       std::uint32_t& number = v->info().archive_number;
-      if (!going(v) && !(number < around.size() && around[number] == v)) {
-        number = static_cast<std::uint32_t>(around.size());
-        around.push_back(v);
+      if (!going(v) && !(number < around_.size() && around_[number] == v)) {
+        number = static_cast<std::uint32_t>(around_.size());
+        around_.push_back(v);
       }
+    }
+    for (int i = 0; i < 4; ++i) {
       Cell_handle n = c->neighbor(i);
       if (n->info().bits & mark_) continue;
       if (going(n->vertex(0)) || going(n->vertex(1)) || going(n->vertex(2)) || going(n->vertex(3))) {
         take(n);
-      } else {
-        faces.push_back({c, i});  // a kept cell, maybe infinite
+        continue;
       }
+      // A kept cell, maybe infinite: the facet's vertices with the hole on their positive side.
+      Face f{{c->vertex((i + 1) & 3)->info().archive_number, c->vertex((i + 2) & 3)->info().archive_number,
+              c->vertex((i + 3) & 3)->info().archive_number},
+             n, n->index(c)};
+      if (CGAL::orientation(c->vertex((i + 1) & 3)->point(), c->vertex((i + 2) & 3)->point(),
+                            c->vertex((i + 3) & 3)->point(), c->vertex(i)->point()) == CGAL::NEGATIVE)
+        std::swap(f.around[1], f.around[2]);
+      faces_.push_back(f);
     }
   }
+  return around_.size() < (1u << 21);  // keys of three numbers below 2^21
+}
+
+bool HoleRefill::plan() {
+  if (!collected_) return false;
+  const std::vector<Vertex_handle>& around = around_;
   // Their triangulation (vertex id = number in `around`).
   core::Delaunay local;
   std::vector<std::pair<core::Point, core::VertexInfo>> points;
@@ -84,24 +105,23 @@ bool HoleRefill::plan() {
   // walks a vertex's cells each time; sorting every local facet to search them cost more than the
   // local triangulation itself. (EdgeIndex takes any nonzero key.)
   const std::uint64_t n = around.size();
-  if (n >= (1u << 21)) return false;  // keys of three numbers below 2^21
   auto key = [n](std::uint64_t a, std::uint64_t b, std::uint64_t c) {
     if (a > b) std::swap(a, b);
     if (b > c) std::swap(b, c);
     if (a > b) std::swap(a, b);
     return (a * n + b) * n + c;  // never 0: the three differ
   };
-  auto number = [](Cell_handle c, int k) -> std::uint64_t { return c->vertex(k & 3)->info().archive_number; };
   struct LocalFacet {
     Cell_handle cell;
     int index = 0;
   };
+  const std::vector<Face>& faces = faces_;
   std::vector<LocalFacet> local_facet(faces.size());
   {
     core::EdgeIndex by_key(faces.size());  // face position by key
     for (const Face& f : faces) {
       const std::size_t before = by_key.size();
-      by_key.insert(key(number(f.hole, f.index + 1), number(f.hole, f.index + 2), number(f.hole, f.index + 3)));
+      by_key.insert(key(f.around[0], f.around[1], f.around[2]));
       if (by_key.size() == before) return false;  // two boundary facets on the same vertices
     }
     for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c) {
@@ -128,11 +148,11 @@ bool HoleRefill::plan() {
     const Cell_handle c = local_facet[k].cell;
     const int m = local_facet[k].index;
     if (c == Cell_handle()) return false;
-    std::array<core::Point, 3> p;
-    for (int j = 0; j < 3; ++j) p[j] = f.hole->vertex((f.index + 1 + j) & 3)->point();
-    const CGAL::Orientation side = CGAL::orientation(p[0], p[1], p[2], f.hole->vertex(f.index)->point());
+    const core::Point& p0 = around[f.around[0]]->point();
+    const core::Point& p1 = around[f.around[1]]->point();
+    const core::Point& p2 = around[f.around[2]]->point();
     auto on_hole_side = [&](Cell_handle t, int opposite) {
-      return !local.is_infinite(t) && CGAL::orientation(p[0], p[1], p[2], t->vertex(opposite)->point()) == side;
+      return !local.is_infinite(t) && CGAL::orientation(p0, p1, p2, t->vertex(opposite)->point()) == CGAL::POSITIVE;
     };
     Cell_handle other = c->neighbor(m);
     const int back = other->index(c);
@@ -143,8 +163,7 @@ bool HoleRefill::plan() {
     if (filler->info().bits & (1u << facet)) return false;  // two boundary facets in one place
     filler->info().bits |= std::uint16_t(1u << facet);
     if (!(filler->info().bits & kFiller)) fill(filler);
-    Cell_handle kept = f.hole->neighbor(f.index);
-    boundary_.push_back({filler->info().scratch(), facet, kept, kept->index(f.hole)});
+    boundary_.push_back({filler->info().scratch(), facet, f.kept, f.kept_index});
   }
   // Every kept vertex lies on the boundary or inside the hole, so some filler has it.
   std::vector<bool> covered(around.size(), false);
@@ -168,6 +187,8 @@ bool HoleRefill::plan() {
     }
     fillers_.push_back(f);
   }
+  around_ = {};
+  possible_ = true;
   return true;
 }
 

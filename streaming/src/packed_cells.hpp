@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace convect::streaming {
@@ -17,8 +18,27 @@ class PackedCells {
   /// Room for `count` cells whose vertex numbers are below `vertices` and neighbour positions
   /// below `count`; every field starts at 0.
   PackedCells(std::size_t count, std::uint32_t vertices)
-      : count_(count), vertex_bits_(bits_for(vertices)), cell_bits_(bits_for(count)),
+      : count_(count), vertices_(vertices), vertex_bits_(bits_for(vertices)), cell_bits_(bits_for(count)),
         record_bits_(4 * vertex_bits_ + 4 * cell_bits_ + 16), words_((count * record_bits_ + 63) / 64 + 1, 0) {}
+
+  /// Room for `count` cells, at least size(): the cells so far keep their fields, the new ones
+  /// start at 0 (the neighbour fields widen when `count` needs more bits).
+  void grow(std::size_t count) {
+    if (bits_for(count) <= cell_bits_) {
+      count_ = count;
+      words_.resize((count * record_bits_ + 63) / 64 + 1, 0);
+      return;
+    }
+    PackedCells wider(count, vertices_);
+    for (std::size_t c = 0; c < count_; ++c) {
+      for (int i = 0; i < 4; ++i) {
+        wider.set_vertex(c, i, vertex(c, i));
+        wider.set_neighbour(c, i, neighbour(c, i));
+      }
+      wider.set_bits(c, bits(c));
+    }
+    *this = std::move(wider);
+  }
 
   std::size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
@@ -63,6 +83,7 @@ class PackedCells {
   static std::uint64_t mask(unsigned width) { return (std::uint64_t{1} << width) - 1; }
 
   std::size_t count_ = 0;
+  std::uint32_t vertices_ = 0;
   unsigned vertex_bits_ = 1, cell_bits_ = 1, record_bits_ = 0;
   std::vector<std::uint64_t> words_;
 };

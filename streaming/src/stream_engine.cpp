@@ -1284,9 +1284,9 @@ void StreamEngine::State::rebuild_without_evicted() {
   for (const core::HalfFacet& h : convection->pending_half_facets())
     pending_tickets.emplace_back(archive.name(h.cell), archive.number(h.cell->vertex(h.index)));
   ++stats.eviction_rebuilds;
-  stats.rebuilds_triangulated += !archive.copies();
   to_evict.clear();
   archive.rebuild(dt);
+  stats.rebuilds_triangulated += !archive.copies();
 
   final_alive = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {

@@ -182,6 +182,57 @@ TEST(CellArchive, CopiesAmongCosphericalPoints) {
                     true);
 }
 
+TEST(CellArchive, TriangulatesAgainWhenTheRefillFailsOnceTheOldCellsAreGone) {
+  // The refill's plan runs after the old cells are freed. It cannot fail on a Delaunay
+  // triangulation; to reach that path, a kept vertex on the hole's boundary is moved to the
+  // hole's middle between the archive and the rebuild, so that the hole's boundary is no longer
+  // made of facets of its vertices' triangulation. The rebuild then triangulates the kept vertices
+  // again and gives each cell whose vertices an archived cell had that cell's state, and the
+  // tickets still lead to them.
+  core::Delaunay dt;
+  const std::vector<Vec3> points = random_in_cube(600, 11);
+  for (std::uint32_t i = 0; i < points.size(); ++i) dt.insert(core::Point(points[i].x, points[i].y, points[i].z))->info().id = i;
+  auto kept = [](core::Vertex_handle v) { return CGAL::squared_distance(v->point(), core::Point(0, 0, 0)) > 0.3; };
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> bits(0, 0xffff);
+  std::map<std::set<std::uint32_t>, std::uint16_t> state;  // facet bits aside (they follow vertices)
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    c->info().bits = std::uint16_t(bits(rng)) & ~kMark & ~core::kFreshCell;
+    state[ids_of(dt, c)] = c->info().bits & ~std::uint16_t(0xff);
+  }
+  core::Vertex_handle nearest;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    if (kept(v) && (nearest == core::Vertex_handle() ||
+                    CGAL::squared_distance(v->point(), core::Point(0, 0, 0)) <
+                        CGAL::squared_distance(nearest->point(), core::Point(0, 0, 0))))
+      nearest = v;
+  const std::vector<core::Vertex_handle> leaving = going(dt, kept);
+  streaming::CellArchive archive(dt, leaving, kGoing, kMark, kFiller);
+  ASSERT_TRUE(archive.copies());
+  std::vector<std::uint32_t> tickets;
+  std::vector<std::set<std::uint32_t>> named_ids;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    bool all_kept = true;
+    for (int i = 0; i < 4; ++i) all_kept = all_kept && (dt.is_infinite(c->vertex(i)) || kept(c->vertex(i)));
+    if (!all_kept) continue;
+    tickets.push_back(archive.name(c));
+    named_ids.push_back(ids_of(dt, c));
+  }
+  nearest->set_point(core::Point(0, 0, 0));
+  archive.rebuild(dt);
+  EXPECT_FALSE(archive.copies());
+  ASSERT_TRUE(dt.is_valid());
+  std::size_t found = 0;
+  for (std::size_t t = 0; t < tickets.size(); ++t) {
+    const core::Cell_handle c = archive.named(tickets[t]);
+    if (c == core::Cell_handle()) continue;  // destroyed by the moved vertex
+    ++found;
+    EXPECT_EQ(ids_of(dt, c), named_ids[t]);
+    EXPECT_EQ(c->info().bits & ~std::uint16_t(0xff), state[named_ids[t]]);
+  }
+  EXPECT_GT(found, tickets.size() / 2);
+}
+
 TEST(CellArchive, KnowsWhenTheKeptVerticesAreFlat) {
   core::Delaunay dt;
   for (const Vec3& p : random_in_cube(50, 2)) dt.insert(core::Point(p.x, p.y, 0));

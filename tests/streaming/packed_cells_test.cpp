@@ -1,6 +1,6 @@
 // PackedCells against a plain array of the same fields: every field reads back what was last
 // written to it, whatever the widths (fields straddling two words, 32-bit fields), and writing
-// one field leaves its neighbours alone.
+// one field leaves its neighbours alone; growing keeps what it holds.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -65,6 +65,35 @@ TEST(PackedCells, TakesAsManyBitsAsTheLargestNumberNeeds) {
   EXPECT_EQ(PackedCells::bits_for((1u << 20) + 1), 21u);
   EXPECT_EQ(PackedCells::bits_for(0xffffffffu), 32u);
   EXPECT_EQ(PackedCells::bits_for(std::uint64_t{1} << 32), 32u);
+}
+
+TEST(PackedCells, GrowsKeepingTheCellsItHas) {
+  // 100 cells take 7-bit neighbour fields; 130 need 8: the fields widen, the values stay.
+  for (std::size_t more : {120u, 130u}) {
+    PackedCells packed(100, 5000);
+    for (std::uint32_t c = 0; c < 100; ++c) {
+      packed.set_bits(c, static_cast<std::uint16_t>(c * 601));
+      for (int i = 0; i < 4; ++i) {
+        packed.set_vertex(c, i, (c * 37 + i) % 5000);
+        packed.set_neighbour(c, i, (c + i * 11) % 100);
+      }
+    }
+    packed.grow(more);
+    ASSERT_EQ(packed.size(), more);
+    for (std::uint32_t c = 0; c < 100; ++c) {
+      EXPECT_EQ(packed.bits(c), static_cast<std::uint16_t>(c * 601));
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_EQ(packed.vertex(c, i), (c * 37 + i) % 5000);
+        EXPECT_EQ(packed.neighbour(c, i), (c + i * 11) % 100);
+      }
+    }
+    for (std::size_t c = 100; c < more; ++c) {
+      EXPECT_EQ(packed.bits(c), 0);
+      for (int i = 0; i < 4; ++i) EXPECT_EQ(packed.neighbour(c, i), 0u);
+    }
+    packed.set_neighbour(more - 1, 3, static_cast<std::uint32_t>(more - 1));
+    EXPECT_EQ(packed.neighbour(more - 1, 3), more - 1);
+  }
 }
 
 TEST(PackedCells, StartsWithEveryFieldZero) {
