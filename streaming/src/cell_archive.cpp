@@ -306,13 +306,17 @@ void CellArchive::copy_into(core::Delaunay& dt) {
   // The cells in the order of their lowest vertex number, which is spatial (a counting sort).
   const std::size_t count = copied_.size();
   std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
-  auto lowest = [&](std::size_t e) {
-    return std::min(std::min(copied_.vertex(e, 0), copied_.vertex(e, 1)), std::min(copied_.vertex(e, 2), copied_.vertex(e, 3)));
-  };
-  for (std::size_t e = 0; e < count; ++e) ++start[lowest(e) + 1];
+  std::vector<std::uint32_t> order(count);  // each cell's lowest vertex number first
+  for (std::size_t e = 0; e < count; ++e) {
+    order[e] = std::min(std::min(copied_.vertex(e, 0), copied_.vertex(e, 1)), std::min(copied_.vertex(e, 2), copied_.vertex(e, 3)));
+    ++start[order[e] + 1];
+  }
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> order(count);
-  for (std::uint32_t e = 0; e < count; ++e) order[start[lowest(e)]++] = e;
+  {
+    std::vector<std::uint32_t> by_lowest(count);
+    for (std::uint32_t e = 0; e < count; ++e) by_lowest[start[order[e]]++] = e;
+    order = std::move(by_lowest);
+  }
   start = {};
   named_.resize(count);
   for (std::uint32_t e : order) {
