@@ -2,6 +2,7 @@
 add_library(convect_streaming STATIC
   src/cell_archive.cpp
   src/future_region.cpp
+  src/heap_memory.cpp
   src/hole_refill.cpp
   src/scaffolding.cpp
   src/streaming_density.cpp

@@ -288,8 +288,8 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << ", \"cell_unswept\": " << s.engine.peak_held_by.cell_unswept
     << ", \"facet_undecided\": " << s.engine.peak_held_by.facet_undecided << "}},\n"
     << "  \"peak_cells\": " << s.engine.peak_cells << ",\n"
-    << "  \"largest_rebuild_heap_mb\": {\"before\": " << mb(heap.before) << ", \"planned\": " << mb(heap.planned)
-    << ", \"archived\": " << mb(heap.archived) << ", \"cleared\": " << mb(heap.cleared)
+    << "  \"largest_rebuild_heap_mb\": {\"before\": " << mb(heap.before) << ", \"archived\": " << mb(heap.archived)
+    << ", \"cleared\": " << mb(heap.cleared) << ", \"planned\": " << mb(heap.planned)
     << ", \"rebuilt\": " << mb(heap.rebuilt) << ", \"after\": " << mb(heap.after) << "},\n"
     << "  \"rho_searches\": {\"window\": " << s.engine.rho_window_answers << ", \"walks\": " << s.engine.rho_walks
     << ", \"kept_distances\": " << s.engine.rho_distances_kept << "},\n"

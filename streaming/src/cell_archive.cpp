@@ -1,9 +1,5 @@
 #include "cell_archive.hpp"
 
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
@@ -11,6 +7,8 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
+
+#include "heap_memory.hpp"
 
 namespace convect::streaming {
 
@@ -31,21 +29,6 @@ std::uint16_t reindex(std::uint16_t bits, const std::array<int, 4>& where) {
 }
 
 }  // namespace
-
-void return_free_memory() {
-#ifdef __GLIBC__
-  malloc_trim(0);
-#endif
-}
-
-std::uint64_t heap_in_use() {
-#ifdef __GLIBC__
-  const struct mallinfo2 m = mallinfo2();
-  return m.uordblks + m.hblkhd;
-#else
-  return 0;
-#endif
-}
 
 void CellArchive::read_heap(std::uint64_t StreamStats::RebuildHeap::*field) const {
   if (heap_) heap_->*field = heap_in_use();
@@ -134,6 +117,7 @@ void CellArchive::free_old(core::Delaunay& dt) {
 bool CellArchive::add_fillers() {
   const bool planned = refill_->plan();
   if (heap_) heap_->planned = refill_->heap_at_plan();
+  const std::vector<std::pair<std::uint32_t, int>> boundary_kept = std::move(boundary_kept_);
   if (!planned) {
     refill_.reset();
     rekey_copied();
@@ -152,12 +136,11 @@ bool CellArchive::add_fillers() {
   }
   const std::vector<HoleRefill::Boundary>& boundary = refill_->boundary();
   for (std::size_t k = 0; k < boundary.size(); ++k) {
-    const auto [kept, kept_index] = boundary_kept_[k];
+    const auto [kept, kept_index] = boundary_kept[k];
     copied_.set_neighbour(kept, kept_index, first_filler + boundary[k].filler);
     copied_.set_neighbour(first_filler + boundary[k].filler, boundary[k].filler_index, kept);
   }
   refill_.reset();
-  boundary_kept_ = {};
   return true;
 }
 
@@ -172,7 +155,6 @@ void CellArchive::rekey_copied() {
     by_ticket[e].bits = reindex(copied_.bits(e), position);
   }
   copied_ = {};
-  boundary_kept_ = {};
   ticket_of_entry_.resize(by_ticket.size());
   std::iota(ticket_of_entry_.begin(), ticket_of_entry_.end(), std::uint32_t{0});
   std::sort(ticket_of_entry_.begin(), ticket_of_entry_.end(),

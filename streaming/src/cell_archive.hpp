@@ -28,13 +28,6 @@
 
 namespace convect::streaming {
 
-/// Gives the memory freed so far back to the system (glibc's malloc_trim; nothing elsewhere), so
-/// that a later peak does not add to an earlier one.
-void return_free_memory();
-/// The heap in use now, in bytes (glibc's mallinfo2: blocks in use and blocks mapped apart; 0
-/// elsewhere), to read the rebuild's stages (StreamStats::RebuildHeap).
-std::uint64_t heap_in_use();
-
 class CellArchive {
  public:
   /// More going vertices on the hull than this, and the rebuild triangulates again.

@@ -1,6 +1,6 @@
 #include "hole_refill.hpp"
 
-#include "cell_archive.hpp"
+#include "heap_memory.hpp"
 
 #include "convect/core/thin_parts.hpp"
 

@@ -19,6 +19,7 @@
 #include "cell_archive.hpp"
 #include "finality_queue.hpp"
 #include "future_region.hpp"
+#include "heap_memory.hpp"
 #include "held_sheets.hpp"
 #include "hole_refill.hpp"
 #include "nested_candidates.hpp"

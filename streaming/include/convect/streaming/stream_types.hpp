@@ -207,12 +207,12 @@ struct StreamStats {
   /// largest stage was the largest of the stream, where a stream's peak memory usually lies.
   struct RebuildHeap {
     std::uint64_t before = 0;    // at the rebuild's start
-    std::uint64_t planned = 0;   // the refill's plan at its largest (its local triangulation)
     std::uint64_t archived = 0;  // the old triangulation and the archive
     std::uint64_t cleared = 0;   // the old cells freed, the archive kept
+    std::uint64_t planned = 0;   // the refill's plan at its largest (its local triangulation)
     std::uint64_t rebuilt = 0;   // the new cells and the archive
     std::uint64_t after = 0;     // at the rebuild's end
-    std::uint64_t largest() const { return std::max({before, planned, archived, cleared, rebuilt, after}); }
+    std::uint64_t largest() const { return std::max({before, archived, cleared, planned, rebuilt, after}); }
   } largest_rebuild_heap;
   std::uint64_t peak_cells = 0;          // most cells held at once (after a slice), infinite ones included
   /// Emission lag of the triangles so far: the slices from the one that brought a triangle's
