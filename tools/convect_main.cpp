@@ -242,6 +242,7 @@ void write_stream_stats(const tools::CliOptions& o, const streaming::FileStreamS
     << "  \"forced_seals\": " << s.engine.forced_seals << ",\n"
     << "  \"sealed_unfinished\": " << s.engine.sealed_unfinished << ",\n"
     << "  \"sealed_behind_surface\": " << s.engine.sealed_behind_surface << ",\n"
+    << "  \"sealed_past_old_scaffolding\": " << s.engine.sealed_past_old_scaffolding << ",\n"
     << "  \"resealed\": " << s.engine.resealed << ",\n"
     << "  \"scaffold_inserted\": " << s.engine.scaffold_inserted << ",\n"
     << "  \"scaffold_removed\": " << s.engine.scaffold_removed << ",\n"

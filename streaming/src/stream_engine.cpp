@@ -128,6 +128,10 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
     return !(c->info().bits & (kSealed | kMark | kHorizonMark)) && beyond_horizon(c, horizon_at);
   }
   bool has_scaffold(Cell_handle c) const;
+  /// True when c has a scaffolding vertex that still stands for space the front may sweep: a
+  /// corner or face point of the box, or a refinement point inserted less than max_lag slices ago
+  /// (seal()'s forced rule).
+  bool has_recent_scaffold(Cell_handle c) const;
   int scaffold_vertices(Cell_handle c) const;
   bool settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const;
   /// True when a vertex of facet i of c lies behind the horizon.
@@ -445,6 +449,7 @@ void StreamEngine::State::refine() {
       }
       Vertex_handle v = dt.insert(*p, t);
       v->info().scaffold = true;
+      v->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(stats.slices, UINT32_MAX));
       refinement.push_back(v);
       created.push_back(v);
       ++scaffold_alive;
@@ -714,6 +719,14 @@ int StreamEngine::State::scaffold_vertices(Cell_handle c) const {
 
 bool StreamEngine::State::has_scaffold(Cell_handle c) const { return scaffold_vertices(c) > 0; }
 
+bool StreamEngine::State::has_recent_scaffold(Cell_handle c) const {
+  for (int k = 0; k < 4; ++k) {
+    const core::VertexInfo& v = c->vertex(k)->info();
+    if (v.scaffold && ((v.flags & (kCorner | kFace)) || std::uint64_t{v.slice} + options.max_lag >= stats.slices)) return true;
+  }
+  return false;
+}
+
 std::optional<double> StreamEngine::State::horizon() const {
   // The promise of max_lag slices ago, and at least horizon_room() behind the bound: thin slices
   // give no cell the room to become final within a few of them, and refinement needs room to
@@ -890,13 +903,19 @@ void StreamEngine::State::seal() {
   }
   spread_recent(from_front, horizon_at, horizon_seeds);
   // What only the horizon's cells could still open, one connected region at a time: sealed by
-  // force unless the region holds scaffolding (empty space, to be swept: a sealed cell's facets
-  // are output) or is a dent: a region of at most max(12 r, r^2 / 2) cells, r the horizon's
+  // force unless the region holds recent scaffolding (empty space, to be swept: a sealed cell's
+  // facets are output) or is a dent: a region of at most max(12 r, r^2 / 2) cells, r the horizon's
   // depth in sample spacings (r^2 counts the samples on a patch of the surface as wide as the
   // depth; both bounds measured, README "Bounded regime"). The forced rule exists for the inside
   // of a closed object, a region of many cells; a dent in the surface next to the horizon is
   // swept in-core from far ahead (6 to 68 slices later on a thin-sliced scan), and sealing it
-  // wrote its facets and made handles. A dent waits as the exact regime would.
+  // wrote its facets and made handles. A dent waits as the exact regime would. Scaffolding that
+  // refinement put in more than max_lag slices ago and the front has not swept is no longer
+  // taken for space to be swept: such points land inside objects too, where the front waited
+  // for a cell behind the surface, and a region holding them grew with the inside behind them
+  // to the end (the 16M triceratops scan's tail: one region of 161,679 cells at slice 299, held
+  // by 1,303 cells with scaffolding from slice 275). Its cells with scaffolding stay, as in
+  // seal_inside(), so that no facet through scaffolding is written.
   const double depth = horizon_at ? horizon_room() / spacing.mean() : 0;  // no horizon: no seeds
   const double dent_cells = std::max(12 * depth, depth * depth / 2);
   for (Cell_handle t : horizon_seeds) {
@@ -905,13 +924,17 @@ void StreamEngine::State::seal() {
     t->info().bits |= kHorizonMark;
     scratch.push_back(t);
     spread(first, kHorizonMark, std::nullopt);
+    const auto from = scratch.begin() + first;
     const bool waits = static_cast<double>(scratch.size() - first) <= dent_cells ||
-                       std::any_of(scratch.begin() + first, scratch.end(), [&](Cell_handle c) { return has_scaffold(c); });
-    if (waits) {
-      for (auto c = scratch.begin() + first; c != scratch.end(); ++c) (*c)->info().bits |= kMark;
-    } else {
-      stats.forced_seals += scratch.size() - first;
+                       std::any_of(from, scratch.end(), [&](Cell_handle c) { return has_recent_scaffold(c); });
+    std::size_t stay = 0;
+    for (auto c = from; c != scratch.end(); ++c) {
+      if (!waits && !has_scaffold(*c)) continue;
+      (*c)->info().bits |= kMark;
+      ++stay;
     }
+    stats.forced_seals += scratch.size() - first - stay;
+    if (!waits && stay > 0) stats.sealed_past_old_scaffolding += scratch.size() - first - stay;
   }
   // The cells taken now are sealed a region at a time: a bubble's (core/bubbles.hpp) once the
   // region is known, its facets unwritten; a region that may still be one waits, also for a cell

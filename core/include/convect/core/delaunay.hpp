@@ -29,7 +29,8 @@ struct VertexInfo {
   /// A scaffolding point of the streaming engine's bounded regime (paper 001 section 3.2), not a
   /// sample: no output uses it, and the convection sees through it (see Convection::openable).
   bool scaffold = false;
-  /// Streaming: the slice that brought the point (1 for the first), for the emission lag.
+  /// Streaming: the slice that brought the point (1 for the first), for the emission lag; for a
+  /// refinement point, the slice whose refinement inserted it.
   std::uint32_t slice = 0;
   /// Streaming: the slice at which rho(v) was last found not final (it cannot become final
   /// before the next slice).

@@ -237,6 +237,9 @@ struct StreamStats {
   std::uint64_t sealed_unfinished = 0;   // of those, the inside's cells sealed before they were final
   std::uint64_t sealed_behind_surface = 0;  // of those, the cells of an inside no sealed cell
                                             // touched, found from the surface
+  std::uint64_t sealed_past_old_scaffolding = 0;  // of those, the cells of a region whose
+                                                  // refinement points all came more than
+                                                  // max_lag slices before
   std::uint64_t resealed = 0;            // cells sealed where a later point destroyed a sealed cell
   // Nested passes (StreamOptions::nested_passes); `triangles`, `bubble_triangles` and
   // `thin_kept` count theirs too.
