@@ -163,7 +163,7 @@ bool HoleRefill::plan() {
     if (filler->info().bits & (1u << facet)) return false;  // two boundary facets in one place
     filler->info().bits |= std::uint16_t(1u << facet);
     if (!(filler->info().bits & kFiller)) fill(filler);
-    boundary_.push_back({filler->info().scratch(), facet, f.kept, f.kept_index});
+    boundary_.push_back({filler->info().scratch(), facet});
   }
   // Every kept vertex lies on the boundary or inside the hole, so some filler has it.
   std::vector<bool> covered(around.size(), false);
@@ -201,11 +201,13 @@ std::vector<Cell_handle> HoleRefill::apply() {
   for (std::size_t k = 0; k < fillers_.size(); ++k)
     for (int i = 0; i < 4; ++i)
       if (fillers_[k].neighbour[i] != kBoundary) made[k]->set_neighbor(i, made[fillers_[k].neighbour[i]]);
-  for (const Boundary& b : boundary_) {
+  for (std::size_t k = 0; k < boundary_.size(); ++k) {
+    const Boundary& b = boundary_[k];
+    const Face& f = faces_[k];
     Cell_handle c = made[b.filler];
-    c->set_neighbor(b.filler_index, b.kept);
-    b.kept->set_neighbor(b.kept_index, c);
-    for (int k = 1; k < 4; ++k) c->vertex((b.filler_index + k) & 3)->set_cell(b.kept);
+    c->set_neighbor(b.filler_index, f.kept);
+    f.kept->set_neighbor(f.kept_index, c);
+    for (int j = 1; j < 4; ++j) c->vertex((b.filler_index + j) & 3)->set_cell(f.kept);
   }
   // A kept vertex with no kept cell left lies inside the hole: a filler holds it.
   for (Cell_handle c : made)

@@ -75,13 +75,10 @@ class HoleRefill {
   };
   static constexpr std::uint32_t kBoundary = ~std::uint32_t{0};
   /// A facet between a filler and a cell of `dt` that stays: the filler's position and the
-  /// facet's index in it, the kept cell and the facet's index in that. boundary()[k] is the facet
-  /// faces()[k].
+  /// facet's index in it. boundary()[k] is the facet faces()[k], which names the kept cell.
   struct Boundary {
     std::uint32_t filler;
     int filler_index;
-    core::Cell_handle kept;
-    int kept_index;
   };
   /// Only when possible().
   const std::vector<Filler>& fillers() const { return fillers_; }

@@ -132,6 +132,8 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// corner or face point of the box, or a refinement point inserted less than max_lag slices ago
   /// (seal()'s forced rule).
   bool has_recent_scaffold(Cell_handle c) const;
+  /// The current slice's number as VertexInfo::slice holds it (1 for the first).
+  std::uint32_t slice_number() const { return static_cast<std::uint32_t>(std::min<std::uint64_t>(stats.slices, UINT32_MAX)); }
   int scaffold_vertices(Cell_handle c) const;
   bool settled_long_ago(Cell_handle c, const std::optional<double>& horizon_at) const;
   /// True when a vertex of facet i of c lies behind the horizon.
@@ -449,7 +451,7 @@ void StreamEngine::State::refine() {
       }
       Vertex_handle v = dt.insert(*p, t);
       v->info().scaffold = true;
-      v->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(stats.slices, UINT32_MAX));
+      v->info().slice = slice_number();
       refinement.push_back(v);
       created.push_back(v);
       ++scaffold_alive;
@@ -1566,7 +1568,7 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
   if (s.stats.noise.samples == 0 && s.dt.dimension() == 3 && s.dt.number_of_vertices() >= kNoiseSamples)
     s.stats.noise = core::estimate_noise(s.dt);
   const std::vector<Vertex_handle> fresh(s.created.begin() + known, s.created.end());
-  for (Vertex_handle v : fresh) v->info().slice = static_cast<std::uint32_t>(std::min<std::uint64_t>(s.stats.slices, UINT32_MAX));
+  for (Vertex_handle v : fresh) v->info().slice = s.slice_number();
   if (s.bounded() && s.dt.dimension() == 3) s.measure_spacing(fresh);
   if (s.bounded()) timed(s.stats.seconds.insertion, [&] { s.insert_face_points(next_lower_bound); });
   s.bound = next_lower_bound;
