@@ -1063,8 +1063,10 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
     }
     return convection->openable({u, u->index(t)}, Convection::Rho::now) == Convection::Openness::yes;
   };
-  for (Cell_handle seed : seeds) {
-    if (!left_beyond_horizon(seed, horizon_at)) continue;  // in a region met before, or in seal_inside()'s
+  // The cells beyond the horizon reached from `seed` (marked kHorizonMark, listed in scratch),
+  // through the facets that may open from the cell reached (as seal_inside()'s links) or, with
+  // `both_ways`, from either side; true when a cell outside may enter them.
+  auto grow = [&](Cell_handle seed, bool both_ways) {
     const std::size_t first = scratch.size();
     seed->info().bits |= kHorizonMark;
     scratch.push_back(seed);
@@ -1075,7 +1077,9 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
         Cell_handle u = t->neighbor(i);
         if (u->info().bits & (kSealed | kHorizonMark)) continue;
         if (left_beyond_horizon(u, horizon_at)) {
-          if (convection->openable({t, i}) == Convection::Openness::no) continue;  // as seal_inside()'s links
+          if (convection->openable({t, i}) == Convection::Openness::no &&
+              (!both_ways || convection->openable({u, u->index(t)}) == Convection::Openness::no))
+            continue;
           u->info().bits |= kHorizonMark;
           scratch.push_back(u);
         } else if (!entered) {
@@ -1083,11 +1087,33 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
         }
       }
     }
-    if (entered || static_cast<double>(scratch.size() - first) <= dent_cells) continue;
+    return entered;
+  };
+  auto seal_region = [&](std::size_t first) {
     const std::size_t before = inside.size();
     std::copy_if(scratch.begin() + first, scratch.end(), std::back_inserter(inside),
                  [&](Cell_handle c) { return !has_scaffold(c); });
     stats.sealed_behind_surface += inside.size() - before;
+  };
+  // First the regions linked from one side, then, in what is left, the regions linked both ways.
+  // A sphere's samples are cospherical, and every facet inside it closes toward the centre (its
+  // half-ball on the side of the larger cap is empty): the links from one side cut the inside
+  // into regions smaller than a dent, and every sample waited (20,000-point spheres in 40 slices,
+  // four samplings: 20,349 to 21,465 vertices at the peak; now 4,054 to 4,416). A dent's
+  // floor is the surface, closed from both sides. The regions linked both ways, larger, are
+  // entered more often: alone, they left waiting cells that a region linked from one side seals.
+  for (const bool both_ways : {false, true}) {
+    for (Cell_handle seed : seeds) {
+      if (!left_beyond_horizon(seed, horizon_at)) continue;  // in a region met before, or in seal_inside()'s
+      const std::size_t first = scratch.size();
+      if (!grow(seed, both_ways) && static_cast<double>(scratch.size() - first) > dent_cells) {
+        seal_region(first);
+        continue;
+      }
+      if (both_ways) continue;
+      for (auto c = scratch.begin() + first; c != scratch.end(); ++c) (*c)->info().bits &= ~kHorizonMark;
+      scratch.resize(first);
+    }
   }
 }
 
