@@ -142,6 +142,9 @@ TEST(BoundedStream, AnInsideNoSealedCellTouchesIsFoundFromItsSurface) {
     const streaming::StreamStats::Holders& held = got.stats.peak_held_by;
     EXPECT_LT(got.stats.peak_vertices, points.size() / 4);
     EXPECT_LT((held.behind_horizon - held.scaffolding_behind_horizon) * 10, held.cell_not_final);
+    // Triangles come two slices after their points (median): three when seal_inside() seals only
+    // the cells wholly behind the horizon, not those that straddle it (measured, both seeds).
+    EXPECT_LE(got.stats.lag_median, 2u);
     expect_closed_manifold(got, 2);
     EXPECT_LE(differing(got.triangles, expected), expected.size() / 1000) << differing(got.triangles, expected);
   }
