@@ -128,7 +128,7 @@ TEST(BoundedStream, AnInsideNoSealedCellTouchesIsFoundFromItsSurface) {
   // is final before the sphere ends, and no sealed cell touches them. Found from the surface,
   // the inside behind the horizon is sealed as it stands (seal_behind_surface), its samples leave.
   // Every facet inside closes toward the centre, so only the regions linked both ways are larger
-  // than a dent: with the links from one side alone, seed 1 held every sample (peak 21,406
+  // than a dent: with the links from one side alone, seed 1 held every sample (peak 21,242
   // vertices); seed 5 peaked at 7,034, its links from one side making one large region by chance.
   for (const unsigned seed : {1u, 5u}) {
     SCOPED_TRACE(seed);
