@@ -1102,18 +1102,22 @@ void StreamEngine::State::seal_behind_surface(double horizon_at, double dent_cel
   // four samplings: 20,349 to 21,465 vertices at the peak; now 4,054 to 4,416). A dent's
   // floor is the surface, closed from both sides. The regions linked both ways, larger, are
   // entered more often: alone, they left waiting cells that a region linked from one side seals.
+  // The regions left by the first pass keep their marks to its end, as the regions of one pass
+  // do, so that no cell is met twice in a pass.
+  std::vector<Cell_handle> left;
   for (const bool both_ways : {false, true}) {
     for (Cell_handle seed : seeds) {
       if (!left_beyond_horizon(seed, horizon_at)) continue;  // in a region met before, or in seal_inside()'s
       const std::size_t first = scratch.size();
       if (!grow(seed, both_ways) && static_cast<double>(scratch.size() - first) > dent_cells) {
         seal_region(first);
-        continue;
+      } else if (!both_ways) {
+        left.insert(left.end(), scratch.begin() + first, scratch.end());
+        scratch.resize(first);
       }
-      if (both_ways) continue;
-      for (auto c = scratch.begin() + first; c != scratch.end(); ++c) (*c)->info().bits &= ~kHorizonMark;
-      scratch.resize(first);
     }
+    for (Cell_handle c : left) c->info().bits &= ~kHorizonMark;
+    left.clear();
   }
 }
 
