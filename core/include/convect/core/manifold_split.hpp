@@ -32,7 +32,8 @@ struct SplitCounts {
 /// another way that keeps the orientation, when one leaves fewer tangled edges at its two ends.
 /// A vertex gets one copy per group of its triangles joined across its edges. Triangles keep
 /// their order and orientation; normals, when present, are copied with their vertex.
-/// Throws InvalidInput for a mesh of more than (2^32 - 1) / 3 triangles (corners are 32-bit).
+/// Throws InvalidInput for a mesh of more than (2^31 - 1) / 3 triangles (an edge use packs a
+/// side, 3 * triangle + k, and a direction bit in 32 bits).
 SplitCounts split_non_manifold(Mesh& mesh);
 
 /// A triangle around an edge (a, b): whether it traverses the edge a -> b, and its third corner.
