@@ -53,14 +53,17 @@ void check_points(const std::vector<Vec3>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) check_finite(points[i], i);
 }
 
-/// Appends the surface of one SHRINK pass as input ids: in raw mode its raw result; else without
-/// its bubbles (but the sides that fill a kept sheet's holes), with the sheets options.thin_parts
-/// says (sheet_decision.hpp), and its tunnel plugs on both sides (options.plug_tunnels). `flip` reverses the triangles
-/// (a nested cavity's surface).
-void append_surface(const Convection& convection, const ReconstructionOptions& options, const std::vector<Vec3>& points,
-                    bool flip, std::vector<IdTriangle>& out, ReconstructionStats& stats) {
-  std::vector<Cell_handle> scratch;
+/// The surface of one SHRINK pass as input ids, in three parts (the rest needs no triangulation).
+struct PassSurface {
   std::vector<IdTriangle> surface, thin, bubbles;
+};
+
+/// The surface of one SHRINK pass: its thin facets apart, and in the default mode its bubbles'
+/// facets apart. `flip` reverses the triangles (a nested cavity's surface).
+PassSurface take_surface(const Convection& convection, const ReconstructionOptions& options, bool flip,
+                         ReconstructionStats& stats) {
+  std::vector<Cell_handle> scratch;
+  PassSurface out;
   convection.raw_surface([&](const RawTriangle& t) {
     stats.thin_facets += t.thin;
     const bool bubble = options.mode == SurfaceMode::surface && !t.thin &&
@@ -68,8 +71,19 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
     stats.bubble_triangles += bubble;
     IdTriangle ids{t.vertices[0]->info().id, t.vertices[1]->info().id, t.vertices[2]->info().id};
     if (flip) std::swap(ids[1], ids[2]);
-    (t.thin ? thin : bubble ? bubbles : surface).push_back(ids);
+    (t.thin ? out.thin : bubble ? out.bubbles : out.surface).push_back(ids);
   });
+  return out;
+}
+
+/// Appends a pass's surface: in raw mode its raw result; else without its bubbles (but the sides
+/// that fill a kept sheet's holes), with the sheets options.thin_parts says (sheet_decision.hpp),
+/// and its tunnel plugs on both sides (options.plug_tunnels).
+void append_surface(PassSurface pass, const ReconstructionOptions& options, const std::vector<Vec3>& points,
+                    std::vector<IdTriangle>& out, ReconstructionStats& stats) {
+  std::vector<IdTriangle>& surface = pass.surface;
+  std::vector<IdTriangle>& thin = pass.thin;
+  std::vector<IdTriangle>& bubbles = pass.bubbles;
   std::vector<IdTriangle> sheets, plugs;
   if (options.mode == SurfaceMode::raw) {
     sheets = std::move(thin);
@@ -112,15 +126,19 @@ void append_surface(const Convection& convection, const ReconstructionOptions& o
   out.insert(out.end(), sheets.begin(), sheets.end());
 }
 
-/// The smoothing (surface_smoothing.hpp) of the surface `triangles` (input ids into
-/// `positions`), each vertex onto the plane of its k nearest samples within `radius`, the
-/// triangulation's vertices (each point once).
-SmoothingCounts smooth_onto_samples(const Delaunay& dt, const std::vector<IdTriangle>& triangles, int k, double radius,
-                                    std::vector<Vec3>& positions) {
+/// The triangulation's vertices (each point once), for smooth_onto_samples().
+std::vector<KNearest::Coords> vertex_samples(const Delaunay& dt) {
   std::vector<KNearest::Coords> samples;
   samples.reserve(dt.number_of_vertices());
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
     samples.push_back({v->point().x(), v->point().y(), v->point().z()});
+  return samples;
+}
+
+/// The smoothing (surface_smoothing.hpp) of the surface `triangles` (input ids into
+/// `positions`), each vertex onto the plane of its k nearest `samples` within `radius`.
+SmoothingCounts smooth_onto_samples(std::vector<KNearest::Coords> samples, const std::vector<IdTriangle>& triangles,
+                                    int k, double radius, std::vector<Vec3>& positions) {
   const KNearest tree(std::move(samples));
   auto target = [&](std::uint32_t id) {
     const Vec3& p = positions[id];
@@ -303,51 +321,63 @@ Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& p
   stats.delaunay_seconds = seconds_since(t0) - stats.feed_wait_seconds;
 
   t0 = Clock::now();
-  CachedDensity cached;
-  const bool density_rule = options.pocket_ratio > 0;
-  if (density_rule) {
-    const std::vector<double> squared_rho = rho();
-    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
-      v->info().squared_rho = squared_rho[v->info().id];
-  }
-  Convection convection(dt, {options.pocket_ratio, options.pocket_k}, Convection::Regime::in_core,
-                        density_rule ? &cached : nullptr);
-  convection.shrink(nullptr, options.progress);
-  stats.swept_cells = convection.counts().swept_cells;
-  stats.collapses = convection.counts().collapses;
-  stats.convection_seconds = seconds_since(t0);
-
-  t0 = Clock::now();
-  std::vector<IdTriangle> triangles;
-  append_surface(convection, options, points, false, triangles, stats);
-  if (options.mode == SurfaceMode::surface && options.nested) {
-    // Nested components: SHRINK again on what the previous pass left unreached (nested_passes.hpp).
-    std::vector<std::pair<Point, VertexInfo>> rest = nested_points(dt, convection, options.pocket_k);
-    while (rest.size() >= 4 && stats.nested_passes < kMaxNestedPasses) {
-      Delaunay nested;
-      nested.insert(rest.begin(), rest.end());
-      if (nested.dimension() < 3) break;
-      Convection pass(nested, {options.pocket_ratio, options.pocket_k});
-      pass.shrink();
-      ++stats.nested_passes;
-      append_surface(pass, options, points, stats.nested_passes % 2 == 1, triangles, stats);
-      rest = nested_points(nested, pass, options.pocket_k);
+  const bool nesting = options.mode == SurfaceMode::surface && options.nested;
+  const bool smoothing = options.mode == SurfaceMode::surface && options.smoothing_neighbours > 0;
+  PassSurface first;
+  std::vector<std::pair<Point, VertexInfo>> rest;  // nesting: what the first pass left unreached
+  std::vector<KNearest::Coords> samples;           // smoothing: the points, each once
+  {
+    CachedDensity cached;
+    const bool density_rule = options.pocket_ratio > 0;
+    if (density_rule) {
+      const std::vector<double> squared_rho = rho();
+      for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+        v->info().squared_rho = squared_rho[v->info().id];
     }
+    Convection convection(dt, {options.pocket_ratio, options.pocket_k}, Convection::Regime::in_core,
+                          density_rule ? &cached : nullptr);
+    convection.shrink(nullptr, options.progress);
+    stats.swept_cells = convection.counts().swept_cells;
+    stats.collapses = convection.counts().collapses;
+    stats.convection_seconds = seconds_since(t0);
+
+    t0 = Clock::now();
+    first = take_surface(convection, options, false, stats);
+    if (nesting) rest = nested_points(dt, convection, options.pocket_k);
+    if (smoothing) samples = vertex_samples(dt);
+  }
+  // The steps below need the triangulation no more, and take their arrays from its memory (the
+  // in-core CLI keeps freed memory in the heap). 1M triceratops scan: the split 0.69 -> 0.39 s,
+  // peak RSS 882 -> 672 MB. 1M shark scan, nearly all of it a sheet: extraction 4.2 -> 3.7 s, peak
+  // RSS 1,016 -> 833 MB.
+  dt.clear();
+  std::vector<IdTriangle> triangles;
+  append_surface(std::move(first), options, points, triangles, stats);
+  // Nested components: SHRINK again on what the previous pass left unreached (nested_passes.hpp).
+  while (rest.size() >= 4 && stats.nested_passes < kMaxNestedPasses) {
+    Delaunay nested;
+    nested.insert(rest.begin(), rest.end());
+    if (nested.dimension() < 3) break;
+    Convection pass(nested, {options.pocket_ratio, options.pocket_k});
+    pass.shrink();
+    ++stats.nested_passes;
+    PassSurface surface = take_surface(pass, options, stats.nested_passes % 2 == 1, stats);
+    rest = nested_points(nested, pass, options.pocket_k);
+    nested.clear();
+    append_surface(std::move(surface), options, points, triangles, stats);
   }
   // The output's positions by input id: the samples', or smoothed (after the split, which tells
   // the sheets at an edge apart by the samples' positions, as the stream does).
   std::vector<Vec3> smoothed;
-  if (options.mode == SurfaceMode::surface && options.smoothing_neighbours > 0) {
+  if (smoothing) {
     smoothed = points;
     result.smoothing_neighbours = options.smoothing_neighbours;
-    const SmoothingCounts counts = smooth_onto_samples(dt, triangles, options.smoothing_neighbours, options.smoothing_radius, smoothed);
+    const SmoothingCounts counts = smooth_onto_samples(std::move(samples), triangles, options.smoothing_neighbours,
+                                                       options.smoothing_radius, smoothed);
     stats.smoothed_vertices = counts.moved;
     stats.smoothing_held = counts.held;
   }
   const std::vector<Vec3>& positions = smoothed.empty() ? points : smoothed;
-  // The steps below take their arrays from the triangulation's memory (the in-core CLI keeps
-  // freed memory in the heap): 1M triceratops scan, the split 0.69 -> 0.39 s, peak RSS 882 -> 672 MB.
-  dt.clear();
   // The split changes only the fans of the vertices it copies: the normals of the surface before
   // it are computed meanwhile, on another thread and on the input ids, and those of the copied
   // vertices again after.
