@@ -53,12 +53,17 @@ Vertex_handle insert_observed(Delaunay& dt, const Point& p, Cell_handle hint, Ho
 
 }  // namespace
 
-std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, const std::vector<std::uint32_t>* ids,
-                            std::uint32_t first_id, std::vector<Vertex_handle>* created,
-                            const ProgressCallback& progress, HoleObserver* observer) {
+std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& points) {
   std::vector<std::uint32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0u);
   CGAL::spatial_sort(order.begin(), order.end(), IndexSortTraits{&points});
+  return order;
+}
+
+std::uint64_t insert_points(Delaunay& dt, const std::vector<Vec3>& points, const std::vector<std::uint32_t>* ids,
+                            std::uint32_t first_id, std::vector<Vertex_handle>* created,
+                            const ProgressCallback& progress, HoleObserver* observer) {
+  const std::vector<std::uint32_t> order = spatial_order(points);
   std::uint64_t duplicates = 0;
   std::vector<Cell_handle> hole;
   Cell_handle hint = dt.dimension() == 3 ? dt.infinite_vertex()->cell() : Cell_handle();

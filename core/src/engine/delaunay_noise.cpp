@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <tuple>
 #include <vector>
 
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/delaunay_k_nearest.hpp"
+#include "convect/core/local_density.hpp"
 
 namespace convect::core {
 namespace {
@@ -79,12 +82,71 @@ double median(std::vector<double>& v) {
   return v[v.size() / 2];
 }
 
+/// One sample's figures: its neighbourhood `around` (the sample first, then its k nearest other
+/// samples, nearest first), the k-th of them `squared_radius` away. Appends the deviation of the
+/// quadric over their plane and the spacing of k points spread over the disc they cover; nothing
+/// where the quadric is degenerate.
+void add_sample(const std::vector<Vec3>& around, double squared_radius, int k, std::vector<double>& deviations,
+                std::vector<double>& spacings) {
+  double cx = 0, cy = 0, cz = 0;
+  for (const Vec3& p : around) cx += p.x, cy += p.y, cz += p.z;
+  const double m = static_cast<double>(around.size());
+  cx /= m, cy /= m, cz /= m;
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (const Vec3& p : around) {
+    const double x = p.x - cx, y = p.y - cy, z = p.z - cz;
+    xx += x * x, xy += x * y, xz += x * z, yy += y * y, yz += y * z, zz += z * z;
+  }
+  // The neighbours in the frame of their least-squares plane, the quadric's residual.
+  const Vec3 normal = eigenvector(xx, xy, xz, yy, yz, zz, least_eigenvalue(xx, xy, xz, yy, yz, zz));
+  const Vec3 seed = std::abs(normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  const double along = dot(normal, seed);
+  Vec3 u = sub(seed, Vec3{normal.x * along, normal.y * along, normal.z * along});
+  const double un = norm(u);
+  u = {u.x / un, u.y / un, u.z / un};
+  const Vec3 w{normal.y * u.z - normal.z * u.y, normal.z * u.x - normal.x * u.z, normal.x * u.y - normal.y * u.x};
+  std::vector<Vec3> local;
+  for (const Vec3& p : around) {
+    const Vec3 d{p.x - cx, p.y - cy, p.z - cz};
+    local.push_back({dot(d, u), dot(d, w), dot(d, normal)});
+  }
+  const double deviation = quadric_deviation(local);
+  if (deviation < 0) return;
+  deviations.push_back(deviation);
+  spacings.push_back(std::sqrt(M_PI * squared_radius / k));
+}
+
+NoiseEstimate medians(std::vector<double>& deviations, std::vector<double>& spacings) {
+  NoiseEstimate out;
+  if (deviations.empty()) return out;
+  out.samples = deviations.size();
+  out.deviation = median(deviations);
+  out.spacing = median(spacings);
+  return out;
+}
+
+Vec3 vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
+/// Whether `points` hold four affinely independent ones (their triangulation has dimension 3).
+bool spans_three_dimensions(const std::vector<Vec3>& points) {
+  std::vector<Point> found;
+  for (const Vec3& v : points) {
+    const Point p(v.x, v.y, v.z);
+    const bool independent = found.empty()       ? true
+                             : found.size() == 1 ? p != found[0]
+                             : found.size() == 2 ? !CGAL::collinear(found[0], found[1], p)
+                                                 : !CGAL::coplanar(found[0], found[1], found[2], p);
+    if (independent) found.push_back(p);
+    if (found.size() == 4) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples, int k) {
-  NoiseEstimate out;
   const std::size_t n = dt.number_of_vertices();
-  if (n < static_cast<std::size_t>(k) + 1 || samples == 0) return out;
+  if (n < static_cast<std::size_t>(k) + 1 || samples == 0) return {};
   const std::size_t step = std::max<std::size_t>(1, n / samples);
   DelaunayKNearest nearest(dt);
   std::vector<double> deviations, spacings;
@@ -94,46 +156,53 @@ NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples, int k) {
     int found = 0;
     const double squared_radius = nearest.kth_other_squared_distance(v, k, found);
     if (found < k) continue;
-    std::vector<Point> around{v->point()};
-    for (Vertex_handle u : nearest.nearest()) around.push_back(u->point());
-    double cx = 0, cy = 0, cz = 0;
-    for (const Point& p : around) cx += p.x(), cy += p.y(), cz += p.z();
-    const double m = static_cast<double>(around.size());
-    cx /= m, cy /= m, cz /= m;
-    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-    for (const Point& p : around) {
-      const double x = p.x() - cx, y = p.y() - cy, z = p.z() - cz;
-      xx += x * x, xy += x * y, xz += x * z, yy += y * y, yz += y * z, zz += z * z;
-    }
-    // The neighbours in the frame of their least-squares plane, the quadric's residual.
-    const Vec3 normal = eigenvector(xx, xy, xz, yy, yz, zz, least_eigenvalue(xx, xy, xz, yy, yz, zz));
-    const Vec3 seed = std::abs(normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    const double along = dot(normal, seed);
-    Vec3 u = sub(seed, Vec3{normal.x * along, normal.y * along, normal.z * along});
-    const double un = norm(u);
-    u = {u.x / un, u.y / un, u.z / un};
-    const Vec3 w{normal.y * u.z - normal.z * u.y, normal.z * u.x - normal.x * u.z, normal.x * u.y - normal.y * u.x};
-    std::vector<Vec3> local;
-    for (const Point& p : around) {
-      const Vec3 d{p.x() - cx, p.y() - cy, p.z() - cz};
-      local.push_back({dot(d, u), dot(d, w), dot(d, normal)});
-    }
-    const double deviation = quadric_deviation(local);
-    if (deviation < 0) continue;
-    deviations.push_back(deviation);
-    spacings.push_back(std::sqrt(M_PI * squared_radius / k));
+    std::vector<Vec3> around{vec(v->point())};
+    for (Vertex_handle u : nearest.nearest()) around.push_back(vec(u->point()));
+    add_sample(around, squared_radius, k, deviations, spacings);
   }
-  if (deviations.empty()) return out;
-  out.samples = deviations.size();
-  out.deviation = median(deviations);
-  out.spacing = median(spacings);
-  return out;
+  return medians(deviations, spacings);
 }
 
 NoiseEstimate estimate_noise(const std::vector<Vec3>& points) {
-  Delaunay dt;
-  insert_points(dt, points, nullptr, 0, nullptr, {});
-  return dt.dimension() == 3 ? estimate_noise(dt) : NoiseEstimate{};
+  // What estimate_noise(dt) finds on the points' triangulation, without building it (the 20,000
+  // first points along the axis that decide the automatic spacing: 0.10 -> 0.013 s): its vertices
+  // are the distinct points in insert_points' spatial order, and their nearest neighbours those
+  // of a k-d tree (the Delaunay graph's walk is exact).
+  constexpr std::size_t samples = kNoiseSamples;
+  constexpr int k = kNoiseNeighbours;
+  if (!spans_three_dimensions(points)) return {};
+  // Each point's first copy in spatial order stands for its copies, as the triangulation merges them.
+  const std::vector<std::uint32_t> order = spatial_order(points);
+  std::vector<std::uint32_t> rank(points.size());
+  for (std::uint32_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
+  std::vector<std::uint32_t> by_coords(points.size());
+  std::iota(by_coords.begin(), by_coords.end(), 0u);
+  auto coords = [&](std::uint32_t i) { return std::tie(points[i].x, points[i].y, points[i].z); };
+  std::sort(by_coords.begin(), by_coords.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return coords(a) != coords(b) ? coords(a) < coords(b) : rank[a] < rank[b];
+  });
+  std::vector<bool> copy(points.size(), false);
+  std::vector<KNearest::Coords> distinct;
+  for (std::size_t j = 0; j < by_coords.size(); ++j) {
+    const std::uint32_t i = by_coords[j];
+    copy[i] = j > 0 && coords(i) == coords(by_coords[j - 1]);
+    if (!copy[i]) distinct.push_back({points[i].x, points[i].y, points[i].z});
+  }
+  const std::size_t n = distinct.size();
+  if (n < static_cast<std::size_t>(k) + 1) return {};
+  const KNearest tree(std::move(distinct));
+  const std::size_t step = std::max<std::size_t>(1, n / samples);
+  std::vector<double> deviations, spacings;
+  std::size_t index = 0;
+  for (std::uint32_t i : order) {
+    if (copy[i]) continue;
+    if (index++ % step != 0 || deviations.size() == samples) continue;
+    const std::vector<KNearest::Coords> found = tree.nearest({points[i].x, points[i].y, points[i].z}, k + 1);
+    std::vector<Vec3> around;
+    for (const KNearest::Coords& c : found) around.push_back({c[0], c[1], c[2]});
+    add_sample(around, squared_distance(found.front(), found.back()), k, deviations, spacings);
+  }
+  return medians(deviations, spacings);
 }
 
 }  // namespace convect::core

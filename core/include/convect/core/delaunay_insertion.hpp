@@ -22,6 +22,9 @@ class HoleObserver {
   virtual void inserted(Vertex_handle v) = 0;
 };
 
+/// The order insert_points() inserts `points` in: spatial (CGAL's Hilbert sort), as indices.
+std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& points);
+
 /// Inserts `points` into `dt` in spatial (Hilbert) order, giving points[i] the id ids[i], or
 /// first_id + i when `ids` is null. A point equal to one already present is merged into it, which
 /// keeps the smaller id. Returns the number of points merged; appends the vertices it created to

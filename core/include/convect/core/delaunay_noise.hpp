@@ -10,6 +10,6 @@ namespace convect::core {
 
 /// Measured on up to `samples` vertices of `dt` taken evenly in its vertex order, each with its
 /// `k` nearest other samples (scaffolding points are no samples); none with fewer than k + 1.
-NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples = 1000, int k = 24);
+NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples = kNoiseSamples, int k = kNoiseNeighbours);
 
 }  // namespace convect::core

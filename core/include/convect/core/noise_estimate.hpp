@@ -27,8 +27,13 @@ struct NoiseEstimate {
 /// thicker than the sampling").
 inline constexpr double kThickNoise = 0.5;
 
-/// The estimate on the Delaunay triangulation of `points` (estimate_noise of delaunay_noise.hpp);
-/// none (no samples) when they do not span three dimensions.
+/// The samples an estimate measures at most, and the neighbours of each.
+inline constexpr std::size_t kNoiseSamples = 1000;
+inline constexpr int kNoiseNeighbours = 24;
+
+/// What estimate_noise of delaunay_noise.hpp finds on the Delaunay triangulation of `points`
+/// (their nearest neighbours found without it); none (no samples) when they do not span three
+/// dimensions.
 NoiseEstimate estimate_noise(const std::vector<Vec3>& points);
 
 /// Whether the noise is that thick.
