@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "convect/core/affine_span.hpp"
 #include "heap_memory.hpp"
 
 namespace convect::streaming {
@@ -215,19 +216,10 @@ std::uint32_t CellArchive::name(Cell_handle c) {
 }
 
 bool CellArchive::spans_three_dimensions(const core::Delaunay& dt, std::uint8_t flag) {
-  // Four affinely independent points among the kept ones: a second point, a third off their
-  // line, a fourth off their plane.
-  std::vector<const core::Point*> found;
-  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end() && found.size() < 4; ++v) {
-    if (v->info().flags & flag) continue;
-    const core::Point& p = v->point();
-    const bool independent = found.empty()                  ? true
-                             : found.size() == 1 ? p != *found[0]
-                             : found.size() == 2 ? !CGAL::collinear(*found[0], *found[1], p)
-                                                 : !CGAL::coplanar(*found[0], *found[1], *found[2], p);
-    if (independent) found.push_back(&p);
-  }
-  return found.size() == 4;
+  core::AffineSpan span;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    if (!(v->info().flags & flag) && span.add(v->point())) return true;
+  return false;
 }
 
 std::vector<Vertex_handle> CellArchive::remove_from_hull(core::Delaunay& dt, const std::vector<Vertex_handle>& going,

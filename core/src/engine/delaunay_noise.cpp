@@ -6,6 +6,7 @@
 #include <tuple>
 #include <vector>
 
+#include "convect/core/affine_span.hpp"
 #include "convect/core/delaunay_insertion.hpp"
 #include "convect/core/delaunay_k_nearest.hpp"
 #include "convect/core/local_density.hpp"
@@ -127,21 +128,6 @@ NoiseEstimate medians(std::vector<double>& deviations, std::vector<double>& spac
 
 Vec3 vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
-/// Whether `points` hold four affinely independent ones (their triangulation has dimension 3).
-bool spans_three_dimensions(const std::vector<Vec3>& points) {
-  std::vector<Point> found;
-  for (const Vec3& v : points) {
-    const Point p(v.x, v.y, v.z);
-    const bool independent = found.empty()       ? true
-                             : found.size() == 1 ? p != found[0]
-                             : found.size() == 2 ? !CGAL::collinear(found[0], found[1], p)
-                                                 : !CGAL::coplanar(found[0], found[1], found[2], p);
-    if (independent) found.push_back(p);
-    if (found.size() == 4) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 NoiseEstimate estimate_noise(const Delaunay& dt, std::size_t samples, int k) {
@@ -170,7 +156,8 @@ NoiseEstimate estimate_noise(const std::vector<Vec3>& points) {
   // of a k-d tree (the Delaunay graph's walk is exact).
   constexpr std::size_t samples = kNoiseSamples;
   constexpr int k = kNoiseNeighbours;
-  if (!spans_three_dimensions(points)) return {};
+  AffineSpan span;
+  if (std::none_of(points.begin(), points.end(), [&](const Vec3& p) { return span.add(Point(p.x, p.y, p.z)); })) return {};
   // Each point's first copy in spatial order stands for its copies, as the triangulation merges them.
   const std::vector<std::uint32_t> order = spatial_order(points);
   std::vector<std::uint32_t> rank(points.size());
