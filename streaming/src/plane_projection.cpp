@@ -1,5 +1,6 @@
 #include "plane_projection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <future>
 #include <tuple>
@@ -12,7 +13,9 @@ namespace convect::streaming {
 namespace {
 
 /// Samples waiting for their neighbourhoods before a projection round: one k-d tree a round, so
-/// rounds are few.
+/// rounds are few. The first rounds are smaller, each twice the last, so that the first samples
+/// leave sooner (a 100k scan was all read before any left).
+constexpr std::size_t kFirstRound = 1u << 10;
 constexpr std::size_t kRound = 1u << 16;
 
 }  // namespace
@@ -22,7 +25,7 @@ bool PlaneProjection::Later::operator()(const Sample& a, const Sample& b) const 
 }
 
 PlaneProjection::PlaneProjection(int neighbours, double radius, double max_spread, Axis axis, int threads)
-    : neighbours_(neighbours), radius_(radius), max_spread_(max_spread), axis_(axis), threads_(threads), out_(Later{axis}) {
+    : neighbours_(neighbours), radius_(radius), max_spread_(max_spread), axis_(axis), threads_(threads), round_(kFirstRound), out_(Later{axis}) {
   if (threads < 1 || threads > 2) throw core::InvalidInput("the denoising runs on 1 or 2 threads");
   if (neighbours < 3 || neighbours > 64) throw core::InvalidInput("the denoising planes need 3 to 64 neighbours");
   if (!(radius > 0) || !std::isfinite(radius)) throw core::InvalidInput("the denoising radius must be positive");
@@ -31,7 +34,9 @@ PlaneProjection::PlaneProjection(int neighbours, double radius, double max_sprea
 
 void PlaneProjection::push(const core::Vec3& p, std::uint32_t id) {
   window_.push_back({p, id});
-  if (window_.size() - unprojected_ >= 2 * kRound) project(false);
+  if (window_.size() - unprojected_ < 2 * round_) return;
+  project(false);
+  round_ = std::min(2 * round_, kRound);
 }
 
 void PlaneProjection::finish() {

@@ -61,6 +61,8 @@ class PlaneProjection {
   /// need them as neighbours.
   std::deque<Sample> window_;
   std::size_t unprojected_ = 0;
+  /// Half the samples waiting that start the next round (plane_projection.cpp).
+  std::size_t round_;
   /// Projected samples not given out yet, the lowest along the axis on top.
   std::priority_queue<Sample, std::vector<Sample>, Later> out_;
   bool finished_ = false;
