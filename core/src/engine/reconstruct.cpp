@@ -348,7 +348,7 @@ Reconstruction reconstruct_triangulated(Delaunay& dt, const std::vector<Vec3>& p
   }
   // The steps below need the triangulation no more, and take their arrays from its memory (the
   // in-core CLI keeps freed memory in the heap). 1M triceratops scan: the split 0.69 -> 0.39 s,
-  // peak RSS 882 -> 672 MB. 1M shark scan, nearly all of it a sheet: extraction 4.2 -> 3.7 s, peak
+  // peak RSS 862 -> 656 MB. 1M shark scan, nearly all of it a sheet: extraction 4.2 -> 3.7 s, peak
   // RSS 1,016 -> 833 MB.
   dt.clear();
   std::vector<IdTriangle> triangles;
