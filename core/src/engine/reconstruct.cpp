@@ -81,9 +81,7 @@ PassSurface take_surface(const Convection& convection, const ReconstructionOptio
 /// and its tunnel plugs on both sides (options.plug_tunnels).
 void append_surface(PassSurface pass, const ReconstructionOptions& options, const std::vector<Vec3>& points,
                     std::vector<IdTriangle>& out, ReconstructionStats& stats) {
-  std::vector<IdTriangle>& surface = pass.surface;
-  std::vector<IdTriangle>& thin = pass.thin;
-  std::vector<IdTriangle>& bubbles = pass.bubbles;
+  auto& [surface, thin, bubbles] = pass;
   std::vector<IdTriangle> sheets, plugs;
   if (options.mode == SurfaceMode::raw) {
     sheets = std::move(thin);
