@@ -48,7 +48,10 @@ struct Thinning {
 /// (a 1M scan's denoising took 2.3 s before its 5.3 s triangulation could start).
 class SourceFeed : public core::PointFeed {
  public:
-  SourceFeed(const streaming::SliceSourceOptions& so, const core::ProgressCallback& bytes) : source_(so, bytes) {}
+  /// `read`: the input's points when already read, else null (the source reads the file).
+  SourceFeed(const streaming::SliceSourceOptions& so, std::shared_ptr<const std::vector<core::Vec3>> read,
+             const core::ProgressCallback& bytes)
+      : source_(so, std::move(read), bytes) {}
   bool next(std::vector<core::Vec3>& points, std::vector<std::uint32_t>& positions) override {
     if (!source_.next(slice_)) return false;
     points = std::move(slice_.points);
@@ -93,18 +96,19 @@ Input read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, 
   auto bytes = [&](const core::Progress& p) { progress.report(p, "bytes"); };
   // Thinned or denoised: the points the stream's slice source sends, as a feed numbered by input
   // position, as the stream's ids are (the sheet steps' orders follow the ids).
-  auto read_through_source = [&](streaming::SliceSourceOptions so) {
+  auto read_through_source = [&](streaming::SliceSourceOptions so,
+                                 std::shared_ptr<const std::vector<core::Vec3>> read = nullptr) {
     so.denoise_threads = 1;  // beside the triangulation
     Input in;
-    in.feed = std::make_unique<SourceFeed>(so, bytes);
+    in.feed = std::make_unique<SourceFeed>(so, std::move(read), bytes);
     take_decision(in.feed->source(), thinning);
     return in;
   };
-  auto read_thinned = [&](double spacing) {
+  auto read_thinned = [&](double spacing, std::shared_ptr<const std::vector<core::Vec3>> read = nullptr) {
     streaming::SliceSourceOptions so = tools::slice_source_options(o, o.input);
     so.automatic_spacing = false;
     so.min_spacing = spacing;
-    return read_through_source(so);
+    return read_through_source(so, std::move(read));
   };
   if (o.denoise.value_or(0) > 0) return read_through_source(tools::slice_source_options(o, o.input));
   if (!tools::automatic_spacing(o) && o.min_spacing.value_or(0) > 0) return read_thinned(*o.min_spacing);
@@ -122,13 +126,12 @@ Input read_points(const tools::CliOptions& o, tools::ProgressPrinter& progress, 
   // The stream decides on its first points along the axis (SliceSource): the same ones here.
   thinning.decision =
       streaming::automatic_spacing(streaming::noise_of_first(streaming::first_along(all.points, o.axis)), !o.denoise);
-  if (thinning.decision->denoise > 0) {  // the slice source decides the same and denoises
-    all = {};
-    return read_through_source(tools::slice_source_options(o, o.input));
-  }
-  if (thinning.decision->spacing == 0) return in;
+  if (thinning.decision->denoise == 0 && thinning.decision->spacing == 0) return in;
+  // The slice source takes the points read: it decides the same, and denoises or thins them.
+  auto read = std::make_shared<const std::vector<core::Vec3>>(std::move(all.points));
   all = {};
-  return read_thinned(thinning.decision->spacing);
+  if (thinning.decision->denoise > 0) return read_through_source(tools::slice_source_options(o, o.input), read);
+  return read_thinned(thinning.decision->spacing, read);
 }
 
 /// Says so when the points were thinned or denoised because of the noise (streaming/automatic_spacing.hpp).

@@ -170,6 +170,25 @@ constexpr std::uint64_t kReaderBytes = 512 * 1024;
 
 }  // namespace
 
+PointSource file_points(std::unique_ptr<core::PointReader> reader, const char* stage, core::ProgressCallback progress) {
+  return [reader = std::shared_ptr<core::PointReader>(std::move(reader)), stage, progress = std::move(progress),
+          batch = std::make_shared<core::PointBatch>()](std::vector<core::Vec3>& out, std::size_t max) {
+    reader->read(*batch, max);
+    out.swap(batch->points);
+    if (progress) progress({stage, reader->bytes_read(), reader->file_size()});
+    return out.size();
+  };
+}
+
+PointSource memory_points(std::shared_ptr<const std::vector<core::Vec3>> points) {
+  return [points = std::move(points), at = std::size_t{0}](std::vector<core::Vec3>& out, std::size_t max) mutable {
+    const std::size_t n = std::min(max, points->size() - at);
+    out.assign(points->begin() + at, points->begin() + at + n);
+    at += n;
+    return n;
+  };
+}
+
 std::string default_sort_folder() {
   std::error_code ec;
   const std::filesystem::path folder = std::filesystem::temp_directory_path(ec);
@@ -192,15 +211,8 @@ struct ExternalSort::State {
 ExternalSort::ExternalSort(const std::string& input, std::optional<core::PointFormat> format, Axis axis,
                            const std::string& tmp_dir, std::uint64_t memory_limit_bytes,
                            const core::ProgressCallback& progress)
-    : ExternalSort(
-          [reader = std::shared_ptr<core::PointReader>(core::open_point_reader(input, format)), &progress,
-           batch = std::make_shared<core::PointBatch>()](std::vector<core::Vec3>& out, std::size_t max) {
-            reader->read(*batch, max);
-            out.swap(batch->points);
-            if (progress) progress({"sort", reader->bytes_read(), reader->file_size()});
-            return out.size();
-          },
-          axis, tmp_dir, memory_limit_bytes) {
+    : ExternalSort(file_points(core::open_point_reader(input, format), "sort", progress), axis, tmp_dir,
+                   memory_limit_bytes) {
   if (state_->points == 0) throw core::InputError(input, "", "no points");
 }
 

@@ -29,16 +29,15 @@ std::string format(double v) {
   return s.str();
 }
 
-/// First pass: the bounding box, the point count, and whether the file is sorted.
-Box scan(const SliceSourceOptions& o, std::uint64_t& count, bool& sorted, const core::ProgressCallback& progress) {
-  auto reader = core::open_point_reader(o.input, o.input_format);
-  core::PointBatch batch;
+/// First pass over the points in file order: their bounding box, count, and whether they are sorted.
+Box scan(const SliceSourceOptions& o, const PointSource& in_file_order, std::uint64_t& count, bool& sorted) {
+  std::vector<core::Vec3> batch;
   Box b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
   double last = -INFINITY;
   count = 0;
   sorted = true;
-  while (reader->read(batch, kBatch) > 0) {
-    for (const core::Vec3& p : batch.points) {
+  while (in_file_order(batch, kBatch) > 0) {
+    for (const core::Vec3& p : batch) {
       const double c = coordinate(p, o.axis);
       sorted = sorted && c >= last;
       last = c;
@@ -46,7 +45,6 @@ Box scan(const SliceSourceOptions& o, std::uint64_t& count, bool& sorted, const 
       b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
       ++count;
     }
-    if (progress) progress({"first pass", reader->bytes_read(), reader->file_size()});
   }
   if (count == 0) throw core::InputError(o.input, "", "no points");
   return b;
@@ -60,7 +58,7 @@ struct SliceSource::State {
   std::uint64_t total = 0, read = 0, runs = 0;
   double first_pass_seconds = 0, sort_seconds = 0;
   std::unique_ptr<ExternalSort> sorter;
-  std::unique_ptr<core::PointReader> reader;
+  PointSource in_file_order;  // without `sorter`
   core::PointBatch batch;
   std::vector<std::uint32_t> positions;  // file positions of a sorted batch
   std::size_t at = 0;                    // next point of `batch`
@@ -83,9 +81,7 @@ struct SliceSource::State {
   /// The next batch of the file (or of its sort) into `points` (and `at_positions` when sorted).
   bool next_batch(std::vector<core::Vec3>& points, std::vector<std::uint32_t>& at_positions) {
     if (sorter) return sorter->read(points, at_positions, kBatch) > 0;
-    if (reader->read(batch, kBatch) == 0) return false;
-    if (&points != &batch.points) points.swap(batch.points);
-    return true;
+    return in_file_order(points, kBatch) > 0;
   }
   bool refill() {
     at = 0;
@@ -157,6 +153,10 @@ struct SliceSource::State {
 };
 
 SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallback& progress)
+    : SliceSource(o, nullptr, progress) {}
+
+SliceSource::SliceSource(const SliceSourceOptions& o, std::shared_ptr<const std::vector<core::Vec3>> read,
+                         const core::ProgressCallback& progress)
     : state_(std::make_unique<State>()) {
   if (o.slice_thickness == 0 && o.slice_points == 0) throw core::InvalidInput("slice size must be positive");
   if (!(o.slice_thickness >= 0) || !std::isfinite(o.slice_thickness))
@@ -167,19 +167,27 @@ SliceSource::SliceSource(const SliceSourceOptions& o, const core::ProgressCallba
   if (o.automatic_spacing && o.min_spacing != 0) throw core::InvalidInput("min spacing is both given and automatic");
   s.options = o;
   s.min_spacing = o.min_spacing;
+  // The points in file order: those given, else the file's (with the header's count, where it
+  // has one, for the total when a given box skips the first pass).
+  std::uint64_t declared = read ? read->size() : 0;
+  auto in_file_order = [&](const char* stage, const core::ProgressCallback& bytes) {
+    if (read) return memory_points(read);
+    auto reader = core::open_point_reader(o.input, o.input_format);
+    declared = reader->declared_count().value_or(0);
+    return file_points(std::move(reader), stage, bytes);
+  };
   auto t0 = Clock::now();
   bool sorted = true;
-  s.bounds = o.bounds ? *o.bounds : scan(o, s.total, sorted, progress);
+  s.bounds = o.bounds ? *o.bounds : scan(o, in_file_order("first pass", progress), s.total, sorted);
   s.first_pass_seconds = seconds_since(t0);
   t0 = Clock::now();
   if (sorted) {
-    s.reader = core::open_point_reader(o.input, o.input_format);
-    // With the box given there was no first pass: the header's count, where it has one.
-    if (o.bounds) s.total = s.reader->declared_count().value_or(0);
+    s.in_file_order = in_file_order("read", {});
+    if (o.bounds) s.total = declared;
   } else {
-    s.sorter = std::make_unique<ExternalSort>(o.input, o.input_format, o.axis,
+    s.sorter = std::make_unique<ExternalSort>(in_file_order("sort", progress), o.axis,
                                               o.tmp_dir.empty() ? default_sort_folder() : o.tmp_dir,
-                                              o.memory_limit_bytes, progress);
+                                              o.memory_limit_bytes);
     s.runs = s.sorter->runs();
   }
   s.sort_seconds = seconds_since(t0);

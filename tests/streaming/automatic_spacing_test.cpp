@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <random>
 
 #include "convect/core/error.hpp"
+#include "convect/core/point_reader.hpp"
 #include "convect/streaming/automatic_spacing.hpp"
 #include "convect/streaming/slice_source.hpp"
 #include "core/io/io_test_support.hpp"
@@ -100,6 +103,42 @@ TEST(AutomaticSpacing, AStreamDecidesAsInMemoryAndLosesNothingReadAhead) {
     EXPECT_EQ(decided.points_dropped(), given.points_dropped());
     EXPECT_GT(decided.points_dropped(), 3000u);
     EXPECT_EQ(decided.points_read(), scan.size());
+  }
+}
+
+TEST(AutomaticSpacing, PointsAlreadyReadSliceAsTheirFileDoes) {
+  // An in-core run that read the file and then decided to denoise or thin hands the source its
+  // points: the slices, ids, decisions and counts are those of the file read again, sorted or
+  // shuffled (sorted in memory), with or without a box given.
+  core::test::TempDir dir;
+  const std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7, 0.004);
+  std::vector<Vec3> shuffled = scan;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
+  for (bool sorted : {true, false}) {
+    for (std::optional<int> denoise : {std::optional<int>(), std::optional<int>(0)}) {
+      SliceSourceOptions o;
+      o.input = write_xyz(dir, sorted ? "sorted.xyz" : "shuffled.xyz", sorted ? scan : shuffled);
+      o.axis = Axis::x;
+      o.slice_points = 700;
+      if (sorted) o.bounds = bounding_box(scan);
+      o.automatic_spacing = true;
+      o.denoise_neighbours = denoise;
+      SliceSource from_file(o, {});
+      SliceSource from_memory(
+          o, std::make_shared<const std::vector<Vec3>>(core::read_all_points(o.input).points), {});
+      EXPECT_EQ(from_memory.denoise_neighbours(), from_file.denoise_neighbours());
+      EXPECT_EQ(from_memory.denoise_neighbours(), denoise ? 0 : kDefaultDenoiseNeighbours);
+      EXPECT_EQ(from_memory.min_spacing(), from_file.min_spacing());
+      EXPECT_EQ(from_memory.total_points(), scan.size());
+      EXPECT_EQ(from_memory.sorted_runs(), from_file.sorted_runs());
+      EXPECT_EQ(from_memory.bounds().min, from_file.bounds().min);
+      EXPECT_EQ(from_memory.bounds().max, from_file.bounds().max);
+      const Sliced a = read_all(from_file), b = read_all(from_memory);
+      EXPECT_EQ(a.points.size(), scan.size() - from_file.points_dropped());
+      EXPECT_EQ(b.points, a.points) << sorted;
+      EXPECT_EQ(b.ids, a.ids) << sorted;
+      EXPECT_EQ(from_memory.points_dropped(), from_file.points_dropped());
+    }
   }
 }
 

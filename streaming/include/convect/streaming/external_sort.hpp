@@ -22,6 +22,12 @@ namespace convect::streaming {
 /// (0 at the end).
 using PointSource = std::function<std::size_t(std::vector<core::Vec3>& out, std::size_t max)>;
 
+/// The points of `reader`'s file in file order, reporting its bytes to `progress` (when set) as
+/// `stage`.
+PointSource file_points(std::unique_ptr<core::PointReader> reader, const char* stage, core::ProgressCallback progress);
+/// `points` in their order.
+PointSource memory_points(std::shared_ptr<const std::vector<core::Vec3>> points);
+
 /// Where to sort without a folder given: the system's temporary folder (TMPDIR, else /tmp).
 /// Throws core::OutputError naming it when it is not a folder.
 std::string default_sort_folder();

@@ -69,6 +69,10 @@ class SliceSource {
   /// core::InputError for an unreadable or empty file, core::OutputError when the temporary
   /// files cannot be written. `progress` hears "first pass" and "sort" (bytes).
   SliceSource(const SliceSourceOptions& o, const core::ProgressCallback& progress);
+  /// The same source for `points`, the points of `o.input` already read in file order (an
+  /// in-core run that decided to thin or denoise them): the file is not read again. Null: as above.
+  SliceSource(const SliceSourceOptions& o, std::shared_ptr<const std::vector<core::Vec3>> points,
+              const core::ProgressCallback& progress);
   ~SliceSource();
   SliceSource(const SliceSource&) = delete;
   SliceSource& operator=(const SliceSource&) = delete;
