@@ -85,7 +85,7 @@ void Convection::finalize(Cell_handle c) {
   c->info().bits |= kFinal;
   if (!dt_.is_infinite(c)) return;
   c->info().bits |= kSwept;
-  front_.push_back({c, c->index(dt_.infinite_vertex())});
+  front_.push_back(HalfFacet{c, c->index(dt_.infinite_vertex())});
 }
 
 void Convection::retry_pending() {
@@ -213,7 +213,7 @@ void Convection::sweep(Cell_handle c, int entered_through) {
   ++counts_.swept_cells;
   for (int i = 0; i < 4; ++i)
     if (i != entered_through) {
-      front_.push_back({c, i});
+      front_.push_back(HalfFacet{c, i});
       __builtin_prefetch(&*c->neighbor(i));
     }
 }
@@ -222,10 +222,10 @@ void Convection::shrink(ConvectionObserver* observer, const ProgressCallback& pr
   const std::uint64_t cells = dt_.number_of_finite_cells();
   for (std::uint64_t pops = 1; !front_.empty(); ++pops) {
     if (progress && pops % (1u << 18) == 0) progress({"convection", counts_.swept_cells, cells});
-    HalfFacet h = front_.back();
+    const HalfFacet h = front_.back().unpack();
     front_.pop_back();
     if (!front_.empty()) {
-      const HalfFacet& next = front_.back();
+      const HalfFacet next = front_.back().unpack();
       Cell_handle n = next.hidden();
       __builtin_prefetch(&*n->vertex(n->index(next.cell)));
     }
@@ -275,9 +275,9 @@ void Convection::raw_surface(const std::function<void(const RawTriangle&)>& visi
   // Memory-bound: the cells of later half-facets are fetched ahead.
   constexpr std::size_t kAhead = 8;
   for (std::size_t r = 0; r < rejected_.size(); ++r) {
-    if (r + 2 * kAhead < rejected_.size()) __builtin_prefetch(&*rejected_[r + 2 * kAhead].cell);
-    if (r + kAhead < rejected_.size()) __builtin_prefetch(&*rejected_[r + kAhead].hidden());
-    const HalfFacet& h = rejected_[r];
+    if (r + 2 * kAhead < rejected_.size()) __builtin_prefetch(&*rejected_[r + 2 * kAhead].cell());
+    if (r + kAhead < rejected_.size()) __builtin_prefetch(&*rejected_[r + kAhead].unpack().hidden());
+    const HalfFacet h = rejected_[r].unpack();
     Cell_handle hidden = h.hidden();
     const int back = hidden->index(h.cell);
     if (!swept(hidden)) {

@@ -102,6 +102,24 @@ INSTANTIATE_TEST_SUITE_P(Shared, RawConvectionOnDataset,
                          ::testing::Values("triceratops.off", "knot2.off", "mech-holes-shark.off", "kitten.xyz",
                                            "blobby.xyz"));
 
+TEST(PackedHalfFacet, GivesBackEveryCellAndIndex) {
+  // The front and the rejected list hold half-facets packed in one word: each comes back as it
+  // went in, infinite cells too.
+  const auto points = random_in_cube(200, 3);
+  core::Delaunay dt;
+  for (const Vec3& p : points) dt.insert(core::Point(p.x, p.y, p.z));
+  std::size_t checked = 0;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
+    for (int i = 0; i < 4; ++i) {
+      const core::HalfFacet h{c, i};
+      const core::PackedHalfFacet packed(h);
+      EXPECT_EQ(packed.cell(), h.cell);
+      EXPECT_TRUE(packed.unpack() == h);
+      ++checked;
+    }
+  EXPECT_EQ(checked, 4 * (dt.number_of_cells()));
+}
+
 TEST(RawConvection, DuplicatesAreMergedAndCounted) {
   auto points = random_on_sphere(300, 5);
   const std::size_t n = points.size();

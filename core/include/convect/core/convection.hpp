@@ -54,6 +54,20 @@ struct HalfFacet {
   friend bool operator==(const HalfFacet& a, const HalfFacet& b) { return a.cell == b.cell && a.index == b.index; }
 };
 
+/// A half-facet in one word, for the lists that hold millions of them (the front, the rejected
+/// ones): the cell's address with the index in its two low bits, which a cell's alignment leaves
+/// free. Half the memory of a HalfFacet, which the 1M scans' lists faulted in fresh.
+class PackedHalfFacet {
+ public:
+  PackedHalfFacet(const HalfFacet& h) : word_(reinterpret_cast<std::uintptr_t>(&*h.cell) | std::uintptr_t(h.index)) {}
+  Cell_handle cell() const { return Cell_handle(reinterpret_cast<Delaunay::Cell*>(word_ & ~std::uintptr_t{3})); }
+  HalfFacet unpack() const { return {cell(), static_cast<int>(word_ & 3)}; }
+
+ private:
+  static_assert(alignof(Delaunay::Cell) >= 4, "a cell's address must leave two bits free");
+  std::uintptr_t word_;
+};
+
 /// The vertices of facet i of c in the order whose normal points away from c->vertex(i).
 std::array<Vertex_handle, 3> outward_facet(Cell_handle c, int i);
 
@@ -217,9 +231,9 @@ class Convection {
   std::unique_ptr<DensitySource> own_density_;  // the kd-tree source, when none was given
   DensitySource* density_;
   const LaterPoints* later_;
-  std::vector<HalfFacet> front_;
-  std::vector<HalfFacet> pending_;   // waiting for a final hidden cell or a final rho
-  std::vector<HalfFacet> rejected_;  // in-core: half-facets tested and found not openable
+  std::vector<PackedHalfFacet> front_;
+  std::vector<HalfFacet> pending_;         // waiting for a final hidden cell or a final rho
+  std::vector<PackedHalfFacet> rejected_;  // in-core: half-facets tested and found not openable
   std::vector<Cell_handle> ball_queue_;  // sample_in_half_ball's search, kept between calls
   CellSet ball_seen_;
   ConvectionCounts counts_;
