@@ -20,6 +20,9 @@ flags:
                         tunnel's mouth is written on both sides; README "Tunnel plugs"); off by
                         default until the streaming engine does it too
   --stats FILE.json     write machine-readable figures (counts, time per stage, peak memory)
+  --no-huge-pages       in-core: do not ask the kernel for transparent huge pages for the
+                        heap (asked by default: fewer page faults, about a tenth faster where
+                        faults are slow; the same output; README "Huge pages")
 
 streaming (paper 001):
   --stream              reconstruct slice by slice along the sweep axis, writing patches as
@@ -67,6 +70,8 @@ CliOptions parse_cli(int argc, char** argv) {
       o.face_scaffolding = false;
     } else if (arg == "--plug-tunnels") {
       o.plug_tunnels = true;
+    } else if (arg == "--no-huge-pages") {
+      o.huge_pages = false;
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown flag " + arg + " (see --help)");
     } else {

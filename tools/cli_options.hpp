@@ -17,6 +17,7 @@ struct CliOptions : SharedFlags {
   bool refine = true;  // --no-refinement clears it (to measure what refinement buys)
   bool face_scaffolding = true;  // --no-face-scaffolding clears it (to measure what it buys)
   bool plug_tunnels = false;
+  bool huge_pages = true;  // --no-huge-pages clears it
   bool quiet = false;
   bool help = false;
   bool version = false;

@@ -402,6 +402,16 @@ int run(const tools::CliOptions& o) {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   mallopt(M_ARENA_MAX, 1);
+  // Huge pages for the heap the run grows into (the triangulation's blocks above all): the 1M
+  // triceratops scans' page faults 157,000 -> under 1,000, total 3% to 15% less (A/B runs, the same
+  // files), peak RSS 7 MB more. As much room as 64 bytes a byte of input (about 1 KB a point in a
+  // binary PLY; a run holds 600 to 700 bytes a point), at most 1.75 GiB: freed, a larger block would
+  // pass the trim threshold above and go back to the system, unmarked.
+  if (o.huge_pages) {
+    std::error_code ec;
+    const std::uintmax_t input_bytes = std::filesystem::file_size(o.input, ec);
+    if (!ec) tools::ask_huge_pages(static_cast<std::size_t>(std::min<std::uintmax_t>(64 * input_bytes, std::uintmax_t{7} << 28)));
+  }
 #endif
 
   tools::ProgressPrinter progress(!o.quiet);

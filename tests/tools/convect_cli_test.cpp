@@ -107,7 +107,7 @@ TEST(ConvectCli, HelpDocumentsEveryFlag) {
   for (const char* flag : {"--raw", "--pocket-ratio", "--pocket-k", "--format", "--input-format", "--stats", "--quiet",
                            "--help", "--version", "--stream", "--slice-points", "--slice-thickness", "--axis", "--bbox",
                            "--tmp-dir", "--memory-limit", "--evict", "--no-refinement", "--no-face-scaffolding", "--exact", "--max-lag", "--horizon-depth", "--min-spacing", "--bubble-cells", "--nested", "--open",
-                           "--closed", "--plug-tunnels", "--smooth"})
+                           "--closed", "--plug-tunnels", "--smooth", "--no-huge-pages"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
@@ -115,7 +115,8 @@ TEST(ConvectCli, OutputEqualsInCoreReconstruction) {
   TempDir dir;
   std::vector<core::Vec3> points;
   const std::string in = torus_xyz(dir, &points);
-  for (const char* flags : {"", "--raw --pocket-ratio 2.5"}) {
+  // Huge pages or not (the heap's layout), the same mesh.
+  for (const char* flags : {"", "--raw --pocket-ratio 2.5", "--no-huge-pages"}) {
     const RunResult r = run_convect(in + " " + dir.file("out.ply") + " --quiet " + flags, dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << "--quiet printed: " << r.err;
