@@ -25,11 +25,16 @@ bool PlaneProjection::Later::operator()(const Sample& a, const Sample& b) const 
 }
 
 PlaneProjection::PlaneProjection(int neighbours, double radius, double max_spread, Axis axis, int threads)
-    : neighbours_(neighbours), radius_(radius), max_spread_(max_spread), axis_(axis), threads_(threads), round_(kFirstRound), out_(Later{axis}) {
-  if (threads < 1 || threads > 2) throw core::InvalidInput("the denoising runs on 1 or 2 threads");
+    : neighbours_(neighbours), radius_(radius), max_spread_(max_spread), axis_(axis), round_(kFirstRound), out_(Later{axis}) {
+  set_threads(threads);
   if (neighbours < 3 || neighbours > 64) throw core::InvalidInput("the denoising planes need 3 to 64 neighbours");
   if (!(radius > 0) || !std::isfinite(radius)) throw core::InvalidInput("the denoising radius must be positive");
   if (!(max_spread >= 0)) throw core::InvalidInput("the denoising planes' largest spread must be a number >= 0");
+}
+
+void PlaneProjection::set_threads(int threads) {
+  if (threads < 1 || threads > 2) throw core::InvalidInput("the denoising runs on 1 or 2 threads");
+  threads_ = threads;
 }
 
 void PlaneProjection::push(const core::Vec3& p, std::uint32_t id) {

@@ -38,6 +38,8 @@ class PlaneProjection {
   /// The next projected sample, when it is certain: false until more samples are pushed (or
   /// finish() is called).
   bool pop(core::Vec3& p, std::uint32_t& id);
+  /// The threads the planes are fitted on from the next round on (1 or 2, else InvalidInput).
+  void set_threads(int threads);
 
  private:
   struct Sample {

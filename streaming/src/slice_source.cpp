@@ -65,6 +65,7 @@ struct SliceSource::State {
   double band_top = -INFINITY;           // slice_thickness: the current slice holds points below it
   double last = -INFINITY;               // the previous point's coordinate, to catch an unsorted file
   bool done = false;
+  bool sent_first = false;               // next() was called before
   std::optional<SpacingFilter> spacing;  // min_spacing > 0
   double min_spacing = 0;
   std::optional<AutomaticSpacing> decision;
@@ -223,6 +224,17 @@ bool SliceSource::next(Slice& out) {
   out.points.clear();
   out.ids.clear();
   if (s.done) return false;
+  // Whoever takes the slices waits for the first: until it is out the denoising has both cores
+  // (the 1M triceratops scan at 0.05%, in-core: the triangulation's wait 0.3 -> 0.2 s).
+  struct FirstSlice {
+    PlaneProjection* projection;
+    int threads;
+    ~FirstSlice() {
+      if (projection) projection->set_threads(threads);
+    }
+  } first{s.sent_first || !s.projection ? nullptr : &*s.projection, o.denoise_threads};
+  if (first.projection) first.projection->set_threads(2);
+  s.sent_first = true;
   core::Vec3 p;
   std::uint32_t position = 0;
   for (;;) {

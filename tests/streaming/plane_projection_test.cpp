@@ -4,6 +4,8 @@
 // sides of a thin part stays.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -48,10 +50,12 @@ Vec3 brute_force(const std::vector<Vec3>& all, const Vec3& p, int k, double radi
   return core::plane_fit_projection(p, nearest);
 }
 
-/// Pushes `points` (ids = their indices), popping after every `pop_every` pushes; every sample
-/// given out, in order.
+/// Pushes `points` (ids = their indices), popping after every `pop_every` pushes, on `threads`
+/// threads until push `switch_at` and on the other count after it; every sample given out, in
+/// order.
 std::vector<std::pair<Vec3, std::uint32_t>> run(const std::vector<Vec3>& points, int k, double radius,
-                                                std::size_t pop_every, double max_spread = INFINITY, int threads = 2) {
+                                                std::size_t pop_every, double max_spread = INFINITY, int threads = 2,
+                                                std::size_t switch_at = SIZE_MAX) {
   PlaneProjection projection(k, radius, max_spread, Axis::x, threads);
   std::vector<std::pair<Vec3, std::uint32_t>> out;
   auto drain = [&] {
@@ -60,6 +64,7 @@ std::vector<std::pair<Vec3, std::uint32_t>> run(const std::vector<Vec3>& points,
     while (projection.pop(p, id)) out.emplace_back(p, id);
   };
   for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i == switch_at) projection.set_threads(3 - threads);
     projection.push(points[i], static_cast<std::uint32_t>(i));
     if ((i + 1) % pop_every == 0) drain();
   }
@@ -92,8 +97,9 @@ TEST(PlaneProjection, EachSampleGoesToThePlaneOfItsNearestSamples) {
   // Another interleaving of pushes and pops gives the same samples in the same order.
   EXPECT_EQ(run(points, k, radius, 1), out);
   EXPECT_EQ(run(points, k, radius, points.size()), out);
-  // So does one thread.
+  // So does one thread, and two for the first rounds only (the slice source's first slice).
   EXPECT_EQ(run(points, k, radius, 1000, INFINITY, 1), out);
+  EXPECT_EQ(run(points, k, radius, 1000, INFINITY, 2, 60000), out);
 }
 
 TEST(PlaneProjection, ANoisyPlaneComesOutThinner) {
@@ -148,6 +154,9 @@ TEST(PlaneProjection, BadParametersAreRefused) {
   EXPECT_THROW(PlaneProjection(24, 0.1, -1, Axis::x, 2), core::InvalidInput);
   EXPECT_THROW(PlaneProjection(24, 0.1, 1, Axis::x, 0), core::InvalidInput);
   EXPECT_THROW(PlaneProjection(24, 0.1, 1, Axis::x, 3), core::InvalidInput);
+  PlaneProjection projection(24, 0.1, 1, Axis::x, 1);
+  EXPECT_THROW(projection.set_threads(0), core::InvalidInput);
+  EXPECT_THROW(projection.set_threads(3), core::InvalidInput);
 }
 
 }  // namespace
