@@ -30,6 +30,20 @@ std::string write_xyz(const core::test::TempDir& dir, const std::string& name, c
   return dir.file(name);
 }
 
+/// Options for `scan` as a file sorted along x and given its box, or shuffled (so sorted out of
+/// core): 700-point slices, the automatic spacing.
+SliceSourceOptions automatic_options(const core::test::TempDir& dir, const std::vector<Vec3>& scan, bool sorted) {
+  std::vector<Vec3> points = scan;
+  if (!sorted) std::shuffle(points.begin(), points.end(), std::mt19937_64(3));
+  SliceSourceOptions o;
+  o.input = write_xyz(dir, sorted ? "sorted.xyz" : "shuffled.xyz", points);
+  o.axis = Axis::x;
+  o.slice_points = 700;
+  if (sorted) o.bounds = bounding_box(scan);
+  o.automatic_spacing = true;
+  return o;
+}
+
 /// Every slice's points and ids, in order.
 struct Sliced {
   std::vector<Vec3> points;
@@ -73,15 +87,8 @@ TEST(AutomaticSpacing, AStreamDecidesAsInMemoryAndLosesNothingReadAhead) {
   const AutomaticSpacing in_memory = automatic_spacing(noise_of_first(first_along(scan, Axis::x)), false);
   ASSERT_GT(in_memory.spacing, 0);
   EXPECT_EQ(in_memory.denoise, 0);
-  std::vector<Vec3> shuffled = scan;
-  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
   for (bool sorted : {true, false}) {
-    SliceSourceOptions o;
-    o.input = write_xyz(dir, sorted ? "sorted.xyz" : "shuffled.xyz", sorted ? scan : shuffled);
-    o.axis = Axis::x;
-    o.slice_points = 700;
-    if (sorted) o.bounds = bounding_box(scan);
-    o.automatic_spacing = true;
+    SliceSourceOptions o = automatic_options(dir, scan, sorted);
     {  // by default the same noise is denoised, as in memory, and nothing is thinned
       SliceSource denoised(o, {});
       EXPECT_EQ(denoised.denoise_neighbours(), automatic_spacing(in_memory.estimate, true).denoise);
@@ -112,16 +119,9 @@ TEST(AutomaticSpacing, PointsAlreadyReadSliceAsTheirFileDoes) {
   // shuffled (sorted in memory), with or without a box given.
   core::test::TempDir dir;
   const std::vector<Vec3> scan = scan_along_x("triceratops.off", 30000, 7, 0.004);
-  std::vector<Vec3> shuffled = scan;
-  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
   for (bool sorted : {true, false}) {
     for (std::optional<int> denoise : {std::optional<int>(), std::optional<int>(0)}) {
-      SliceSourceOptions o;
-      o.input = write_xyz(dir, sorted ? "sorted.xyz" : "shuffled.xyz", sorted ? scan : shuffled);
-      o.axis = Axis::x;
-      o.slice_points = 700;
-      if (sorted) o.bounds = bounding_box(scan);
-      o.automatic_spacing = true;
+      SliceSourceOptions o = automatic_options(dir, scan, sorted);
       o.denoise_neighbours = denoise;
       SliceSource from_file(o, {});
       SliceSource from_memory(
