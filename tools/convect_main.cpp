@@ -408,9 +408,10 @@ int run(const tools::CliOptions& o) {
   // binary PLY; a run holds 600 to 700 bytes a point), at most 1.75 GiB: freed, a larger block would
   // pass the trim threshold above and go back to the system, unmarked.
   if (o.huge_pages) {
+    constexpr std::uintmax_t kMostHugeBytes = std::uintmax_t{7} << 28;  // 1.75 GiB
     std::error_code ec;
     const std::uintmax_t input_bytes = std::filesystem::file_size(o.input, ec);
-    if (!ec) tools::ask_huge_pages(static_cast<std::size_t>(std::min<std::uintmax_t>(64 * input_bytes, std::uintmax_t{7} << 28)));
+    if (!ec) tools::ask_huge_pages(static_cast<std::size_t>(std::min(64 * input_bytes, kMostHugeBytes)));
   }
 #endif
 

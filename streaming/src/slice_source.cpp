@@ -225,7 +225,7 @@ bool SliceSource::next(Slice& out) {
   out.ids.clear();
   if (s.done) return false;
   // Whoever takes the slices waits for the first: until it is out the denoising has both cores
-  // (the 1M triceratops scan at 0.05%, in-core: the triangulation's wait 0.3 -> 0.2 s).
+  // (the 1M triceratops scan at 0.05%, in-core: its read, with that wait, 0.5 -> 0.4 s).
   struct FirstSlice {
     PlaneProjection* projection;
     int threads;
