@@ -10,11 +10,18 @@ namespace convect::core {
 std::vector<std::uint32_t> bubble_sides(const std::vector<IdTriangle>& sheets, const std::vector<IdTriangle>& bubbles) {
   // The bubbles' edges and the triangles on each (two for a closed bubble).
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> on_edge;
+  std::vector<bool> on_bubble;  // by vertex id: the sheets' other edges are not looked up
   for (std::uint32_t i = 0; i < bubbles.size(); ++i)
-    for (int k = 0; k < 3; ++k) on_edge[edge_key(bubbles[i][k], bubbles[i][(k + 1) % 3])].push_back(i);
+    for (int k = 0; k < 3; ++k) {
+      on_edge[edge_key(bubbles[i][k], bubbles[i][(k + 1) % 3])].push_back(i);
+      if (bubbles[i][k] >= on_bubble.size()) on_bubble.resize(std::size_t(bubbles[i][k]) + 1, false);
+      on_bubble[bubbles[i][k]] = true;
+    }
+  auto marked = [&](std::uint32_t v) { return v < on_bubble.size() && on_bubble[v]; };
   std::unordered_set<std::uint64_t> rim;
   for (const IdTriangle& t : sheets)
     for (int k = 0; k < 3; ++k) {
+      if (!marked(t[k]) || !marked(t[(k + 1) % 3])) continue;
       const std::uint64_t key = edge_key(t[k], t[(k + 1) % 3]);
       if (on_edge.count(key)) rim.insert(key);
     }
