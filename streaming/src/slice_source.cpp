@@ -225,15 +225,9 @@ bool SliceSource::next(Slice& out) {
   out.ids.clear();
   if (s.done) return false;
   // Whoever takes the slices waits for the first: until it is out the denoising has both cores
-  // (the 1M triceratops scan at 0.05%, in-core: its read, with that wait, 0.5 -> 0.4 s).
-  struct FirstSlice {
-    PlaneProjection* projection;
-    int threads;
-    ~FirstSlice() {
-      if (projection) projection->set_threads(threads);
-    }
-  } first{s.sent_first || !s.projection ? nullptr : &*s.projection, o.denoise_threads};
-  if (first.projection) first.projection->set_threads(2);
+  // (the 1M triceratops scan at 0.05%, in-core: its read, with that wait, 0.5 -> 0.4 s). The
+  // projection runs only in here, so the count set for a call holds for its rounds.
+  if (s.projection) s.projection->set_threads(s.sent_first ? o.denoise_threads : 2);
   s.sent_first = true;
   core::Vec3 p;
   std::uint32_t position = 0;
