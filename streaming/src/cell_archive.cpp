@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "convect/core/affine_span.hpp"
+#include "cell_room.hpp"
 #include "heap_memory.hpp"
 
 namespace convect::streaming {
@@ -17,6 +18,8 @@ using core::Cell_handle;
 using core::Vertex_handle;
 
 namespace {
+
+constexpr std::uint32_t kRankMark = std::uint32_t{1} << 31;
 
 /// Facet bits (0-3 open, 4-7 rejected, see core/delaunay.hpp) re-indexed: those of facet i go to
 /// facet where[i]; the other bits stay.
@@ -29,7 +32,27 @@ std::uint16_t reindex(std::uint16_t bits, const std::array<int, 4>& where) {
   return out;
 }
 
+/// The inverse of permutation p of 0 .. n - 1 (n below kRankMark), in place: each cycle is walked
+/// once, the bit kRankMark marking the places written.
+void invert_in_place(std::vector<std::uint32_t>& p) {
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    if (p[i] & kRankMark) continue;
+    std::uint32_t at = i, next = p[i];
+    do {
+      const std::uint32_t after = p[next];
+      p[next] = at | kRankMark;
+      at = next;
+      next = after;
+    } while (at != i);
+  }
+  for (std::uint32_t& x : p) x &= ~kRankMark;
+}
+
 }  // namespace
+
+Cell_handle CellArchive::named(std::uint32_t ticket) const {
+  return rank_of_.empty() ? named_[ticket] : made_.at(rank_of_[ticket]);
+}
 
 void CellArchive::read_heap(std::uint64_t StreamStats::RebuildHeap::*field) const {
   if (heap_) heap_->*field = heap_in_use();
@@ -85,9 +108,14 @@ void CellArchive::archive_copy(const core::Delaunay& dt) {
   // position in the archive as its scratch number, so that its neighbours find it. Counted
   // first: the packed archive is sized once (the fillers come after the plan).
   constexpr std::uint32_t kGoes = ~std::uint32_t{0};
-  std::uint32_t kept = 0;
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info().set_scratch(stays(c) ? kept++ : kGoes);
-  copied_ = PackedCells(kept, static_cast<std::uint32_t>(vertex_.size()));
+  // Room for as many fillers as the hole has cells: fewer vertices make fewer cells.
+  std::uint32_t kept = 0, hole = 0;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    const bool stay = stays(c);
+    c->info().set_scratch(stay ? kept++ : kGoes);
+    hole += !stay;
+  }
+  copied_ = PackedCells(kept, static_cast<std::uint32_t>(vertex_.size()), std::size_t{kept} + hole);
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     const std::uint32_t at = c->info().scratch();
     if (at == kGoes) continue;
@@ -104,7 +132,7 @@ void CellArchive::archive_copy(const core::Delaunay& dt) {
 
 void CellArchive::free_old(core::Delaunay& dt) {
   auto& tds = dt.tds();
-  tds.cells().clear();
+  empty_keeping_room(tds.cells());  // the plan's cells and the new ones take its slots again
   for (auto v = tds.vertices().begin(); v != tds.vertices().end();) {
     const Vertex_handle going = v++;
     if (going->info().archive_number == kNotKept) tds.delete_vertex(going);
@@ -115,8 +143,8 @@ void CellArchive::free_old(core::Delaunay& dt) {
   read_heap(&StreamStats::RebuildHeap::cleared);
 }
 
-bool CellArchive::add_fillers() {
-  const bool planned = refill_->plan();
+bool CellArchive::add_fillers(core::Delaunay& dt) {
+  const bool planned = refill_->plan(&dt.tds().cells());
   if (heap_) heap_->planned = refill_->heap_at_plan();
   const std::vector<std::pair<std::uint32_t, int>> boundary_kept = std::move(boundary_kept_);
   if (!planned) {
@@ -263,7 +291,7 @@ std::vector<Vertex_handle> CellArchive::remove_from_hull(core::Delaunay& dt, con
 void CellArchive::rebuild(core::Delaunay& dt) {
   if (copies_) {
     free_old(dt);
-    copies_ = add_fillers();
+    copies_ = add_fillers(dt);
   }
   if (copies_) {
     copy_into(dt);
@@ -277,34 +305,39 @@ void CellArchive::rebuild(core::Delaunay& dt) {
 
 void CellArchive::copy_into(core::Delaunay& dt) {
   auto& tds = dt.tds();
-  // The cells in the order of their lowest vertex number, which is spatial (a counting sort).
+  // The cells in the order of their lowest vertex number, which is spatial (a counting sort); they
+  // come out of the old cells' room in memory order, and made_ holds them in runs. The ranks list
+  // the cells by rank, then (inverted in place) give each cell's rank: 4 bytes a cell where a
+  // handle each took 8 and the order 4 more.
   const std::size_t count = copied_.size();
-  std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
-  std::vector<std::uint32_t> order(count);  // each cell's lowest vertex number first
-  for (std::size_t e = 0; e < count; ++e) {
-    order[e] = std::min(std::min(copied_.vertex(e, 0), copied_.vertex(e, 1)), std::min(copied_.vertex(e, 2), copied_.vertex(e, 3)));
-    ++start[order[e] + 1];
-  }
-  std::partial_sum(start.begin(), start.end(), start.begin());
+  if (count >= kRankMark) throw std::logic_error("CellArchive::copy_into: too many cells");
+  auto lowest = [&](std::size_t e) {
+    return std::min(std::min(copied_.vertex(e, 0), copied_.vertex(e, 1)), std::min(copied_.vertex(e, 2), copied_.vertex(e, 3)));
+  };
+  std::vector<std::uint32_t> rank(count);
   {
-    std::vector<std::uint32_t> by_lowest(count);
-    for (std::uint32_t e = 0; e < count; ++e) by_lowest[start[order[e]]++] = e;
-    order = std::move(by_lowest);
+    std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
+    for (std::size_t e = 0; e < count; ++e) ++start[lowest(e) + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    for (std::uint32_t e = 0; e < count; ++e) rank[start[lowest(e)]++] = e;
   }
-  start = {};
-  named_.resize(count);
-  for (std::uint32_t e : order) {
-    named_[e] = tds.create_cell(vertex_[copied_.vertex(e, 0)], vertex_[copied_.vertex(e, 1)],
-                                vertex_[copied_.vertex(e, 2)], vertex_[copied_.vertex(e, 3)]);
-    named_[e]->info().bits = copied_.bits(e);
+  made_ = {};
+  for (std::uint32_t e : rank) {
+    Cell_handle c = tds.create_cell(vertex_[copied_.vertex(e, 0)], vertex_[copied_.vertex(e, 1)],
+                                    vertex_[copied_.vertex(e, 2)], vertex_[copied_.vertex(e, 3)]);
+    c->info().bits = copied_.bits(e);
+    made_.add(c);
   }
-  order = {};
+  made_.index();
+  invert_in_place(rank);
   for (std::uint32_t e = 0; e < count; ++e) {
+    Cell_handle c = made_.at(rank[e]);
     for (int i = 0; i < 4; ++i) {
-      named_[e]->set_neighbor(i, named_[copied_.neighbour(e, i)]);
-      named_[e]->vertex(i)->set_cell(named_[e]);
+      c->set_neighbor(i, made_.at(rank[copied_.neighbour(e, i)]));
+      c->vertex(i)->set_cell(c);
     }
   }
+  rank_of_ = std::move(rank);
 }
 
 void CellArchive::triangulate_into(core::Delaunay& dt) {

@@ -2,8 +2,9 @@
 // Eviction's rebuild (paper 001 section 3.2, memory follows the active band): the triangulation
 // is rebuilt on the vertices that stay, in place, each cell of the new triangulation made of the
 // same vertices as a cell of the old one with that cell's state. The old cells wait in a compact
-// archive while the old triangulation is freed, so that the two triangulations are never held
-// at once.
+// archive while the old triangulation is destroyed, so that the two triangulations are never held
+// at once; when copied, the refill's plan and the new cells take the old cells' slots
+// (cell_room.hpp) instead of new memory.
 //
 // Two ways, the same result (the Delaunay triangulation of the kept vertices, unique under CGAL's
 // symbolic perturbation, cospherical points or not):
@@ -23,6 +24,7 @@
 
 #include "convect/core/delaunay.hpp"
 #include "convect/streaming/stream_types.hpp"
+#include "cell_room.hpp"
 #include "hole_refill.hpp"
 #include "packed_cells.hpp"
 
@@ -67,7 +69,7 @@ class CellArchive {
   void rebuild(core::Delaunay& dt);
 
   /// After rebuild(): the successor of a named cell.
-  core::Cell_handle named(std::uint32_t ticket) const { return named_[ticket]; }
+  core::Cell_handle named(std::uint32_t ticket) const;
   /// The vertex with number `n` (after rebuild(): its successor).
   core::Vertex_handle vertex(std::uint32_t n) const { return vertex_[n]; }
 
@@ -92,11 +94,12 @@ class CellArchive {
   /// Archives the cells that stay with their neighbours, and where each of the hole's boundary
   /// facets lies in them.
   void archive_copy(const core::Delaunay& dt);
-  /// Frees the old cells and the going vertices.
+  /// Frees the old cells, their room kept for the new ones (cell_room.hpp), and the going
+  /// vertices.
   void free_old(core::Delaunay& dt);
-  /// The refill's plan, its fillers added to the archive; false if it failed (then the archive
-  /// is by key, as when triangulated again).
-  bool add_fillers();
+  /// The refill's plan, made in the room of `dt`'s old cells, its fillers added to the archive;
+  /// false if it failed (then the archive is by key, as when triangulated again).
+  bool add_fillers(core::Delaunay& dt);
   /// The copied archive's cells by key (entries_), their tickets in ticket_of_entry_.
   void rekey_copied();
   /// Archives the cells made of kept vertices, not in the filler's state, by key.
@@ -126,7 +129,9 @@ class CellArchive {
   PackedCells copied_;                                           // when copied: by scratch number, with neighbours
   std::vector<Entry> entries_;                                   // when triangulated again: sorted by key
   std::vector<std::uint32_t> ticket_of_entry_;                   // when rekeyed: each entry's ticket (copied_ number)
-  std::vector<core::Cell_handle> named_;                         // after rebuild(): by ticket
+  std::vector<core::Cell_handle> named_;                         // when triangulated again: by ticket
+  MadeCells made_;                                               // when copied: the new cells by rank
+  std::vector<std::uint32_t> rank_of_;                           // when copied: by ticket, the new cell's rank
 };
 
 }  // namespace convect::streaming

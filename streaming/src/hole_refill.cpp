@@ -85,11 +85,12 @@ bool HoleRefill::collect() {
   return around_.size() < (1u << 21);  // keys of three numbers below 2^21
 }
 
-bool HoleRefill::plan() {
+bool HoleRefill::plan(CellRoom* room) {
   if (!collected_) return false;
   const std::vector<Vertex_handle>& around = around_;
   // Their triangulation (vertex id = number in `around`).
   core::Delaunay local;
+  const CellRoomLoan loan(room, local);
   std::vector<std::pair<core::Point, core::VertexInfo>> points;
   points.reserve(around.size());
   for (std::uint32_t k = 0; k < around.size(); ++k) {

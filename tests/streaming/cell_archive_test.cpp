@@ -3,7 +3,8 @@
 // points has, and their data; every old cell made of kept vertices alone is still a cell (a
 // Delaunay cell stays Delaunay in a subset) and gets its state back, each facet bit with the
 // vertex it is opposite to; every other cell gets the filler's state; tickets lead to the cell
-// with the same vertices; the heap's stages read as the rebuild goes.
+// with the same vertices; a copied rebuild makes its cells in the old ones' slots; the heap's
+// stages read as the rebuild goes.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -95,13 +96,24 @@ void rebuild_and_check(const std::vector<Vec3>& points, const std::function<bool
   }
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
     EXPECT_EQ(c->info().bits & kMark, 0) << "the refill's mark is left on a cell";
+  std::set<const core::Tds::Cell*> old_slots;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) old_slots.insert(&*c);
+  const std::size_t old_capacity = dt.tds().cells().capacity();
   archive.rebuild(dt);
-  // The heap's stages: the old cells go before the new ones come, the archive beside both.
   if (copied) {
+    // The new cells take the old ones' slots (but for the refill plan's first block: its
+    // triangulation's infinite vertex's cell came before it took the room), and no new block.
     EXPECT_GT(heap.planned, 0u);
+    std::size_t outside = 0;
+    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) outside += !old_slots.count(&*c);
+    const std::size_t first_block = core::Delaunay().tds().cells().capacity();  // made with its infinite vertex
+    EXPECT_LE(outside, first_block);
+    EXPECT_LE(dt.tds().cells().capacity(), old_capacity + first_block);
+  } else {
+    // The heap's stages: the old cells go before the new ones come, the archive beside both.
+    EXPECT_LT(heap.cleared, heap.archived);
+    EXPECT_GT(heap.rebuilt, heap.cleared);
   }
-  EXPECT_LT(heap.cleared, heap.archived);
-  EXPECT_GT(heap.rebuilt, heap.cleared);
 
   ASSERT_TRUE(dt.is_valid());
   ASSERT_EQ(dt.number_of_vertices(), kept_points.size());

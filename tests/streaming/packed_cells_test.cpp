@@ -1,6 +1,6 @@
 // PackedCells against a plain array of the same fields: every field reads back what was last
 // written to it, whatever the widths (fields straddling two words, 32-bit fields), and writing
-// one field leaves its neighbours alone; growing keeps what it holds.
+// one field leaves its neighbours alone; growing keeps what it holds, in room made for it or not.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -68,9 +68,11 @@ TEST(PackedCells, TakesAsManyBitsAsTheLargestNumberNeeds) {
 }
 
 TEST(PackedCells, GrowsKeepingTheCellsItHas) {
-  // 100 cells take 7-bit neighbour fields; 130 need 8: the fields widen, the values stay.
-  for (std::size_t more : {120u, 130u}) {
-    PackedCells packed(100, 5000);
+  // 100 cells take 7-bit neighbour fields; 130 need 8: the fields widen, the values stay, with or
+  // without room made for the growth (up to it, or beyond).
+  const std::pair<std::size_t, std::size_t> growths[] = {{120, 0}, {130, 0}, {130, 130}, {150, 130}};
+  for (const auto& [more, room] : growths) {
+    PackedCells packed(100, 5000, room);
     for (std::uint32_t c = 0; c < 100; ++c) {
       packed.set_bits(c, static_cast<std::uint16_t>(c * 601));
       for (int i = 0; i < 4; ++i) {
@@ -94,6 +96,17 @@ TEST(PackedCells, GrowsKeepingTheCellsItHas) {
     packed.set_neighbour(more - 1, 3, static_cast<std::uint32_t>(more - 1));
     EXPECT_EQ(packed.neighbour(more - 1, 3), more - 1);
   }
+}
+
+TEST(PackedCells, RoomMadeForGrowthWidensTheNeighbourFieldsAtOnce) {
+  PackedCells packed(100, 5000, 300);
+  packed.set_neighbour(99, 3, 299);  // 9 bits, from the start
+  packed.set_neighbour(99, 2, 7);
+  EXPECT_EQ(packed.neighbour(99, 3), 299u);
+  EXPECT_EQ(packed.neighbour(99, 2), 7u);
+  packed.grow(300);
+  EXPECT_EQ(packed.neighbour(99, 3), 299u);
+  EXPECT_EQ(packed.size(), 300u);
 }
 
 TEST(PackedCells, StartsWithEveryFieldZero) {
