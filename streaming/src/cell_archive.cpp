@@ -137,9 +137,6 @@ void CellArchive::free_old(core::Delaunay& dt) {
     const Vertex_handle going = v++;
     if (going->info().archive_number == kNotKept) tds.delete_vertex(going);
   }
-  // Their blocks are small: glibc keeps them unless trimmed, and the plan and the new cells would
-  // then come on top of them where they take big blocks of their own.
-  return_free_memory();
   read_heap(&StreamStats::RebuildHeap::cleared);
 }
 
