@@ -19,8 +19,6 @@ using core::Vertex_handle;
 
 namespace {
 
-constexpr std::uint32_t kRankMark = std::uint32_t{1} << 31;
-
 /// Facet bits (0-3 open, 4-7 rejected, see core/delaunay.hpp) re-indexed: those of facet i go to
 /// facet where[i]; the other bits stay.
 std::uint16_t reindex(std::uint16_t bits, const std::array<int, 4>& where) {
@@ -32,26 +30,10 @@ std::uint16_t reindex(std::uint16_t bits, const std::array<int, 4>& where) {
   return out;
 }
 
-/// The inverse of permutation p of 0 .. n - 1 (n below kRankMark), in place: each cycle is walked
-/// once, the bit kRankMark marking the places written.
-void invert_in_place(std::vector<std::uint32_t>& p) {
-  for (std::uint32_t i = 0; i < p.size(); ++i) {
-    if (p[i] & kRankMark) continue;
-    std::uint32_t at = i, next = p[i];
-    do {
-      const std::uint32_t after = p[next];
-      p[next] = at | kRankMark;
-      at = next;
-      next = after;
-    } while (at != i);
-  }
-  for (std::uint32_t& x : p) x &= ~kRankMark;
-}
-
 }  // namespace
 
 Cell_handle CellArchive::named(std::uint32_t ticket) const {
-  return rank_of_.empty() ? named_[ticket] : made_.at(rank_of_[ticket]);
+  return copies_ ? made_.at(ticket) : named_[ticket];
 }
 
 void CellArchive::read_heap(std::uint64_t StreamStats::RebuildHeap::*field) const {
@@ -104,18 +86,23 @@ void CellArchive::number_kept(const core::Delaunay& dt, std::uint8_t flag) {
 }
 
 void CellArchive::archive_copy(const core::Delaunay& dt) {
-  // The cells that stay are those of kept vertices alone (outside the hole); each takes its
-  // position in the archive as its scratch number, so that its neighbours find it. Counted
-  // first: the packed archive is sized once (the fillers come after the plan).
+  // The cells that stay are those of kept vertices alone (outside the hole), archived in the
+  // order of their lowest vertex number, which is spatial (a counting sort; ties in the old
+  // order): the order the new cells are made in (copy_kept). Each takes its position in the
+  // archive as its scratch number, so that its neighbours find it; counted first, so that the
+  // packed archive is allocated once.
   constexpr std::uint32_t kGoes = ~std::uint32_t{0};
-  // Room for as many fillers as the hole has cells: fewer vertices make fewer cells.
-  std::uint32_t kept = 0, hole = 0;
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    const bool stay = stays(c);
-    c->info().set_scratch(stay ? kept++ : kGoes);
-    hole += !stay;
-  }
-  copied_ = PackedCells(kept, static_cast<std::uint32_t>(vertex_.size()), std::size_t{kept} + hole);
+  auto lowest = [&](Cell_handle c) {
+    return std::min(std::min(number(c->vertex(0)), number(c->vertex(1))), std::min(number(c->vertex(2)), number(c->vertex(3))));
+  };
+  std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
+    if (stays(c)) ++start[lowest(c) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  const std::uint32_t kept = start.back();
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info().set_scratch(stays(c) ? start[lowest(c)]++ : kGoes);
+  start = {};
+  copied_ = PackedCells(kept, static_cast<std::uint32_t>(vertex_.size()));
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     const std::uint32_t at = c->info().scratch();
     if (at == kGoes) continue;
@@ -140,8 +127,30 @@ void CellArchive::free_old(core::Delaunay& dt) {
   read_heap(&StreamStats::RebuildHeap::cleared);
 }
 
+void CellArchive::copy_kept(core::Delaunay& dt) {
+  // In the archive's order, out of the old cells' room: made_ holds them in runs, by archive
+  // position (a cell's ticket). A facet toward the hole is linked to cell 0 until add_fillers().
+  auto& tds = dt.tds();
+  made_ = {};
+  for (std::uint32_t e = 0; e < copied_.size(); ++e) {
+    Cell_handle c = tds.create_cell(vertex_[copied_.vertex(e, 0)], vertex_[copied_.vertex(e, 1)],
+                                    vertex_[copied_.vertex(e, 2)], vertex_[copied_.vertex(e, 3)]);
+    c->info().bits = copied_.bits(e);
+    made_.add(c);
+  }
+  made_.index();
+  for (std::uint32_t e = 0; e < copied_.size(); ++e) {
+    Cell_handle c = made_.at(e);
+    for (int i = 0; i < 4; ++i) {
+      c->set_neighbor(i, made_.at(copied_.neighbour(e, i)));
+      c->vertex(i)->set_cell(c);
+    }
+  }
+  copied_ = {};
+}
+
 bool CellArchive::add_fillers(core::Delaunay& dt) {
-  const bool planned = refill_->plan(&dt.tds().cells());
+  const bool planned = refill_->plan(&dt.tds().cells(), &made_);
   if (heap_) heap_->planned = refill_->heap_at_plan();
   const std::vector<std::pair<std::uint32_t, int>> boundary_kept = std::move(boundary_kept_);
   if (!planned) {
@@ -149,22 +158,29 @@ bool CellArchive::add_fillers(core::Delaunay& dt) {
     rekey_copied();
     return false;
   }
+  // The fillers after the kept cells, in the room the plan gave back.
+  auto& tds = dt.tds();
   const std::vector<HoleRefill::Filler>& fillers = refill_->fillers();
-  const auto first_filler = static_cast<std::uint32_t>(copied_.size());
-  copied_.grow(first_filler + fillers.size());
+  const std::uint32_t first = made_.size();
+  for (const HoleRefill::Filler& f : fillers) {
+    Cell_handle c = tds.create_cell(f.vertex[0], f.vertex[1], f.vertex[2], f.vertex[3]);
+    c->info().bits = filler_;
+    made_.add(c);
+  }
+  made_.index();
   for (std::uint32_t k = 0; k < fillers.size(); ++k) {
-    const HoleRefill::Filler& f = fillers[k];
-    copied_.set_bits(first_filler + k, filler_);
+    Cell_handle c = made_.at(first + k);
     for (int i = 0; i < 4; ++i) {
-      copied_.set_vertex(first_filler + k, i, number(f.vertex[i]));
-      if (f.neighbour[i] != HoleRefill::kBoundary) copied_.set_neighbour(first_filler + k, i, first_filler + f.neighbour[i]);
+      if (fillers[k].neighbour[i] != HoleRefill::kBoundary) c->set_neighbor(i, made_.at(first + fillers[k].neighbour[i]));
+      c->vertex(i)->set_cell(c);  // a kept vertex inside the hole has no other cell
     }
   }
   const std::vector<HoleRefill::Boundary>& boundary = refill_->boundary();
   for (std::size_t k = 0; k < boundary.size(); ++k) {
     const auto [kept, kept_index] = boundary_kept[k];
-    copied_.set_neighbour(kept, kept_index, first_filler + boundary[k].filler);
-    copied_.set_neighbour(first_filler + boundary[k].filler, boundary[k].filler_index, kept);
+    Cell_handle a = made_.at(kept), b = made_.at(first + boundary[k].filler);
+    a->set_neighbor(kept_index, b);
+    b->set_neighbor(boundary[k].filler_index, a);
   }
   refill_.reset();
   return true;
@@ -172,15 +188,15 @@ bool CellArchive::add_fillers(core::Delaunay& dt) {
 
 void CellArchive::rekey_copied() {
   // The refill's plan failed once the old cells were gone (not expected, hole_refill.hpp): the
-  // kept vertices are triangulated again, and each new cell finds its old state by key.
-  std::vector<Entry> by_ticket(copied_.size());
-  for (std::uint32_t e = 0; e < copied_.size(); ++e) {
+  // kept vertices are triangulated again, and each new cell finds its old state by key, from the
+  // kept cells made so far (by ticket).
+  std::vector<Entry> by_ticket(made_.size());
+  for (std::uint32_t e = 0; e < made_.size(); ++e) {
     std::array<int, 4> position;
-    by_ticket[e].key = sorted(Key{copied_.vertex(e, 0), copied_.vertex(e, 1), copied_.vertex(e, 2), copied_.vertex(e, 3)},
-                              position);
-    by_ticket[e].bits = reindex(copied_.bits(e), position);
+    by_ticket[e].key = sorted(made_.at(e), position);
+    by_ticket[e].bits = reindex(made_.at(e)->info().bits, position);
   }
-  copied_ = {};
+  made_ = {};
   ticket_of_entry_.resize(by_ticket.size());
   std::iota(ticket_of_entry_.begin(), ticket_of_entry_.end(), std::uint32_t{0});
   std::sort(ticket_of_entry_.begin(), ticket_of_entry_.end(),
@@ -288,53 +304,13 @@ std::vector<Vertex_handle> CellArchive::remove_from_hull(core::Delaunay& dt, con
 void CellArchive::rebuild(core::Delaunay& dt) {
   if (copies_) {
     free_old(dt);
+    copy_kept(dt);
     copies_ = add_fillers(dt);
   }
-  if (copies_) {
-    copy_into(dt);
-  } else {
-    triangulate_into(dt);
-  }
+  if (!copies_) triangulate_into(dt);
   read_heap(&StreamStats::RebuildHeap::rebuilt);
   entries_ = {};
   copied_ = {};
-}
-
-void CellArchive::copy_into(core::Delaunay& dt) {
-  auto& tds = dt.tds();
-  // The cells in the order of their lowest vertex number, which is spatial (a counting sort); they
-  // come out of the old cells' room in memory order, and made_ holds them in runs. The ranks list
-  // the cells by rank, then (inverted in place) give each cell's rank: 4 bytes a cell where a
-  // handle each took 8 and the order 4 more.
-  const std::size_t count = copied_.size();
-  if (count >= kRankMark) throw std::logic_error("CellArchive::copy_into: too many cells");
-  auto lowest = [&](std::size_t e) {
-    return std::min(std::min(copied_.vertex(e, 0), copied_.vertex(e, 1)), std::min(copied_.vertex(e, 2), copied_.vertex(e, 3)));
-  };
-  std::vector<std::uint32_t> rank(count);
-  {
-    std::vector<std::uint32_t> start(vertex_.size() + 1, 0);
-    for (std::size_t e = 0; e < count; ++e) ++start[lowest(e) + 1];
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    for (std::uint32_t e = 0; e < count; ++e) rank[start[lowest(e)]++] = e;
-  }
-  made_ = {};
-  for (std::uint32_t e : rank) {
-    Cell_handle c = tds.create_cell(vertex_[copied_.vertex(e, 0)], vertex_[copied_.vertex(e, 1)],
-                                    vertex_[copied_.vertex(e, 2)], vertex_[copied_.vertex(e, 3)]);
-    c->info().bits = copied_.bits(e);
-    made_.add(c);
-  }
-  made_.index();
-  invert_in_place(rank);
-  for (std::uint32_t e = 0; e < count; ++e) {
-    Cell_handle c = made_.at(rank[e]);
-    for (int i = 0; i < 4; ++i) {
-      c->set_neighbor(i, made_.at(rank[copied_.neighbour(e, i)]));
-      c->vertex(i)->set_cell(c);
-    }
-  }
-  rank_of_ = std::move(rank);
 }
 
 void CellArchive::triangulate_into(core::Delaunay& dt) {

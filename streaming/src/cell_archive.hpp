@@ -97,15 +97,17 @@ class CellArchive {
   /// Frees the old cells, their room kept for the new ones (cell_room.hpp), and the going
   /// vertices.
   void free_old(core::Delaunay& dt);
-  /// The refill's plan, made in the room of `dt`'s old cells, its fillers added to the archive;
-  /// false if it failed (then the archive is by key, as when triangulated again).
+  /// The cells that stay, made again in that room from the archive, which then goes: the
+  /// refill's plan comes after, in its place.
+  void copy_kept(core::Delaunay& dt);
+  /// The refill's plan, made in the rest of the room, and its fillers, made and linked to the
+  /// kept cells; false if it failed (then the kept cells are archived by key, as when
+  /// triangulated again).
   bool add_fillers(core::Delaunay& dt);
-  /// The copied archive's cells by key (entries_), their tickets in ticket_of_entry_.
+  /// The kept cells made so far by key (entries_), their tickets in ticket_of_entry_.
   void rekey_copied();
   /// Archives the cells made of kept vertices, not in the filler's state, by key.
   void archive_by_key(const core::Delaunay& dt);
-  /// The new cells, the old ones' vertices kept where they are.
-  void copy_into(core::Delaunay& dt);
   void triangulate_into(core::Delaunay& dt);
   /// True when every vertex of `c` is kept.
   bool stays(core::Cell_handle c) const;
@@ -126,12 +128,11 @@ class CellArchive {
   std::vector<core::Vertex_handle> inside_;                      // the going vertices the refill removes
   std::optional<HoleRefill> refill_;                             // when copied, until rebuild()
   std::vector<std::pair<std::uint32_t, int>> boundary_kept_;     // by face: the kept cell's entry, the facet's index
-  PackedCells copied_;                                           // when copied: by scratch number, with neighbours
+  PackedCells copied_;                                           // when copied, until copy_kept(): by ticket, with neighbours
   std::vector<Entry> entries_;                                   // when triangulated again: sorted by key
   std::vector<std::uint32_t> ticket_of_entry_;                   // when rekeyed: each entry's ticket (copied_ number)
   std::vector<core::Cell_handle> named_;                         // when triangulated again: by ticket
-  MadeCells made_;                                               // when copied: the new cells by rank
-  std::vector<std::uint32_t> rank_of_;                           // when copied: by ticket, the new cell's rank
+  MadeCells made_;                                               // when copied: the new cells, by ticket, then the fillers
 };
 
 }  // namespace convect::streaming

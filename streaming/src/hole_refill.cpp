@@ -4,7 +4,13 @@
 
 #include "convect/core/thin_parts.hpp"
 
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+#include <CGAL/spatial_sort.h>
+#include <boost/property_map/function_property_map.hpp>
+
 #include <algorithm>
+#include <numeric>
+#include <optional>
 #include <utility>
 
 namespace convect::streaming {
@@ -85,21 +91,28 @@ bool HoleRefill::collect() {
   return around_.size() < (1u << 21);  // keys of three numbers below 2^21
 }
 
-bool HoleRefill::plan(CellRoom* room) {
+bool HoleRefill::plan(CellRoom* room, const MadeCells* room_cells) {
   if (!collected_) return false;
   const std::vector<Vertex_handle>& around = around_;
-  // Their triangulation (vertex id = number in `around`).
+  // Their triangulation (vertex id = number in `around`), inserted in spatial order. Once in three
+  // dimensions it makes its cells in `room` (cell_room.hpp).
   core::Delaunay local;
-  const CellRoomLoan loan(room, local);
-  std::vector<std::pair<core::Point, core::VertexInfo>> points;
-  points.reserve(around.size());
-  for (std::uint32_t k = 0; k < around.size(); ++k) {
-    core::VertexInfo info;
-    info.id = k;
-    points.emplace_back(around[k]->point(), info);
+  std::optional<CellRoomLoan> loan;
+  {
+    std::vector<std::uint32_t> order(around.size());
+    std::iota(order.begin(), order.end(), std::uint32_t{0});
+    auto point_of = boost::make_function_property_map<std::uint32_t>(
+        [&](std::uint32_t k) -> const core::Point& { return around[k]->point(); });
+    CGAL::spatial_sort(order.begin(), order.end(),
+                       CGAL::Spatial_sort_traits_adapter_3<core::Kernel, decltype(point_of)>(point_of));
+    Cell_handle hint;
+    for (std::uint32_t k : order) {
+      Vertex_handle v = local.insert(around[k]->point(), hint);
+      v->info().id = k;
+      hint = v->cell();
+      if (room && !loan && local.dimension() == 3) loan.emplace(*room, local, *room_cells);
+    }
   }
-  local.insert(points.begin(), points.end());
-  points = {};  // the plan sets a streamed 4M scan's peak: what it no longer needs goes at once
   if (local.dimension() < 3 || local.number_of_vertices() != around.size()) return false;
   // The boundary facets by their vertices' numbers, in a flat table; each is a facet of the local
   // triangulation, found by one pass over its finite cells (every facet has one). CGAL's is_facet
@@ -126,6 +139,7 @@ bool HoleRefill::plan(CellRoom* room) {
       if (by_key.size() == before) return false;  // two boundary facets on the same vertices
     }
     for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c) {
+      if (loan && !loan->own(c)) continue;
       for (int i = 0; i < 4; ++i) {
         const std::uint32_t at = by_key.find(key(c->vertex((i + 1) & 3)->info().id,
                                                  c->vertex((i + 2) & 3)->info().id, c->vertex((i + 3) & 3)->info().id));

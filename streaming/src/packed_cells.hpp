@@ -4,7 +4,6 @@
 // bits as the largest needs. The archive sits beside the whole old triangulation, where a
 // stream's memory peaks (StreamStats::RebuildHeap); packed it takes 21 bytes a cell on the 1M
 // triceratops scan's band (200k vertices, 1M cells) instead of 36.
-#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -17,34 +16,10 @@ class PackedCells {
  public:
   PackedCells() = default;
   /// Room for `count` cells whose vertex numbers are below `vertices` and neighbour positions
-  /// below `count`; every field starts at 0. With `room` more than `count`, grow() stays in the
-  /// memory taken here up to `room` cells (the neighbour fields as wide as it needs): a copy
-  /// while it grows would add an archive's size to the rebuild's peak.
-  PackedCells(std::size_t count, std::uint32_t vertices, std::size_t room = 0)
-      : count_(count), vertices_(vertices), vertex_bits_(bits_for(vertices)), cell_bits_(bits_for(std::max(count, room))),
-        record_bits_(4 * vertex_bits_ + 4 * cell_bits_ + 16) {
-    words_.reserve(words_for(std::max(count, room)));
-    words_.resize(words_for(count), 0);
-  }
-
-  /// Room for `count` cells, at least size(): the cells so far keep their fields, the new ones
-  /// start at 0 (the neighbour fields widen when `count` needs more bits).
-  void grow(std::size_t count) {
-    if (bits_for(count) <= cell_bits_) {
-      count_ = count;
-      words_.resize(words_for(count), 0);
-      return;
-    }
-    PackedCells wider(count, vertices_);
-    for (std::size_t c = 0; c < count_; ++c) {
-      for (int i = 0; i < 4; ++i) {
-        wider.set_vertex(c, i, vertex(c, i));
-        wider.set_neighbour(c, i, neighbour(c, i));
-      }
-      wider.set_bits(c, bits(c));
-    }
-    *this = std::move(wider);
-  }
+  /// below `count`; every field starts at 0.
+  PackedCells(std::size_t count, std::uint32_t vertices)
+      : count_(count), vertices_(vertices), vertex_bits_(bits_for(vertices)), cell_bits_(bits_for(count)),
+        record_bits_(4 * vertex_bits_ + 4 * cell_bits_ + 16), words_((count * record_bits_ + 63) / 64 + 1, 0) {}
 
   std::size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
@@ -64,7 +39,6 @@ class PackedCells {
   }
 
  private:
-  std::size_t words_for(std::size_t count) const { return (count * record_bits_ + 63) / 64 + 1; }
   std::uint64_t at(std::size_t cell) const { return std::uint64_t(cell) * record_bits_; }
   std::uint64_t neighbours(std::size_t cell) const { return at(cell) + 4 * vertex_bits_; }
   std::uint64_t state(std::size_t cell) const { return neighbours(cell) + 4 * cell_bits_; }

@@ -101,14 +101,14 @@ void rebuild_and_check(const std::vector<Vec3>& points, const std::function<bool
   const std::size_t old_capacity = dt.tds().cells().capacity();
   archive.rebuild(dt);
   if (copied) {
-    // The new cells take the old ones' slots (but for the refill plan's first block: its
-    // triangulation's infinite vertex's cell came before it took the room), and no new block.
+    // The new cells take the old ones' slots, but for a few in the refill plan's own first
+    // blocks (made before its triangulation reached three dimensions and took the room): no new
+    // block beyond those.
     EXPECT_GT(heap.planned, 0u);
-    std::size_t outside = 0;
-    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) outside += !old_slots.count(&*c);
-    const std::size_t first_block = core::Delaunay().tds().cells().capacity();  // made with its infinite vertex
-    EXPECT_LE(outside, first_block);
-    EXPECT_LE(dt.tds().cells().capacity(), old_capacity + first_block);
+    std::size_t outside = 0, count = 0;
+    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c, ++count) outside += !old_slots.count(&*c);
+    EXPECT_LE(outside, count / 100);
+    EXPECT_LE(dt.tds().cells().capacity(), old_capacity + count / 100);
   } else {
     // The heap's stages: the old cells go before the new ones come, the archive beside both.
     EXPECT_LT(heap.cleared, heap.archived);

@@ -1,11 +1,12 @@
 // The eviction rebuild's cell room (cell_room.hpp) against what it promises: a container emptied
 // cell by cell keeps its capacity and hands its slots out again first to last; a triangulation
-// made on a loan of that room is CGAL's triangulation of its points, made in the room's slots, and
-// the room comes back whole and empty; MadeCells gives back the cell of every rank, in as many
-// runs as the cells' slots break into.
+// made on a loan of that room is CGAL's triangulation of its points, made in the room's free
+// slots, and the room comes back whole with the cells it kept untouched; MadeCells gives back the
+// cell of every rank, in as many runs as the cells' slots break into, and tells its own slots.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <random>
 #include <set>
 #include <vector>
@@ -62,31 +63,64 @@ TEST(CellRoom, ATriangulationOnLoanIsMadeInTheRoomAndGivesItBack) {
   const std::size_t capacity = old.tds().cells().capacity();
   CellRoom& room = old.tds().cells();
   streaming::empty_keeping_room(room);
+  // Cells the room keeps through the loan, as the kept cells of a rebuild (with states to check).
+  streaming::MadeCells foreign;
+  for (std::uint16_t k = 0; k < 500; ++k) {
+    core::Cell_handle c = old.tds().create_cell();
+    c->info().bits = k;
+    foreign.add(c);
+  }
+  foreign.index();
 
   const std::vector<Vec3> points = random_in_cube(1500, 5);
   std::vector<core::Point> corners;
   for (const Vec3& p : points) corners.emplace_back(p.x, p.y, p.z);
   core::Delaunay lent;
   {
-    const streaming::CellRoomLoan loan(&room, lent);
-    lent.insert(corners.begin(), corners.end());
-    ASSERT_TRUE(lent.is_valid());
-    EXPECT_EQ(cells_by_corners(lent), cells_by_corners(core::Delaunay(corners.begin(), corners.end())));
-    // Every cell in the room's slots but those of the lent triangulation's own first block (its
-    // infinite vertex's cell came before the loan).
-    std::size_t outside = 0;
-    for (const core::Tds::Cell* s : slots(lent)) outside += !room_slots.count(s);
+    std::optional<streaming::CellRoomLoan> loan;
+    for (const core::Point& p : corners) {
+      lent.insert(p);
+      if (!loan && lent.dimension() == 3) loan.emplace(room, lent, foreign);
+    }
+    ASSERT_TRUE(loan);
+    // Its own cells are CGAL's triangulation of its points, all in the room's slots but those of
+    // its own first block (made with its infinite vertex, before the loan).
+    std::set<std::set<core::Point>> own;
+    std::size_t outside = 0, listed = 0;
+    for (auto c = lent.tds().cells().begin(); c != lent.tds().cells().end(); ++c) {
+      if (!loan->own(c)) continue;
+      ++listed;
+      outside += !room_slots.count(&*c);
+      if (lent.is_infinite(c)) continue;
+      std::set<core::Point> cell;
+      for (int i = 0; i < 4; ++i) cell.insert(c->vertex(i)->point());
+      own.insert(cell);
+    }
+    EXPECT_EQ(own, cells_by_corners(core::Delaunay(corners.begin(), corners.end())));
+    EXPECT_EQ(listed + foreign.size(), lent.tds().cells().size());
     EXPECT_LE(outside, first_block());
   }
-  EXPECT_EQ(room.size(), 0u);
+  EXPECT_EQ(room.size(), foreign.size());
   EXPECT_EQ(lent.tds().cells().capacity(), 0u);
   EXPECT_GE(room.capacity(), capacity);
-  EXPECT_LE(room.capacity(), capacity + first_block());
-  // The room's slots come back with the lent triangulation's first block.
+  for (std::uint32_t r = 0; r < foreign.size(); ++r) ASSERT_EQ(foreign.at(r)->info().bits, r) << "cell " << r;
+  // The room's free slots come back with the lent triangulation's first block.
   std::size_t outside = 0;
-  for (std::size_t k = 0; k < before.size(); ++k) outside += !room_slots.count(&*old.tds().create_cell());
+  for (std::size_t k = foreign.size(); k < before.size(); ++k) outside += !room_slots.count(&*old.tds().create_cell());
   EXPECT_LE(outside, first_block());
   EXPECT_LE(room.capacity(), capacity + first_block());
+}
+
+TEST(CellRoom, MadeCellsHoldTheirOwnSlotsAlone) {
+  core::Delaunay dt = triangulation(random_in_cube(500, 8));
+  std::vector<core::Cell_handle> all;
+  for (auto c = dt.tds().cells().begin(); c != dt.tds().cells().end(); ++c) all.push_back(c);
+  streaming::MadeCells every_other;
+  for (std::size_t k = 0; k < all.size(); k += 2) every_other.add(all[k]);
+  every_other.index();
+  for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(every_other.holds(&*all[k]), k % 2 == 0) << "cell " << k;
+  const core::Delaunay other = triangulation(random_in_cube(50, 9));
+  EXPECT_FALSE(every_other.holds(&*other.infinite_cell()));
 }
 
 TEST(CellRoom, MadeCellsGiveBackTheCellOfEachRank) {

@@ -1,6 +1,6 @@
 // PackedCells against a plain array of the same fields: every field reads back what was last
 // written to it, whatever the widths (fields straddling two words, 32-bit fields), and writing
-// one field leaves its neighbours alone; growing keeps what it holds, in room made for it or not.
+// one field leaves its neighbours alone.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -65,48 +65,6 @@ TEST(PackedCells, TakesAsManyBitsAsTheLargestNumberNeeds) {
   EXPECT_EQ(PackedCells::bits_for((1u << 20) + 1), 21u);
   EXPECT_EQ(PackedCells::bits_for(0xffffffffu), 32u);
   EXPECT_EQ(PackedCells::bits_for(std::uint64_t{1} << 32), 32u);
-}
-
-TEST(PackedCells, GrowsKeepingTheCellsItHas) {
-  // 100 cells take 7-bit neighbour fields; 130 need 8: the fields widen, the values stay, with or
-  // without room made for the growth (up to it, or beyond).
-  const std::pair<std::size_t, std::size_t> growths[] = {{120, 0}, {130, 0}, {130, 130}, {150, 130}};
-  for (const auto& [more, room] : growths) {
-    PackedCells packed(100, 5000, room);
-    for (std::uint32_t c = 0; c < 100; ++c) {
-      packed.set_bits(c, static_cast<std::uint16_t>(c * 601));
-      for (int i = 0; i < 4; ++i) {
-        packed.set_vertex(c, i, (c * 37 + i) % 5000);
-        packed.set_neighbour(c, i, (c + i * 11) % 100);
-      }
-    }
-    packed.grow(more);
-    ASSERT_EQ(packed.size(), more);
-    for (std::uint32_t c = 0; c < 100; ++c) {
-      EXPECT_EQ(packed.bits(c), static_cast<std::uint16_t>(c * 601));
-      for (int i = 0; i < 4; ++i) {
-        EXPECT_EQ(packed.vertex(c, i), (c * 37 + i) % 5000);
-        EXPECT_EQ(packed.neighbour(c, i), (c + i * 11) % 100);
-      }
-    }
-    for (std::size_t c = 100; c < more; ++c) {
-      EXPECT_EQ(packed.bits(c), 0);
-      for (int i = 0; i < 4; ++i) EXPECT_EQ(packed.neighbour(c, i), 0u);
-    }
-    packed.set_neighbour(more - 1, 3, static_cast<std::uint32_t>(more - 1));
-    EXPECT_EQ(packed.neighbour(more - 1, 3), more - 1);
-  }
-}
-
-TEST(PackedCells, RoomMadeForGrowthWidensTheNeighbourFieldsAtOnce) {
-  PackedCells packed(100, 5000, 300);
-  packed.set_neighbour(99, 3, 299);  // 9 bits, from the start
-  packed.set_neighbour(99, 2, 7);
-  EXPECT_EQ(packed.neighbour(99, 3), 299u);
-  EXPECT_EQ(packed.neighbour(99, 2), 7u);
-  packed.grow(300);
-  EXPECT_EQ(packed.neighbour(99, 3), 299u);
-  EXPECT_EQ(packed.size(), 300u);
 }
 
 TEST(PackedCells, StartsWithEveryFieldZero) {
