@@ -32,7 +32,11 @@ class MadeCells {
   /// The cell made next (rank size()).
   void add(core::Cell_handle c) {
     core::Tds::Cell* p = &*c;
-    if (runs_.empty() || p != runs_.back().first + (size_ - runs_.back().rank)) runs_.push_back({size_, p});
+    // Compared as addresses: the slot after a run's last may lie past its block.
+    const auto next = [&] {
+      return reinterpret_cast<std::uintptr_t>(runs_.back().first) + (size_ - runs_.back().rank) * sizeof(core::Tds::Cell);
+    };
+    if (runs_.empty() || reinterpret_cast<std::uintptr_t>(p) != next()) runs_.push_back({size_, p});
     ++size_;
   }
   /// After the last add(), before at() and holds().
