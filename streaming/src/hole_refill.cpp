@@ -2,13 +2,12 @@
 
 #include "heap_memory.hpp"
 
-#include "convect/core/thin_parts.hpp"
-
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/spatial_sort.h>
 #include <boost/property_map/function_property_map.hpp>
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 #include <optional>
 #include <utility>
@@ -114,36 +113,49 @@ bool HoleRefill::plan(CellRoom* room, const MadeCells* room_cells) {
     }
   }
   if (local.dimension() < 3 || local.number_of_vertices() != around.size()) return false;
-  // The boundary facets by their vertices' numbers, in a flat table; each is a facet of the local
-  // triangulation, found by one pass over its finite cells (every facet has one). CGAL's is_facet
-  // walks a vertex's cells each time; sorting every local facet to search them cost more than the
-  // local triangulation itself. (EdgeIndex takes any nonzero key.)
-  const std::uint64_t n = around.size();
-  auto key = [n](std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  // The boundary facets by their least vertex number (a counting sort, 4 bytes a facet and a
+  // vertex, where a hash table of their keys took 40 to 72 bytes a facet beside the old cells'
+  // room: the 16M stream's largest plan); each is a facet of the local triangulation, found by
+  // one pass over its finite cells (every facet has one) among the few boundary facets of its
+  // least vertex. CGAL's is_facet walks a vertex's cells each time; sorting every local facet to
+  // search them cost more than the local triangulation itself.
+  using Triple = std::array<std::uint32_t, 3>;
+  auto sorted_triple = [](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     if (a > b) std::swap(a, b);
     if (b > c) std::swap(b, c);
     if (a > b) std::swap(a, b);
-    return (a * n + b) * n + c;  // never 0: the three differ
+    return Triple{a, b, c};
   };
   struct LocalFacet {
     Cell_handle cell;
     int index = 0;
   };
   const std::vector<Face>& faces = faces_;
+  auto corners = [&](std::uint32_t k) { return sorted_triple(faces[k].around[0], faces[k].around[1], faces[k].around[2]); };
   std::vector<LocalFacet> local_facet(faces.size());
   {
-    core::EdgeIndex by_key(faces.size());  // face position by key
-    for (const Face& f : faces) {
-      const std::size_t before = by_key.size();
-      by_key.insert(key(f.around[0], f.around[1], f.around[2]));
-      if (by_key.size() == before) return false;  // two boundary facets on the same vertices
+    // Filled by least vertex v, end[v] ends v's facets, which begin where v - 1's end.
+    std::vector<std::uint32_t> end(around.size() + 1, 0), by_least(faces.size());
+    for (std::uint32_t k = 0; k < faces.size(); ++k) ++end[corners(k)[0] + 1];
+    std::partial_sum(end.begin(), end.end(), end.begin());
+    for (std::uint32_t k = 0; k < faces.size(); ++k) by_least[end[corners(k)[0]]++] = k;
+    auto facets_of = [&](std::uint32_t v) { return std::make_pair(v == 0 ? 0 : end[v - 1], end[v]); };
+    for (std::uint32_t v = 0; v < around.size(); ++v) {
+      const auto [first, last] = facets_of(v);
+      for (std::uint32_t a = first; a < last; ++a)
+        for (std::uint32_t b = a + 1; b < last; ++b)
+          if (corners(by_least[a]) == corners(by_least[b])) return false;  // two boundary facets on the same vertices
     }
     for (auto c = local.finite_cells_begin(); c != local.finite_cells_end(); ++c) {
       if (loan && !loan->own(c)) continue;
       for (int i = 0; i < 4; ++i) {
-        const std::uint32_t at = by_key.find(key(c->vertex((i + 1) & 3)->info().id,
-                                                 c->vertex((i + 2) & 3)->info().id, c->vertex((i + 3) & 3)->info().id));
-        if (at != core::EdgeIndex::kNone && local_facet[at].cell == Cell_handle()) local_facet[at] = {c, i};
+        const Triple t = sorted_triple(c->vertex((i + 1) & 3)->info().id, c->vertex((i + 2) & 3)->info().id,
+                                       c->vertex((i + 3) & 3)->info().id);
+        const auto [first, last] = facets_of(t[0]);
+        for (std::uint32_t a = first; a < last; ++a) {
+          const std::uint32_t k = by_least[a];
+          if (local_facet[k].cell == Cell_handle() && corners(k) == t) local_facet[k] = {c, i};
+        }
       }
     }
     heap_at_plan_ = heap_in_use();
