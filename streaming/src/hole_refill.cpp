@@ -87,7 +87,7 @@ bool HoleRefill::collect() {
       faces_.push_back(f);
     }
   }
-  return around_.size() < (1u << 21);  // keys of three numbers below 2^21
+  return true;
 }
 
 bool HoleRefill::plan(CellRoom* room, const MadeCells* room_cells) {

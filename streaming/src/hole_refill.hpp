@@ -37,8 +37,7 @@ class HoleRefill {
   HoleRefill& operator=(const HoleRefill&) = delete;
 
   /// False when the collection already tells that the hole cannot be refilled: it reaches the
-  /// infinite vertex, or its kept vertices number 2^21 or more (the facet keys hold three numbers
-  /// below that).
+  /// infinite vertex.
   bool collected() const { return collected_; }
   /// Unmarks the hole's cells and forgets them, before they go.
   void forget_hole();
