@@ -52,9 +52,12 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   // The smoothing's samples go to the writer before the slice's patch.
   auto write = [&](Patch patch, std::vector<core::Vec3> samples, double bound) {
     if (writing.valid()) writing.get();  // rethrows the writer's error
-    writing = std::async(std::launch::async, [&writer, smoothing, bound, p = std::move(patch), s = std::move(samples)] {
+    writing = std::async(std::launch::async, [&writer, smoothing, bound, p = std::move(patch),
+                                               s = std::move(samples)]() mutable {
       if (smoothing) writer.take_samples(s, bound);
       writer.take(p);
+      p = {};  // its memory goes now, not beside the engine's next eviction (StreamEngine::add_slice)
+      s = {};
     });
     ++patches;
   };

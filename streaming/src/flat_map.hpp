@@ -1,9 +1,10 @@
 #pragma once
 // A map from 64-bit keys (vertex ids, core::edge_key) to values in one flat open-addressing
-// table with linear probing: the held sheets' maps of the active band (held_sheets.hpp), where a
-// node-based map spent an allocation and a free on each of the millions of facets an open scan's
-// stream holds and writes. Inserting or erasing moves the entries: pointers into the map hold
-// only until the next insertion or erasure.
+// table with linear probing, filled to at most three quarters: the held sheets' maps of the
+// active band (held_sheets.hpp), where a node-based map spent an allocation and a free on each of
+// the millions of facets an open scan's stream holds and writes, and about 50 bytes an entry
+// (a count per edge: 16 to 32 bytes here, the key kept as two 32-bit halves). Inserting or
+// erasing moves the entries: pointers into the map hold only until the next insertion or erasure.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -22,6 +23,8 @@ class FlatMap {
 
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
+  /// The slots the table holds (a power of two).
+  std::size_t capacity() const { return slots_.size(); }
 
   /// The value of `key`, or null.
   Value* find(std::uint64_t key) {
@@ -39,7 +42,7 @@ class FlatMap {
   /// The value of `key`, made from `value` when the key was not there; and whether it was made.
   std::pair<Value*, bool> try_emplace(std::uint64_t key, Value value = Value()) {
     if (Value* v = find(key)) return {v, false};
-    if (2 * (size_ + 1) > slots_.size()) grow();
+    if (4 * (size_ + 1) > 3 * slots_.size()) rehash(2 * slots_.size());
     return {place(key, std::move(value)), true};
   }
   Value& operator[](std::uint64_t key) { return *try_emplace(key).first; }
@@ -51,8 +54,8 @@ class FlatMap {
     // Backward-shift deletion: each later entry of the run whose home does not lie in the cyclic
     // range (hole, slot] moves into the hole, so that no lookup meets an empty slot before its key.
     const std::size_t mask = slots_.size() - 1;
-    for (std::size_t next = (hole + 1) & mask; slots_[next].key != kEmpty; next = (next + 1) & mask) {
-      const std::size_t h = home(slots_[next].key);
+    for (std::size_t next = (hole + 1) & mask; !slots_[next].empty(); next = (next + 1) & mask) {
+      const std::size_t h = home(slots_[next].key());
       const bool stays = hole <= next ? (hole < h && h <= next) : (hole < h || h <= next);
       if (stays) continue;
       slots_[hole] = std::move(slots_[next]);
@@ -67,13 +70,49 @@ class FlatMap {
   template <class Visit>
   void for_each(const Visit& visit) const {
     for (const Slot& s : slots_)
-      if (s.key != kEmpty) visit(s.key, s.value);
+      if (!s.empty()) visit(s.key(), s.value);
+  }
+
+  /// Removes the entries for which gone(key, value). The table keeps its slots (they fill again
+  /// as a band's entries come back), unless the rest would fill less than an eighth of them.
+  template <class Gone>
+  void erase_if(const Gone& gone) {
+    size_ = 0;
+    for (Slot& s : slots_) {
+      if (s.empty()) continue;
+      if (gone(s.key(), s.value)) {
+        s = Slot{};
+      } else {
+        ++size_;
+      }
+    }
+    if (slots_.size() > kLeast && 8 * size_ < slots_.size()) {
+      std::size_t capacity = kLeast;
+      while (capacity < 2 * size_) capacity *= 2;
+      rehash(capacity);
+      return;
+    }
+    // The emptied slots broke probe runs: each entry is placed again, in slot order from an empty
+    // slot on, so that it moves only back toward its home, into a run already whole.
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t first_empty = 0;
+    while (!slots_[first_empty].empty()) ++first_empty;  // at most three quarters are full
+    for (std::size_t n = 1; n <= slots_.size(); ++n) {
+      const std::size_t at = (first_empty + n) & mask;
+      if (slots_[at].empty()) continue;
+      Slot s = std::move(slots_[at]);
+      slots_[at] = Slot{};
+      --size_;
+      place(s.key(), std::move(s.value));
+    }
   }
 
  private:
   struct Slot {
-    std::uint64_t key = kEmpty;
+    std::uint32_t low = ~std::uint32_t{0}, high = ~std::uint32_t{0};
     Value value{};
+    std::uint64_t key() const { return (std::uint64_t{high} << 32) | low; }
+    bool empty() const { return key() == kEmpty; }
   };
   static constexpr std::size_t kLeast = 64;
   static constexpr std::size_t kNone = ~std::size_t{0};
@@ -84,8 +123,8 @@ class FlatMap {
   std::size_t slot_of(std::uint64_t key) const {
     const std::size_t mask = slots_.size() - 1;
     for (std::size_t at = home(key);; at = (at + 1) & mask) {
-      if (slots_[at].key == key) return at;
-      if (slots_[at].key == kEmpty) return kNone;
+      if (slots_[at].key() == key) return at;
+      if (slots_[at].empty()) return kNone;
     }
   }
   void reset(std::size_t capacity) {
@@ -96,18 +135,20 @@ class FlatMap {
   Value* place(std::uint64_t key, Value value) {
     const std::size_t mask = slots_.size() - 1;
     std::size_t at = home(key);
-    while (slots_[at].key != kEmpty) at = (at + 1) & mask;
-    slots_[at].key = key;
+    while (!slots_[at].empty()) at = (at + 1) & mask;
+    slots_[at].low = static_cast<std::uint32_t>(key);
+    slots_[at].high = static_cast<std::uint32_t>(key >> 32);
     slots_[at].value = std::move(value);
     ++size_;
     return &slots_[at].value;
   }
-  void grow() {
+  /// The entries in a table of `capacity` slots.
+  void rehash(std::size_t capacity) {
     std::vector<Slot> old;
     old.swap(slots_);
-    reset(2 * old.size());
+    reset(capacity);
     for (Slot& s : old)
-      if (s.key != kEmpty) place(s.key, std::move(s.value));
+      if (!s.empty()) place(s.key(), std::move(s.value));
   }
 
   std::vector<Slot> slots_;

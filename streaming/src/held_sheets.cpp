@@ -96,10 +96,10 @@ void HeldSheets::add(const std::array<PatchVertex, 3>& vertices, const std::arra
     }
     // A new edge of held facets: the surface facets already on it move to held_edges_.
     edge.first = slot;
-    auto surface = surface_edges_.find(key);
-    if (surface == surface_edges_.end()) continue;
-    edge.surface = surface->second;
-    surface_edges_.erase(surface);
+    const std::uint32_t* surface = surface_edges_.find(key);
+    if (!surface) continue;
+    edge.surface = *surface;
+    surface_edges_.erase(key);
   }
 }
 
@@ -132,13 +132,9 @@ void HeldSheets::forget_retired_surface_edges() {
   auto gone = [&](std::uint32_t v) {
     return std::binary_search(retired_since_purge_.begin(), retired_since_purge_.end(), v);
   };
-  for (auto e = surface_edges_.begin(); e != surface_edges_.end();) {
-    if (gone(static_cast<std::uint32_t>(e->first >> 32)) || gone(static_cast<std::uint32_t>(e->first))) {
-      e = surface_edges_.erase(e);
-    } else {
-      ++e;
-    }
-  }
+  surface_edges_.erase_if([&](std::uint64_t edge, std::uint32_t) {
+    return gone(static_cast<std::uint32_t>(edge >> 32)) || gone(static_cast<std::uint32_t>(edge));
+  });
   retired_since_purge_.clear();
   surface_edges_kept_ = surface_edges_.size();
 }

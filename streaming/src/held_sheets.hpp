@@ -131,7 +131,7 @@ class HeldSheets {
   };
   FlatMap<HeldEdge> held_edges_;
   /// Other surface edges: those of vertices not retired, and some of retired ones not forgotten yet.
-  std::unordered_map<std::uint64_t, std::uint32_t> surface_edges_;
+  FlatMap<std::uint32_t> surface_edges_;
   std::size_t surface_edges_kept_ = 0;               // by the last purge
   std::vector<std::uint32_t> retired_since_purge_;   // vertices
   std::unordered_map<std::uint64_t, Vertex> vertices_;

@@ -1,6 +1,7 @@
 // FlatMap against std::unordered_map under a random mix of insertions, lookups and erasures on
 // keys that collide in a small table (its probe runs, and the backward shift that keeps them
-// whole when an entry leaves), then every entry read back.
+// whole when an entry leaves), then every entry read back; and erase_if against the same
+// erasures on a standard map.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -52,6 +53,47 @@ TEST(FlatMap, AgreesWithAStandardMapUnderInsertionsAndErasures) {
   EXPECT_EQ(visited, reference.size());
   for (const auto& [k, v] : reference) EXPECT_EQ(map.at(k), v);
   EXPECT_THROW(map.at(7), std::out_of_range);
+}
+
+TEST(FlatMap, EraseIfKeepsTheRestFindableAndShrinksTheTable) {
+  std::mt19937_64 rng(11);
+  FlatMap<std::uint32_t> map;
+  std::unordered_map<std::uint64_t, std::uint32_t> reference;
+  for (int n = 0; n < 100000; ++n) {
+    const std::uint64_t k = rng() >> 1;  // never the empty key
+    map[k] = static_cast<std::uint32_t>(n);
+    reference[k] = static_cast<std::uint32_t>(n);
+  }
+  const std::size_t full = map.capacity();
+  EXPECT_LE(4 * map.size(), 3 * full);
+  // Half go, by value, and some more by key.
+  auto gone = [](std::uint64_t k, std::uint32_t v) { return v % 2 != 0 || k % 7 == 0; };
+  map.erase_if(gone);
+  for (auto e = reference.begin(); e != reference.end();) e = gone(e->first, e->second) ? reference.erase(e) : ++e;
+  ASSERT_EQ(map.size(), reference.size());
+  for (const auto& [k, v] : reference) ASSERT_EQ(map.at(k), v);
+  std::size_t visited = 0;
+  map.for_each([&](std::uint64_t k, std::uint32_t v) {
+    ++visited;
+    EXPECT_FALSE(gone(k, v));
+  });
+  EXPECT_EQ(visited, reference.size());
+  EXPECT_EQ(map.capacity(), full);  // the slots stay for the band's next entries
+  // Most of the rest go: the table shrinks to them.
+  auto most = [](std::uint64_t k, std::uint32_t) { return k % 50 != 0; };
+  map.erase_if(most);
+  for (auto e = reference.begin(); e != reference.end();) e = most(e->first, e->second) ? reference.erase(e) : ++e;
+  ASSERT_EQ(map.size(), reference.size());
+  for (const auto& [k, v] : reference) ASSERT_EQ(map.at(k), v);
+  EXPECT_LT(map.capacity(), full / 8);
+  EXPECT_GE(map.capacity(), 2 * map.size());
+  // The shrunk table takes new keys and erasures as before.
+  for (int n = 0; n < 1000; ++n) {
+    const std::uint64_t k = rng() >> 1;
+    EXPECT_TRUE(map.try_emplace(k, 1).second);
+    EXPECT_TRUE(map.erase(k));
+  }
+  EXPECT_EQ(map.size(), reference.size());
 }
 
 }  // namespace
