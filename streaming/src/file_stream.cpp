@@ -3,6 +3,7 @@
 #include <chrono>
 #include <future>
 #include <limits>
+#include <optional>
 
 #include "convect/streaming/automatic_spacing.hpp"
 #include "convect/streaming/patch_writer.hpp"
@@ -49,28 +50,40 @@ FileStreamStats stream_file(const FileStreamOptions& o, const core::ProgressCall
   Slice slice, next;
   std::uint64_t patches = 0;
   std::future<void> writing;
-  // The smoothing's samples go to the writer before the slice's patch.
-  auto write = [&](Patch patch, std::vector<core::Vec3> samples, double bound) {
-    if (writing.valid()) writing.get();  // rethrows the writer's error
-    writing = std::async(std::launch::async, [&writer, smoothing, bound, p = std::move(patch),
-                                               s = std::move(samples)]() mutable {
-      if (smoothing) writer.take_samples(s, bound);
-      writer.take(p);
-      p = {};  // its memory goes now, not beside the engine's next eviction (StreamEngine::add_slice)
-      s = {};
-    });
-    ++patches;
+  // A slice's patch with the smoothing's samples, which go to the writer first.
+  struct Written {
+    Patch patch;
+    std::vector<core::Vec3> samples;
+    double bound;
   };
+  auto write = [&](Written w) {
+    if (writing.valid()) writing.get();  // rethrows the writer's error
+    writing = std::async(std::launch::async, [&writer, smoothing, w = std::move(w)]() mutable {
+      if (smoothing) writer.take_samples(w.samples, w.bound);
+      writer.take(w.patch);
+      w = {};  // its memory goes now, not beside the engine's next eviction
+    });
+  };
+  // The latest slice's patch is written once another slice comes (as the engine takes it, after
+  // its eviction: StreamEngine::add_slice), or after the end's steps: the writer's tables grow
+  // with the last, large patch, and would add to the end's peak (the 1M triceratops scan in 50k
+  // slices: 205 MB against 193 MB).
+  std::optional<Written> latest;
   std::future<bool> reading = std::async(std::launch::async, [&] { return source.next(next); });
   while (reading.get()) {
+    if (latest) write(std::move(*latest));
     std::swap(slice, next);
     const std::uint64_t points_read = source.points_read();
     reading = std::async(std::launch::async, [&] { return source.next(next); });
-    write(engine.add_slice(slice.points, slice.next_lower_bound, slice.ids.empty() ? nullptr : &slice.ids),
-          smoothing ? slice.points : std::vector<core::Vec3>{}, slice.next_lower_bound);
+    latest = Written{engine.add_slice(slice.points, slice.next_lower_bound, slice.ids.empty() ? nullptr : &slice.ids),
+                     smoothing ? slice.points : std::vector<core::Vec3>{}, slice.next_lower_bound};
+    ++patches;
     if (after_slice) after_slice({points_read, source.total_points(), patches, engine.stats()});
   }
-  write(engine.finish(), {}, std::numeric_limits<double>::infinity());
+  Patch end = engine.finish();
+  ++patches;
+  if (latest) write(std::move(*latest));
+  write({std::move(end), {}, std::numeric_limits<double>::infinity()});
   writing.get();
   stats.points_dropped = source.points_dropped();
   stats.stream_seconds = seconds_since(t0);

@@ -86,11 +86,8 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// The bounded regime's insertions (core::HoleObserver): see boundary_facet().
   void boundary_facet(Cell_handle c, int i) override;
   void inserted(Vertex_handle v) override;
-  /// The steps after a slice (or at the end), then the eviction unless `last`: at the end the
-  /// triangulation goes at once (release_triangulation), and rebuilding it without its dead
-  /// vertices, the box's corners on its hull among them (CGAL's removal), cost a tenth of the 1M
-  /// terrain stream.
-  void advance(bool last = false);
+  /// The steps after a slice (or at the end).
+  void advance();
   /// Marks what became final and runs the convection as far as it can go.
   void sweep_final();
   void start_convection();
@@ -150,7 +147,11 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   bool blocks_retirement(Cell_handle c, Vertex_handle v) const;
   bool decided(Cell_handle c, int i) const;
   bool dead(Cell_handle c) const;
-  /// Frees the vertices in `to_evict` once they are many enough (rebuild_without_evicted).
+  /// Frees the vertices in `to_evict` once they are many enough (rebuild_without_evicted). It
+  /// runs as the next slice comes in, before anything else: the last slice's patch has been
+  /// handed out by then, and is not held beside the rebuild's archive, where the stream's peak is
+  /// set (16M triceratops scan in 50k slices: 336,324 -> 333,952 KB). Not at the end: the
+  /// triangulation goes whole after the last steps (release_triangulation).
   void evict();
   void rebuild_without_evicted();
   /// At the end of an evicting stream, once every decision in it is made: frees the whole
@@ -317,7 +318,7 @@ void StreamEngine::State::compact_waiting() {
   waiting.erase_if([&](Cell_handle c) { return !dt.tds().cells().is_used(c) || convection->final(c); });
 }
 
-void StreamEngine::State::advance(bool last) {
+void StreamEngine::State::advance() {
   if (dt.dimension() < 3) return;
   StreamStats::Seconds& t = stats.seconds;
   timed(t.convection, [&] {
@@ -334,7 +335,6 @@ void StreamEngine::State::advance(bool last) {
     retire();
     if (nesting()) decide_nested();
   });
-  if (!last) timed(t.eviction, [&] { evict(); });
 }
 
 void StreamEngine::State::sweep_final() {
@@ -1584,6 +1584,7 @@ Patch StreamEngine::add_slice(const std::vector<core::Vec3>& points, double next
                               const std::vector<std::uint32_t>* ids) {
   State& s = *state_;
   s.validate(points, next_lower_bound, ids);
+  timed(s.stats.seconds.eviction, [&] { s.evict(); });
   if (s.bounded()) timed(s.stats.seconds.scaffold_removal, [&] { s.remove_scaffold_above(); });
   const std::size_t known = s.created.size();
   timed(s.stats.seconds.insertion, [&] {
@@ -1625,7 +1626,7 @@ Patch StreamEngine::finish() {
   ++s.stats.slices;
   s.future.close();
   s.density.next_slice();
-  s.advance(true);
+  s.advance();
   const std::uint64_t unretired =
       s.dt.number_of_vertices() - s.scaffold_alive + s.stats.evicted_vertices - s.stats.retired_vertices;
   if (!s.waiting.empty() || unretired != 0 || !s.unsealed.empty() || s.convection->pending() != 0 ||
