@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "convect/core/affine_span.hpp"
+#include "convect/core/release.hpp"
 #include "cell_room.hpp"
 #include "heap_memory.hpp"
 
@@ -101,7 +102,7 @@ void CellArchive::archive_copy(const core::Delaunay& dt) {
   std::partial_sum(start.begin(), start.end(), start.begin());
   const std::uint32_t kept = start.back();
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info().set_scratch(stays(c) ? start[lowest(c)]++ : kGoes);
-  start = {};
+  core::release(start);
   copied_ = PackedCells(kept, static_cast<std::uint32_t>(vertex_.size()));
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
     const std::uint32_t at = c->info().scratch();
@@ -309,7 +310,7 @@ void CellArchive::rebuild(core::Delaunay& dt) {
   }
   if (!copies_) triangulate_into(dt);
   read_heap(&StreamStats::RebuildHeap::rebuilt);
-  entries_ = {};
+  core::release(entries_);
   copied_ = {};
 }
 
@@ -345,7 +346,7 @@ void CellArchive::triangulate_into(core::Delaunay& dt) {
   std::vector<Cell_handle> by_ticket(named_.size());
   for (std::size_t e = 0; e < named_.size(); ++e) by_ticket[ticket_of_entry_[e]] = named_[e];
   named_ = std::move(by_ticket);
-  ticket_of_entry_ = {};
+  core::release(ticket_of_entry_);
 }
 
 }  // namespace convect::streaming

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "convect/core/delaunay.hpp"
+#include "convect/core/release.hpp"
 
 namespace convect::streaming {
 
@@ -74,8 +75,8 @@ class FinalityQueue {
   /// Empties it and gives its entries' memory back (an eviction's rebuild refills it only once
   /// its own tables are gone).
   void clear() {
-    for (std::vector<Entry>& entries : buckets_) entries = {};
-    retry_ = {};
+    for (std::vector<Entry>& entries : buckets_) core::release(entries);
+    core::release(retry_);
     size_ = 0;
     next_ = 0;
   }

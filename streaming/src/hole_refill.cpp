@@ -12,6 +12,8 @@
 #include <optional>
 #include <utility>
 
+#include "convect/core/release.hpp"
+
 namespace convect::streaming {
 
 using core::Cell_handle;
@@ -45,7 +47,7 @@ HoleRefill::~HoleRefill() {
 
 void HoleRefill::forget_hole() {
   for (Cell_handle c : hole_) c->info().bits &= ~mark_;
-  hole_ = {};
+  core::release(hole_);
   for (Face& f : faces_) f.kept = Cell_handle();
 }
 
@@ -214,7 +216,7 @@ bool HoleRefill::plan(CellRoom* room, const MadeCells* room_cells) {
     }
     fillers_.push_back(f);
   }
-  around_ = {};
+  core::release(around_);
   possible_ = true;
   return true;
 }

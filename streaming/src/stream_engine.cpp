@@ -26,6 +26,7 @@
 #include "scaffolding.hpp"
 #include "streaming_density.hpp"
 #include "convect/core/stopwatch.hpp"
+#include "convect/core/release.hpp"
 
 namespace convect::streaming {
 namespace {
@@ -1321,8 +1322,8 @@ void StreamEngine::State::rebuild_without_evicted() {
   // triceratops scan in 50k slices: the waiting queue held 16 MB, `unsealed` and `scratch` 8 MB
   // each, beside the plan's 40 MB).
   waiting.clear();
-  refinement = {};
-  scratch = {};
+  core::release(refinement);
+  core::release(scratch);
   unsealed.shrink_to_fit();
   convection->erase_pending_if([&](const core::HalfFacet& h) { return convection->open(h.cell, h.index); });
   for (Vertex_handle v : to_evict) {

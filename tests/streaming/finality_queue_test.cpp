@@ -91,5 +91,25 @@ TEST(FinalityQueue, ErasesWhatIsGone) {
   EXPECT_EQ(rest, kept);
 }
 
+TEST(FinalityQueue, ClearGivesItsEntriesMemoryBack) {
+  // The eviction rebuild clears the queue before its archive takes its room: an emptied queue
+  // that kept its entries' capacity held 46 MB of the 16M scan's peak.
+  core::Delaunay dt;
+  for (const Vec3& p : random_in_cube(200, 6)) dt.insert(core::Point(p.x, p.y, p.z));
+  streaming::FinalityQueue queue(0, 1);
+  const std::size_t empty_bytes = queue.capacity_bytes();
+  for (int round = 0; round < 20; ++round)
+    for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) queue.push(0.5, c);
+  ASSERT_GT(queue.capacity_bytes(), empty_bytes + 10000);
+  queue.clear();
+  EXPECT_TRUE(queue.empty());
+  EXPECT_EQ(queue.capacity_bytes(), empty_bytes);
+  // It takes cells again as before.
+  queue.push(0.25, dt.all_cells_begin());
+  std::size_t taken = 0;
+  queue.take_below(0.3, false, [&](core::Cell_handle) { return ++taken, false; });
+  EXPECT_EQ(taken, 1u);
+}
+
 }  // namespace
 }  // namespace convect::test

@@ -25,6 +25,7 @@
 #include "convect/core/surface_smoothing.hpp"
 #include "convect/core/thin_parts.hpp"
 #include "convect/core/tunnel_plugs.hpp"
+#include "convect/core/release.hpp"
 #include "convect/core/stopwatch.hpp"
 
 namespace convect::core {
@@ -300,7 +301,7 @@ Reconstruction reconstruct(PointFeed& feed, const ReconstructionOptions& options
   FedPoints fed = fed_future.get();  // its rho may still be on the way
   result.stats.feed_wait_seconds += seconds_since(asked);
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) v->info().id = fed.number_of[v->info().id];
-  fed.number_of = {};
+  release(fed.number_of);
   result.stats.input_points = fed.points.size();
   return reconstruct_triangulated(dt, fed.points, [&] { return std::move(fed.squared_rho); }, options,
                                   std::move(result), t0);
