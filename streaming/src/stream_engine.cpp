@@ -151,7 +151,7 @@ struct StreamEngine::State final : core::ConvectionObserver, core::HoleObserver 
   /// Frees the vertices in `to_evict` once they are many enough (rebuild_without_evicted). It
   /// runs as the next slice comes in, before anything else: the last slice's patch has been
   /// handed out by then, and is not held beside the rebuild's archive, where the stream's peak is
-  /// set (16M triceratops scan in 50k slices: 336,324 -> 333,952 KB). Not at the end: the
+  /// set (16M triceratops scan in 50k slices: 334,984 -> 329,508 KB). Not at the end: the
   /// triangulation goes whole after the last steps (release_triangulation).
   void evict();
   void rebuild_without_evicted();
