@@ -151,7 +151,8 @@ void CellArchive::copy_kept(core::Delaunay& dt) {
 }
 
 bool CellArchive::add_fillers(core::Delaunay& dt) {
-  const bool planned = refill_->plan(&dt.tds().cells(), &made_);
+  const OccupiedRoom room{dt.tds().cells(), made_};
+  const bool planned = refill_->plan(&room);
   if (heap_) heap_->planned = refill_->heap_at_plan();
   const std::vector<std::pair<std::uint32_t, int>> boundary_kept = std::move(boundary_kept_);
   if (!planned) {

@@ -87,6 +87,12 @@ class MadeCells {
   std::uint32_t size_ = 0;
 };
 
+/// A cell container and the cells made in it, whose free slots can be lent (CellRoomLoan).
+struct OccupiedRoom {
+  CellRoom& cells;
+  const MadeCells& made;
+};
+
 /// Lends the blocks of `room` to triangulation `t` while the loan lasts, and takes them back with
 /// t's own, every cell of t destroyed: a scratch triangulation made between the old cells and the
 /// new (HoleRefill's plan, after the kept cells are made again: cell_archive.hpp) makes its cells

@@ -92,7 +92,7 @@ bool HoleRefill::collect() {
   return true;
 }
 
-bool HoleRefill::plan(CellRoom* room, const MadeCells* room_cells) {
+bool HoleRefill::plan(const OccupiedRoom* room) {
   if (!collected_) return false;
   const std::vector<Vertex_handle>& around = around_;
   // Their triangulation (vertex id = number in `around`), inserted in spatial order. Once in three
@@ -111,7 +111,7 @@ bool HoleRefill::plan(CellRoom* room, const MadeCells* room_cells) {
       Vertex_handle v = local.insert(around[k]->point(), hint);
       v->info().id = k;
       hint = v->cell();
-      if (room && !loan && local.dimension() == 3) loan.emplace(*room, local, *room_cells);
+      if (room && !loan && local.dimension() == 3) loan.emplace(room->cells, local, room->made);
     }
   }
   if (local.dimension() < 3 || local.number_of_vertices() != around.size()) return false;

@@ -42,9 +42,9 @@ class HoleRefill {
   /// Unmarks the hole's cells and forgets them, before they go.
   void forget_hole();
   /// Triangulates the kept vertices and finds the fillers (once, after a deferred collection);
-  /// returns possible(). The triangulation's cells take the free slots of `room` when given, a
-  /// cell container whose cells are `room_cells` (cell_room.hpp), which gets them back free.
-  bool plan(CellRoom* room = nullptr, const MadeCells* room_cells = nullptr);
+  /// returns possible(). The triangulation's cells take the free slots of `room` when given
+  /// (cell_room.hpp), which gets them back free.
+  bool plan(const OccupiedRoom* room = nullptr);
 
   /// False when the hole cannot be refilled this way: not collected(), or its kept vertices do
   /// not span three dimensions, or their triangulation does not match the hole's boundary (not

@@ -25,8 +25,8 @@
 #include "nested_candidates.hpp"
 #include "scaffolding.hpp"
 #include "streaming_density.hpp"
-#include "convect/core/stopwatch.hpp"
 #include "convect/core/release.hpp"
+#include "convect/core/stopwatch.hpp"
 
 namespace convect::streaming {
 namespace {
