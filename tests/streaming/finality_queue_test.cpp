@@ -4,6 +4,8 @@
 // waits until the bound exceeds the one it was sent back at; the last take hands out the rest.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
@@ -50,7 +52,14 @@ TEST(FinalityQueue, HandsOutTheCellsWhoseThresholdTheBoundPassed) {
       if (again) back.push_back(c);
       return again;
     });
-    EXPECT_EQ(got, expected);
+    // Every cell due comes out; one not due only if its threshold is within a float's precision
+    // of the bound (relative to the bound's bucket floor, or the box's top beyond it).
+    for (core::Cell_handle c : expected) EXPECT_TRUE(got.count(c));
+    for (core::Cell_handle c : got) {
+      if (!expected.count(c)) {
+        EXPECT_LT(waiting.at(c) - bound, 1e-7);
+      }
+    }
     for (core::Cell_handle c : got) waiting.erase(c);
     for (core::Cell_handle c : back) waiting[c] = bound;  // waits for a bound beyond this one
     taken_total += got.size() - back.size();
@@ -89,6 +98,55 @@ TEST(FinalityQueue, ErasesWhatIsGone) {
     return false;
   });
   EXPECT_EQ(rest, kept);
+}
+
+TEST(FinalityQueue, ComesOutEarlyOnlyWithinAQuantumOfTheBound) {
+  core::Delaunay dt;
+  for (const Vec3& p : random_in_cube(20, 7)) dt.insert(core::Point(p.x, p.y, p.z));
+  const core::Cell_handle near = dt.all_cells_begin(), far = std::next(near);
+  // Buckets of 2^-12; 0.3 is 1.95e-4 above its bucket's floor, where floats step by 2^-36.
+  streaming::FinalityQueue queue(0, 1);
+  const double bound = 0.3;
+  queue.push(std::nextafter(bound, 1.0), near);  // the bound's own float: may come out
+  queue.push(bound + std::ldexp(1.0, -30), far);  // 64 float steps beyond: must not
+  std::set<core::Cell_handle> got;
+  queue.take_below(bound, false, [&](core::Cell_handle c) {
+    got.insert(c);
+    return true;  // not final yet: it waits again
+  });
+  EXPECT_FALSE(got.count(far));
+  EXPECT_EQ(queue.size(), 2u);
+  got.clear();
+  queue.take_below(bound + std::ldexp(1.0, -28), false, [&](core::Cell_handle c) { return got.insert(c), false; });
+  EXPECT_EQ(got, (std::set<core::Cell_handle>{near, far}));
+  EXPECT_TRUE(queue.empty());
+}
+
+TEST(FinalityQueue, EntriesTakeTwelveBytesAndEmptiedBlocksAreFreed) {
+  core::Delaunay dt;
+  for (const Vec3& p : random_in_cube(200, 8)) dt.insert(core::Point(p.x, p.y, p.z));
+  std::vector<core::Cell_handle> cells;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) cells.push_back(c);
+  streaming::FinalityQueue queue(0, 1);
+  const std::size_t empty_bytes = queue.capacity_bytes();
+  constexpr std::size_t kEntries = 60000, kUsedBuckets = 10;
+  auto fill = [&](double from) {
+    for (std::size_t n = 0; n < kEntries; ++n)
+      queue.push(from + double(n % kUsedBuckets) / 4096 + 1e-5, cells[n % cells.size()]);
+  };
+  fill(0.25);
+  const std::size_t bytes = queue.capacity_bytes() - empty_bytes;
+  // 12 bytes an entry, at most a partly filled 2 KB block a bucket, and the store's index.
+  EXPECT_LE(bytes, kEntries * 12 + kUsedBuckets * 2048 + kEntries / 170 * 24 + 1024);
+  EXPECT_GE(bytes, kEntries * 12);
+  std::size_t taken = 0;
+  queue.take_below(0.5, false, [&](core::Cell_handle) { return ++taken, false; });
+  EXPECT_EQ(taken, kEntries);
+  // Emptied, it keeps a few spare blocks and the indexes of the store.
+  EXPECT_LE(queue.capacity_bytes() - empty_bytes, 16 * 2048 + kEntries / 170 * 24);
+  fill(0.6);
+  EXPECT_LE(queue.capacity_bytes() - empty_bytes, bytes + kEntries / 170 * 16);  // the index lists grew
+  EXPECT_EQ(queue.size(), kEntries);
 }
 
 TEST(FinalityQueue, ClearGivesItsEntriesMemoryBack) {
