@@ -6,11 +6,11 @@
 // an order nothing needs.)
 //
 // Most cells of the active band wait here, so an entry is kept small: a bucket is a chain of
-// fixed blocks from one store (no vector's doubling slack, about 40% of the queue's bytes; the
-// spare blocks are freed as the queue shrinks), and
-// an entry holds the cell and, as a float, where its threshold lies inside its bucket: 12 bytes
-// instead of a double and a handle's 16. (The 16M triceratops scan's
-// queue held 46 MB of its peak as vectors of 16-byte entries, fifty-second session.)
+// fixed blocks from one store (vectors' doubling left about 40% of the queue's bytes unused;
+// spare blocks are freed as the queue shrinks), and an entry holds the cell and, as a float,
+// where its threshold lies inside its bucket: 12 bytes instead of 16 (a double and a handle).
+// The 16M triceratops scan's queue held 46 MB of its peak as vectors of 16-byte entries
+// (fifty-second session).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -29,11 +29,15 @@ namespace convect::streaming {
 
 class FinalityQueue {
  public:
+  /// Entries a block holds. A small stream's cells spread over many buckets, each with a block at
+  /// least: 4,097 blocks of 392 bytes at most (with blocks of 2 KB, a 1,500-point stream needed
+  /// more than the server's 4 MB session limit in a test).
+  static constexpr std::uint32_t kBlockEntries = 32;
+  static constexpr std::size_t kBlockBytes = 8 + 12 * kBlockEntries;
+
   /// [lo, hi]: the box's extent along the sweep axis.
   FinalityQueue(double lo, double hi)
-      : lo_(lo),
-        width_((hi > lo ? hi - lo : 1.0) / kBuckets),
-        buckets_(kBuckets + 1) {}
+      : lo_(lo), width_((hi > lo ? hi - lo : 1.0) / kBuckets), buckets_(kBuckets + 1) {}
 
   /// Cell c waits until the bound exceeds `threshold` (-infinity: at once; +infinity or NaN: the
   /// end).
@@ -110,7 +114,6 @@ class FinalityQueue {
   static constexpr std::size_t kBuckets = 1u << 12;
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   static constexpr std::uint32_t kNever = std::numeric_limits<std::uint32_t>::max();  // beyond every finite quantum
-  static constexpr std::uint32_t kBlockEntries = 170;  // a block of 2 KB
 
   struct Block {
     std::uint32_t next = kNone;  // the chain's next block in the store
@@ -118,6 +121,7 @@ class FinalityQueue {
     std::array<std::uint32_t, kBlockEntries> quantum;
     std::array<core::Cell_handle, kBlockEntries> cell;
   };
+  static_assert(sizeof(Block) == kBlockBytes);
   /// A bucket's blocks, in push order; all are full but the last.
   struct Chain {
     std::uint32_t head = kNone, tail = kNone;

@@ -136,16 +136,18 @@ TEST(FinalityQueue, EntriesTakeTwelveBytesAndEmptiedBlocksAreFreed) {
   };
   fill(0.25);
   const std::size_t bytes = queue.capacity_bytes() - empty_bytes;
-  // 12 bytes an entry, at most a partly filled 2 KB block a bucket, and the store's index.
-  EXPECT_LE(bytes, kEntries * 12 + kUsedBuckets * 2048 + kEntries / 170 * 24 + 1024);
+  // 12 bytes an entry, at most a partly filled block a bucket, a block's header and the store's
+  // index (two pointers a block, with the vector's slack).
+  constexpr std::size_t kBlock = streaming::FinalityQueue::kBlockBytes, kBlocks = kEntries / streaming::FinalityQueue::kBlockEntries;
+  EXPECT_LE(bytes, kEntries * 12 + kUsedBuckets * kBlock + kBlocks * 24 + 1024);
   EXPECT_GE(bytes, kEntries * 12);
   std::size_t taken = 0;
   queue.take_below(0.5, false, [&](core::Cell_handle) { return ++taken, false; });
   EXPECT_EQ(taken, kEntries);
   // Emptied, it keeps a few spare blocks and the indexes of the store.
-  EXPECT_LE(queue.capacity_bytes() - empty_bytes, 16 * 2048 + kEntries / 170 * 24);
+  EXPECT_LE(queue.capacity_bytes() - empty_bytes, 16 * kBlock + kBlocks * 24);
   fill(0.6);
-  EXPECT_LE(queue.capacity_bytes() - empty_bytes, bytes + kEntries / 170 * 16);  // the index lists grew
+  EXPECT_LE(queue.capacity_bytes() - empty_bytes, bytes + kBlocks * 16);  // the index lists grew
   EXPECT_EQ(queue.size(), kEntries);
 }
 
