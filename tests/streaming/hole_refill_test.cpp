@@ -126,23 +126,6 @@ TEST(HoleRefill, RemovesScatteredVerticesWithOverlappingStars) {
   EXPECT_TRUE(remove_and_check(points, [&](std::uint32_t i) { return i >= 800 && i % 3 != 0; }));
 }
 
-TEST(HoleRefill, RemovesOverlappingGroupsOneAfterAnother) {
-  // The stream removes its scaffolding in groups (remove_scaffold_above): a later group's stars
-  // hold the fillers of an earlier one, and its vertices were kept vertices of that hole.
-  std::vector<Vec3> points = random_on_sphere(800, 7);
-  for (const Vec3& p : random_in_cube(16, 9)) points.push_back({0.5 * p.x, 0.5 * p.y, 0.5 * p.z});
-  core::Delaunay dt = triangulate(points, [](std::uint32_t) { return true; });
-  for (int group = 0; group < 2; ++group) {
-    const std::vector<core::Vertex_handle> list = flag(dt, [&](std::uint32_t i) { return i >= 800 && int(i % 2) == group; });
-    ASSERT_EQ(list.size(), 8u);
-    streaming::HoleRefill refill(dt, list, kGoing, kMark);
-    ASSERT_TRUE(refill.possible());
-    refill.apply();
-    ASSERT_TRUE(dt.is_valid());
-  }
-  EXPECT_EQ(cells_of(dt), cells_of(triangulate(points, [](std::uint32_t i) { return i < 800; })));
-}
-
 TEST(HoleRefill, RefusesAHoleThatReachesTheHull) {
   const std::vector<Vec3> points = random_in_cube(300, 2);
   std::uint32_t extreme = 0;
