@@ -1,9 +1,5 @@
 #include "convect/streaming/stream_engine.hpp"
 
-#include <CGAL/Spatial_sort_traits_adapter_3.h>
-#include <CGAL/spatial_sort.h>
-#include <boost/property_map/function_property_map.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -57,9 +53,6 @@ constexpr std::uint8_t kCorner = 16;    // a scaffolding corner of the box: stay
 constexpr std::uint8_t kRemoving = 32;  // scratch: scaffolding removed together (remove_scaffold_above)
 constexpr std::uint8_t kNestedWait = 64;  // retired unreached, waiting in `nested_candidates` (kept from eviction)
 constexpr std::uint8_t kFace = 128;     // face scaffolding (face_points): stays until evicted
-
-/// The cells of the stars of a group of scaffolding points removed together (remove_scaffold_above).
-constexpr std::size_t kRemovedStarCells = std::size_t{1} << 16;
 
 
 std::string describe(const core::Vec3& p) {
@@ -629,8 +622,7 @@ void StreamEngine::State::remove_scaffold_above() {
   // found from the cells around it, which the removal keeps.
   std::size_t kept = 0;
   std::vector<Cell_handle> around;
-  std::vector<std::pair<Vertex_handle, std::size_t>> going;  // with the cells of its star
-  std::vector<Vertex_handle> on_hull;
+  std::vector<Vertex_handle> going, on_hull;
   for (Vertex_handle v : refinement) {
     // Most lie below the bound: the coordinate first, the cells (a scaffolding point may have
     // thousands) only for the others.
@@ -644,37 +636,20 @@ void StreamEngine::State::remove_scaffold_above() {
       refinement[kept++] = v;
       continue;
     }
-    if (std::any_of(around.begin(), around.end(), [&](Cell_handle c) { return dt.is_infinite(c); })) {
-      on_hull.push_back(v);
-    } else {
-      going.emplace_back(v, around.size());
-    }
+    const bool hull = std::any_of(around.begin(), around.end(), [&](Cell_handle c) { return dt.is_infinite(c); });
+    (hull ? on_hull : going).push_back(v);
   }
   refinement.resize(kept);
   scaffold_alive -= going.size() + on_hull.size();
   stats.scaffold_removed += going.size() + on_hull.size();
-  // Together in groups of nearby points whose stars hold about kRemovedStarCells cells: a
-  // refill's plan triangulates its hole's vertices beside the whole triangulation, and the 16M
-  // triceratops scan's slices removed so much at once that the plan set the stream's peak
-  // (fifty-third session).
-  auto point_of = boost::make_function_property_map<std::pair<Vertex_handle, std::size_t>>(
-      [](const std::pair<Vertex_handle, std::size_t>& g) -> const core::Point& { return g.first->point(); });
-  CGAL::spatial_sort(going.begin(), going.end(), CGAL::Spatial_sort_traits_adapter_3<core::Kernel, decltype(point_of)>(point_of));
-  std::vector<Vertex_handle> group;
-  for (std::size_t next = 0; next < going.size();) {
-    group.clear();
-    for (std::size_t cells = 0; next < going.size() && (group.empty() || cells < kRemovedStarCells); ++next) {
-      group.push_back(going[next].first);
-      cells += going[next].second;
-    }
-    for (Vertex_handle v : group) v->info().flags |= kRemoving;
-    HoleRefill refill(dt, group, kRemoving, kMark);
+  if (!going.empty()) {
+    for (Vertex_handle v : going) v->info().flags |= kRemoving;
+    HoleRefill refill(dt, going, kRemoving, kMark);
     if (refill.possible()) {
       for (Cell_handle c : refill.apply()) wait_for_fresh(c);
     } else {
       ++stats.scaffold_refills_refused;
-      for (Vertex_handle v : group) v->info().flags &= ~kRemoving;  // not going with the next group
-      on_hull.insert(on_hull.end(), group.begin(), group.end());
+      on_hull.insert(on_hull.end(), going.begin(), going.end());
     }
   }
   for (Vertex_handle v : on_hull) {
