@@ -97,7 +97,6 @@ class FinalityQueue {
     core::release(spare_);
     core::release(vacant_);
     core::release(retry_);
-    blocks_ = 0;
     size_ = 0;
     next_ = 0;
   }
@@ -105,7 +104,7 @@ class FinalityQueue {
   bool empty() const { return size_ == 0; }
   /// The memory its entries hold, in bytes.
   std::size_t capacity_bytes() const {
-    return buckets_.capacity() * sizeof(Chain) + blocks_ * sizeof(Block) +
+    return buckets_.capacity() * sizeof(Chain) + blocks() * sizeof(Block) +
            store_.capacity() * sizeof(std::unique_ptr<Block>) +
            (spare_.capacity() + vacant_.capacity()) * sizeof(std::uint32_t) + retry_.capacity() * sizeof(core::Cell_handle);
   }
@@ -149,6 +148,8 @@ class FinalityQueue {
     return bits & 0x80000000u ? ~bits : bits | 0x80000000u;  // negative floats reversed, below the rest
   }
 
+  /// The blocks allocated: in a chain or spare.
+  std::size_t blocks() const { return store_.size() - vacant_.size(); }
   std::uint32_t new_block() {
     if (!spare_.empty()) {
       const std::uint32_t k = spare_.back();
@@ -164,18 +165,16 @@ class FinalityQueue {
     const std::uint32_t k = vacant_.back();
     vacant_.pop_back();
     store_[k] = std::make_unique<Block>();
-    ++blocks_;
     return k;
   }
   /// Frees the spare blocks beyond an eighth of those in use (and a few): the queue shrinks as a
   /// rebuild's refill finalizes, and its spare blocks would otherwise stay until the next one.
   void trim() {
-    const std::size_t keep = (blocks_ - spare_.size()) / 8 + 16;
+    const std::size_t keep = (blocks() - spare_.size()) / 8 + 16;
     while (spare_.size() > keep) {
       store_[spare_.back()].reset();
       vacant_.push_back(spare_.back());
       spare_.pop_back();
-      --blocks_;
     }
   }
   void append(Chain& chain, std::uint32_t quantum, core::Cell_handle c) {
@@ -226,7 +225,6 @@ class FinalityQueue {
   std::vector<std::unique_ptr<Block>> store_;  // null where a block was freed
   std::vector<std::uint32_t> spare_;            // blocks in no chain, for the next pushes
   std::vector<std::uint32_t> vacant_;           // places of the store without a block
-  std::size_t blocks_ = 0;                      // not null in the store
   std::vector<core::Cell_handle> retry_;
   std::size_t next_ = 0;  // the buckets below it are empty
   std::size_t size_ = 0;
